@@ -1,0 +1,164 @@
+//! Typed errors of the model library. Every variant carries the data a user needs to
+//! fix the input: the key (a dotted path into the case, e.g. `string[1].id_m`), the
+//! value and what is allowed.
+// The fields of each variant are the values its message names.
+#![allow(missing_docs)]
+
+use thiserror::Error;
+
+/// An input the model cannot accept, or a run that failed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// A number that must be finite is NaN or infinite.
+    #[error("{key} = {value}: must be a finite number")]
+    NonFinite { key: String, value: f64 },
+    /// A quantity that must be strictly positive is not.
+    #[error("{key} = {value}: must be greater than 0")]
+    NonPositive { key: String, value: f64 },
+    /// A quantity that must not be negative is.
+    #[error("{key} = {value}: must be 0 or more")]
+    Negative { key: String, value: f64 },
+    /// A quantity outside its closed interval.
+    #[error("{key} = {value}: must lie in [{min}, {max}]")]
+    OutOfRange {
+        key: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    /// Inner diameter not smaller than outer diameter.
+    #[error("{key}: id_m = {id_m} must be smaller than od_m = {od_m}")]
+    IdNotBelowOd { key: String, id_m: f64, od_m: f64 },
+    /// A section gives neither an inner diameter nor both explicit properties.
+    #[error("{key}: no id_m; give id_m (0 for a solid bar), or both polar_moment_m4 and area_m2")]
+    MissingInnerDiameter { key: String },
+    /// No string sections at all.
+    #[error("string: at least one section is needed")]
+    NoSections,
+    /// More than one section leaves its length open.
+    #[error(
+        "{key}: only one section may omit length_m (to fill up to surface); {first} already does"
+    )]
+    SeveralOpenLengths { key: String, first: String },
+    /// The sections below the open one are as long as, or longer than, the hole.
+    #[error(
+        "string: the sections with a length add up to {fixed_m} m, which leaves no room for \
+         '{open}' above them in a hole {bit_depth_m} m deep"
+    )]
+    StringLongerThanHole {
+        open: String,
+        fixed_m: f64,
+        bit_depth_m: f64,
+    },
+    /// All lengths given, and they do not add up to the bit depth.
+    #[error(
+        "string: the section lengths add up to {total_m} m but well.bit_depth_m = {bit_depth_m} m; \
+         leave length_m out of one section to fill up to surface"
+    )]
+    LengthMismatch { total_m: f64, bit_depth_m: f64 },
+    /// A survey with fewer than two stations.
+    #[error("well.survey: at least 2 stations are needed, got {count}")]
+    SurveyTooShort { count: usize },
+    /// Survey measured depth not strictly increasing.
+    #[error(
+        "well.survey row {row}: measured depth {md_m} m is not greater than the row before ({previous_m} m); \
+         stations must be in increasing measured depth"
+    )]
+    SurveyNotIncreasing {
+        row: usize,
+        md_m: f64,
+        previous_m: f64,
+    },
+    /// The survey does not start at the surface.
+    #[error("well.survey row 0: the first station must be at measured depth 0 m, got {md_m} m")]
+    SurveyNotFromSurface { md_m: f64 },
+    /// The bit is deeper than the last survey station.
+    #[error(
+        "well.bit_depth_m = {bit_depth_m} m is deeper than the last survey station ({last_md_m} m)"
+    )]
+    BitBelowSurvey { bit_depth_m: f64, last_md_m: f64 },
+    /// Courant number above the stability limit.
+    #[error(
+        "simulation.courant = {courant}: must lie in (0, 1] (the upwind scheme is unstable above 1)"
+    )]
+    CourantTooLarge { courant: f64 },
+    /// Too few cells for the string: a section gets no cell.
+    #[error("simulation.cells = {cells}: must be at least {min} (one per string section)")]
+    TooFewCells { cells: usize, min: usize },
+    /// An output period that is not a whole number of controller samples.
+    #[error(
+        "{key} = {value} s: must be a whole multiple of top_drive.controller_period_s = {period_s} s"
+    )]
+    NotMultipleOfSample {
+        key: String,
+        value: f64,
+        period_s: f64,
+    },
+    /// A setpoint schedule that is empty or goes backwards in time.
+    #[error("{key}: {reason}")]
+    BadSchedule { key: String, reason: String },
+    /// Friction interval problems (overlap, outside the well).
+    #[error("{key}: {reason}")]
+    BadInterval { key: String, reason: String },
+    /// A run whose state became NaN or infinite.
+    #[error(
+        "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \
+         check the controller gains, the top-drive inertia and the time step"
+    )]
+    NonFiniteState { time_s: f64, depth_m: f64 },
+}
+
+/// Check that `value` is finite.
+pub(crate) fn finite(key: impl Into<String>, value: f64) -> Result<f64, ModelError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::NonFinite {
+            key: key.into(),
+            value,
+        })
+    }
+}
+
+/// Check that `value` is finite and > 0.
+pub(crate) fn positive(key: impl Into<String>, value: f64) -> Result<f64, ModelError> {
+    let key = key.into();
+    finite(key.clone(), value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::NonPositive { key, value })
+    }
+}
+
+/// Check that `value` is finite and >= 0.
+pub(crate) fn non_negative(key: impl Into<String>, value: f64) -> Result<f64, ModelError> {
+    let key = key.into();
+    finite(key.clone(), value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::Negative { key, value })
+    }
+}
+
+/// Check that `value` is finite and in `[min, max]`.
+pub(crate) fn in_range(
+    key: impl Into<String>,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<f64, ModelError> {
+    let key = key.into();
+    finite(key.clone(), value)?;
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(ModelError::OutOfRange {
+            key,
+            value,
+            min,
+            max,
+        })
+    }
+}

@@ -1,0 +1,207 @@
+//! The computational grid: cells per section, cell size, time step, Courant numbers,
+//! and the friction bound sampled per cell.
+//!
+//! **Upwind** (paper §3, MODEL.md §5): the requested cells are shared among sections
+//! in proportion to length (each gets at least one), dx_i = L_i / n_i, and the time
+//! step is the largest that divides the controller period T_s and keeps the Courant
+//! number c_i dt / dx_i ≤ ν in every section: dt = T_s / ⌈T_s / (ν min_i dx_i/c_i)⌉,
+//! as the reference code does.
+//!
+//! **Characteristic**: the Courant number is exactly 1 in every section, so each
+//! invariant moves one cell per step and the transport has no numerical diffusion.
+//! With T = Σ L_i / c_i the one-way travel time of the string, the step is
+//! dt = T_s / m with m = round(N T_s / T) (at least one step per sample), and section
+//! i gets n_i = round(L_i / (c_i dt)) cells. A section whose travel time is not a
+//! whole number of steps has its wave speed fitted to c_i' = L_i / (n_i dt): its
+//! length, inertia per metre J ρ and friction stay exact, its stiffness becomes
+//! J ρ c_i'² (impedance J ρ c_i'). The change, |c_i'/c_i − 1| ≤ 1/(2 n_i), is reported
+//! as [`Grid::max_speed_fit`]; it shifts travel times by at most dt/2 per section.
+
+use crate::model::{Model, Numerics, Scheme};
+
+/// One section on the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionGrid {
+    /// Number of cells.
+    pub cells: usize,
+    /// Global index of the first cell.
+    pub first_cell: usize,
+    /// Measured depth of the top of the section [m].
+    pub top_md_m: f64,
+    /// Cell size [m].
+    pub dx_m: f64,
+    /// Courant number c dt / dx.
+    pub courant: f64,
+    /// Wave speed used on the grid [m/s] (fitted for `characteristic`).
+    pub wave_speed_m_s: f64,
+    /// Impedance used on the grid, J ρ c [N m s/rad].
+    pub impedance: f64,
+    /// Inertia per metre J ρ [kg m²/m].
+    pub inertia_per_m: f64,
+}
+
+/// The grid of one model under one set of numerics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Time step [s].
+    pub dt_s: f64,
+    /// Time steps per controller sample.
+    pub substeps: usize,
+    /// Sections, top to bit.
+    pub sections: Vec<SectionGrid>,
+    /// Cell-centre measured depth [m], per cell.
+    pub cell_md_m: Vec<f64>,
+    /// Static Coulomb bound per unit inertia F_c / (J ρ) [rad/s²], per cell.
+    pub static_accel: Vec<f64>,
+    /// Dynamic Coulomb level per unit inertia f_rat F_c / (J ρ) [rad/s²], per cell.
+    pub dynamic_accel: Vec<f64>,
+    /// Largest relative wave-speed change made to fit whole cells (0 for upwind).
+    pub max_speed_fit: f64,
+}
+
+impl Grid {
+    /// Build the grid of `model` for `numerics`.
+    pub fn new(model: &Model, numerics: &Numerics) -> Self {
+        let sections = model.string.sections();
+        let ts = model.top_drive.controller_period_s;
+        let length: f64 = model.string.length_m();
+        let (dt, cells, speeds): (f64, Vec<usize>, Vec<f64>) = match numerics.scheme {
+            Scheme::Upwind { courant } => {
+                let cells = share_cells(
+                    numerics.cells,
+                    &sections
+                        .iter()
+                        .map(|s| s.length_m / length)
+                        .collect::<Vec<_>>(),
+                );
+                let limit = sections
+                    .iter()
+                    .zip(&cells)
+                    .map(|(s, &n)| courant * s.length_m / n as f64 / s.wave_speed_m_s())
+                    .fold(f64::INFINITY, f64::min);
+                let m = (ts / limit * (1.0 - 1e-12)).ceil().max(1.0);
+                let speeds = sections.iter().map(|s| s.wave_speed_m_s()).collect();
+                (ts / m, cells, speeds)
+            }
+            Scheme::Characteristic => {
+                let travel: f64 = sections.iter().map(|s| s.travel_time_s()).sum();
+                let m = (numerics.cells as f64 * ts / travel).round().max(1.0);
+                let dt = ts / m;
+                let cells: Vec<usize> = sections
+                    .iter()
+                    .map(|s| ((s.travel_time_s() / dt).round() as usize).max(1))
+                    .collect();
+                let speeds = sections
+                    .iter()
+                    .zip(&cells)
+                    .map(|(s, &n)| s.length_m / (n as f64 * dt))
+                    .collect();
+                (dt, cells, speeds)
+            }
+        };
+        let profile = model.friction_profile();
+        let f_rat = model.friction.dynamic_ratio;
+        let mut grid = Grid {
+            dt_s: dt,
+            substeps: (ts / dt).round() as usize,
+            sections: Vec::with_capacity(sections.len()),
+            cell_md_m: Vec::new(),
+            static_accel: Vec::new(),
+            dynamic_accel: Vec::new(),
+            max_speed_fit: 0.0,
+        };
+        let mut first = 0;
+        for ((s, &n), &c) in sections.iter().zip(&cells).zip(&speeds) {
+            let dx = s.length_m / n as f64;
+            let inertia = s.inertia_per_m();
+            grid.max_speed_fit = grid.max_speed_fit.max((c / s.wave_speed_m_s() - 1.0).abs());
+            grid.sections.push(SectionGrid {
+                cells: n,
+                first_cell: first,
+                top_md_m: s.top_md_m,
+                dx_m: dx,
+                courant: c * dt / dx,
+                wave_speed_m_s: c,
+                impedance: match numerics.scheme {
+                    Scheme::Upwind { .. } => s.impedance(),
+                    Scheme::Characteristic => inertia * c,
+                },
+                inertia_per_m: inertia,
+            });
+            for j in 0..n {
+                let md = s.top_md_m + (j as f64 + 0.5) * dx;
+                let a = profile.static_torque_per_m(md) / inertia;
+                grid.cell_md_m.push(md);
+                grid.static_accel.push(a);
+                grid.dynamic_accel.push(f_rat * a);
+            }
+            first += n;
+        }
+        grid
+    }
+
+    /// Total number of cells.
+    pub fn cells(&self) -> usize {
+        self.cell_md_m.len()
+    }
+
+    /// Largest Courant number over the sections.
+    pub fn max_courant(&self) -> f64 {
+        self.sections.iter().map(|s| s.courant).fold(0.0, f64::max)
+    }
+
+    /// The section holding global cell `cell`.
+    pub fn section_of(&self, cell: usize) -> &SectionGrid {
+        let i = self
+            .sections
+            .partition_point(|s| s.first_cell + s.cells <= cell);
+        &self.sections[i.min(self.sections.len() - 1)]
+    }
+}
+
+/// Share `total` cells among parts with the given fractions: each at least one,
+/// the rest by largest remainder.
+fn share_cells(total: usize, fractions: &[f64]) -> Vec<usize> {
+    let k = fractions.len();
+    let spare = total.saturating_sub(k) as f64;
+    let exact: Vec<f64> = fractions.iter().map(|f| f * total as f64).collect();
+    let mut cells: Vec<usize> = exact.iter().map(|&e| (e.floor() as usize).max(1)).collect();
+    let mut assigned: usize = cells.iter().sum();
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())));
+    let mut i = 0;
+    while assigned < total && spare > 0.0 {
+        cells[order[i % k]] += 1;
+        assigned += 1;
+        i += 1;
+    }
+    while assigned > total {
+        // Only when the minimum of one per section pushed us over: take from the largest.
+        let (imax, _) = cells
+            .iter()
+            .enumerate()
+            .max_by_key(|(_, n)| **n)
+            .unwrap_or((0, &1));
+        if cells[imax] <= 1 {
+            break;
+        }
+        cells[imax] -= 1;
+        assigned -= 1;
+    }
+    cells
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share_cells;
+
+    #[test]
+    fn shares_like_the_reference() {
+        assert_eq!(
+            share_cells(1000, &[2270.0 / 2500.0, 230.0 / 2500.0]),
+            vec![908, 92]
+        );
+        assert_eq!(share_cells(10, &[0.999, 0.001]), vec![9, 1]);
+        assert_eq!(share_cells(7, &[0.5, 0.25, 0.25]).iter().sum::<usize>(), 7);
+    }
+}

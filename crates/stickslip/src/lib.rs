@@ -1,0 +1,47 @@
+//! # stickslip: torsional drill-string dynamics with distributed Coulomb friction
+//!
+//! The model of Aarsnes & Shor, *Torsional vibrations with bit off bottom*, J. Petroleum
+//! Sci. Eng. 163 (2018), in the corrected form of `MODEL.md` (shipped with the
+//! project's shared material). Position x is measured depth, 0 at the top drive, L
+//! at the bit; ω(t, x) is angular speed, τ(t, x) torque. Per section (J, G, ρ):
+//!
+//! ```text
+//! ∂τ/∂t + J G ∂ω/∂x = 0                                   (paper eq. 1)
+//! J ρ ∂ω/∂t + ∂τ/∂x = −k_t ρ J ω − F(ω, x)                 (paper eqs. 2-3)
+//! F ∈ [−F_c, F_c] if |ω| < ω_c,  F = sign(ω) f_rat F_c otherwise   (eq. 4)
+//! F_c = μ sin(inc) ρ g A r_o                               (eq. 6, gravity)
+//! I_TD dω_TD/dt = τ_m − τ(0),  τ_m = k_p e + k_i ∫e dt     (eqs. 7-10)
+//! ```
+//!
+//! solved in Riemann invariants α = ω + τ/ζ, β = ω − τ/ζ with the paper's first-order
+//! upwind scheme ([`kernel`]).
+//!
+//! The crate does no file or terminal I/O. Its parts:
+//! * [`spec`]: the case as written (serde structs), validated once by [`Case::new`]
+//!   into [`Model`], [`Numerics`], [`RunSettings`];
+//! * [`string`], [`well`], [`friction`], [`top_drive`], [`model`]: the physics;
+//! * [`grid`], [`kernel`], [`solver`]: the numerics; [`Simulator::step`] is the primitive;
+//! * [`output`]: trend, profiles and [`simulate`].
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod friction;
+pub mod grid;
+pub mod kernel;
+pub mod model;
+pub mod output;
+pub mod samples;
+pub mod solver;
+pub mod spec;
+pub mod string;
+pub mod top_drive;
+pub mod well;
+
+pub use error::ModelError;
+pub use grid::Grid;
+pub use model::{Bit, Case, Model, Numerics, RunSettings, Scheme};
+pub use output::{Profile, RunOutput, RunStats, Trend, run, simulate};
+pub use solver::{Energy, EnergyLedger, Simulator, State};
+pub use spec::CaseSpec;
+pub use top_drive::RPM;

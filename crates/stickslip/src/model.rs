@@ -1,0 +1,175 @@
+//! The validated case: an immutable description of well, string, friction, top
+//! drive, bit and initial state ([`Model`]), with the numerics ([`Numerics`]) and the
+//! run settings ([`RunSettings`]) kept apart from the physics.
+
+use crate::error::{ModelError, in_range, positive};
+use crate::friction::{Friction, FrictionProfile};
+use crate::spec::{CaseSpec, SchemeSpec};
+use crate::string::DrillString;
+use crate::top_drive::TopDrive;
+use crate::well::Well;
+
+/// The bit boundary: the torque the rock (or nothing) applies at x = L.
+///
+/// The boundary is a function of the state, so a bit-rock law can be added as a
+/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (MODEL.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Bit {
+    /// Off bottom: τ(L) = 0.
+    #[default]
+    OffBottom,
+}
+
+impl Bit {
+    /// Bit torque τ_b [N m] at bit speed `omega_bit` [rad/s] and time `t_s`.
+    pub fn torque_nm(&self, _omega_bit: f64, _t_s: f64) -> f64 {
+        match self {
+            Bit::OffBottom => 0.0,
+        }
+    }
+}
+
+/// The physics of one case, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Well path and bit depth.
+    pub well: Well,
+    /// String sections.
+    pub string: DrillString,
+    /// Coulomb and viscous friction.
+    pub friction: Friction,
+    /// Top drive and controller.
+    pub top_drive: TopDrive,
+    /// Bit boundary.
+    pub bit: Bit,
+    /// Locked-in torque at t = 0 as a fraction of the break-off profile, in [−1, 1].
+    pub locked_torque_fraction: f64,
+}
+
+impl Model {
+    /// The exact static friction profile F_c(x) of this model.
+    pub fn friction_profile(&self) -> FrictionProfile<'_> {
+        FrictionProfile::new(&self.string, &self.well, &self.friction)
+    }
+}
+
+/// Which transport scheme, with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scheme {
+    /// First-order upwind at Courant number ≤ `courant` (the paper's, MODEL.md §5).
+    Upwind {
+        /// Largest Courant number c dt / dx over the sections, in (0, 1].
+        courant: f64,
+    },
+    /// Courant number exactly 1 in every section (see [`crate::grid`]).
+    Characteristic,
+}
+
+/// Numerical settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numerics {
+    /// Cells along the whole string (requested; `characteristic` may differ by a few).
+    pub cells: usize,
+    /// Transport scheme.
+    pub scheme: Scheme,
+}
+
+/// What to run and what to record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSettings {
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Trend sample period [s], a whole multiple of the controller period.
+    pub output_period_s: f64,
+    /// Times [s] at which depth profiles are saved (rounded to the nearest
+    /// controller sample).
+    pub profile_times_s: Vec<f64>,
+}
+
+/// A whole validated case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Title from the case file.
+    pub title: String,
+    /// The physics.
+    pub model: Model,
+    /// The numerics.
+    pub numerics: Numerics,
+    /// The run.
+    pub run: RunSettings,
+}
+
+impl Case {
+    /// Validate a case specification once, into types that cannot hold nonsense.
+    /// `spec.well.survey` must be filled (a `survey_file` is read by the loader).
+    pub fn new(spec: &CaseSpec) -> Result<Self, ModelError> {
+        let well = Well::new(&spec.well.survey, spec.well.bit_depth_m)?;
+        let string = DrillString::new(&spec.string, well.bit_depth_m())?;
+        let friction = Friction::new(&spec.friction)?;
+        let top_drive = TopDrive::new(&spec.top_drive)?;
+        let locked_torque_fraction = in_range(
+            "initial.locked_torque_fraction",
+            spec.initial.locked_torque_fraction,
+            -1.0,
+            1.0,
+        )?;
+        let sim = &spec.simulation;
+        let scheme = match sim.scheme {
+            SchemeSpec::Upwind => {
+                let c = crate::error::finite("simulation.courant", sim.courant)?;
+                if !(c > 0.0 && c <= 1.0) {
+                    return Err(ModelError::CourantTooLarge { courant: c });
+                }
+                Scheme::Upwind { courant: c }
+            }
+            SchemeSpec::Characteristic => Scheme::Characteristic,
+        };
+        let min_cells = string.sections().len();
+        if sim.cells < min_cells {
+            return Err(ModelError::TooFewCells {
+                cells: sim.cells,
+                min: min_cells,
+            });
+        }
+        let duration_s = positive("simulation.duration_s", sim.duration_s)?;
+        let output_period_s = positive("simulation.output_period_s", sim.output_period_s)?;
+        let ts = top_drive.controller_period_s;
+        let ratio = output_period_s / ts;
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            return Err(ModelError::NotMultipleOfSample {
+                key: "simulation.output_period_s".into(),
+                value: output_period_s,
+                period_s: ts,
+            });
+        }
+        let mut profile_times_s = Vec::with_capacity(sim.profile_times_s.len());
+        for (i, &t) in sim.profile_times_s.iter().enumerate() {
+            profile_times_s.push(in_range(
+                format!("simulation.profile_times_s[{i}]"),
+                t,
+                0.0,
+                duration_s,
+            )?);
+        }
+        Ok(Self {
+            title: spec.title.clone(),
+            model: Model {
+                well,
+                string,
+                friction,
+                top_drive,
+                bit: Bit::OffBottom,
+                locked_torque_fraction,
+            },
+            numerics: Numerics {
+                cells: sim.cells,
+                scheme,
+            },
+            run: RunSettings {
+                duration_s,
+                output_period_s,
+                profile_times_s,
+            },
+        })
+    }
+}

@@ -1,0 +1,197 @@
+//! Reference problems shipped with the library, shared by tests, benchmarks and docs.
+//!
+//! * [`well_b_reference`]: the authors' reference run (Well B, bit at 2500 m,
+//!   40 rpm start-up), written as the physically equivalent case of MODEL.md §8;
+//!   identical to `examples/well-b-reference.toml`.
+//! * [`well_a`]: the paper's synthetic Well A (Fig. 4): vertical to 1500 m, build
+//!   3°/30 m to 60°, hold to 2500 m; μ = 0.5, f_rat = 0.7, 60 rpm; the BHA of the
+//!   reference code's synthetic case, as one length-averaged section.
+//! * [`uniform`]: one uniform pipe in a straight inclined hole, for analytic checks.
+
+use crate::spec::*;
+use std::f64::consts::PI;
+
+/// Drill-pipe OD and ID of the paper's wells [m] (5¾" pipe of the reference code).
+pub const PIPE_OD_M: f64 = 0.146529;
+/// Drill-pipe ID [m].
+pub const PIPE_ID_M: f64 = 0.123024;
+
+fn pipe(name: &str, length_m: Option<f64>) -> SectionSpec {
+    SectionSpec {
+        name: name.into(),
+        length_m,
+        od_m: PIPE_OD_M,
+        id_m: Some(PIPE_ID_M),
+        shear_modulus_pa: 61e9,
+        density_kg_m3: 7850.0,
+        polar_moment_m4: None,
+        area_m2: None,
+        outer_radius_m: None,
+    }
+}
+
+/// A BHA given as components (length, OD, ID), written as the reference code's one
+/// length-averaged section, with the collar modulus G_c folded into an equivalent
+/// section at the pipe modulus G_p (MODEL.md §8.1): J' = J G_c/G_p, A' = A G_c/G_p.
+pub fn averaged_bha(name: &str, parts: &[(f64, f64, f64)], g_collar_pa: f64) -> SectionSpec {
+    let g_pipe = 61e9;
+    let length: f64 = parts.iter().map(|p| p.0).sum();
+    let avg = |f: &dyn Fn(f64, f64) -> f64| {
+        parts.iter().map(|&(l, od, id)| l * f(od, id)).sum::<f64>() / length
+    };
+    let j = avg(&|od, id| PI * (od.powi(4) - id.powi(4)) / 32.0);
+    let a = avg(&|od, id| PI * (od * od - id * id) / 4.0);
+    let r = avg(&|od, _| od / 2.0);
+    SectionSpec {
+        name: name.into(),
+        length_m: Some(length),
+        od_m: 2.0 * r,
+        id_m: None,
+        shear_modulus_pa: g_pipe,
+        density_kg_m3: 7850.0,
+        polar_moment_m4: Some(j * g_collar_pa / g_pipe),
+        area_m2: Some(a * g_collar_pa / g_pipe),
+        outer_radius_m: Some(r),
+    }
+}
+
+/// The authors' reference case (see `examples/well-b-reference.toml`).
+pub fn well_b_reference() -> CaseSpec {
+    CaseSpec {
+        title: "Well B, bit at 2500 m, 40 rpm start-up (authors' reference case)".into(),
+        well: WellSpec {
+            bit_depth_m: 2500.0,
+            survey: vec![
+                [0.0, 0.0, 0.0],
+                [500.0, 0.0, 0.0],
+                [1600.0, 60.0, 0.0],
+                [4000.0, 60.0, 0.0],
+            ],
+            survey_file: None,
+        },
+        string: vec![
+            pipe("drill pipe", None),
+            SectionSpec {
+                name: "BHA (length-averaged, as in the reference code)".into(),
+                length_m: Some(230.0),
+                od_m: 0.19425788212135248,
+                id_m: None,
+                shear_modulus_pa: 61e9,
+                density_kg_m3: 7850.0,
+                polar_moment_m4: Some(0.0005169666634679985),
+                area_m2: Some(0.02511532174851608),
+                outer_radius_m: Some(0.09712894106067624),
+            },
+        ],
+        friction: FrictionSpec {
+            normal_force: NormalForceSpec::Gravity,
+            static_coefficient: 0.3,
+            dynamic_ratio: 0.65,
+            threshold_speed_rad_s: 1.5,
+            viscous_damping_per_s: 0.08333333333333333,
+        },
+        top_drive: TopDriveSpec {
+            setpoint_rpm: Some(40.0),
+            setpoint_filter_s: Some(1.0),
+            ..TopDriveSpec::default()
+        },
+        initial: InitialSpec::default(),
+        simulation: SimulationSpec {
+            duration_s: 60.0,
+            output_period_s: 0.01,
+            cells: 1000,
+            scheme: SchemeSpec::Upwind,
+            courant: 0.99,
+            profile_times_s: vec![],
+        },
+    }
+}
+
+/// The synthetic Well A of the paper (Fig. 4), with the reference code's synthetic BHA
+/// (six components, 230 m; MODEL.md §8) and physical damping k_t = 0.1 1/s.
+pub fn well_a() -> CaseSpec {
+    let bha = averaged_bha(
+        "BHA (length-averaged)",
+        &[
+            (19.080, 0.150167, 0.096799),
+            (10.240, 0.206375, 0.076200),
+            (57.240, 0.150167, 0.096799),
+            (9.750, 0.206248, 0.069850),
+            (95.400, 0.150167, 0.096799),
+            (38.750, 0.222392, 0.095964),
+        ],
+        67e9,
+    );
+    CaseSpec {
+        title: "Well A (paper Fig. 4): 60 deg tangent to 2500 m, 60 rpm start-up".into(),
+        well: WellSpec {
+            bit_depth_m: 2500.0,
+            survey: vec![
+                [0.0, 0.0, 0.0],
+                [1500.0, 0.0, 0.0],
+                [2100.0, 60.0, 0.0],
+                [2500.0, 60.0, 0.0],
+            ],
+            survey_file: None,
+        },
+        string: vec![pipe("drill pipe", None), bha],
+        friction: FrictionSpec {
+            normal_force: NormalForceSpec::Gravity,
+            static_coefficient: 0.5,
+            dynamic_ratio: 0.7,
+            threshold_speed_rad_s: 1.0,
+            viscous_damping_per_s: 0.1,
+        },
+        top_drive: TopDriveSpec {
+            setpoint_rpm: Some(60.0),
+            setpoint_filter_s: Some(1.0),
+            ..TopDriveSpec::default()
+        },
+        initial: InitialSpec::default(),
+        simulation: SimulationSpec {
+            duration_s: 60.0,
+            output_period_s: 0.01,
+            cells: 1000,
+            scheme: SchemeSpec::Upwind,
+            courant: 0.99,
+            profile_times_s: vec![],
+        },
+    }
+}
+
+/// One uniform drill pipe of length `length_m` in a straight hole at
+/// `inclination_deg`, frictionless unless `mu > 0`, no damping.
+pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
+    CaseSpec {
+        title: format!("uniform pipe, {length_m} m at {inclination_deg} deg"),
+        well: WellSpec {
+            bit_depth_m: length_m,
+            survey: vec![
+                [0.0, inclination_deg, 0.0],
+                [length_m, inclination_deg, 0.0],
+            ],
+            survey_file: None,
+        },
+        string: vec![pipe("drill pipe", None)],
+        friction: FrictionSpec {
+            normal_force: NormalForceSpec::Gravity,
+            static_coefficient: mu,
+            dynamic_ratio: 1.0,
+            threshold_speed_rad_s: 0.1,
+            viscous_damping_per_s: 0.0,
+        },
+        top_drive: TopDriveSpec {
+            setpoint_rpm: Some(0.0),
+            ..TopDriveSpec::default()
+        },
+        initial: InitialSpec::default(),
+        simulation: SimulationSpec {
+            duration_s: 10.0,
+            output_period_s: 0.01,
+            cells: 500,
+            scheme: SchemeSpec::Upwind,
+            courant: 0.99,
+            profile_times_s: vec![],
+        },
+    }
+}

@@ -1,0 +1,376 @@
+//! The solver: owns the grid and its work arrays, advances a [`State`] one time step
+//! at a time. Everything else (running to a time, sampling a trend, stopping on an
+//! event) is a loop around [`Simulator::step`].
+//!
+//! One step (MODEL.md §5): fill the ghost values from the top-drive boundary, the
+//! section interfaces and the bit boundary; advance every section with the kernel;
+//! take τ(0) = ζ (α₁ − β₁)/2 of the first cell after the update; advance the top drive
+//! by explicit Euler, I_TD dω_TD/dt = τ_m − τ(0). When the step ends on a controller
+//! sample, the controller is sampled, so a state at a sample time always carries the
+//! motor torque commanded at that time.
+
+use crate::error::ModelError;
+use crate::grid::Grid;
+use crate::kernel::{SectionStep, advance_section, bit_inflow, interface, top_inflow};
+use crate::model::{Model, Numerics};
+use crate::top_drive::ControllerState;
+
+/// Everything that evolves: invariants per cell, top drive, controller, clock.
+/// Clone it to save a state; [`Simulator::set_state`] restores one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Steps taken since t = 0.
+    pub steps: u64,
+    /// Top-drive speed ω_TD [rad/s].
+    pub omega_td_rad_s: f64,
+    /// Controller memory (includes the motor torque held now).
+    pub controller: ControllerState,
+    /// α per section with one ghost at each end (see [`Simulator`]).
+    alpha: Vec<f64>,
+    /// β, same layout.
+    beta: Vec<f64>,
+}
+
+/// Energy bookkeeping over a run [J]: what the motor put in and where it went.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnergyLedger {
+    /// ∫ τ_m ω_TD dt.
+    pub motor_work_j: f64,
+    /// Coulomb dissipation ∫∫ F ω dx dt.
+    pub coulomb_j: f64,
+    /// Viscous dissipation ∫∫ k_t J ρ ω² dx dt.
+    pub viscous_j: f64,
+}
+
+/// Kinetic and strain energy of a state [J].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energy {
+    /// ½ I_TD ω_TD².
+    pub top_drive_kinetic_j: f64,
+    /// Σ ½ J ρ ω² dx.
+    pub string_kinetic_j: f64,
+    /// Σ ½ τ²/(J G) dx.
+    pub strain_j: f64,
+}
+
+impl Energy {
+    /// All stored energy.
+    pub fn total_j(&self) -> f64 {
+        self.top_drive_kinetic_j + self.string_kinetic_j + self.strain_j
+    }
+}
+
+/// The time stepper of one model.
+#[derive(Debug, Clone)]
+pub struct Simulator<'m> {
+    model: &'m Model,
+    grid: Grid,
+    /// Storage offset of each section in `alpha` / `beta` (n_s + 2 values each).
+    offsets: Vec<usize>,
+    steps: Vec<SectionStep>,
+    /// Impedance ratios ζ_{s+1}/ζ_s at each interface.
+    z_ratios: Vec<f64>,
+    state: State,
+    scratch_alpha: Vec<f64>,
+    scratch_beta: Vec<f64>,
+    ledger: Option<EnergyLedger>,
+}
+
+impl<'m> Simulator<'m> {
+    /// A simulator at t = 0, at rest, with the model's locked-in torque.
+    pub fn new(model: &'m Model, numerics: &Numerics) -> Self {
+        let grid = Grid::new(model, numerics);
+        let mut offsets = Vec::with_capacity(grid.sections.len());
+        let mut total = 0;
+        for s in &grid.sections {
+            offsets.push(total);
+            total += s.cells + 2;
+        }
+        let steps = grid
+            .sections
+            .iter()
+            .map(|s| SectionStep {
+                courant: s.courant,
+                dt_s: grid.dt_s,
+                damping_per_s: model.friction.viscous_damping_per_s,
+                threshold_rad_s: model.friction.threshold_speed_rad_s,
+            })
+            .collect();
+        let z_ratios = grid
+            .sections
+            .windows(2)
+            .map(|w| w[1].impedance / w[0].impedance)
+            .collect();
+        let state = State {
+            steps: 0,
+            omega_td_rad_s: 0.0,
+            controller: ControllerState::default(),
+            alpha: vec![0.0; total],
+            beta: vec![0.0; total],
+        };
+        let mut sim = Self {
+            model,
+            grid,
+            offsets,
+            steps,
+            z_ratios,
+            state,
+            scratch_alpha: vec![0.0; total],
+            scratch_beta: vec![0.0; total],
+            ledger: None,
+        };
+        sim.set_locked_torque(model.locked_torque_fraction);
+        sim
+    }
+
+    /// Put the string at rest with torque `fraction` × the break-off profile
+    /// τ̄(x) = ∫_x^L F_c dξ (paper eq. 26, exact integral at cell centres), the top
+    /// drive at rest holding it, and the controller sampled at t = 0.
+    pub fn set_locked_torque(&mut self, fraction: f64) {
+        let profile = self.model.friction_profile();
+        let length = self.model.string.length_m();
+        let n = self.grid.cells();
+        let mut torque = vec![0.0; n];
+        if fraction != 0.0 {
+            let mut acc = profile.integral(self.grid.cell_md_m[n - 1], length);
+            torque[n - 1] = acc;
+            for j in (0..n - 1).rev() {
+                acc += profile.integral(self.grid.cell_md_m[j], self.grid.cell_md_m[j + 1]);
+                torque[j] = acc;
+            }
+        }
+        let omega = vec![0.0; n];
+        let torque: Vec<f64> = torque.iter().map(|t| t * fraction).collect();
+        self.set_profiles(&omega, &torque);
+        self.state.steps = 0;
+        self.state.omega_td_rad_s = 0.0;
+        let tau0 = self.surface_torque_nm();
+        self.state.controller = self.model.top_drive.initial_controller(tau0);
+        self.sample_controller();
+        self.ledger = self.ledger.map(|_| EnergyLedger::default());
+    }
+
+    /// Set the string's speed and torque per cell (length [`Grid::cells`]).
+    pub fn set_profiles(&mut self, omega_rad_s: &[f64], torque_nm: &[f64]) {
+        for (s, sec) in self.grid.sections.iter().enumerate() {
+            let off = self.offsets[s];
+            for j in 0..sec.cells {
+                let g = sec.first_cell + j;
+                let q = torque_nm[g] / sec.impedance;
+                self.state.alpha[off + 1 + j] = omega_rad_s[g] + q;
+                self.state.beta[off + 1 + j] = omega_rad_s[g] - q;
+            }
+        }
+    }
+
+    /// Start keeping an [`EnergyLedger`] from now on (a diagnostic: the sums make the
+    /// time loop about three times slower).
+    pub fn track_energy(&mut self) {
+        self.ledger = Some(EnergyLedger::default());
+    }
+
+    /// The ledger, if kept.
+    pub fn ledger(&self) -> Option<EnergyLedger> {
+        self.ledger
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    /// The current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    /// Replace the current state (one from [`Simulator::state`] of a simulator of the
+    /// same model and numerics).
+    pub fn set_state(&mut self, state: State) {
+        assert_eq!(
+            state.alpha.len(),
+            self.state.alpha.len(),
+            "state of another grid"
+        );
+        self.state = state;
+    }
+
+    /// Current time [s].
+    pub fn time_s(&self) -> f64 {
+        self.state.steps as f64 * self.grid.dt_s
+    }
+    /// Top-drive speed [rad/s].
+    pub fn top_drive_speed(&self) -> f64 {
+        self.state.omega_td_rad_s
+    }
+    /// Motor torque commanded at the last controller sample [N m].
+    pub fn motor_torque_nm(&self) -> f64 {
+        self.state.controller.motor_torque_nm
+    }
+    /// String torque at the surface, of the first cell [N m].
+    pub fn surface_torque_nm(&self) -> f64 {
+        let z = self.grid.sections[0].impedance;
+        0.5 * z * (self.state.alpha[1] - self.state.beta[1])
+    }
+    /// Speed of the lowest cell [rad/s] (what the reference code reports as bit speed).
+    pub fn bit_speed(&self) -> f64 {
+        let i = self.state.alpha.len() - 2;
+        0.5 * (self.state.alpha[i] + self.state.beta[i])
+    }
+
+    /// Speed per cell [rad/s], top to bit.
+    pub fn speed_profile(&self) -> Vec<f64> {
+        self.cells().map(|(_, a, b)| 0.5 * (a + b)).collect()
+    }
+    /// Torque per cell [N m], top to bit.
+    pub fn torque_profile(&self) -> Vec<f64> {
+        self.cells().map(|(z, a, b)| 0.5 * z * (a - b)).collect()
+    }
+
+    fn cells(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
+        self.grid
+            .sections
+            .iter()
+            .enumerate()
+            .flat_map(move |(s, sec)| {
+                let off = self.offsets[s] + 1;
+                (off..off + sec.cells)
+                    .map(move |i| (sec.impedance, self.state.alpha[i], self.state.beta[i]))
+            })
+    }
+
+    /// Stored energy of the current state.
+    pub fn energy(&self) -> Energy {
+        let (mut kinetic, mut strain) = (0.0, 0.0);
+        for (s, sec) in self.grid.sections.iter().enumerate() {
+            let off = self.offsets[s] + 1;
+            let m = sec.inertia_per_m * sec.dx_m;
+            for i in off..off + sec.cells {
+                let (a, b) = (self.state.alpha[i], self.state.beta[i]);
+                kinetic += 0.125 * m * (a + b) * (a + b);
+                strain += 0.125 * m * (a - b) * (a - b);
+            }
+        }
+        let w = self.state.omega_td_rad_s;
+        Energy {
+            top_drive_kinetic_j: 0.5 * self.model.top_drive.inertia_kg_m2 * w * w,
+            string_kinetic_j: kinetic,
+            strain_j: strain,
+        }
+    }
+
+    fn sample_controller(&mut self) {
+        let t = self.time_s();
+        let w = self.state.omega_td_rad_s;
+        self.model
+            .top_drive
+            .sample(&mut self.state.controller, t, w);
+    }
+
+    /// Advance one time step.
+    pub fn step(&mut self) {
+        let n_sec = self.grid.sections.len();
+        let st = &mut self.state;
+        // Ghost values: top drive, interfaces, bit.
+        st.alpha[0] = top_inflow(st.omega_td_rad_s, st.beta[1]);
+        for s in 0..n_sec - 1 {
+            let last_above = self.offsets[s] + self.grid.sections[s].cells;
+            let first_below = self.offsets[s + 1] + 1;
+            let (a_in, b_in) =
+                interface(st.alpha[last_above], st.beta[first_below], self.z_ratios[s]);
+            st.alpha[first_below - 1] = a_in;
+            st.beta[last_above + 1] = b_in;
+        }
+        let last = st.alpha.len() - 2;
+        let t = st.steps as f64 * self.grid.dt_s;
+        let bit_torque = self
+            .model
+            .bit
+            .torque_nm(0.5 * (st.alpha[last] + st.beta[last]), t);
+        let z_bit = self.grid.sections[n_sec - 1].impedance;
+        st.beta[last + 1] = bit_inflow(st.alpha[last], bit_torque, z_bit);
+
+        // Transport and source, section by section.
+        for (s, sec) in self.grid.sections.iter().enumerate() {
+            let off = self.offsets[s];
+            let n = sec.cells;
+            let cells = sec.first_cell..sec.first_cell + n;
+            let (a_in, b_in) = (&st.alpha[off..off + n + 2], &st.beta[off..off + n + 2]);
+            let (a_out, b_out) = (
+                &mut self.scratch_alpha[off + 1..off + n + 1],
+                &mut self.scratch_beta[off + 1..off + n + 1],
+            );
+            let fs = &self.grid.static_accel[cells.clone()];
+            let fd = &self.grid.dynamic_accel[cells];
+            if let Some(ledger) = self.ledger.as_mut() {
+                let w = advance_section::<true>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
+                let m = sec.inertia_per_m * sec.dx_m;
+                ledger.coulomb_j += m * w.coulomb;
+                ledger.viscous_j += m * w.viscous;
+            } else {
+                advance_section::<false>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
+            }
+        }
+        std::mem::swap(&mut st.alpha, &mut self.scratch_alpha);
+        std::mem::swap(&mut st.beta, &mut self.scratch_beta);
+
+        // Top drive, explicit Euler with the torque of the first cell after the update.
+        let dt = self.grid.dt_s;
+        let tau0 = 0.5 * self.grid.sections[0].impedance * (st.alpha[1] - st.beta[1]);
+        let tau_m = st.controller.motor_torque_nm;
+        if let Some(ledger) = self.ledger.as_mut() {
+            ledger.motor_work_j += tau_m * st.omega_td_rad_s * dt;
+        }
+        st.omega_td_rad_s += dt / self.model.top_drive.inertia_kg_m2 * (tau_m - tau0);
+        st.steps += 1;
+        if st.steps.is_multiple_of(self.grid.substeps as u64) {
+            self.sample_controller();
+        }
+    }
+
+    /// Advance one controller sample period (`substeps` steps), then check that the
+    /// top drive and the surface torque are finite.
+    pub fn advance_sample(&mut self) -> Result<(), ModelError> {
+        for _ in 0..self.grid.substeps {
+            self.step();
+        }
+        if self.top_drive_speed().is_finite() && self.surface_torque_nm().is_finite() {
+            Ok(())
+        } else {
+            Err(self.non_finite_error())
+        }
+    }
+
+    /// Check every cell; the error names the time and the shallowest bad depth.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let sum: f64 = self
+            .state
+            .alpha
+            .chunks(8)
+            .zip(self.state.beta.chunks(8))
+            .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x * 0.0 + y * 0.0).sum::<f64>())
+            .sum();
+        if sum == 0.0 && self.state.omega_td_rad_s.is_finite() {
+            Ok(())
+        } else {
+            Err(self.non_finite_error())
+        }
+    }
+
+    fn non_finite_error(&self) -> ModelError {
+        let depth_m = if !self.state.omega_td_rad_s.is_finite() {
+            0.0
+        } else {
+            self.cells()
+                .zip(&self.grid.cell_md_m)
+                .find(|((_, a, b), _)| !(a.is_finite() && b.is_finite()))
+                .map_or(0.0, |(_, md)| *md)
+        };
+        ModelError::NonFiniteState {
+            time_s: self.time_s(),
+            depth_m,
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! The case as a user writes it: plain serde structs, SI units in every key.
+//!
+//! These are the *unvalidated* inputs. [`crate::Case::new`] checks them once and turns
+//! them into the validated model types; nothing downstream sees a `*Spec`.
+//! Defaults exist only where the paper or the authors' reference code gives a value;
+//! each default's doc names its source.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole case: well, string, friction, top drive, initial state and numerics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Free text shown in plots and summaries.
+    pub title: String,
+    /// Survey and bit depth.
+    pub well: WellSpec,
+    /// String sections from the top drive down to the bit.
+    pub string: Vec<SectionSpec>,
+    /// Coulomb and viscous friction.
+    pub friction: FrictionSpec,
+    /// Top-drive inertia and speed controller.
+    #[serde(default)]
+    pub top_drive: TopDriveSpec,
+    /// The state at t = 0.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// Run length, output and numerics.
+    pub simulation: SimulationSpec,
+}
+
+/// The well: survey stations and bit depth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WellSpec {
+    /// Measured depth of the bit [m].
+    pub bit_depth_m: f64,
+    /// Survey stations `[MD m, inclination deg, azimuth deg]`, first at MD 0,
+    /// strictly increasing in MD.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub survey: Vec<[f64; 3]>,
+    /// A CSV file with the same three columns. Read by the case loader (the library
+    /// does no I/O), which fills `survey` from it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub survey_file: Option<String>,
+}
+
+/// One string section (drill pipe, heavy-weight, collars, BHA...).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SectionSpec {
+    /// Name shown in tables and plots.
+    #[serde(default)]
+    pub name: String,
+    /// Length [m]; omitted on exactly one section, which then fills up to surface.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Outer diameter [m].
+    pub od_m: f64,
+    /// Inner diameter [m] (0 for a solid bar). May be omitted when both
+    /// `polar_moment_m4` and `area_m2` are given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id_m: Option<f64>,
+    /// Shear modulus G [Pa].
+    pub shear_modulus_pa: f64,
+    /// Density of the steel ρ [kg/m³].
+    pub density_kg_m3: f64,
+    /// Polar moment J [m⁴]; replaces π/32 (OD⁴ − ID⁴) when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar_moment_m4: Option<f64>,
+    /// Steel cross-section A [m²]; replaces π/4 (OD² − ID²) when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub area_m2: Option<f64>,
+    /// Contact radius r_o [m]; replaces OD/2 when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_radius_m: Option<f64>,
+}
+
+/// How the normal force between string and borehole wall is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum NormalForceSpec {
+    /// Paper eq. 6: F_c = μ sin(inc) ρ g A r_o (gravity only, no buoyancy or tension).
+    #[default]
+    Gravity,
+}
+
+/// Coulomb friction (paper eqs. 4-6) and viscous damping (eq. 3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionSpec {
+    /// Normal-force model; default `"gravity"` (paper eq. 6).
+    #[serde(default)]
+    pub normal_force: NormalForceSpec,
+    /// Static friction coefficient μ [-].
+    pub static_coefficient: f64,
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1] [-].
+    pub dynamic_ratio: f64,
+    /// Threshold speed ω_c below which the element may stick [rad/s].
+    pub threshold_speed_rad_s: f64,
+    /// Viscous damping rate k_t [1/s]: ω decays as exp(−k_t t) with nothing else acting.
+    pub viscous_damping_per_s: f64,
+}
+
+/// Top drive and its digital PI speed controller (paper eqs. 7-10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TopDriveSpec {
+    /// Top-drive inertia I_TD [kg m²]; default 2900, the measured value in the
+    /// authors' reference code (`parameters_WellB.m`).
+    #[serde(default = "default_inertia")]
+    pub inertia_kg_m2: f64,
+    /// Proportional gain k_p [N m s/rad]; default 38e3 (paper section 2.4).
+    #[serde(default = "default_kp")]
+    pub kp_nm_s_per_rad: f64,
+    /// Integral gain k_i [N m/rad]; default 100e3 (paper section 2.4).
+    #[serde(default = "default_ki")]
+    pub ki_nm_per_rad: f64,
+    /// Controller sample period T_s [s]; default 0.01 (100 Hz, reference code `MAIN.m`).
+    #[serde(default = "default_controller_period")]
+    pub controller_period_s: f64,
+    /// Constant setpoint [rpm]. Exactly one of `setpoint_rpm` and `setpoint_schedule`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setpoint_rpm: Option<f64>,
+    /// Piecewise-linear setpoint, rows `[time s, rpm]`, held after the last row.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setpoint_schedule: Option<Vec<[f64; 2]>>,
+    /// Time constant of a first-order setpoint filter [s]; none when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setpoint_filter_s: Option<f64>,
+    /// Motor torque limit [N m], symmetric; none when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_torque_nm: Option<f64>,
+}
+
+fn default_inertia() -> f64 {
+    2900.0
+}
+fn default_kp() -> f64 {
+    38e3
+}
+fn default_ki() -> f64 {
+    100e3
+}
+fn default_controller_period() -> f64 {
+    0.01
+}
+
+impl Default for TopDriveSpec {
+    fn default() -> Self {
+        Self {
+            inertia_kg_m2: default_inertia(),
+            kp_nm_s_per_rad: default_kp(),
+            ki_nm_per_rad: default_ki(),
+            controller_period_s: default_controller_period(),
+            setpoint_rpm: None,
+            setpoint_schedule: None,
+            setpoint_filter_s: None,
+            max_torque_nm: None,
+        }
+    }
+}
+
+/// The state at t = 0: at rest, with an optional locked-in torque.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Locked-in torque as a fraction of the break-off torque profile, in [−1, 1];
+    /// 0 (default) is a string at rest with zero twist. The paper names unknown
+    /// initial twist as a main cause of mismatch with field data (section 5.5).
+    #[serde(default)]
+    pub locked_torque_fraction: f64,
+}
+
+/// The numerical scheme for the transport of the Riemann invariants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SchemeSpec {
+    /// The paper's first-order upwind scheme at a Courant number ≤ 1 (section 3.4).
+    #[default]
+    Upwind,
+    /// Courant number exactly 1 in every section: each invariant moves one cell per
+    /// step, no numerical diffusion. Section wave speeds are fitted to whole cells.
+    Characteristic,
+}
+
+/// Run length, outputs and numerics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time [s].
+    pub duration_s: f64,
+    /// Trend sample period [s], a whole multiple of the controller period; default
+    /// 0.01 (the reference run's and the paper's field data rate, 100 Hz).
+    #[serde(default = "default_output_period")]
+    pub output_period_s: f64,
+    /// Number of cells along the string; default 500 (paper section 3.1).
+    #[serde(default = "default_cells")]
+    pub cells: usize,
+    /// `"upwind"` (default, the paper's) or `"characteristic"`.
+    #[serde(default)]
+    pub scheme: SchemeSpec,
+    /// Courant number for `upwind`, in (0, 1]; default 0.99 (reference code).
+    #[serde(default = "default_courant")]
+    pub courant: f64,
+    /// Times [s] at which depth profiles of torque and speed are saved.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub profile_times_s: Vec<f64>,
+}
+
+fn default_output_period() -> f64 {
+    0.01
+}
+fn default_cells() -> usize {
+    500
+}
+fn default_courant() -> f64 {
+    0.99
+}

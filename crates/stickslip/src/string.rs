@@ -1,0 +1,206 @@
+//! The drill string: sections from the top drive (x = 0) down to the bit (x = L).
+//!
+//! Each section carries its own polar moment J, steel area A, contact radius r_o,
+//! shear modulus G and density ρ, and so its own wave speed c = √(G/ρ) and
+//! characteristic impedance ζ = J G / c = J √(G ρ) (MODEL.md section 1).
+
+use crate::error::{ModelError, non_negative, positive};
+use crate::spec::SectionSpec;
+use std::f64::consts::PI;
+
+/// A validated string section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    /// Name from the case.
+    pub name: String,
+    /// Measured depth of the top of the section [m].
+    pub top_md_m: f64,
+    /// Length [m].
+    pub length_m: f64,
+    /// Outer diameter [m].
+    pub od_m: f64,
+    /// Polar moment J [m⁴].
+    pub polar_moment_m4: f64,
+    /// Steel area A [m²].
+    pub area_m2: f64,
+    /// Contact radius r_o [m].
+    pub outer_radius_m: f64,
+    /// Shear modulus G [Pa].
+    pub shear_modulus_pa: f64,
+    /// Density ρ [kg/m³].
+    pub density_kg_m3: f64,
+}
+
+impl Section {
+    /// Measured depth of the bottom of the section [m].
+    pub fn bottom_md_m(&self) -> f64 {
+        self.top_md_m + self.length_m
+    }
+    /// Torsional wave speed c = √(G/ρ) [m/s].
+    pub fn wave_speed_m_s(&self) -> f64 {
+        (self.shear_modulus_pa / self.density_kg_m3).sqrt()
+    }
+    /// Characteristic impedance ζ = J √(G ρ) [N m s/rad].
+    pub fn impedance(&self) -> f64 {
+        self.polar_moment_m4 * (self.shear_modulus_pa * self.density_kg_m3).sqrt()
+    }
+    /// Rotational inertia per metre J ρ [kg m²/m].
+    pub fn inertia_per_m(&self) -> f64 {
+        self.polar_moment_m4 * self.density_kg_m3
+    }
+    /// Torsional stiffness J G [N m²/rad].
+    pub fn torsional_stiffness(&self) -> f64 {
+        self.polar_moment_m4 * self.shear_modulus_pa
+    }
+    /// Steel mass per metre ρ A [kg/m].
+    pub fn mass_per_m(&self) -> f64 {
+        self.density_kg_m3 * self.area_m2
+    }
+    /// One-way travel time of a torsional wave through the section [s].
+    pub fn travel_time_s(&self) -> f64 {
+        self.length_m / self.wave_speed_m_s()
+    }
+}
+
+/// The whole string, top to bit. Sections are contiguous: each starts where the one
+/// above ends, the first at 0, the last ends at the bit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrillString {
+    sections: Vec<Section>,
+}
+
+impl DrillString {
+    /// Validate the sections of a case against the bit depth.
+    pub fn new(specs: &[SectionSpec], bit_depth_m: f64) -> Result<Self, ModelError> {
+        if specs.is_empty() {
+            return Err(ModelError::NoSections);
+        }
+        let mut open: Option<usize> = None;
+        let mut fixed = 0.0;
+        for (i, s) in specs.iter().enumerate() {
+            match s.length_m {
+                Some(l) => fixed += positive(format!("string[{i}].length_m"), l)?,
+                None => {
+                    if let Some(first) = open {
+                        return Err(ModelError::SeveralOpenLengths {
+                            key: format!("string[{i}] ({})", s.name),
+                            first: format!("string[{first}] ({})", specs[first].name),
+                        });
+                    }
+                    open = Some(i);
+                }
+            }
+        }
+        let lengths: Vec<f64> = match open {
+            Some(k) => {
+                let rest = bit_depth_m - fixed;
+                if rest <= 1e-9 * bit_depth_m.max(1.0) {
+                    return Err(ModelError::StringLongerThanHole {
+                        open: specs[k].name.clone(),
+                        fixed_m: fixed,
+                        bit_depth_m,
+                    });
+                }
+                specs.iter().map(|s| s.length_m.unwrap_or(rest)).collect()
+            }
+            None => {
+                if (fixed - bit_depth_m).abs() > 1e-6 * bit_depth_m.max(1.0) {
+                    return Err(ModelError::LengthMismatch {
+                        total_m: fixed,
+                        bit_depth_m,
+                    });
+                }
+                specs.iter().map(|s| s.length_m.unwrap_or(0.0)).collect()
+            }
+        };
+        let mut top = 0.0;
+        let mut sections = Vec::with_capacity(specs.len());
+        for (i, (s, &length_m)) in specs.iter().zip(&lengths).enumerate() {
+            let section = validate_section(i, s, top, length_m)?;
+            top += length_m;
+            sections.push(section);
+        }
+        Ok(Self { sections })
+    }
+
+    /// The sections, top to bit.
+    pub fn sections(&self) -> &[Section] {
+        &self.sections
+    }
+    /// Total length L [m] (= bit depth).
+    pub fn length_m(&self) -> f64 {
+        self.sections.iter().map(|s| s.length_m).sum()
+    }
+    /// The section that holds measured depth `md_m` (the lower one at a boundary
+    /// belongs to the section below; the bit to the last section).
+    pub fn section_index_at(&self, md_m: f64) -> usize {
+        self.sections
+            .iter()
+            .position(|s| md_m < s.bottom_md_m())
+            .unwrap_or(self.sections.len() - 1)
+    }
+    /// The section that holds measured depth `md_m`.
+    pub fn section_at(&self, md_m: f64) -> &Section {
+        &self.sections[self.section_index_at(md_m)]
+    }
+}
+
+fn validate_section(
+    i: usize,
+    s: &SectionSpec,
+    top_md_m: f64,
+    length_m: f64,
+) -> Result<Section, ModelError> {
+    let key = |k: &str| format!("string[{i}].{k}");
+    let od = positive(key("od_m"), s.od_m)?;
+    let g = positive(key("shear_modulus_pa"), s.shear_modulus_pa)?;
+    let rho = positive(key("density_kg_m3"), s.density_kg_m3)?;
+    let id = match s.id_m {
+        Some(id) => {
+            let id = non_negative(key("id_m"), id)?;
+            if id >= od {
+                return Err(ModelError::IdNotBelowOd {
+                    key: format!("string[{i}] ({})", s.name),
+                    id_m: id,
+                    od_m: od,
+                });
+            }
+            Some(id)
+        }
+        None => None,
+    };
+    let derived = |explicit: Option<f64>, name: &str, formula: fn(f64, f64) -> f64| match explicit {
+        Some(v) => positive(key(name), v),
+        None => match id {
+            Some(id) => Ok(formula(od, id)),
+            None => Err(ModelError::MissingInnerDiameter {
+                key: format!("string[{i}] ({})", s.name),
+            }),
+        },
+    };
+    let polar_moment_m4 = derived(s.polar_moment_m4, "polar_moment_m4", |od, id| {
+        PI / 32.0 * (od.powi(4) - id.powi(4))
+    })?;
+    let area_m2 = derived(s.area_m2, "area_m2", |od, id| {
+        PI / 4.0 * (od * od - id * id)
+    })?;
+    let outer_radius_m = match s.outer_radius_m {
+        Some(r) => positive(key("outer_radius_m"), r)?,
+        None => od / 2.0,
+    };
+    Ok(Section {
+        name: if s.name.is_empty() {
+            format!("section {}", i + 1)
+        } else {
+            s.name.clone()
+        },
+        top_md_m,
+        length_m,
+        od_m: od,
+        polar_moment_m4,
+        area_m2,
+        outer_radius_m,
+        shear_modulus_pa: g,
+        density_kg_m3: rho,
+    })
+}

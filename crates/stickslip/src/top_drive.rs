@@ -1,0 +1,189 @@
+//! The top drive and its digital PI speed controller (paper eqs. 7-10, MODEL.md §4).
+//!
+//!     I_TD dω_TD/dt = τ_m − τ(0),   e = ω_SP − ω_TD,   τ_m = k_p e + k_i ∫ e dt
+//!
+//! The controller runs at its own sample period T_s and holds τ_m between samples.
+//! Each sample, as in the reference code: move the filtered setpoint one step,
+//! ω_SP += (target − ω_SP) T_s / T_f; command τ_m = k_p e + k_i I with the integral
+//! from before the sample; then I += T_s e. With a torque limit the command is
+//! clipped and the integral is frozen while the clip acts against the error
+//! (conditional integration, so the integrator does not wind up).
+
+use crate::error::{ModelError, finite, non_negative, positive};
+use crate::spec::TopDriveSpec;
+
+/// Revolutions per minute to rad/s.
+pub const RPM: f64 = std::f64::consts::TAU / 60.0;
+
+/// Where the top drive is told to go.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Setpoint {
+    /// A constant speed [rad/s].
+    Constant(f64),
+    /// Piecewise-linear in time, `(time s, speed rad/s)`, times increasing; held
+    /// constant before the first and after the last row.
+    Schedule(Vec<(f64, f64)>),
+}
+
+impl Setpoint {
+    /// The target speed at time `t_s` [rad/s].
+    pub fn at(&self, t_s: f64) -> f64 {
+        match self {
+            Setpoint::Constant(w) => *w,
+            Setpoint::Schedule(rows) => {
+                let i = rows.partition_point(|r| r.0 <= t_s);
+                if i == 0 {
+                    rows[0].1
+                } else if i == rows.len() {
+                    rows[rows.len() - 1].1
+                } else {
+                    let (t0, w0) = rows[i - 1];
+                    let (t1, w1) = rows[i];
+                    w0 + (w1 - w0) * (t_s - t0) / (t1 - t0)
+                }
+            }
+        }
+    }
+
+    /// The largest target speed [rad/s].
+    pub fn max(&self) -> f64 {
+        match self {
+            Setpoint::Constant(w) => *w,
+            Setpoint::Schedule(rows) => rows.iter().map(|r| r.1).fold(f64::MIN, f64::max),
+        }
+    }
+}
+
+/// Validated top drive and controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopDrive {
+    /// Inertia I_TD [kg m²].
+    pub inertia_kg_m2: f64,
+    /// Proportional gain k_p [N m s/rad].
+    pub kp_nm_s_per_rad: f64,
+    /// Integral gain k_i [N m/rad].
+    pub ki_nm_per_rad: f64,
+    /// Controller sample period T_s [s].
+    pub controller_period_s: f64,
+    /// Setpoint.
+    pub setpoint: Setpoint,
+    /// First-order setpoint filter time constant T_f [s], if any.
+    pub setpoint_filter_s: Option<f64>,
+    /// Symmetric motor torque limit [N m], if any.
+    pub max_torque_nm: Option<f64>,
+}
+
+/// The controller's memory: filtered setpoint, integral of the error, held command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerState {
+    /// Filtered setpoint ω_SP [rad/s].
+    pub setpoint_rad_s: f64,
+    /// ∫ e dt [rad].
+    pub integral_rad: f64,
+    /// Motor torque commanded at the last sample, held until the next [N m].
+    pub motor_torque_nm: f64,
+}
+
+impl TopDrive {
+    /// Validate the top-drive part of a case.
+    pub fn new(spec: &TopDriveSpec) -> Result<Self, ModelError> {
+        let setpoint = match (&spec.setpoint_rpm, &spec.setpoint_schedule) {
+            (Some(rpm), None) => Setpoint::Constant(finite("top_drive.setpoint_rpm", *rpm)? * RPM),
+            (None, Some(rows)) => {
+                let key = "top_drive.setpoint_schedule";
+                if rows.is_empty() {
+                    return Err(ModelError::BadSchedule {
+                        key: key.into(),
+                        reason: "needs at least one row [time s, rpm]".into(),
+                    });
+                }
+                let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.len());
+                for (i, r) in rows.iter().enumerate() {
+                    let t = non_negative(format!("{key} row {i}, time"), r[0])?;
+                    let w = finite(format!("{key} row {i}, rpm"), r[1])?;
+                    if let Some(&(tp, _)) = out.last()
+                        && t <= tp
+                    {
+                        return Err(ModelError::BadSchedule {
+                            key: key.into(),
+                            reason: format!(
+                                "row {i}: time {t} s is not after the row before ({tp} s); times must increase"
+                            ),
+                        });
+                    }
+                    out.push((t, w * RPM));
+                }
+                Setpoint::Schedule(out)
+            }
+            (Some(_), Some(_)) => {
+                return Err(ModelError::BadSchedule {
+                    key: "top_drive".into(),
+                    reason: "give setpoint_rpm or setpoint_schedule, not both".into(),
+                });
+            }
+            (None, None) => {
+                return Err(ModelError::BadSchedule {
+                    key: "top_drive".into(),
+                    reason: "no setpoint: give setpoint_rpm or setpoint_schedule".into(),
+                });
+            }
+        };
+        Ok(Self {
+            inertia_kg_m2: positive("top_drive.inertia_kg_m2", spec.inertia_kg_m2)?,
+            kp_nm_s_per_rad: non_negative("top_drive.kp_nm_s_per_rad", spec.kp_nm_s_per_rad)?,
+            ki_nm_per_rad: non_negative("top_drive.ki_nm_per_rad", spec.ki_nm_per_rad)?,
+            controller_period_s: positive(
+                "top_drive.controller_period_s",
+                spec.controller_period_s,
+            )?,
+            setpoint,
+            setpoint_filter_s: spec
+                .setpoint_filter_s
+                .map(|t| positive("top_drive.setpoint_filter_s", t))
+                .transpose()?,
+            max_torque_nm: spec
+                .max_torque_nm
+                .map(|t| positive("top_drive.max_torque_nm", t))
+                .transpose()?,
+        })
+    }
+
+    /// The controller state at t = 0 that holds a string torque `tau0` at the top
+    /// with the top drive at rest: the integral is preset so that τ_m = τ(0).
+    pub fn initial_controller(&self, tau0_nm: f64) -> ControllerState {
+        ControllerState {
+            setpoint_rad_s: 0.0,
+            integral_rad: if self.ki_nm_per_rad > 0.0 {
+                tau0_nm / self.ki_nm_per_rad
+            } else {
+                0.0
+            },
+            motor_torque_nm: tau0_nm,
+        }
+    }
+
+    /// One controller sample at time `t_s` with top-drive speed `omega_td`: updates
+    /// `state` and returns the motor torque to hold until the next sample.
+    pub fn sample(&self, state: &mut ControllerState, t_s: f64, omega_td: f64) -> f64 {
+        let target = self.setpoint.at(t_s);
+        state.setpoint_rad_s = match self.setpoint_filter_s {
+            Some(tf) => {
+                state.setpoint_rad_s
+                    + (target - state.setpoint_rad_s) * (self.controller_period_s / tf).min(1.0)
+            }
+            None => target,
+        };
+        let e = state.setpoint_rad_s - omega_td;
+        let raw = self.kp_nm_s_per_rad * e + self.ki_nm_per_rad * state.integral_rad;
+        let torque = match self.max_torque_nm {
+            Some(m) => raw.clamp(-m, m),
+            None => raw,
+        };
+        let saturated_against = torque != raw && (raw - torque).signum() == e.signum();
+        if !saturated_against {
+            state.integral_rad += self.controller_period_s * e;
+        }
+        state.motor_torque_nm = torque;
+        torque
+    }
+}
