@@ -1,6 +1,8 @@
 //! The top drive and its digital PI speed controller (paper eqs. 7-10, MODEL.md §4).
 //!
-//!     I_TD dω_TD/dt = τ_m − τ(0),   e = ω_SP − ω_TD,   τ_m = k_p e + k_i ∫ e dt
+//! ```text
+//! I_TD dω_TD/dt = τ_m − τ(0),   e = ω_SP − ω_TD,   τ_m = k_p e + k_i ∫ e dt
+//! ```
 //!
 //! The controller runs at its own sample period T_s and holds τ_m between samples.
 //! Each sample, as in the reference code: move the filtered setpoint one step,
