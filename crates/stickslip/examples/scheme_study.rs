@@ -16,16 +16,44 @@ fn run(spec: &CaseSpec, scheme: SchemeSpec, cells: usize) -> (Trend, f64, usize)
     (out.trend, start.elapsed().as_secs_f64(), out.stats.cells)
 }
 
-/// RMS difference of motor torque over the whole run, relative to the fine run's peak.
-fn rms_rel(a: &Trend, fine: &Trend) -> f64 {
+/// RMS difference of motor torque up to `until_s`, relative to the fine run's peak.
+fn rms_rel(a: &Trend, fine: &Trend, until_s: f64) -> f64 {
     let peak = fine.motor_torque_nm.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let se: f64 = a
-        .motor_torque_nm
+    let n = a.time_s.iter().filter(|t| **t <= until_s).count();
+    let se: f64 = a.motor_torque_nm[..n]
         .iter()
         .zip(&fine.motor_torque_nm)
         .map(|(x, y)| (x - y).powi(2))
         .sum();
-    (se / a.len() as f64).sqrt() / peak
+    (se / n as f64).sqrt() / peak
+}
+
+/// Limit cycle over the last half of the run: mean period from upward crossings of
+/// the motor torque through its mean (2 % hysteresis), and torque max / min.
+fn cycle(a: &Trend) -> (f64, f64, f64) {
+    let half = a.len() / 2;
+    let tq = &a.motor_torque_nm[half..];
+    let t = &a.time_s[half..];
+    let mean = tq.iter().sum::<f64>() / tq.len() as f64;
+    let (max, min) = tq.iter().fold((f64::MIN, f64::MAX), |(hi, lo), x| (hi.max(*x), lo.min(*x)));
+    let band = 0.02 * (max - min);
+    let mut armed = false;
+    let mut ups = vec![];
+    for i in 1..tq.len() {
+        if tq[i] < mean - band {
+            armed = true;
+        }
+        if armed && tq[i] >= mean + band {
+            ups.push(t[i]);
+            armed = false;
+        }
+    }
+    let period = if ups.len() > 1 {
+        (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+    } else {
+        f64::NAN
+    };
+    (period, max, min)
 }
 
 fn main() {
@@ -33,16 +61,26 @@ fn main() {
         ("Well B reference (40 rpm, f_rat 0.65)", samples::well_b_reference()),
         ("Well A (60 rpm, f_rat 0.7)", samples::well_a()),
     ] {
+        let mut spec = spec;
+        spec.simulation.duration_s = 120.0;
         let (fine, t_fine, n_fine) = run(&spec, SchemeSpec::Characteristic, 16000);
-        println!("\n{name}: motor-torque RMS error vs characteristic at {n_fine} cells ({t_fine:.1} s)");
-        println!("| scheme | cells | RMS error (% of peak) | wall time (s) |");
-        println!("|---|---:|---:|---:|");
+        let (fine_up, _, _) = run(&spec, SchemeSpec::Upwind, 16000);
+        let (pu, maxu, minu) = cycle(&fine_up);
+        println!("\n{name}: upwind at 16000 cells: period {pu:.3} s, torque {minu:.0} to {maxu:.0} N m, RMS 0-15 s vs characteristic {:.3} %", 100.0 * rms_rel(&fine_up, &fine, 15.0));
+        let (p0, max0, min0) = cycle(&fine);
+        println!("\n{name}: against characteristic at {n_fine} cells ({t_fine:.1} s): period {p0:.3} s, torque {min0:.0} to {max0:.0} N m");
+        println!("| scheme | cells | RMS error 0-15 s (% of peak) | period error (%) | max torque error (%) | min torque error (%) | wall time (s) |");
+        println!("|---|---:|---:|---:|---:|---:|---:|");
         for cells in [250, 500, 1000, 2000, 4000] {
             for scheme in [SchemeSpec::Upwind, SchemeSpec::Characteristic] {
                 let (tr, t, n) = run(&spec, scheme, cells);
+                let (p, max, min) = cycle(&tr);
                 println!(
-                    "| {scheme:?} | {n} | {:.3} | {t:.3} |",
-                    100.0 * rms_rel(&tr, &fine)
+                    "| {scheme:?} | {n} | {:.3} | {:+.2} | {:+.2} | {:+.2} | {t:.3} |",
+                    100.0 * rms_rel(&tr, &fine, 15.0),
+                    100.0 * (p / p0 - 1.0),
+                    100.0 * (max / max0 - 1.0),
+                    100.0 * (min - min0) / max0,
                 );
             }
         }
