@@ -30,6 +30,16 @@ impl Trend {
     pub fn is_empty(&self) -> bool {
         self.time_s.is_empty()
     }
+    /// An empty trend with room for `rows` rows.
+    pub fn with_capacity(rows: usize) -> Self {
+        Self {
+            time_s: Vec::with_capacity(rows),
+            top_drive_speed_rad_s: Vec::with_capacity(rows),
+            motor_torque_nm: Vec::with_capacity(rows),
+            surface_torque_nm: Vec::with_capacity(rows),
+            bit_speed_rad_s: Vec::with_capacity(rows),
+        }
+    }
     fn push(&mut self, sim: &Simulator) {
         self.time_s.push(sim.time_s());
         self.top_drive_speed_rad_s.push(sim.top_drive_speed());
@@ -105,7 +115,8 @@ pub fn run(
         .collect();
     profile_samples.sort_unstable();
     let mut next_profile = 0;
-    let mut trend = Trend::default();
+    let rows = (samples / every + 1) as usize;
+    let mut trend = Trend::with_capacity(rows);
     let mut profiles = Vec::with_capacity(profile_samples.len());
     let report_every = (samples / 200).max(1);
     for k in 0..=samples {
