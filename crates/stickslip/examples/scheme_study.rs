@@ -18,7 +18,10 @@ fn run(spec: &CaseSpec, scheme: SchemeSpec, cells: usize) -> (Trend, f64, usize)
 
 /// RMS difference of motor torque up to `until_s`, relative to the fine run's peak.
 fn rms_rel(a: &Trend, fine: &Trend, until_s: f64) -> f64 {
-    let peak = fine.motor_torque_nm.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let peak = fine
+        .motor_torque_nm
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
     let n = a.time_s.iter().filter(|t| **t <= until_s).count();
     let se: f64 = a.motor_torque_nm[..n]
         .iter()
@@ -35,7 +38,9 @@ fn cycle(a: &Trend) -> (f64, f64, f64) {
     let tq = &a.motor_torque_nm[half..];
     let t = &a.time_s[half..];
     let mean = tq.iter().sum::<f64>() / tq.len() as f64;
-    let (max, min) = tq.iter().fold((f64::MIN, f64::MAX), |(hi, lo), x| (hi.max(*x), lo.min(*x)));
+    let (max, min) = tq
+        .iter()
+        .fold((f64::MIN, f64::MAX), |(hi, lo), x| (hi.max(*x), lo.min(*x)));
     let band = 0.02 * (max - min);
     let mut armed = false;
     let mut ups = vec![];
@@ -58,7 +63,10 @@ fn cycle(a: &Trend) -> (f64, f64, f64) {
 
 fn main() {
     for (name, spec) in [
-        ("Well B reference (40 rpm, f_rat 0.65)", samples::well_b_reference()),
+        (
+            "Well B reference (40 rpm, f_rat 0.65)",
+            samples::well_b_reference(),
+        ),
         ("Well A (60 rpm, f_rat 0.7)", samples::well_a()),
     ] {
         let mut spec = spec;
@@ -66,10 +74,17 @@ fn main() {
         let (fine, t_fine, n_fine) = run(&spec, SchemeSpec::Characteristic, 16000);
         let (fine_up, _, _) = run(&spec, SchemeSpec::Upwind, 16000);
         let (pu, maxu, minu) = cycle(&fine_up);
-        println!("\n{name}: upwind at 16000 cells: period {pu:.3} s, torque {minu:.0} to {maxu:.0} N m, RMS 0-15 s vs characteristic {:.3} %", 100.0 * rms_rel(&fine_up, &fine, 15.0));
+        println!(
+            "\n{name}: upwind at 16000 cells: period {pu:.3} s, torque {minu:.0} to {maxu:.0} N m, RMS 0-15 s vs characteristic {:.3} %",
+            100.0 * rms_rel(&fine_up, &fine, 15.0)
+        );
         let (p0, max0, min0) = cycle(&fine);
-        println!("\n{name}: against characteristic at {n_fine} cells ({t_fine:.1} s): period {p0:.3} s, torque {min0:.0} to {max0:.0} N m");
-        println!("| scheme | cells | RMS error 0-15 s (% of peak) | period error (%) | max torque error (%) | min torque error (%) | wall time (s) |");
+        println!(
+            "\n{name}: against characteristic at {n_fine} cells ({t_fine:.1} s): period {p0:.3} s, torque {min0:.0} to {max0:.0} N m"
+        );
+        println!(
+            "| scheme | cells | RMS error 0-15 s (% of peak) | period error (%) | max torque error (%) | min torque error (%) | wall time (s) |"
+        );
         println!("|---|---:|---:|---:|---:|---:|---:|");
         for cells in [250, 500, 1000, 2000, 4000] {
             for scheme in [SchemeSpec::Upwind, SchemeSpec::Characteristic] {

@@ -13,7 +13,7 @@ use crate::error::ModelError;
 use crate::grid::Grid;
 use crate::kernel::{SectionStep, advance_section, bit_inflow, interface, top_inflow};
 use crate::model::{Model, Numerics};
-use crate::top_drive::ControllerState;
+use crate::top_drive::{ControllerState, Drive};
 
 /// Everything that evolves: invariants per cell, top drive, controller, clock.
 /// Clone it to save a state; [`Simulator::set_state`] restores one.
@@ -143,7 +143,10 @@ impl<'m> Simulator<'m> {
         let torque: Vec<f64> = torque.iter().map(|t| t * fraction).collect();
         self.set_profiles(&omega, &torque);
         self.state.steps = 0;
-        self.state.omega_td_rad_s = 0.0;
+        self.state.omega_td_rad_s = match &self.model.top_drive.drive {
+            Drive::Controller => 0.0,
+            Drive::PrescribedSpeed(speed) => speed.at(0.0),
+        };
         let tau0 = self.surface_torque_nm();
         self.state.controller = self.model.top_drive.initial_controller(tau0);
         self.sample_controller();
@@ -264,9 +267,22 @@ impl<'m> Simulator<'m> {
     fn sample_controller(&mut self) {
         let t = self.time_s();
         let w = self.state.omega_td_rad_s;
-        self.model
-            .top_drive
-            .sample(&mut self.state.controller, t, w);
+        match &self.model.top_drive.drive {
+            Drive::Controller => {
+                self.model
+                    .top_drive
+                    .sample(&mut self.state.controller, t, w);
+            }
+            Drive::PrescribedSpeed(speed) => {
+                // The torque the prescribed motion takes over the coming sample,
+                // with the string torque of now.
+                let ts = self.model.top_drive.controller_period_s;
+                let accel = (speed.at(t + ts) - speed.at(t)) / ts;
+                self.state.controller.setpoint_rad_s = speed.at(t);
+                self.state.controller.motor_torque_nm =
+                    self.surface_torque_nm() + self.model.top_drive.inertia_kg_m2 * accel;
+            }
+        }
     }
 
     /// Advance one time step.
@@ -323,7 +339,14 @@ impl<'m> Simulator<'m> {
         if let Some(ledger) = self.ledger.as_mut() {
             ledger.motor_work_j += tau_m * st.omega_td_rad_s * dt;
         }
-        st.omega_td_rad_s += dt / self.model.top_drive.inertia_kg_m2 * (tau_m - tau0);
+        match &self.model.top_drive.drive {
+            Drive::Controller => {
+                st.omega_td_rad_s += dt / self.model.top_drive.inertia_kg_m2 * (tau_m - tau0);
+            }
+            Drive::PrescribedSpeed(speed) => {
+                st.omega_td_rad_s = speed.at((st.steps + 1) as f64 * dt);
+            }
+        }
         st.steps += 1;
         if st.steps.is_multiple_of(self.grid.substeps as u64) {
             self.sample_controller();

@@ -56,9 +56,24 @@ impl Setpoint {
     }
 }
 
+/// What sets the top-drive speed.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Drive {
+    /// The PI controller drives the motor torque; the top drive follows
+    /// I_TD dω_TD/dt = τ_m − τ(0) (paper eq. 10).
+    #[default]
+    Controller,
+    /// The top-drive speed is prescribed (e.g. a recorded speed, for fitting friction
+    /// to rig data): ω_TD(t) follows the schedule, and the motor torque is what that
+    /// motion takes, τ_m = τ(0) + I_TD dω_TD/dt (eq. 10 solved for τ_m).
+    PrescribedSpeed(Setpoint),
+}
+
 /// Validated top drive and controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopDrive {
+    /// What sets the speed: the controller (from a case file) or a prescribed speed.
+    pub drive: Drive,
     /// Inertia I_TD [kg m²].
     pub inertia_kg_m2: f64,
     /// Proportional gain k_p [N m s/rad].
@@ -131,6 +146,7 @@ impl TopDrive {
             }
         };
         Ok(Self {
+            drive: Drive::Controller,
             inertia_kg_m2: positive("top_drive.inertia_kg_m2", spec.inertia_kg_m2)?,
             kp_nm_s_per_rad: non_negative("top_drive.kp_nm_s_per_rad", spec.kp_nm_s_per_rad)?,
             ki_nm_per_rad: non_negative("top_drive.ki_nm_per_rad", spec.ki_nm_per_rad)?,

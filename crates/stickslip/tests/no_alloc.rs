@@ -43,6 +43,9 @@ fn time_loop_does_not_allocate() {
         }
         sim.check_finite().unwrap();
         let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
-        assert_eq!(during, 0, "{scheme:?}: {during} allocations in 1000 samples");
+        assert_eq!(
+            during, 0,
+            "{scheme:?}: {during} allocations in 1000 samples"
+        );
     }
 }

@@ -21,7 +21,9 @@ fn free_pipe(length_m: f64, cells: usize, scheme: SchemeSpec, courant: f64) -> C
 /// A smooth downgoing pulse ω = g(x), τ = ζ g(x) (α = 2g, β = 0) centred at `x0_m`.
 fn launch_pulse(sim: &mut Simulator, x0_m: f64, width_m: f64) {
     let md = sim.grid().cell_md_m.clone();
-    let z: Vec<f64> = (0..md.len()).map(|j| sim.grid().section_of(j).impedance).collect();
+    let z: Vec<f64> = (0..md.len())
+        .map(|j| sim.grid().section_of(j).impedance)
+        .collect();
     let g: Vec<f64> = md
         .iter()
         .map(|x| (-((x - x0_m) / width_m).powi(2)).exp())
@@ -101,7 +103,8 @@ fn pipe_collar_interface_reflects_and_transmits_by_the_impedance_ratio() {
     collar.name = "collar".into();
     collar.length_m = Some(1000.0);
     collar.id_m = None;
-    collar.polar_moment_m4 = Some(4.0 * std::f64::consts::PI / 32.0 * (0.146529f64.powi(4) - 0.123024f64.powi(4)));
+    collar.polar_moment_m4 =
+        Some(4.0 * std::f64::consts::PI / 32.0 * (0.146529f64.powi(4) - 0.123024f64.powi(4)));
     collar.area_m2 = Some(0.01);
     spec.string.push(collar);
     spec.top_drive.inertia_kg_m2 = 1e30;
@@ -139,7 +142,9 @@ fn pipe_collar_interface_reflects_and_transmits_by_the_impedance_ratio() {
     let r = reflected / incident;
     let t = transmitted / incident;
     let (r_exact, t_exact) = ((1.0 - z_ratio) / (1.0 + z_ratio), 2.0 / (1.0 + z_ratio));
-    println!("Z = {z_ratio:.3}: reflected {r:.5} (exact {r_exact:.5}), transmitted {t:.5} (exact {t_exact:.5})");
+    println!(
+        "Z = {z_ratio:.3}: reflected {r:.5} (exact {r_exact:.5}), transmitted {t:.5} (exact {t_exact:.5})"
+    );
     assert!((r - r_exact).abs() < 1e-3 && (t - t_exact).abs() < 1e-3);
 }
 
@@ -173,7 +178,11 @@ fn energy_balance(scheme: SchemeSpec) -> f64 {
 fn stick_slip_run_balances_motor_work_with_energy_and_dissipation() {
     for scheme in [SchemeSpec::Characteristic, SchemeSpec::Upwind] {
         let r = energy_balance(scheme);
-        assert!(r.abs() < 0.01, "{scheme:?}: balance off by {:.3} %", 100.0 * r);
+        assert!(
+            r.abs() < 0.01,
+            "{scheme:?}: balance off by {:.3} %",
+            100.0 * r
+        );
     }
 }
 
@@ -263,7 +272,11 @@ fn stuck_fraction_at_end(dynamic_ratio: f64) -> f64 {
 fn fig10_bifurcation_stick_slip_at_0_7_none_at_1_0() {
     let at_07 = stuck_fraction_at_end(0.7);
     let at_10 = stuck_fraction_at_end(1.0);
-    println!("Well A, 60 rpm: bit stuck {:.1} % of the last 20 s at f_rat 0.7, {:.1} % at 1.0", 100.0 * at_07, 100.0 * at_10);
+    println!(
+        "Well A, 60 rpm: bit stuck {:.1} % of the last 20 s at f_rat 0.7, {:.1} % at 1.0",
+        100.0 * at_07,
+        100.0 * at_10
+    );
     assert!(at_07 > 0.05);
     assert_eq!(at_10, 0.0);
 }
