@@ -97,9 +97,51 @@ pub enum ModelError {
     /// A setpoint schedule that is empty or goes backwards in time.
     #[error("{key}: {reason}")]
     BadSchedule { key: String, reason: String },
-    /// Friction interval problems (overlap, outside the well).
-    #[error("{key}: {reason}")]
-    BadInterval { key: String, reason: String },
+    /// A friction interval whose top is not above its bottom.
+    #[error("{key}: from_md_m = {from_md_m} m must be smaller than to_md_m = {to_md_m} m")]
+    EmptyInterval {
+        key: String,
+        from_md_m: f64,
+        to_md_m: f64,
+    },
+    /// A friction interval that reaches outside the well.
+    #[error(
+        "{key}: [{from_md_m}, {to_md_m}] m reaches outside the well, which runs from 0 to \
+         the last survey station at {survey_end_md_m} m"
+    )]
+    IntervalOutsideWell {
+        key: String,
+        from_md_m: f64,
+        to_md_m: f64,
+        survey_end_md_m: f64,
+    },
+    /// Two friction intervals that overlap.
+    #[error(
+        "{key} overlaps {other} between {overlap_from_m} and {overlap_to_m} m; \
+         friction intervals must not overlap"
+    )]
+    IntervalsOverlap {
+        key: String,
+        other: String,
+        overlap_from_m: f64,
+        overlap_to_m: f64,
+    },
+    /// The soft-string model without a mud density.
+    #[error(
+        "well.mud_density_kg_m3 is required with friction.normal_force = \"soft-string\" \
+         (buoyed weight); give 0 for an empty or air-filled hole"
+    )]
+    MissingMudDensity,
+    /// Mud as dense as the steel of a section, or denser: no buoyed weight left.
+    #[error(
+        "well.mud_density_kg_m3 = {mud_density_kg_m3} must be smaller than \
+         {key}.density_kg_m3 = {density_kg_m3} (the string would float)"
+    )]
+    MudTooDense {
+        key: String,
+        mud_density_kg_m3: f64,
+        density_kg_m3: f64,
+    },
     /// A run whose state became NaN or infinite.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \

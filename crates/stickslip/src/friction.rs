@@ -5,15 +5,50 @@
 //! * |ω| ≥ ω_c: F = sign(ω) f_rat F_c (sliding);
 //! * |ω| < ω_c: F ∈ [−F_c, F_c], the value that holds the element at rest, or ±F_c.
 //!
-//! The bound comes from a normal-force model, the one seam where friction laws are
-//! added: [`NormalForce::Gravity`] is the paper's eq. 6,
-//! F_c(x) = μ sin(inc(x)) ρ g A(x) r_o(x).
+//! F_c = μ r_o F_N, with μ and f_rat by depth interval (cased and open hole) and the
+//! normal force per metre F_N from a normal-force model, the one seam where friction
+//! laws are added. [`FrictionProfile`] is the one place F_c(x) is defined; the grid,
+//! the initial locked-in torque and the analyses all read it.
+//!
+//! **Gravity** ([`NormalForce::Gravity`], paper eq. 6): F_N = m' g |sin inc|, with the
+//! mass per metre m' = ρ A unless the case gives it; no buoyancy, tension or dogleg.
+//!
+//! **Soft-string** ([`NormalForce::SoftString`], Johancsik, Friesen & Dawson 1984,
+//! MODEL.md §3). A string in tension lying on the low or high side of the hole,
+//! without bending stiffness, rotating with the bit off bottom (no axial motion, so
+//! no axial friction). With x the measured depth (down), t the unit tangent
+//! (north, east, down), e_z = (0, 0, 1) and W_b the buoyed weight per metre,
+//!
+//! ```text
+//! W_b = g m' (1 − ρ_mud/ρ)   (= g A (ρ − ρ_mud) for m' = ρ A)
+//! σ_e(x) = ∫_x^L W_b cos(inc) dξ = Σ W_b ΔTVD        effective tension, zero at the bit
+//! F_N = | σ_e dt/dx + W_b (e_z − cos(inc) t) |         normal force per metre
+//! ```
+//!
+//! Tension is the buoyed weight of the string below hanging over its vertical height,
+//! so it is summed exactly from the minimum-curvature TVD of the section ends, no
+//! quadrature. The force balance d(σ_e t)/dx + W_b e_z + f_wall = 0 gives the axial
+//! part dσ_e/dx = −W_b cos(inc) and the normal part above. dt/dx is the curvature
+//! vector of the minimum-curvature arc ([`Well::curvature_at`]), defined also where
+//! the hole is vertical and the azimuth is not. Resolved on the high-side direction
+//! e_inc = ∂t/∂inc and the right-hand direction e_azi = ∂t/∂azi / sin(inc) (where
+//! sin(inc) ≠ 0), dt/dx = inc' e_inc + sin(inc) azi' e_azi and e_z − cos(inc) t =
+//! −sin(inc) e_inc, which is MODEL.md's form
+//!
+//! ```text
+//! F_N = √( (W_b sin(inc) − σ_e inc')² + (σ_e sin(inc) azi')² )
+//! ```
+//!
+//! In a build (inc' > 0) tension pulls the string to the high side and lowers F_N;
+//! in a drop it raises it. Off-bottom hook load (string weight only, no blocks) is
+//! σ_e(0).
+//!
 //! The inclusion itself is resolved in the source step of [`crate::kernel`].
 
-use crate::error::{ModelError, in_range, non_negative, positive};
+use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::spec::{FrictionSpec, NormalForceSpec};
 use crate::string::DrillString;
-use crate::well::Well;
+use crate::well::{PathPoint, Well};
 
 /// Acceleration of gravity [m/s²] (the value of the paper's reference code).
 pub const GRAVITY_M_S2: f64 = 9.81;
@@ -21,8 +56,23 @@ pub const GRAVITY_M_S2: f64 = 9.81;
 /// Normal-force model between string and borehole wall.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NormalForce {
-    /// Paper eq. 6: F_N = ρ g A sin(inc) per metre; no buoyancy, tension or dogleg.
+    /// Paper eq. 6: F_N = m' g sin(inc) per metre; no buoyancy, tension or dogleg.
     Gravity,
+    /// Soft-string (Johancsik): buoyed weight, effective tension and curvature.
+    SoftString,
+}
+
+/// Friction coefficients over the measured-depth interval [from, to).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionInterval {
+    /// Top [m].
+    pub from_md_m: f64,
+    /// Bottom [m].
+    pub to_md_m: f64,
+    /// Static friction coefficient μ.
+    pub static_coefficient: f64,
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1].
+    pub dynamic_ratio: f64,
 }
 
 /// Validated friction parameters.
@@ -30,10 +80,12 @@ pub enum NormalForce {
 pub struct Friction {
     /// Normal-force model.
     pub normal_force: NormalForce,
-    /// Static friction coefficient μ.
+    /// Static friction coefficient μ outside every interval.
     pub static_coefficient: f64,
-    /// Dynamic-to-static ratio f_rat ∈ [0, 1].
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1] outside every interval.
     pub dynamic_ratio: f64,
+    /// Coefficients by depth interval, sorted by depth, not overlapping.
+    pub intervals: Vec<FrictionInterval>,
     /// Threshold speed ω_c [rad/s].
     pub threshold_speed_rad_s: f64,
     /// Viscous damping rate k_t [1/s].
@@ -41,17 +93,68 @@ pub struct Friction {
 }
 
 impl Friction {
-    /// Validate the friction part of a case.
-    pub fn new(spec: &FrictionSpec) -> Result<Self, ModelError> {
+    /// Validate the friction part of a case; intervals must lie in `well`.
+    pub fn new(spec: &FrictionSpec, well: &Well) -> Result<Self, ModelError> {
+        let static_coefficient =
+            non_negative("friction.static_coefficient", spec.static_coefficient)?;
+        let dynamic_ratio = in_range("friction.dynamic_ratio", spec.dynamic_ratio, 0.0, 1.0)?;
+        let end = well.survey_end_md_m();
+        let mut intervals = Vec::with_capacity(spec.interval.len());
+        for (i, iv) in spec.interval.iter().enumerate() {
+            let key = |k: &str| format!("friction.interval[{i}].{k}");
+            let from_md_m = finite(key("from_md_m"), iv.from_md_m)?;
+            let to_md_m = finite(key("to_md_m"), iv.to_md_m)?;
+            if from_md_m >= to_md_m {
+                return Err(ModelError::EmptyInterval {
+                    key: format!("friction.interval[{i}]"),
+                    from_md_m,
+                    to_md_m,
+                });
+            }
+            if from_md_m < 0.0 || to_md_m > end * (1.0 + 1e-12) {
+                return Err(ModelError::IntervalOutsideWell {
+                    key: format!("friction.interval[{i}]"),
+                    from_md_m,
+                    to_md_m,
+                    survey_end_md_m: end,
+                });
+            }
+            intervals.push((
+                i,
+                FrictionInterval {
+                    from_md_m,
+                    to_md_m,
+                    static_coefficient: non_negative(
+                        key("static_coefficient"),
+                        iv.static_coefficient,
+                    )?,
+                    dynamic_ratio: match iv.dynamic_ratio {
+                        Some(r) => in_range(key("dynamic_ratio"), r, 0.0, 1.0)?,
+                        None => dynamic_ratio,
+                    },
+                },
+            ));
+        }
+        intervals.sort_by(|a, b| a.1.from_md_m.total_cmp(&b.1.from_md_m));
+        for w in intervals.windows(2) {
+            let ((ia, a), (ib, b)) = (w[0], w[1]);
+            if b.from_md_m < a.to_md_m {
+                return Err(ModelError::IntervalsOverlap {
+                    key: format!("friction.interval[{}]", ia.max(ib)),
+                    other: format!("friction.interval[{}]", ia.min(ib)),
+                    overlap_from_m: b.from_md_m,
+                    overlap_to_m: a.to_md_m.min(b.to_md_m),
+                });
+            }
+        }
         Ok(Self {
             normal_force: match spec.normal_force {
                 NormalForceSpec::Gravity => NormalForce::Gravity,
+                NormalForceSpec::SoftString => NormalForce::SoftString,
             },
-            static_coefficient: non_negative(
-                "friction.static_coefficient",
-                spec.static_coefficient,
-            )?,
-            dynamic_ratio: in_range("friction.dynamic_ratio", spec.dynamic_ratio, 0.0, 1.0)?,
+            static_coefficient,
+            dynamic_ratio,
+            intervals: intervals.into_iter().map(|(_, iv)| iv).collect(),
             threshold_speed_rad_s: positive(
                 "friction.threshold_speed_rad_s",
                 spec.threshold_speed_rad_s,
@@ -62,25 +165,89 @@ impl Friction {
             )?,
         })
     }
+
+    /// Static coefficient μ and dynamic ratio f_rat at measured depth `md_m`: those
+    /// of the interval holding it (the lower one at a shared edge), else the top-level
+    /// ones.
+    pub fn coefficients_at(&self, md_m: f64) -> (f64, f64) {
+        self.intervals
+            .iter()
+            .find(|iv| iv.from_md_m <= md_m && md_m < iv.to_md_m)
+            .map_or((self.static_coefficient, self.dynamic_ratio), |iv| {
+                (iv.static_coefficient, iv.dynamic_ratio)
+            })
+    }
 }
 
-/// The static Coulomb bound F_c(x) [N m/m] of one string in one well, evaluated at any
-/// measured depth: the exact profile, not a grid sample.
+/// Everything the static loads give at one measured depth: path, tension, normal force
+/// and friction bound.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StringLoad {
+    /// The point on the well path (position, inclination, azimuth).
+    pub point: PathPoint,
+    /// Dogleg severity [rad/m].
+    pub dogleg_severity_rad_per_m: f64,
+    /// Effective tension σ_e [N] (positive in tension).
+    pub tension_n: f64,
+    /// Normal force per metre F_N [N/m] of the case's normal-force model.
+    pub normal_force_n_per_m: f64,
+    /// Static friction torque per metre F_c [N m/m].
+    pub static_torque_nm_per_m: f64,
+    /// Dynamic friction torque per metre f_rat F_c [N m/m].
+    pub dynamic_torque_nm_per_m: f64,
+}
+
+/// The static loads of one string in one well: tension, normal force and the Coulomb
+/// bound F_c(x) [N m/m], evaluated at any measured depth (the exact profile, not a
+/// grid sample).
 #[derive(Debug, Clone)]
 pub struct FrictionProfile<'a> {
     string: &'a DrillString,
     well: &'a Well,
     friction: &'a Friction,
+    /// Effective tension at the bottom of each section [N].
+    tension_below_n: Vec<f64>,
+    /// TVD of the bottom of each section [m].
+    bottom_tvd_m: Vec<f64>,
 }
 
 impl<'a> FrictionProfile<'a> {
     /// The profile of `string` in `well` with `friction`.
     pub fn new(string: &'a DrillString, well: &'a Well, friction: &'a Friction) -> Self {
+        let mud = well.mud_density_kg_m3();
+        let sections = string.sections();
+        let bottom_tvd_m: Vec<f64> = sections
+            .iter()
+            .map(|s| well.point_at(s.bottom_md_m()).tvd_m)
+            .collect();
+        let mut tension_below_n = vec![0.0; sections.len()];
+        for k in (0..sections.len().saturating_sub(1)).rev() {
+            let below = &sections[k + 1];
+            tension_below_n[k] = tension_below_n[k + 1]
+                + below.buoyed_weight_per_m(mud) * (bottom_tvd_m[k + 1] - bottom_tvd_m[k]);
+        }
         Self {
             string,
             well,
             friction,
+            tension_below_n,
+            bottom_tvd_m,
         }
+    }
+
+    /// Effective tension σ_e(x) = ∫_x^L W_b cos(inc) dξ [N] of the string hanging with
+    /// the bit off bottom (0 at the bit, buoyed with the well's mud density).
+    pub fn tension_n(&self, md_m: f64) -> f64 {
+        let md = md_m.clamp(0.0, self.string.length_m());
+        let k = self.string.section_index_at(md);
+        let w_b = self.string.sections()[k].buoyed_weight_per_m(self.well.mud_density_kg_m3());
+        self.tension_below_n[k] + w_b * (self.bottom_tvd_m[k] - self.well.point_at(md).tvd_m)
+    }
+
+    /// Off-bottom hook load σ_e(0) [N]: the buoyed weight of the string carried at
+    /// the surface (without the travelling block).
+    pub fn hook_load_n(&self) -> f64 {
+        self.tension_n(0.0)
     }
 
     /// Normal force per metre F_N(x) [N/m].
@@ -90,22 +257,61 @@ impl<'a> FrictionProfile<'a> {
             NormalForce::Gravity => {
                 s.mass_per_m() * GRAVITY_M_S2 * self.well.inclination_at(md_m).sin().abs()
             }
+            NormalForce::SoftString => {
+                let w_b = s.buoyed_weight_per_m(self.well.mud_density_kg_m3());
+                let sigma = self.tension_n(md_m);
+                let t = self.well.tangent_at(md_m);
+                let k = self.well.curvature_at(md_m);
+                // σ_e dt/dx + W_b (e_z − t_z t)
+                let f = [
+                    sigma * k[0] - w_b * t[2] * t[0],
+                    sigma * k[1] - w_b * t[2] * t[1],
+                    sigma * k[2] + w_b * (1.0 - t[2] * t[2]),
+                ];
+                (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt()
+            }
         }
     }
 
-    /// Static friction torque per metre F_c(x) = μ r_o F_N [N m/m].
+    /// Static friction torque per metre F_c(x) = μ(x) r_o F_N [N m/m].
     pub fn static_torque_per_m(&self, md_m: f64) -> f64 {
         let s = self.string.section_at(md_m);
-        self.friction.static_coefficient * s.outer_radius_m * self.normal_force_per_m(md_m)
+        let (mu, _) = self.friction.coefficients_at(md_m);
+        mu * s.outer_radius_m * self.normal_force_per_m(md_m)
     }
 
-    /// Measured depths where F_c may have a kink or a jump: section boundaries and
-    /// survey stations inside the string, sorted, with 0 and L at the ends.
+    /// Dynamic friction torque per metre f_rat(x) F_c(x) [N m/m].
+    pub fn dynamic_torque_per_m(&self, md_m: f64) -> f64 {
+        self.friction.coefficients_at(md_m).1 * self.static_torque_per_m(md_m)
+    }
+
+    /// All static loads at `md_m`.
+    pub fn load_at(&self, md_m: f64) -> StringLoad {
+        let f_c = self.static_torque_per_m(md_m);
+        StringLoad {
+            point: self.well.point_at(md_m),
+            dogleg_severity_rad_per_m: self.well.dogleg_severity_at(md_m),
+            tension_n: self.tension_n(md_m),
+            normal_force_n_per_m: self.normal_force_per_m(md_m),
+            static_torque_nm_per_m: f_c,
+            dynamic_torque_nm_per_m: self.friction.coefficients_at(md_m).1 * f_c,
+        }
+    }
+
+    /// Measured depths where F_c may have a kink or a jump: section boundaries,
+    /// survey stations and friction-interval edges inside the string, sorted, with 0
+    /// and L at the ends.
     pub fn breakpoints_m(&self) -> Vec<f64> {
         let length = self.string.length_m();
         let mut b: Vec<f64> = std::iter::once(0.0)
             .chain(self.string.sections().iter().map(|s| s.bottom_md_m()))
             .chain(self.well.breakpoints_m())
+            .chain(
+                self.friction
+                    .intervals
+                    .iter()
+                    .flat_map(|iv| [iv.from_md_m, iv.to_md_m]),
+            )
             .filter(|&x| x <= length)
             .collect();
         b.push(length);
@@ -118,6 +324,13 @@ impl<'a> FrictionProfile<'a> {
     /// breakpoints (F_c is smooth on each): exact to rounding for these profiles.
     pub fn integral(&self, a: f64, b: f64) -> f64 {
         integrate_piecewise(&self.breakpoints_m(), a, b, |x| self.static_torque_per_m(x))
+    }
+
+    /// ∫_a^b f_rat F_c dx, the sliding friction torque of [a, b], as [`Self::integral`].
+    pub fn dynamic_integral(&self, a: f64, b: f64) -> f64 {
+        integrate_piecewise(&self.breakpoints_m(), a, b, |x| {
+            self.dynamic_torque_per_m(x)
+        })
     }
 }
 

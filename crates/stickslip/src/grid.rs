@@ -1,5 +1,6 @@
 //! The computational grid: cells per section, cell size, time step, Courant numbers,
-//! and the friction bound sampled per cell.
+//! and the friction bound sampled per cell: F_c / (J ρ) and f_rat F_c / (J ρ) at the
+//! cell centre, with μ and f_rat of the friction interval holding it.
 //!
 //! **Upwind** (paper §3, MODEL.md §5): the requested cells are shared among sections
 //! in proportion to length (each gets at least one), dx_i = L_i / n_i, and the time
@@ -100,7 +101,6 @@ impl Grid {
             }
         };
         let profile = model.friction_profile();
-        let f_rat = model.friction.dynamic_ratio;
         let mut grid = Grid {
             dt_s: dt,
             substeps: (ts / dt).round() as usize,
@@ -133,7 +133,8 @@ impl Grid {
                 let a = profile.static_torque_per_m(md) / inertia;
                 grid.cell_md_m.push(md);
                 grid.static_accel.push(a);
-                grid.dynamic_accel.push(f_rat * a);
+                grid.dynamic_accel
+                    .push(model.friction.coefficients_at(md).1 * a);
             }
             first += n;
         }

@@ -3,7 +3,7 @@
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
 use crate::error::{ModelError, in_range, positive};
-use crate::friction::{Friction, FrictionProfile};
+use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::spec::{CaseSpec, SchemeSpec};
 use crate::string::DrillString;
 use crate::top_drive::TopDrive;
@@ -103,9 +103,29 @@ impl Case {
     /// Validate a case specification once, into types that cannot hold nonsense.
     /// `spec.well.survey` must be filled (a `survey_file` is read by the loader).
     pub fn new(spec: &CaseSpec) -> Result<Self, ModelError> {
-        let well = Well::new(&spec.well.survey, spec.well.bit_depth_m)?;
+        let mut well = Well::new(&spec.well.survey, spec.well.bit_depth_m)?;
+        if let Some(rho) = spec.well.mud_density_kg_m3 {
+            well = well.with_mud_density(rho)?;
+        }
         let string = DrillString::new(&spec.string, well.bit_depth_m())?;
-        let friction = Friction::new(&spec.friction)?;
+        let friction = Friction::new(&spec.friction, &well)?;
+        if friction.normal_force == NormalForce::SoftString && spec.well.mud_density_kg_m3.is_none()
+        {
+            return Err(ModelError::MissingMudDensity);
+        }
+        let mud = well.mud_density_kg_m3();
+        if let Some((i, s)) = string
+            .sections()
+            .iter()
+            .enumerate()
+            .find(|(_, s)| mud >= s.density_kg_m3)
+        {
+            return Err(ModelError::MudTooDense {
+                key: format!("string[{i}]"),
+                mud_density_kg_m3: mud,
+                density_kg_m3: s.density_kg_m3,
+            });
+        }
         let top_drive = TopDrive::new(&spec.top_drive)?;
         let locked_torque_fraction = in_range(
             "initial.locked_torque_fraction",

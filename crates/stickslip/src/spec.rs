@@ -43,6 +43,13 @@ pub struct WellSpec {
     /// does no I/O), which fills `survey` from it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub survey_file: Option<String>,
+    /// Density of the drilling fluid in the hole [kg/m³], for the buoyed weight
+    /// W_b = g A (ρ − ρ_mud) of the soft-string normal force (MODEL.md §3). Required
+    /// with `friction.normal_force = "soft-string"` (0 for an empty or air-filled
+    /// hole); the gravity model (paper eq. 6) has no buoyancy and uses it only for
+    /// the reported hook load and tension.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mud_density_kg_m3: Option<f64>,
 }
 
 /// One string section (drill pipe, heavy-weight, collars, BHA...).
@@ -74,6 +81,12 @@ pub struct SectionSpec {
     /// Contact radius r_o [m]; replaces OD/2 when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outer_radius_m: Option<f64>,
+    /// Mass per metre m' [kg/m] for the weight, where it differs from ρ A (drill pipe
+    /// with tool joints, a BHA with stabilisers); replaces ρ A in the weight and the
+    /// normal force, not in the torsional inertia J ρ. The buoyed weight is then
+    /// g m' (1 − ρ_mud/ρ) (MODEL.md §3): the extra mass is steel of density ρ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_mass_kg_per_m: Option<f64>,
 }
 
 /// How the normal force between string and borehole wall is computed.
@@ -83,6 +96,10 @@ pub enum NormalForceSpec {
     /// Paper eq. 6: F_c = μ sin(inc) ρ g A r_o (gravity only, no buoyancy or tension).
     #[default]
     Gravity,
+    /// Soft-string (Johancsik et al. 1984, MODEL.md §3): buoyed weight, the effective
+    /// tension of the string hanging with the bit off bottom, and the dogleg of the
+    /// minimum-curvature survey; F_c = μ r_o F_N. Needs `well.mud_density_kg_m3`.
+    SoftString,
 }
 
 /// Coulomb friction (paper eqs. 4-6) and viscous damping (eq. 3).
@@ -92,14 +109,36 @@ pub struct FrictionSpec {
     /// Normal-force model; default `"gravity"` (paper eq. 6).
     #[serde(default)]
     pub normal_force: NormalForceSpec,
-    /// Static friction coefficient μ [-].
+    /// Static friction coefficient μ [-]; applies outside every `interval`.
     pub static_coefficient: f64,
-    /// Dynamic-to-static ratio f_rat ∈ [0, 1] [-].
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1] [-]; applies outside every `interval`.
     pub dynamic_ratio: f64,
+    /// Friction coefficients by depth interval, written `[[friction.interval]]`:
+    /// e.g. cased hole above the shoe, open hole below. Intervals must not overlap;
+    /// where none applies, `static_coefficient` and `dynamic_ratio` do.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub interval: Vec<IntervalSpec>,
     /// Threshold speed ω_c below which the element may stick [rad/s].
     pub threshold_speed_rad_s: f64,
     /// Viscous damping rate k_t [1/s]: ω decays as exp(−k_t t) with nothing else acting.
     pub viscous_damping_per_s: f64,
+}
+
+/// Friction coefficients over one measured-depth interval [from, to).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntervalSpec {
+    /// Top of the interval, measured depth [m].
+    pub from_md_m: f64,
+    /// Bottom of the interval, measured depth [m], greater than `from_md_m` and not
+    /// below the last survey station.
+    pub to_md_m: f64,
+    /// Static friction coefficient μ in the interval [-].
+    pub static_coefficient: f64,
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1] in the interval [-]; the top-level
+    /// `friction.dynamic_ratio` when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamic_ratio: Option<f64>,
 }
 
 /// Top drive and its digital PI speed controller (paper eqs. 7-10).

@@ -2,7 +2,9 @@
 //!
 //! Each section carries its own polar moment J, steel area A, contact radius r_o,
 //! shear modulus G and density ρ, and so its own wave speed c = √(G/ρ) and
-//! characteristic impedance ζ = J G / c = J √(G ρ) (MODEL.md section 1).
+//! characteristic impedance ζ = J G / c = J √(G ρ) (MODEL.md section 1). The weight
+//! uses a mass per metre m' that defaults to ρ A and may be given apart (tool joints);
+//! the torsional inertia stays J ρ.
 
 use crate::error::{ModelError, non_negative, positive};
 use crate::spec::SectionSpec;
@@ -29,6 +31,9 @@ pub struct Section {
     pub shear_modulus_pa: f64,
     /// Density ρ [kg/m³].
     pub density_kg_m3: f64,
+    /// Mass per metre for the weight m' [kg/m]: `linear_mass_kg_per_m` of the case,
+    /// or ρ A.
+    pub linear_mass_kg_per_m: f64,
 }
 
 impl Section {
@@ -52,9 +57,16 @@ impl Section {
     pub fn torsional_stiffness(&self) -> f64 {
         self.polar_moment_m4 * self.shear_modulus_pa
     }
-    /// Steel mass per metre ρ A [kg/m].
+    /// Mass per metre for the weight m' [kg/m] (ρ A unless the case gives it).
     pub fn mass_per_m(&self) -> f64 {
-        self.density_kg_m3 * self.area_m2
+        self.linear_mass_kg_per_m
+    }
+    /// Buoyed weight per metre in fluid of density `mud_density_kg_m3`,
+    /// W_b = g m' (1 − ρ_mud/ρ) [N/m]: g A (ρ − ρ_mud) for m' = ρ A (MODEL.md §3).
+    pub fn buoyed_weight_per_m(&self, mud_density_kg_m3: f64) -> f64 {
+        crate::friction::GRAVITY_M_S2
+            * self.linear_mass_kg_per_m
+            * (1.0 - mud_density_kg_m3 / self.density_kg_m3)
     }
     /// One-way travel time of a torsional wave through the section [s].
     pub fn travel_time_s(&self) -> f64 {
@@ -188,6 +200,10 @@ fn validate_section(
         Some(r) => positive(key("outer_radius_m"), r)?,
         None => od / 2.0,
     };
+    let linear_mass_kg_per_m = match s.linear_mass_kg_per_m {
+        Some(m) => positive(key("linear_mass_kg_per_m"), m)?,
+        None => rho * area_m2,
+    };
     Ok(Section {
         name: if s.name.is_empty() {
             format!("section {}", i + 1)
@@ -202,5 +218,6 @@ fn validate_section(
         outer_radius_m,
         shear_modulus_pa: g,
         density_kg_m3: rho,
+        linear_mass_kg_per_m,
     })
 }

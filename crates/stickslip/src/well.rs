@@ -9,7 +9,7 @@
 //!
 //! Coordinates: north, east, true vertical depth (down), all in metres.
 
-use crate::error::{ModelError, finite, in_range, positive};
+use crate::error::{ModelError, finite, in_range, non_negative, positive};
 
 /// A survey station in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,6 +46,24 @@ pub struct Well {
     /// Positions (north, east, tvd) at the stations.
     positions: Vec<[f64; 3]>,
     bit_depth_m: f64,
+    mud_density_kg_m3: f64,
+}
+
+/// One survey interval seen from a depth inside it.
+struct Arc {
+    /// Index of the station at the top of the interval.
+    interval: usize,
+    /// The depth, clamped to the interval [m].
+    md_m: f64,
+    /// Fraction f of the interval above `md_m`.
+    fraction: f64,
+    /// Interval length ΔMD [m].
+    length_m: f64,
+    /// Dogleg angle β [rad].
+    beta: f64,
+    /// Unit tangents at the top and bottom stations.
+    ta: Vec3,
+    tb: Vec3,
 }
 
 type Vec3 = [f64; 3];
@@ -173,6 +191,7 @@ impl Well {
             stations,
             positions,
             bit_depth_m,
+            mud_density_kg_m3: 0.0,
         })
     }
 
@@ -192,22 +211,38 @@ impl Well {
         i.clamp(1, n - 1) - 1
     }
 
-    /// The point at measured depth `md_m` (clamped to the survey), by minimum curvature.
-    pub fn point_at(&self, md_m: f64) -> PathPoint {
+    /// The arc holding `md_m` (clamped to the survey).
+    fn arc_at(&self, md_m: f64) -> Arc {
         let i = self.interval(md_m);
         let (a, b) = (self.stations[i], self.stations[i + 1]);
         let md = md_m.clamp(a.md_m, b.md_m);
-        let f = (md - a.md_m) / (b.md_m - a.md_m);
         let ta = tangent(a.inclination_rad, a.azimuth_rad);
         let tb = tangent(b.inclination_rad, b.azimuth_rad);
-        let beta = dogleg(ta, tb);
-        let t = slerp(ta, tb, beta, f);
+        Arc {
+            interval: i,
+            md_m: md,
+            fraction: (md - a.md_m) / (b.md_m - a.md_m),
+            length_m: b.md_m - a.md_m,
+            beta: dogleg(ta, tb),
+            ta,
+            tb,
+        }
+    }
+
+    /// The point at measured depth `md_m` (clamped to the survey), by minimum curvature.
+    pub fn point_at(&self, md_m: f64) -> PathPoint {
+        let arc = self.arc_at(md_m);
+        let (ta, beta, f) = (arc.ta, arc.beta, arc.fraction);
+        let t = slerp(ta, arc.tb, beta, f);
         let (inclination_rad, azimuth_rad) = if beta < 1e-12 {
+            let a = self.stations[arc.interval];
             (a.inclination_rad, a.azimuth_rad)
         } else {
             angles(t)
         };
-        let k = (md - a.md_m) / 2.0 * ratio_factor(f * beta);
+        let i = arc.interval;
+        let md = arc.md_m;
+        let k = (md - self.stations[i].md_m) / 2.0 * ratio_factor(f * beta);
         let p = self.positions[i];
         PathPoint {
             md_m: md,
@@ -219,6 +254,33 @@ impl Well {
         }
     }
 
+    /// Unit tangent t = (north, east, down) of the path at `md_m`.
+    pub fn tangent_at(&self, md_m: f64) -> [f64; 3] {
+        let arc = self.arc_at(md_m);
+        slerp(arc.ta, arc.tb, arc.beta, arc.fraction)
+    }
+
+    /// Curvature vector dt/ds [1/m] at `md_m`, (north, east, down): the derivative of
+    /// the unit tangent along the minimum-curvature arc,
+    /// dt/ds = β/ΔMD · [cos(fβ) t₂ − cos((1−f)β) t₁] / sin β. Its length is the dogleg
+    /// severity, its direction the principal normal; unlike d(inc)/ds and d(azi)/ds it
+    /// is defined in a vertical hole too. At a station the arc below applies.
+    pub fn curvature_at(&self, md_m: f64) -> [f64; 3] {
+        let arc = self.arc_at(md_m);
+        let (beta, f) = (arc.beta, arc.fraction);
+        if beta < 1e-9 {
+            return [0.0; 3];
+        }
+        let scale = beta / arc.length_m / beta.sin();
+        let wa = -((1.0 - f) * beta).cos() * scale;
+        let wb = (f * beta).cos() * scale;
+        [
+            wa * arc.ta[0] + wb * arc.tb[0],
+            wa * arc.ta[1] + wb * arc.tb[1],
+            wa * arc.ta[2] + wb * arc.tb[2],
+        ]
+    }
+
     /// Inclination at `md_m` [rad].
     pub fn inclination_at(&self, md_m: f64) -> f64 {
         self.point_at(md_m).inclination_rad
@@ -227,13 +289,29 @@ impl Well {
     /// Dogleg severity of the survey interval holding `md_m` [rad/m]: constant along
     /// each minimum-curvature arc.
     pub fn dogleg_severity_at(&self, md_m: f64) -> f64 {
-        let i = self.interval(md_m);
-        let (a, b) = (self.stations[i], self.stations[i + 1]);
-        let beta = dogleg(
-            tangent(a.inclination_rad, a.azimuth_rad),
-            tangent(b.inclination_rad, b.azimuth_rad),
-        );
-        beta / (b.md_m - a.md_m)
+        let arc = self.arc_at(md_m);
+        arc.beta / arc.length_m
+    }
+
+    /// Dogleg severity at `md_m` in the field unit, degrees per 30 m.
+    pub fn dogleg_severity_deg_per_30m_at(&self, md_m: f64) -> f64 {
+        self.dogleg_severity_at(md_m).to_degrees() * 30.0
+    }
+
+    /// Density of the fluid in the hole ρ_mud [kg/m³] (0 unless set).
+    pub fn mud_density_kg_m3(&self) -> f64 {
+        self.mud_density_kg_m3
+    }
+
+    /// The same well filled with fluid of density `mud_density_kg_m3` (≥ 0).
+    pub fn with_mud_density(mut self, mud_density_kg_m3: f64) -> Result<Self, ModelError> {
+        self.mud_density_kg_m3 = non_negative("well.mud_density_kg_m3", mud_density_kg_m3)?;
+        Ok(self)
+    }
+
+    /// Measured depth of the last survey station [m]: the end of the well.
+    pub fn survey_end_md_m(&self) -> f64 {
+        self.stations.last().map_or(0.0, |s| s.md_m)
     }
 
     /// Measured depths of the stations strictly inside (0, bit depth): the places
