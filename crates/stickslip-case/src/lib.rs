@@ -1,0 +1,281 @@
+//! # stickslip-case: case files in, result files out
+//!
+//! The file side of stickslip; the model library itself does no I/O.
+//!
+//! * [`load`] reads a TOML case file (format: `docs/case-format.md`) into the model's
+//!   [`CaseSpec`], applies `--set KEY=VALUE` [`Override`]s to the parsed document,
+//!   reads a `well.survey_file` CSV ([`survey`]), and validates the result with
+//!   [`stickslip::Case::new`]. Every failure is a [`CaseError`] whose message names
+//!   the file and line (or the `--set` argument), the key, the value and what is
+//!   allowed.
+//! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`) and
+//!   [`output::OutputDir`], which writes a whole output folder or nothing.
+//!
+//! ```no_run
+//! let loaded = stickslip_case::load("examples/well-a.toml".as_ref(), &[]).unwrap();
+//! let out = stickslip::simulate(&loaded.case).unwrap();
+//! println!("{} trend rows", out.trend.len());
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod key;
+pub mod output;
+pub mod overrides;
+mod source;
+pub mod survey;
+
+pub use error::{CaseError, Location};
+pub use key::KeyPath;
+pub use overrides::Override;
+
+use key::Segment;
+use source::{SourceText, SpanMap};
+use std::path::{Path, PathBuf};
+use stickslip::{Case, CaseSpec, ModelError};
+use toml::Spanned;
+use toml::de::DeTable;
+
+/// A case read from a file and validated.
+#[derive(Debug, Clone)]
+pub struct LoadedCase {
+    /// The case file.
+    pub path: PathBuf,
+    /// The case as resolved: overrides applied, the survey filled in from
+    /// `survey_file` (which is then cleared, so this spec is self-contained).
+    pub spec: CaseSpec,
+    /// The survey file the stations came from, if any (as resolved against the case
+    /// file's folder).
+    pub survey_file: Option<PathBuf>,
+    /// The validated case.
+    pub case: Case,
+}
+
+/// Read, override, resolve and validate the case file at `path`.
+pub fn load(path: &Path, overrides: &[Override]) -> Result<LoadedCase, CaseError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+        path: path.to_path_buf(),
+        what: "the case file",
+        source,
+    })?;
+    load_str(path, text, overrides)
+}
+
+/// As [`load`], with the file's text given; `path` names it in messages and its
+/// folder is where a `survey_file` is looked for.
+pub fn load_str(
+    path: &Path,
+    text: String,
+    overrides: &[Override],
+) -> Result<LoadedCase, CaseError> {
+    let source = SourceText::new(path, text);
+    let (mut spec, spans) = read_spec(&source, overrides)?;
+    let mut survey_lines = None;
+    let mut survey_file = None;
+    if let Some(name) = spec.well.survey_file.take() {
+        let key = KeyPath::parse("well.survey_file").unwrap_or_default();
+        let at = locate(&source, &spans, overrides, &key);
+        if !spec.well.survey.is_empty() {
+            return Err(CaseError::Schema {
+                at: Box::new(at),
+                key: key.to_string(),
+                message: "give the stations either in `survey` or in `survey_file`, not both"
+                    .into(),
+            });
+        }
+        let file = path.parent().unwrap_or(Path::new("")).join(&name);
+        let text = std::fs::read_to_string(&file).map_err(|source| CaseError::Read {
+            path: file.clone(),
+            what: "the survey file (well.survey_file, relative to the case file's folder)",
+            source,
+        })?;
+        let csv_source = SourceText::new(&file, text);
+        let csv = survey::parse(&csv_source)?;
+        spec.well.survey = csv.stations;
+        survey_lines = Some((csv_source, csv.lines));
+        survey_file = Some(file);
+    }
+    let case = Case::new(&spec).map_err(|error| {
+        let key = model_error_key(&error);
+        let at = match (&key, &survey_lines) {
+            (Some(k), Some((csv, lines))) if k.starts_with(&survey_key()) => match k.0.get(2) {
+                Some(Segment::Index(row)) if *row < lines.len() => csv.line(lines[*row]),
+                _ => Location::file(&csv.path),
+            },
+            (Some(k), _) => locate(&source, &spans, overrides, k),
+            (None, _) => Location::file(path),
+        };
+        CaseError::Model {
+            at: Box::new(at),
+            source: error,
+        }
+    })?;
+    Ok(LoadedCase {
+        path: path.to_path_buf(),
+        spec,
+        survey_file,
+        case,
+    })
+}
+
+fn survey_key() -> KeyPath {
+    KeyPath(vec![
+        Segment::Key("well".into()),
+        Segment::Key("survey".into()),
+    ])
+}
+
+/// Parse the TOML, apply the overrides and deserialise into a [`CaseSpec`].
+fn read_spec(
+    source: &SourceText,
+    overrides: &[Override],
+) -> Result<(CaseSpec, SpanMap), CaseError> {
+    let doc: Spanned<DeTable<'_>> =
+        DeTable::parse(&source.text).map_err(|e| CaseError::Syntax {
+            at: Box::new(e.span().map_or_else(
+                || Location::file(&source.path),
+                |s| source.location(s.start),
+            )),
+            message: first_line(e.message()),
+        })?;
+    let spans = SpanMap::of(doc.get_ref());
+    let span = doc.span();
+    let mut root = doc.into_inner();
+    for o in overrides {
+        o.apply(&mut root)?;
+    }
+    let de = toml::de::Deserializer::from(Spanned::new(span, root));
+    let spec = serde_path_to_error::deserialize::<_, CaseSpec>(de).map_err(|e| {
+        let key = KeyPath::parse(&e.path().to_string()).unwrap_or_default();
+        let inner = e.into_inner();
+        let at = match overrides.iter().find(|o| key.starts_with(&o.key)) {
+            Some(o) => Location::Override { arg: o.arg.clone() },
+            None => match inner.span() {
+                Some(s) if s.start < source.text.len() => source.location(s.start),
+                _ => locate(source, &spans, overrides, &key),
+            },
+        };
+        CaseError::Schema {
+            at: Box::new(at),
+            key: key.to_string(),
+            message: error::plain_words(&first_line(inner.message())),
+        }
+    })?;
+    Ok((spec, spans))
+}
+
+/// Where `key` is: the `--set` that gave it, or its line in the case file.
+fn locate(source: &SourceText, spans: &SpanMap, overrides: &[Override], key: &KeyPath) -> Location {
+    if let Some(o) = overrides.iter().rev().find(|o| key.starts_with(&o.key)) {
+        return Location::Override { arg: o.arg.clone() };
+    }
+    match spans.find(key) {
+        Some(s) => source.location(s.start).with_column(None),
+        None => Location::file(&source.path),
+    }
+}
+
+fn first_line(message: &str) -> String {
+    message.trim().lines().next().unwrap_or("").to_string()
+}
+
+/// The key a model error is about. The model's messages start with the key path
+/// (`string[1].id_m = ...`, `well.survey row 3, inclination = ...`,
+/// `string[1] (BHA): id_m = ...`); this reads it back, so any new error variant that
+/// keeps to that convention is located without a change here.
+pub fn model_error_key(error: &ModelError) -> Option<KeyPath> {
+    let message = error.to_string();
+    let end = message.find([' ', ':', '=', ',']).unwrap_or(message.len());
+    let mut key = KeyPath::parse(&message[..end]).ok()?;
+    let mut rest = message[end..].trim_start();
+    if let Some(r) = rest.strip_prefix("row ") {
+        let digits: String = r.chars().take_while(char::is_ascii_digit).collect();
+        if let Ok(row) = digits.parse() {
+            key = key.join(Segment::Index(row));
+            rest = r[digits.len()..].trim_start();
+        }
+    }
+    // `string[1] (BHA): id_m = ...`: the sub-key after the name.
+    if rest.starts_with('(')
+        && let Some(close) = rest.find("): ")
+    {
+        let after = &rest[close + 3..];
+        let word: String = after
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if !word.is_empty() && after[word.len()..].starts_with(" =") {
+            key = key.join(Segment::Key(word));
+        }
+    } else if let Some(after) = rest.strip_prefix(": ") {
+        let word: String = after
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if !word.is_empty() && word.contains('_') && after[word.len()..].starts_with(" =") {
+            key = key.join(Segment::Key(word));
+        }
+    }
+    // A key that is not a path into the case ("the simulation became ...").
+    let known = [
+        "title",
+        "well",
+        "string",
+        "friction",
+        "top_drive",
+        "initial",
+        "simulation",
+    ];
+    match key.0.first() {
+        Some(Segment::Key(k)) if known.contains(&k.as_str()) => Some(key),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_keys_back_from_model_errors() {
+        let key = |e: ModelError| model_error_key(&e).map(|k| k.to_string());
+        assert_eq!(
+            key(ModelError::IdNotBelowOd {
+                key: "string[1] (BHA)".into(),
+                id_m: 0.3,
+                od_m: 0.2
+            })
+            .as_deref(),
+            Some("string[1].id_m")
+        );
+        assert_eq!(
+            key(ModelError::IdNotBelowOd {
+                key: "string[1]".into(),
+                id_m: 0.3,
+                od_m: 0.2
+            })
+            .as_deref(),
+            Some("string[1].id_m")
+        );
+        assert_eq!(
+            key(ModelError::NonFinite {
+                key: "well.survey row 3, inclination".into(),
+                value: f64::NAN
+            })
+            .as_deref(),
+            Some("well.survey[3]")
+        );
+        assert_eq!(
+            key(ModelError::CourantTooLarge { courant: 2.0 }).as_deref(),
+            Some("simulation.courant")
+        );
+        assert_eq!(
+            key(ModelError::NonFiniteState {
+                time_s: 1.0,
+                depth_m: 2.0
+            }),
+            None
+        );
+    }
+}

@@ -1,0 +1,118 @@
+//! Survey CSV files: `well.survey_file`.
+//!
+//! Three comma-separated columns per line: measured depth [m], inclination [deg],
+//! azimuth [deg]. Blank lines and lines starting with `#` are skipped; the first
+//! other line may be a header (any text, three columns).
+
+use crate::error::{CaseError, Location};
+use crate::source::SourceText;
+
+/// Column names, for messages.
+const COLUMNS: [&str; 3] = ["measured depth (m)", "inclination (deg)", "azimuth (deg)"];
+
+/// A survey read from a CSV file, with the line of each station for messages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurveyCsv {
+    /// Stations `[MD m, inclination deg, azimuth deg]`, in file order.
+    pub stations: Vec<[f64; 3]>,
+    /// 1-based file line of each station.
+    pub lines: Vec<usize>,
+}
+
+/// Parse the text of a survey CSV. `source` names the file in messages.
+pub(crate) fn parse(source: &SourceText) -> Result<SurveyCsv, CaseError> {
+    let mut out = SurveyCsv {
+        stations: Vec::new(),
+        lines: Vec::new(),
+    };
+    let mut header_allowed = true;
+    for (i, raw) in source.text.lines().enumerate() {
+        let line_no = i + 1;
+        let line = raw.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let numbers: Vec<Option<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
+        let is_header = header_allowed && numbers.iter().all(Option::is_none);
+        header_allowed = false;
+        if fields.len() != 3 {
+            return Err(CaseError::Survey {
+                at: Box::new(source.line(line_no)),
+                message: format!(
+                    "expected 3 columns ({}), found {}",
+                    COLUMNS.join(", "),
+                    fields.len()
+                ),
+            });
+        }
+        if is_header {
+            continue;
+        }
+        let mut row = [0.0; 3];
+        for (c, (field, number)) in fields.iter().zip(&numbers).enumerate() {
+            row[c] = number.ok_or_else(|| CaseError::Survey {
+                at: Box::new(column_location(source, line_no, raw, c)),
+                message: format!(
+                    "column {} ({}): `{field}` is not a number",
+                    c + 1,
+                    COLUMNS[c]
+                ),
+            })?;
+        }
+        out.stations.push(row);
+        out.lines.push(line_no);
+    }
+    if out.stations.is_empty() {
+        return Err(CaseError::Survey {
+            at: Box::new(Location::file(&source.path)),
+            message: format!(
+                "no survey stations; expected lines of {}",
+                COLUMNS.join(", ")
+            ),
+        });
+    }
+    Ok(out)
+}
+
+/// The location of the start of column `c` (0-based) on line `line_no`.
+fn column_location(source: &SourceText, line_no: usize, raw: &str, c: usize) -> Location {
+    let offset_in_line: usize = raw.split(',').take(c).map(|f| f.len() + 1).sum();
+    let field = raw.split(',').nth(c).unwrap_or("");
+    let lead = field.len() - field.trim_start().len();
+    let column = raw[..offset_in_line + lead].chars().count() + 1;
+    source.line(line_no).with_column(Some(column))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn read(text: &str) -> Result<SurveyCsv, String> {
+        parse(&SourceText::new(Path::new("s.csv"), text.into())).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn reads_header_comments_and_rows() {
+        let s = read("# a well\nmd_m, inc_deg, azi_deg\n0,0,0\n\n100, 3.5, 90\n").unwrap();
+        assert_eq!(s.stations, vec![[0.0, 0.0, 0.0], [100.0, 3.5, 90.0]]);
+        assert_eq!(s.lines, vec![3, 5]);
+    }
+
+    #[test]
+    fn names_file_line_and_column() {
+        let e = read("md,inc,azi\n0,0,0\n100,3\n").unwrap_err();
+        assert!(e.starts_with("s.csv, line 3: expected 3 columns"), "{e}");
+        let e = read("0,0,0\n100, x ,0\n").unwrap_err();
+        assert!(
+            e.starts_with("s.csv, line 2, column 6: column 2 (inclination (deg)): `x`"),
+            "{e}"
+        );
+        assert!(
+            read("# nothing\n")
+                .unwrap_err()
+                .contains("no survey stations")
+        );
+    }
+}

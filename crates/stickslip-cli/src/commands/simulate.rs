@@ -1,0 +1,162 @@
+//! `stickslip simulate CASE --out DIR`: run a case, write the trend, the profiles,
+//! the summary and the plots into DIR, all of them or none.
+
+use super::CaseArgs;
+use crate::plots::{self, ProfilesPlot, TrendPlot};
+use crate::progress::Progress;
+use crate::summary::{Resolved, Summary};
+use anyhow::Context;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+use stickslip::{Model, RPM};
+use stickslip_case::output::{self, OutputDir};
+
+/// Snapshots taken when the case gives no `simulation.profile_times_s`.
+const DEFAULT_SNAPSHOTS: usize = 6;
+
+/// Simulate a case: top-drive and bit speed, torques, depth profiles.
+///
+/// Writes into DIR: trend.csv (time series: top-drive speed, motor torque, surface
+/// torque, bit speed), profiles.csv (torque and speed against measured depth at the
+/// snapshot times), summary.json (the case as resolved and the run's figures), and
+/// the plots trend.png / profiles.png (and .svg). DIR appears complete or not at
+/// all; an existing DIR is replaced.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    stickslip simulate examples/well-a.toml --out out/well-a\n  \
+    stickslip simulate examples/well-a.toml --out out/mu04 --set friction.static_coefficient=0.4\n  \
+    stickslip simulate case.toml --out out/batch --no-plots --quiet")]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+
+    /// Folder to write the results into (created, or replaced if it exists).
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// Skip the plots (for batch runs): only trend.csv, profiles.csv, summary.json.
+    #[arg(long)]
+    pub no_plots: bool,
+
+    /// No progress bar and no report on stdout; errors are still printed.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Run the command.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let loaded = args.case.load()?;
+    let case = &loaded.case;
+    let mut settings = case.run.clone();
+    if settings.profile_times_s.is_empty() {
+        settings.profile_times_s = (1..=DEFAULT_SNAPSHOTS)
+            .map(|k| settings.duration_s * k as f64 / DEFAULT_SNAPSHOTS as f64)
+            .collect();
+    }
+    let resolved = Resolved::of(case, &settings.profile_times_s);
+    let out = OutputDir::create(&args.out)?;
+
+    let mut progress = Progress::new("simulating", args.quiet);
+    let start = Instant::now();
+    let result = stickslip::run(&case.model, &case.numerics, &settings, |f| {
+        progress.update(f)
+    });
+    let wall = start.elapsed();
+    progress.finish();
+    let result = result?;
+
+    let md: Vec<f64> = result
+        .profiles
+        .first()
+        .map(|p| p.md_m.clone())
+        .unwrap_or_default();
+    let break_off = break_off_profile(&case.model, &md);
+    out.write("trend.csv", |w| {
+        output::write_trend_csv(w, &result.trend, settings.output_period_s)
+    })?;
+    out.write("profiles.csv", |w| {
+        output::write_profiles_csv(w, &result.profiles, &break_off)
+    })?;
+    let summary = Summary::new(&loaded, args.case.override_args(), resolved, &result, wall);
+    out.write("summary.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &summary)?;
+        writeln!(w)
+    })?;
+    if !args.no_plots {
+        let setpoint_rpm: Vec<f64> = result
+            .trend
+            .time_s
+            .iter()
+            .map(|&t| case.model.top_drive.setpoint.at(t) / RPM)
+            .collect();
+        let trend_plot = TrendPlot {
+            title: &case.title,
+            trend: &result.trend,
+            setpoint_rpm: &setpoint_rpm,
+            break_off_torque_nm: summary.resolved.break_off_torque_nm,
+        };
+        plots::write_trend(
+            &trend_plot,
+            &out.path_of("trend.png"),
+            &out.path_of("trend.svg"),
+        )
+        .context("drawing trend.png")?;
+        let length = case.model.string.length_m();
+        let mut bo_md = vec![0.0];
+        bo_md.extend_from_slice(&md);
+        bo_md.push(length);
+        let mut bo = vec![summary.resolved.break_off_torque_nm];
+        bo.extend_from_slice(&break_off);
+        bo.push(0.0);
+        let profiles_plot = ProfilesPlot {
+            title: &case.title,
+            profiles: &result.profiles,
+            break_off_md_m: &bo_md,
+            break_off_nm: &bo,
+        };
+        plots::write_profiles(
+            &profiles_plot,
+            &out.path_of("profiles.png"),
+            &out.path_of("profiles.svg"),
+        )
+        .context("drawing profiles.png")?;
+    }
+    let dir = out.commit()?;
+    if !args.quiet {
+        let r = &summary.run;
+        println!(
+            "{}: {:.1} s simulated in {:.2} s ({} cells, dt = {:.3e} s, {:.3e} cell-updates/s)",
+            case.title, r.simulated_s, r.wall_time_s, r.cells, r.dt_s, r.cell_updates_per_second
+        );
+        println!(
+            "break-off torque {:.2} kN m; motor torque up to {:.2} kN m; bit speed {:.1} to {:.1} rpm",
+            summary.resolved.break_off_torque_nm / 1e3,
+            summary.trend.max_motor_torque_nm / 1e3,
+            summary.trend.bit_speed_rpm[0],
+            summary.trend.bit_speed_rpm[1],
+        );
+        let files = if args.no_plots {
+            "trend.csv, profiles.csv, summary.json"
+        } else {
+            "trend.csv, profiles.csv, summary.json, trend.png, profiles.png"
+        };
+        println!("wrote {}/: {files}", dir.display());
+    }
+    Ok(())
+}
+
+/// The break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at the increasing depths
+/// `md_m`, summed upwards from the bit one interval at a time.
+pub fn break_off_profile(model: &Model, md_m: &[f64]) -> Vec<f64> {
+    let profile = model.friction_profile();
+    let mut below = model.string.length_m();
+    let mut acc = 0.0;
+    let mut out = vec![0.0; md_m.len()];
+    for (j, &x) in md_m.iter().enumerate().rev() {
+        acc += profile.integral(x, below);
+        out[j] = acc;
+        below = x;
+    }
+    out
+}

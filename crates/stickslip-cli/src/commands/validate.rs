@@ -1,0 +1,173 @@
+//! `stickslip validate CASE`: check a case and print what it resolves to.
+
+use super::CaseArgs;
+use crate::summary::Resolved;
+use stickslip::top_drive::Setpoint;
+use stickslip::{Case, RPM};
+
+/// Check a case file and print what it resolves to, without running it.
+///
+/// Prints the well, the string sections with their lengths and properties, the
+/// friction and top drive, the grid (cells per section, time step, Courant numbers)
+/// and the break-off torque: the surface torque needed to free the whole string from
+/// rest with the bit off bottom (paper eq. 27). Exit code 0 when the case is valid,
+/// 2 with a message naming the file, line and key when it is not.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    stickslip validate examples/well-a.toml\n  \
+    stickslip validate examples/well-a.toml --set simulation.cells=4000")]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+
+    /// Print the resolved case as JSON (the `resolved` part of summary.json).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run the command.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let loaded = args.case.load()?;
+    let case = &loaded.case;
+    let resolved = Resolved::of(case, &case.run.profile_times_s);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&resolved)?);
+    } else {
+        print!(
+            "{}",
+            report(case, &resolved, &loaded.path.display().to_string())
+        );
+    }
+    Ok(())
+}
+
+/// The text report.
+fn report(case: &Case, r: &Resolved, file: &str) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let m = &case.model;
+    let _ = writeln!(s, "{file}: valid case");
+    let _ = writeln!(s, "  {}", case.title);
+    let _ = writeln!(s);
+    let w = &r.well;
+    let _ = writeln!(
+        s,
+        "Well: bit at {:.1} m MD ({:.1} m TVD), {} survey stations, up to {:.1} deg inclination",
+        w.bit_depth_m, w.bit_tvd_m, w.stations, w.max_inclination_deg
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "String, top to bit:\n  {:<3} {:<28} {:>16} {:>8} {:>8} {:>11} {:>10} {:>7} {:>6} {:>6} {:>7} {:>7}",
+        "#",
+        "name",
+        "MD (m)",
+        "length",
+        "OD (mm)",
+        "J (m^4)",
+        "A (m^2)",
+        "ro (mm)",
+        "G GPa",
+        "kg/m3",
+        "c (m/s)",
+        "cells"
+    );
+    for (i, x) in r.sections.iter().enumerate() {
+        let name: String = x.name.chars().take(28).collect();
+        let _ = writeln!(
+            s,
+            "  {:<3} {:<28} {:>7.1}-{:>8.1} {:>8.1} {:>8.1} {:>11.4e} {:>10.4e} {:>7.1} {:>6.1} {:>6.0} {:>7.0} {:>7}",
+            i,
+            name,
+            x.top_md_m,
+            x.bottom_md_m,
+            x.length_m,
+            x.od_m * 1e3,
+            x.polar_moment_m4,
+            x.area_m2,
+            x.outer_radius_m * 1e3,
+            x.shear_modulus_pa / 1e9,
+            x.density_kg_m3,
+            x.wave_speed_m_s,
+            x.cells
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  string length {:.1} m; torsional wave travel time top to bit {:.3} s",
+        r.string_length_m, r.travel_time_s
+    );
+    let _ = writeln!(s);
+    let f = &m.friction;
+    let _ = writeln!(
+        s,
+        "Friction: {:?} normal force, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
+        f.normal_force,
+        f.static_coefficient,
+        f.dynamic_ratio,
+        f.threshold_speed_rad_s,
+        f.viscous_damping_per_s
+    );
+    let _ = writeln!(
+        s,
+        "  break-off torque (paper eq. 27): {:.0} N m = {:.2} kN m",
+        r.break_off_torque_nm,
+        r.break_off_torque_nm / 1e3
+    );
+    let _ = writeln!(s);
+    let td = &m.top_drive;
+    let setpoint = match &td.setpoint {
+        Setpoint::Constant(w) => format!("{:.1} rpm", w / RPM),
+        Setpoint::Schedule(rows) => format!(
+            "schedule of {} rows: {}",
+            rows.len(),
+            rows.iter()
+                .map(|(t, w)| format!("{t} s: {:.1} rpm", w / RPM))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "Top drive: I = {} kg m^2, kp = {} N m s/rad, ki = {} N m/rad, sample {} s\n  setpoint {setpoint}{}{}",
+        td.inertia_kg_m2,
+        td.kp_nm_s_per_rad,
+        td.ki_nm_per_rad,
+        td.controller_period_s,
+        td.setpoint_filter_s
+            .map_or(String::new(), |t| format!(", filtered with {t} s")),
+        td.max_torque_nm
+            .map_or(String::new(), |t| format!(", torque limit {t} N m")),
+    );
+    let _ = writeln!(s);
+    let g = &r.grid;
+    let _ = writeln!(
+        s,
+        "Grid: {:?}, {} cells, dt = {:.4e} s ({} steps per controller sample), largest Courant number {:.4}",
+        case.numerics.scheme, g.cells, g.dt_s, g.steps_per_controller_sample, g.max_courant
+    );
+    for (i, x) in r.sections.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  section {i}: {} cells of {:.3} m, Courant {:.4}",
+            x.cells, x.dx_m, x.courant
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Run: {} s simulated, trend every {} s, {} steps, {:.3e} cell updates",
+        case.run.duration_s, case.run.output_period_s, g.steps, g.cell_updates
+    );
+    if !r.profile_times_s.is_empty() {
+        let _ = writeln!(
+            s,
+            "  profiles at {} s",
+            r.profile_times_s
+                .iter()
+                .map(|t| t.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    s
+}

@@ -1,0 +1,46 @@
+//! `stickslip`: simulate torsional stick-slip of a drill string from a case file.
+//!
+//! One module per command under [`commands`]; to add a command, add a module there
+//! with an `Args` struct (clap derive) and a `run(&Args) -> anyhow::Result<()>`, and
+//! one variant to [`Command`] with its line in `main`'s dispatch.
+#![forbid(unsafe_code)]
+
+mod commands;
+mod plots;
+mod progress;
+mod summary;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Torsional stick-slip vibrations of a drill string with the bit off bottom.
+///
+/// The model of Aarsnes & Shor (2018): the string as a torsional wave guide, Coulomb
+/// friction against the borehole wall along its whole length, a top drive with a PI
+/// speed controller. Describe the well, the string, the friction and the top drive
+/// in a TOML case file (see docs/case-format.md and the files in examples/), then
+/// run `stickslip simulate CASE --out DIR`.
+#[derive(Debug, Parser)]
+#[command(name = "stickslip", version, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    Simulate(commands::simulate::Args),
+    Validate(commands::validate::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Validate(args) => commands::validate::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => commands::report(&error),
+    }
+}

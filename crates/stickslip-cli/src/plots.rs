@@ -1,0 +1,414 @@
+//! The plots, after the paper's Figs. 5-7: `trend.png` (speeds; motor torque with the
+//! break-off torque dashed) and `profiles.png` (torque and speed against measured
+//! depth, depth downwards, at the snapshot times, with the break-off torque
+//! profile). Each is drawn once for any plotters backend and written as PNG and
+//! SVG. The font is embedded in the binary, so no system fonts are needed.
+
+use anyhow::anyhow;
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+use std::sync::OnceLock;
+use stickslip::{Profile, RPM, Trend};
+
+/// Pixel size of both figures.
+const SIZE: (u32, u32) = (1400, 900);
+/// Font family name used throughout (registered from the embedded font).
+const FONT: &str = "sans-serif";
+
+const TOP_DRIVE: RGBColor = RGBColor(31, 119, 180);
+const BIT: RGBColor = RGBColor(255, 127, 14);
+const MOTOR: RGBColor = RGBColor(31, 119, 180);
+const BREAK_OFF: RGBColor = RGBColor(214, 39, 40);
+const SETPOINT: RGBColor = RGBColor(120, 120, 120);
+const GRID: RGBColor = RGBColor(225, 225, 225);
+
+/// What `trend.png` shows.
+pub struct TrendPlot<'a> {
+    /// Case title.
+    pub title: &'a str,
+    /// The trend.
+    pub trend: &'a Trend,
+    /// Speed setpoint at the trend's times [rpm].
+    pub setpoint_rpm: &'a [f64],
+    /// Break-off torque [N m].
+    pub break_off_torque_nm: f64,
+}
+
+/// What `profiles.png` shows.
+pub struct ProfilesPlot<'a> {
+    /// Case title.
+    pub title: &'a str,
+    /// Snapshots in time order.
+    pub profiles: &'a [Profile],
+    /// Depths of the break-off torque profile [m], increasing.
+    pub break_off_md_m: &'a [f64],
+    /// Break-off torque τ̄ at those depths [N m].
+    pub break_off_nm: &'a [f64],
+}
+
+type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
+
+/// A figure that draws itself on any backend.
+trait Figure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType>;
+}
+
+/// Write `trend.png` and its SVG twin.
+pub fn write_trend(plot: &TrendPlot<'_>, png: &Path, svg: &Path) -> anyhow::Result<()> {
+    write_figure(plot, png, svg)
+}
+
+/// Write `profiles.png` and its SVG twin.
+pub fn write_profiles(plot: &ProfilesPlot<'_>, png: &Path, svg: &Path) -> anyhow::Result<()> {
+    write_figure(plot, png, svg)
+}
+
+fn write_figure(figure: &impl Figure, png: &Path, svg: &Path) -> anyhow::Result<()> {
+    register_font()?;
+    let fail = |e: &dyn std::fmt::Display| anyhow!("{e}");
+    {
+        let root = BitMapBackend::new(png, SIZE).into_drawing_area();
+        figure.draw(&root).map_err(|e| fail(&e))?;
+        root.present().map_err(|e| fail(&e))?;
+    }
+    let root = SVGBackend::new(svg, SIZE).into_drawing_area();
+    figure.draw(&root).map_err(|e| fail(&e))?;
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+/// Register the embedded font (Ubuntu Light, from `epaint_default_fonts`) once.
+fn register_font() -> anyhow::Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT)
+            .is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(anyhow!("the embedded plot font could not be loaded"))
+    }
+}
+
+/// A range `[lo, hi]` that holds `values` and `always`, padded by 5 %.
+fn padded_range(values: impl Iterator<Item = f64>, always: &[f64]) -> std::ops::Range<f64> {
+    let (lo, hi) = values
+        .chain(always.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return 0.0..1.0;
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad)..(hi + pad)
+}
+
+/// A tick label: whole numbers without decimals, others as short as exact.
+fn tick(v: &f64) -> String {
+    let r = (v * 1e6).round() / 1e6 + 0.0;
+    format!("{r}")
+}
+
+/// A depth tick: the axis holds −MD so that depth increases downwards.
+fn depth_tick(v: &f64) -> String {
+    tick(&-v)
+}
+
+fn text(size: u32) -> TextStyle<'static> {
+    (FONT, size).into_font().color(&BLACK)
+}
+
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// What one panel shows on its axes.
+struct Axes<'f> {
+    caption: &'f str,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    x_desc: &'f str,
+    y_desc: &'f str,
+    /// Depth axes hold −MD and label it as MD.
+    y_is_depth: bool,
+}
+
+/// One panel: frame, grid, tick labels and axis labels.
+fn panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    axes: Axes<'_>,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(axes.caption, text(22))
+        .margin(12)
+        .margin_right(28)
+        .x_label_area_size(52)
+        .y_label_area_size(84)
+        .build_cartesian_2d(axes.x, axes.y)?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(if axes.y_is_depth { &depth_tick } else { &tick })
+        .label_style(text(17))
+        .axis_desc_style(text(19))
+        .light_line_style(GRID.mix(0.5))
+        .bold_line_style(GRID)
+        .max_light_lines(2)
+        .draw()?;
+    Ok(chart)
+}
+
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult<DB::ErrorType> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(text(17))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .margin(10)
+        .legend_area_size(36)
+        .draw()
+}
+
+/// How a series is drawn.
+#[derive(Clone, Copy)]
+enum Stroke {
+    Solid,
+    Dashed,
+}
+
+/// Draw one series with its legend entry.
+fn series<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    color: RGBColor,
+    stroke: Stroke,
+    label: impl Into<String>,
+) -> DrawResult<DB::ErrorType> {
+    let points: Vec<(f64, f64)> = points.into_iter().collect();
+    match stroke {
+        Stroke::Solid => {
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3))
+                });
+        }
+        Stroke::Dashed => {
+            chart
+                .draw_series(DashedLineSeries::new(points, 9, 6, color.stroke_width(2)))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    DashedPathElement::new(vec![(x, y), (x + 30, y)], 7, 5, color.stroke_width(2))
+                });
+        }
+    }
+    Ok(())
+}
+
+impl Figure for TrendPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
+        root.fill(&WHITE)?;
+        let root = root.titled(self.title, text(26))?;
+        let (upper, lower) = root.split_vertically(SIZE.1 as i32 / 2 - 20);
+        let t = &self.trend.time_s;
+        let t_end = t.last().copied().unwrap_or(1.0).max(1e-6);
+        let rpm = |v: &[f64]| v.iter().map(|w| w / RPM).collect::<Vec<f64>>();
+        let td = rpm(&self.trend.top_drive_speed_rad_s);
+        let bit = rpm(&self.trend.bit_speed_rad_s);
+        let speeds = padded_range(
+            td.iter().chain(&bit).chain(self.setpoint_rpm).copied(),
+            &[0.0],
+        );
+        let mut chart = panel(
+            &upper,
+            Axes {
+                caption: "Top-drive and bit speed",
+                x: 0.0..t_end,
+                y: speeds,
+                x_desc: "time (s)",
+                y_desc: "speed (rpm)",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(self.setpoint_rpm.iter().copied()),
+            SETPOINT,
+            Stroke::Dashed,
+            "setpoint",
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(td.iter().copied()),
+            TOP_DRIVE,
+            Stroke::Solid,
+            "top drive",
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(bit.iter().copied()),
+            BIT,
+            Stroke::Solid,
+            "bit",
+        )?;
+        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+
+        let knm = |v: &[f64]| v.iter().map(|x| x / 1e3).collect::<Vec<f64>>();
+        let motor = knm(&self.trend.motor_torque_nm);
+        let bo = self.break_off_torque_nm / 1e3;
+        let torques = padded_range(motor.iter().copied(), &[0.0, bo]);
+        let mut chart = panel(
+            &lower,
+            Axes {
+                caption: "Motor torque",
+                x: 0.0..t_end,
+                y: torques,
+                x_desc: "time (s)",
+                y_desc: "torque (kN m)",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(motor.iter().copied()),
+            MOTOR,
+            Stroke::Solid,
+            "motor torque",
+        )?;
+        series(
+            &mut chart,
+            [(0.0, bo), (t_end, bo)],
+            BREAK_OFF,
+            Stroke::Dashed,
+            format!("break-off torque {bo:.1} kN m"),
+        )?;
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        Ok(())
+    }
+}
+
+/// A colour for snapshot `i` of `n`: along the viridis colour map, dark to light.
+fn snapshot_color(i: usize, n: usize) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (220.0, 200.0, 30.0),
+    ];
+    let f = if n <= 1 {
+        0.0
+    } else {
+        i as f64 / (n - 1) as f64
+    };
+    let x = f * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let u = x - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * u).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+impl Figure for ProfilesPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
+        root.fill(&WHITE)?;
+        let root = root.titled(self.title, text(26))?;
+        let (left, right) = root.split_horizontally(SIZE.0 as i32 / 2);
+        let depth_end = self
+            .break_off_md_m
+            .last()
+            .copied()
+            .or_else(|| self.profiles.first().and_then(|p| p.md_m.last().copied()))
+            .unwrap_or(1.0);
+        // Depth increases downwards: plot −MD and label it as MD.
+        let depth = -depth_end..0.0;
+        let n = self.profiles.len();
+
+        let torques = padded_range(
+            self.profiles
+                .iter()
+                .flat_map(|p| p.torque_nm.iter().map(|x| x / 1e3))
+                .chain(self.break_off_nm.iter().map(|x| x / 1e3)),
+            &[0.0],
+        );
+        // Room on the right, where torque is largest only near the surface, for the legend.
+        let torques = torques.start..torques.end + 0.35 * (torques.end - torques.start);
+        let mut chart = panel(
+            &left,
+            Axes {
+                caption: "Torque along the string",
+                x: torques,
+                y: depth.clone(),
+                x_desc: "torque (kN m)",
+                y_desc: "measured depth (m)",
+                y_is_depth: true,
+            },
+        )?;
+        series(
+            &mut chart,
+            self.break_off_md_m
+                .iter()
+                .zip(self.break_off_nm)
+                .map(|(x, t)| (t / 1e3, -x)),
+            BREAK_OFF,
+            Stroke::Dashed,
+            "break-off torque",
+        )?;
+        for (i, p) in self.profiles.iter().enumerate() {
+            let color = snapshot_color(i, n);
+            series(
+                &mut chart,
+                p.md_m.iter().zip(&p.torque_nm).map(|(x, t)| (t / 1e3, -x)),
+                color,
+                Stroke::Solid,
+                format!("t = {:.1} s", p.time_s),
+            )?;
+        }
+        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+
+        let speeds = padded_range(
+            self.profiles
+                .iter()
+                .flat_map(|p| p.speed_rad_s.iter().map(|w| w / RPM)),
+            &[0.0],
+        );
+        let mut chart = panel(
+            &right,
+            Axes {
+                caption: "Speed along the string",
+                x: speeds,
+                y: depth,
+                x_desc: "speed (rpm)",
+                y_desc: "measured depth (m)",
+                y_is_depth: true,
+            },
+        )?;
+        for (i, p) in self.profiles.iter().enumerate() {
+            let color = snapshot_color(i, n);
+            series(
+                &mut chart,
+                p.md_m
+                    .iter()
+                    .zip(&p.speed_rad_s)
+                    .map(|(x, w)| (w / RPM, -x)),
+                color,
+                Stroke::Solid,
+                format!("t = {:.1} s", p.time_s),
+            )?;
+        }
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,264 @@
+//! `summary.json`, built from one serde struct: [`Summary`]. Commands that add
+//! figures (analysis, fits) add a field here; everything else about a case that is
+//! printed or saved comes from [`Resolved`], which `validate` prints as well.
+
+use serde::Serialize;
+use std::time::Duration;
+use stickslip::{Case, CaseSpec, Grid, RPM, RunOutput};
+use stickslip_case::LoadedCase;
+
+/// Everything `simulate` records about a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Version of the program that made the run.
+    pub stickslip_version: &'static str,
+    /// Case title.
+    pub title: String,
+    /// The case file, as given.
+    pub case_file: String,
+    /// The survey file the stations were read from, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub survey_file: Option<String>,
+    /// `--set` arguments, in order.
+    pub overrides: Vec<String>,
+    /// The case as resolved: overrides applied, survey stations filled in. Running
+    /// this as a case file gives the same run.
+    pub case: CaseSpec,
+    /// What the case resolves to: sections, grid, break-off torque.
+    pub resolved: Resolved,
+    /// Run statistics.
+    pub run: RunStatistics,
+    /// Extremes of the trend.
+    pub trend: TrendFigures,
+}
+
+/// What a case resolves to, before any time step.
+#[derive(Debug, Clone, Serialize)]
+pub struct Resolved {
+    /// Well geometry.
+    pub well: WellInfo,
+    /// Sections, top to bit, with their lengths and properties.
+    pub sections: Vec<SectionInfo>,
+    /// String length [m] (= bit depth).
+    pub string_length_m: f64,
+    /// One-way travel time of a torsional wave from top drive to bit [s].
+    pub travel_time_s: f64,
+    /// Break-off torque τ̄(0) = ∫₀ᴸ F_c dx [N m] (paper eq. 27): the surface torque
+    /// that frees the whole string from rest, bit off bottom.
+    pub break_off_torque_nm: f64,
+    /// The computational grid.
+    pub grid: GridInfo,
+    /// Times of the saved depth profiles [s].
+    pub profile_times_s: Vec<f64>,
+}
+
+/// Well geometry figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct WellInfo {
+    /// Measured depth of the bit [m].
+    pub bit_depth_m: f64,
+    /// True vertical depth of the bit [m].
+    pub bit_tvd_m: f64,
+    /// Survey stations.
+    pub stations: usize,
+    /// Largest inclination along the string [deg].
+    pub max_inclination_deg: f64,
+}
+
+/// One string section as resolved.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectionInfo {
+    /// Name.
+    pub name: String,
+    /// Top and bottom measured depth [m].
+    pub top_md_m: f64,
+    /// Bottom measured depth [m].
+    pub bottom_md_m: f64,
+    /// Length [m].
+    pub length_m: f64,
+    /// Outer diameter [m].
+    pub od_m: f64,
+    /// Polar moment J [m⁴].
+    pub polar_moment_m4: f64,
+    /// Steel area A [m²].
+    pub area_m2: f64,
+    /// Contact radius r_o [m].
+    pub outer_radius_m: f64,
+    /// Shear modulus G [Pa].
+    pub shear_modulus_pa: f64,
+    /// Density ρ [kg/m³].
+    pub density_kg_m3: f64,
+    /// Torsional wave speed √(G/ρ) [m/s].
+    pub wave_speed_m_s: f64,
+    /// Characteristic impedance J √(G ρ) [N m s/rad].
+    pub impedance_nm_s_per_rad: f64,
+    /// Cells on the grid.
+    pub cells: usize,
+    /// Cell size [m].
+    pub dx_m: f64,
+    /// Courant number c dt / dx.
+    pub courant: f64,
+}
+
+/// Grid figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct GridInfo {
+    /// Cells along the string.
+    pub cells: usize,
+    /// Time step [s].
+    pub dt_s: f64,
+    /// Time steps per controller sample.
+    pub steps_per_controller_sample: usize,
+    /// Largest Courant number.
+    pub max_courant: f64,
+    /// Time steps for the whole run.
+    pub steps: u64,
+    /// Cell updates for the whole run (cells × steps).
+    pub cell_updates: f64,
+}
+
+/// Figures of a finished run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunStatistics {
+    /// Simulated time [s].
+    pub simulated_s: f64,
+    /// Cells on the grid.
+    pub cells: usize,
+    /// Time step [s].
+    pub dt_s: f64,
+    /// Time steps taken.
+    pub steps: u64,
+    /// Wall-clock time of the time loop [s].
+    pub wall_time_s: f64,
+    /// Cell updates per second of wall time.
+    pub cell_updates_per_second: f64,
+    /// Simulated seconds per wall-clock second.
+    pub realtime_factor: f64,
+}
+
+/// Extremes of the trend.
+#[derive(Debug, Clone, Serialize)]
+pub struct TrendFigures {
+    /// Largest motor torque [N m].
+    pub max_motor_torque_nm: f64,
+    /// Largest surface string torque [N m].
+    pub max_surface_torque_nm: f64,
+    /// Smallest and largest top-drive speed [rpm].
+    pub top_drive_speed_rpm: [f64; 2],
+    /// Smallest and largest bit speed [rpm].
+    pub bit_speed_rpm: [f64; 2],
+}
+
+impl Resolved {
+    /// Resolve `case` with the profile times `profile_times_s`.
+    pub fn of(case: &Case, profile_times_s: &[f64]) -> Self {
+        let model = &case.model;
+        let grid = Grid::new(model, &case.numerics);
+        let well = &model.well;
+        let length = model.string.length_m();
+        let max_inc = well
+            .stations()
+            .iter()
+            .filter(|s| s.md_m <= length)
+            .map(|s| s.inclination_rad)
+            .chain(std::iter::once(well.inclination_at(length)))
+            .fold(0.0, f64::max);
+        let sections = model
+            .string
+            .sections()
+            .iter()
+            .zip(&grid.sections)
+            .map(|(s, g)| SectionInfo {
+                name: s.name.clone(),
+                top_md_m: s.top_md_m,
+                bottom_md_m: s.bottom_md_m(),
+                length_m: s.length_m,
+                od_m: s.od_m,
+                polar_moment_m4: s.polar_moment_m4,
+                area_m2: s.area_m2,
+                outer_radius_m: s.outer_radius_m,
+                shear_modulus_pa: s.shear_modulus_pa,
+                density_kg_m3: s.density_kg_m3,
+                wave_speed_m_s: s.wave_speed_m_s(),
+                impedance_nm_s_per_rad: s.impedance(),
+                cells: g.cells,
+                dx_m: g.dx_m,
+                courant: g.courant,
+            })
+            .collect();
+        let samples = (case.run.duration_s / model.top_drive.controller_period_s).round() as u64;
+        let steps = samples * grid.substeps as u64;
+        Self {
+            well: WellInfo {
+                bit_depth_m: well.bit_depth_m(),
+                bit_tvd_m: well.point_at(well.bit_depth_m()).tvd_m,
+                stations: well.stations().len(),
+                max_inclination_deg: max_inc.to_degrees(),
+            },
+            sections,
+            string_length_m: length,
+            travel_time_s: model
+                .string
+                .sections()
+                .iter()
+                .map(|s| s.travel_time_s())
+                .sum(),
+            break_off_torque_nm: model.friction_profile().integral(0.0, length),
+            grid: GridInfo {
+                cells: grid.cells(),
+                dt_s: grid.dt_s,
+                steps_per_controller_sample: grid.substeps,
+                max_courant: grid.max_courant(),
+                steps,
+                cell_updates: grid.cells() as f64 * steps as f64,
+            },
+            profile_times_s: profile_times_s.to_vec(),
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of `output`, a run of `loaded` that took `wall` in its time loop.
+    pub fn new(
+        loaded: &LoadedCase,
+        overrides: Vec<String>,
+        resolved: Resolved,
+        output: &RunOutput,
+        wall: Duration,
+    ) -> Self {
+        let t = &output.trend;
+        let simulated_s = t.time_s.last().copied().unwrap_or(0.0);
+        let wall_s = wall.as_secs_f64().max(1e-9);
+        let stats = &output.stats;
+        let range = |v: &[f64], scale: f64| {
+            v.iter()
+                .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| {
+                    [lo.min(x / scale), hi.max(x / scale)]
+                })
+        };
+        Self {
+            stickslip_version: env!("CARGO_PKG_VERSION"),
+            title: loaded.spec.title.clone(),
+            case_file: loaded.path.display().to_string(),
+            survey_file: loaded.survey_file.as_ref().map(|p| p.display().to_string()),
+            overrides,
+            case: loaded.spec.clone(),
+            resolved,
+            run: RunStatistics {
+                simulated_s,
+                cells: stats.cells,
+                dt_s: stats.dt_s,
+                steps: stats.steps,
+                wall_time_s: wall_s,
+                cell_updates_per_second: stats.cells as f64 * stats.steps as f64 / wall_s,
+                realtime_factor: simulated_s / wall_s,
+            },
+            trend: TrendFigures {
+                max_motor_torque_nm: range(&t.motor_torque_nm, 1.0)[1],
+                max_surface_torque_nm: range(&t.surface_torque_nm, 1.0)[1],
+                top_drive_speed_rpm: range(&t.top_drive_speed_rad_s, RPM),
+                bit_speed_rpm: range(&t.bit_speed_rad_s, RPM),
+            },
+        }
+    }
+}
