@@ -49,12 +49,14 @@ use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::spec::{FrictionSpec, NormalForceSpec};
 use crate::string::DrillString;
 use crate::well::{PathPoint, Well};
+use serde::Serialize;
 
 /// Acceleration of gravity [m/s²] (the value of the paper's reference code).
 pub const GRAVITY_M_S2: f64 = 9.81;
 
 /// Normal-force model between string and borehole wall.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum NormalForce {
     /// Paper eq. 6: F_N = m' g sin(inc) per metre; no buoyancy, tension or dogleg.
     Gravity,
@@ -197,6 +199,32 @@ pub struct StringLoad {
     pub dynamic_torque_nm_per_m: f64,
 }
 
+/// Figures of the static loads of a string in its well, bit off bottom, for tables
+/// and summaries.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LoadFigures {
+    /// Normal-force model.
+    pub normal_force: NormalForce,
+    /// Density of the fluid in the hole [kg/m³].
+    pub mud_density_kg_m3: f64,
+    /// Weight of the string in air Σ g m' L [N].
+    pub weight_in_air_n: f64,
+    /// Off-bottom hook load σ_e(0) [N]: buoyed string weight carried at the surface
+    /// (without the travelling block).
+    pub hook_load_n: f64,
+    /// Largest normal force per metre along the string [N/m].
+    pub max_normal_force_n_per_m: f64,
+    /// Where it is [m MD].
+    pub max_normal_force_md_m: f64,
+    /// Largest dogleg severity along the string [deg/30 m].
+    pub max_dogleg_severity_deg_per_30m: f64,
+    /// Top of the survey interval where it is [m MD].
+    pub max_dogleg_severity_md_m: f64,
+    /// Off-bottom rotating friction torque ∫₀ᴸ f_rat F_c dx [N m]: the surface torque
+    /// of steady rotation less the viscous torque.
+    pub rotating_friction_torque_nm: f64,
+}
+
 /// The static loads of one string in one well: tension, normal force and the Coulomb
 /// bound F_c(x) [N m/m], evaluated at any measured depth (the exact profile, not a
 /// grid sample).
@@ -295,6 +323,48 @@ impl<'a> FrictionProfile<'a> {
             normal_force_n_per_m: self.normal_force_per_m(md_m),
             static_torque_nm_per_m: f_c,
             dynamic_torque_nm_per_m: self.friction.coefficients_at(md_m).1 * f_c,
+        }
+    }
+
+    /// The figures of these loads. The largest normal force is searched at 1 m
+    /// spacing (or finer) between breakpoints, on each side of every breakpoint.
+    pub fn figures(&self) -> LoadFigures {
+        let length = self.string.length_m();
+        let mut max_fn = (0.0, 0.0);
+        for w in self.breakpoints_m().windows(2) {
+            let pieces = (w[1] - w[0]).ceil().max(1.0) as usize;
+            let inside = 1e-9 * length.max(1.0);
+            for j in 0..=pieces {
+                let x = w[0] + (w[1] - w[0]) * j as f64 / pieces as f64;
+                let x = x.clamp(w[0] + inside, w[1] - inside);
+                let f = self.normal_force_per_m(x);
+                if f > max_fn.0 {
+                    max_fn = (f, x);
+                }
+            }
+        }
+        let mut max_dls = (0.0, 0.0);
+        for s in self.well.stations().iter().filter(|s| s.md_m < length) {
+            let dls = self.well.dogleg_severity_deg_per_30m_at(s.md_m);
+            if dls > max_dls.0 {
+                max_dls = (dls, s.md_m);
+            }
+        }
+        LoadFigures {
+            normal_force: self.friction.normal_force,
+            mud_density_kg_m3: self.well.mud_density_kg_m3(),
+            weight_in_air_n: self
+                .string
+                .sections()
+                .iter()
+                .map(|s| GRAVITY_M_S2 * s.mass_per_m() * s.length_m)
+                .sum(),
+            hook_load_n: self.hook_load_n(),
+            max_normal_force_n_per_m: max_fn.0,
+            max_normal_force_md_m: max_fn.1,
+            max_dogleg_severity_deg_per_30m: max_dls.0,
+            max_dogleg_severity_md_m: max_dls.1,
+            rotating_friction_torque_nm: self.dynamic_integral(0.0, length),
         }
     }
 

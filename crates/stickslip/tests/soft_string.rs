@@ -51,6 +51,45 @@ fn vertical_well_has_no_coulomb_friction() {
     assert!(sim.grid().static_accel.iter().all(|&a| a == 0.0));
     // The hook load is the buoyed weight of the whole string.
     assert!(rel(profile.hook_load_n(), pipe_buoyed_weight() * 2000.0) < 1e-12);
+    let figures = profile.figures();
+    assert!(
+        rel(
+            figures.hook_load_n,
+            figures.weight_in_air_n * (1.0 - MUD / STEEL)
+        ) < 1e-12
+    );
+    assert_eq!(figures.max_normal_force_n_per_m, 0.0);
+    assert_eq!(figures.rotating_friction_torque_nm, 0.0);
+}
+
+#[test]
+fn load_figures_of_the_3d_sample() {
+    let case = Case::new(&samples::well_3d_soft_string()).unwrap();
+    let profile = case.model.friction_profile();
+    let well = &case.model.well;
+    let f = profile.figures();
+    println!("{f:?}");
+    assert_eq!(f.normal_force, stickslip::friction::NormalForce::SoftString);
+    assert_eq!(f.hook_load_n, profile.hook_load_n());
+    // The build-and-turn arc from 1700 m is the sharpest: 2.6 deg/30 m.
+    assert_eq!(f.max_dogleg_severity_md_m, 1700.0);
+    assert!(
+        rel(
+            f.max_dogleg_severity_deg_per_30m,
+            well.dogleg_severity_deg_per_30m_at(2000.0)
+        ) < 1e-12
+    );
+    assert!((f.max_dogleg_severity_deg_per_30m - 2.6).abs() < 0.05);
+    // The collars on the 65° tangent carry the largest normal force, W_b sin 65°.
+    let collars = &case.model.string.sections()[1];
+    let w_b = collars.buoyed_weight_per_m(MUD);
+    assert!(f.max_normal_force_md_m >= collars.top_md_m);
+    assert!(rel(f.max_normal_force_n_per_m, w_b * 65f64.to_radians().sin()) < 1e-9);
+    let l = case.model.string.length_m();
+    assert_eq!(
+        f.rotating_friction_torque_nm,
+        profile.dynamic_integral(0.0, l)
+    );
 }
 
 #[test]
