@@ -21,14 +21,20 @@
 //!   into [`Model`], [`Numerics`], [`RunSettings`];
 //! * [`string`], [`well`], [`friction`], [`top_drive`], [`model`]: the physics;
 //! * [`grid`], [`kernel`], [`solver`]: the numerics; [`Simulator::step`] is the primitive;
-//! * [`output`]: trend, profiles and [`simulate`].
+//! * [`output`]: trend, profiles and [`simulate`];
+//! * [`analysis`], [`frequency`], [`metrics`]: the paper's predictions of the limit
+//!   cycle (break-off torque, amplitude, period, regime), the linear frequency response
+//!   of the string (paper Fig. 8), and the metrics observed in a trend.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod error;
+pub mod frequency;
 pub mod friction;
 pub mod grid;
 pub mod kernel;
+pub mod metrics;
 pub mod model;
 pub mod output;
 pub mod samples;
@@ -38,8 +44,11 @@ pub mod string;
 pub mod top_drive;
 pub mod well;
 
+pub use analysis::{Analysis, Regime};
 pub use error::ModelError;
+pub use frequency::Response;
 pub use grid::Grid;
+pub use metrics::{Metrics, MetricsSettings};
 pub use model::{Bit, Case, Model, Numerics, RunSettings, Scheme};
 pub use output::{Profile, RunOutput, RunStats, Trend, run, simulate};
 pub use solver::{Energy, EnergyLedger, Simulator, State};

@@ -1,0 +1,277 @@
+//! The paper's analysis of the stick-slip limit cycle (MODEL.md §6, paper section 4):
+//! what the string and the survey alone predict, without a simulation.
+//!
+//! All integrals run over the exact friction profile F_c(x) of
+//! [`Model::friction_profile`] (Gauss quadrature between its breakpoints), not over the
+//! simulation grid.
+//!
+//! ```text
+//! τ̄(x) = ∫_x^L F_c(ξ) dξ,   τ̄_m = τ̄(0)                    break-off torque (eqs. 26-27)
+//! φ̄ = ∫_0^L τ̄(ξ) / (J G)(ξ) dξ                            break-off twist, top vs bit (eq. 29)
+//! τ_min ≈ τ̄_m (1 − 2 (1 − f_rat))                          torque minimum (eq. 30)
+//! Δτ_m ≈ 2 (1 − f_rat) τ̄_m                                 torque amplitude, max − min (eq. 39)
+//! Δφ = 2 (1 − f_rat) φ̄,   t_bu = Δφ / ω_SP                 build-up (eqs. 33-34)
+//! t_fp = 1 / f₁                                            fundamental period (Fig. 8)
+//! t_p ≈ t_bu + t_fp                                        period (eq. 35)
+//! inertia dominated if t_bu < t_fp, stick dominated if t_bu > t_fp   (eqs. 36-37)
+//! ```
+//!
+//! The twist is integrated with the order of integration swapped (Fubini),
+//! φ̄ = ∫_0^L F_c(η) C(η) dη with the compliance C(η) = ∫_0^η dξ/(J G), which is linear in
+//! each section: one quadrature that breaks at the section boundaries and survey
+//! stations, each section with its own J G. (Eq. 29 as printed integrates from 0 to x
+//! and so gives 0 at the top; the twist of the top relative to the bit is the whole
+//! integral.)
+//!
+//! Where f_rat varies with depth (friction intervals), the drop from static to dynamic
+//! friction is integrated the same way: with the sliding torque profile
+//! τ̄_d(x) = ∫_x^L f_rat F_c dξ and its twist φ̄_d = ∫_0^L τ̄_d/(J G) dξ,
+//!
+//! ```text
+//! τ_min ≈ τ̄_m − 2 (τ̄_m − τ̄_d(0)),   Δτ_m ≈ 2 (τ̄_m − τ̄_d(0)),   Δφ = 2 (φ̄ − φ̄_d)
+//! ```
+//!
+//! which is the paper's form with the friction-weighted ratio f_rat = τ̄_d(0)/τ̄_m in
+//! the torques; with one f_rat for the whole string both are exactly the paper's.
+//!
+//! f₁ is the first resonance of the string clamped at the top and free at the bit, the
+//! first peak of |Z_in| in [`crate::frequency`], with the model's damping k_t.
+//! ω_SP is the largest setpoint of the case. With f_rat = 1 the analysis predicts no
+//! stick-slip; the paper's Fig. 10 shows the limit cycle already gone somewhere between
+//! f_rat = 0.7 and 1, which this heuristic does not capture.
+
+use crate::frequency::Response;
+use crate::friction::integrate_piecewise;
+use crate::model::Model;
+use serde::Serialize;
+use std::f64::consts::TAU;
+
+/// Which kind of oscillation the analysis expects (paper eqs. 36-37).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Regime {
+    /// t_bu < t_fp: the torque trend resembles free oscillations.
+    InertiaDominated,
+    /// t_bu ≥ t_fp: a sawtooth torque, long stick phases.
+    StickDominated,
+    /// f_rat = 1 (no drop from static to dynamic friction), no friction, or no
+    /// rotation at all.
+    NoStickSlip,
+}
+
+impl Regime {
+    /// The name used in output: `inertia-dominated`, `stick-dominated`, `no-stick-slip`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Regime::InertiaDominated => "inertia-dominated",
+            Regime::StickDominated => "stick-dominated",
+            Regime::NoStickSlip => "no-stick-slip",
+        }
+    }
+}
+
+impl std::fmt::Display for Regime {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Something in the analysis a user should know about.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Warning {
+    /// f_rat < 0.5: eq. 30 puts the torque minimum below zero, so the motor torque is
+    /// expected to go negative during the cycle.
+    NegativeMotorTorque {
+        /// f_rat.
+        dynamic_ratio: f64,
+        /// The predicted minimum \[N m\].
+        min_torque_nm: f64,
+    },
+    /// The setpoint is zero: the string is never wound up, no build-up time.
+    NoRotation,
+    /// |Z_in| has no peak (damping past the first mode): no fundamental period.
+    NoResonance,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::NegativeMotorTorque {
+                dynamic_ratio,
+                min_torque_nm,
+            } => write!(
+                f,
+                "dynamic ratio {dynamic_ratio} is below 0.5: the torque minimum \
+                 {:.1} kN m is negative, expect negative motor torque",
+                min_torque_nm / 1e3
+            ),
+            Warning::NoRotation => write!(f, "the setpoint is 0: no build-up time or period"),
+            Warning::NoResonance => write!(
+                f,
+                "the string response has no resonance (overdamped): no fundamental period"
+            ),
+        }
+    }
+}
+
+/// The break-off torque profile τ̄(x), sampled.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BreakOffProfile {
+    /// Measured depth \[m\], increasing from 0 to L.
+    pub md_m: Vec<f64>,
+    /// τ̄(x) = ∫_x^L F_c \[N m\].
+    pub torque_nm: Vec<f64>,
+}
+
+/// The paper's predictions for one model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// Break-off torque τ̄_m = ∫_0^L F_c \[N m\] (eq. 27).
+    pub break_off_torque_nm: f64,
+    /// Break-off twist of the top relative to the bit, φ̄ \[rad\] (eq. 29 over the string).
+    pub break_off_twist_rad: f64,
+    /// φ̄ in turns (φ̄ / 2π).
+    pub break_off_twist_turns: f64,
+    /// Dynamic-to-static ratio f_rat, friction-weighted over the string, τ̄_d(0)/τ̄_m
+    /// (the case's f_rat when it is one for the whole string).
+    pub dynamic_ratio: f64,
+    /// Torque minimum over a cycle τ̄_m (1 − 2(1 − f_rat)) \[N m\] (eq. 30).
+    pub min_torque_nm: f64,
+    /// Torque amplitude, max − min over a cycle, 2 (1 − f_rat) τ̄_m \[N m\] (eq. 39).
+    pub torque_amplitude_nm: f64,
+    /// Twist to rebuild each cycle Δφ = 2 (1 − f_rat) φ̄ \[rad\] (eq. 33).
+    pub rebuild_twist_rad: f64,
+    /// Setpoint ω_SP used for the build-up time (the largest of the case) \[rad/s\].
+    pub setpoint_rad_s: f64,
+    /// Build-up time t_bu = Δφ / ω_SP \[s\] (eq. 34); `None` when ω_SP = 0.
+    pub buildup_time_s: Option<f64>,
+    /// First resonance f₁ of the string clamped at the top, free at the bit \[Hz\].
+    pub fundamental_frequency_hz: Option<f64>,
+    /// Fundamental period t_fp = 1/f₁ \[s\].
+    pub fundamental_period_s: Option<f64>,
+    /// Predicted limit-cycle period t_p = t_bu + t_fp \[s\] (eq. 35).
+    pub predicted_period_s: Option<f64>,
+    /// Regime (eqs. 36-37).
+    pub regime: Regime,
+    /// Warnings, in the order found.
+    pub warnings: Vec<Warning>,
+    /// τ̄(x) on a depth grid (breakpoints and about 100 even intervals).
+    pub break_off_profile: BreakOffProfile,
+}
+
+impl Analysis {
+    /// Analyse `model`.
+    pub fn new(model: &Model) -> Self {
+        let profile = model.friction_profile();
+        let length = model.string.length_m();
+        let break_off_torque_nm = profile.integral(0.0, length);
+        let sliding_torque_nm = profile.dynamic_integral(0.0, length);
+        let break_off_twist_rad = break_off_twist_rad(model);
+        let sliding_twist_rad = twist_rad(model, |x| profile.dynamic_torque_per_m(x));
+        let f_rat = if break_off_torque_nm > 0.0 {
+            sliding_torque_nm / break_off_torque_nm
+        } else {
+            model.friction.dynamic_ratio
+        };
+        let torque_amplitude_nm = 2.0 * (break_off_torque_nm - sliding_torque_nm);
+        let min_torque_nm = break_off_torque_nm - torque_amplitude_nm;
+        let rebuild_twist_rad = 2.0 * (break_off_twist_rad - sliding_twist_rad);
+        let setpoint_rad_s = model.top_drive.setpoint.max();
+        let mut warnings = vec![];
+        if min_torque_nm < 0.0 {
+            warnings.push(Warning::NegativeMotorTorque {
+                dynamic_ratio: f_rat,
+                min_torque_nm,
+            });
+        }
+        let buildup_time_s = if setpoint_rad_s > 0.0 {
+            Some(rebuild_twist_rad / setpoint_rad_s)
+        } else {
+            warnings.push(Warning::NoRotation);
+            None
+        };
+        let fundamental_frequency_hz = Response::new(model).first_resonance_hz();
+        if fundamental_frequency_hz.is_none() {
+            warnings.push(Warning::NoResonance);
+        }
+        let fundamental_period_s = fundamental_frequency_hz.map(|f| 1.0 / f);
+        let predicted_period_s = buildup_time_s.zip(fundamental_period_s).map(|(a, b)| a + b);
+        let regime = match (buildup_time_s, fundamental_period_s) {
+            _ if torque_amplitude_nm <= 1e-12 * break_off_torque_nm => Regime::NoStickSlip,
+            (None, _) => Regime::NoStickSlip,
+            (Some(t_bu), Some(t_fp)) if t_bu < t_fp => Regime::InertiaDominated,
+            (Some(_), _) => Regime::StickDominated,
+        };
+        Self {
+            break_off_torque_nm,
+            break_off_twist_rad,
+            break_off_twist_turns: break_off_twist_rad / TAU,
+            dynamic_ratio: f_rat,
+            min_torque_nm,
+            torque_amplitude_nm,
+            rebuild_twist_rad,
+            setpoint_rad_s,
+            buildup_time_s,
+            fundamental_frequency_hz,
+            fundamental_period_s,
+            predicted_period_s,
+            regime,
+            warnings,
+            break_off_profile: break_off_profile(model, 100),
+        }
+    }
+}
+
+/// τ̄(x) = ∫_x^L F_c dξ \[N m\] at measured depth `md_m` (eq. 26).
+pub fn break_off_torque_nm(model: &Model, md_m: f64) -> f64 {
+    model
+        .friction_profile()
+        .integral(md_m, model.string.length_m())
+}
+
+/// τ̄ on the friction profile's breakpoints merged with `intervals` even intervals of
+/// \[0, L\].
+pub fn break_off_profile(model: &Model, intervals: usize) -> BreakOffProfile {
+    let length = model.string.length_m();
+    let n = intervals.max(1);
+    let mut md_m: Vec<f64> = (0..=n)
+        .map(|i| length * i as f64 / n as f64)
+        .chain(model.friction_profile().breakpoints_m())
+        .collect();
+    md_m.sort_by(f64::total_cmp);
+    md_m.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * length.max(1.0));
+    let torque_nm = md_m
+        .iter()
+        .map(|&x| break_off_torque_nm(model, x))
+        .collect();
+    BreakOffProfile { md_m, torque_nm }
+}
+
+/// Torsional compliance from the top down to `md_m`, C = ∫_0^x dξ/(J G) \[rad/(N m)\].
+pub fn compliance_to(model: &Model, md_m: f64) -> f64 {
+    model
+        .string
+        .sections()
+        .iter()
+        .map(|s| (md_m.min(s.bottom_md_m()) - s.top_md_m).max(0.0) / s.torsional_stiffness())
+        .sum()
+}
+
+/// Break-off twist of the top relative to the bit, φ̄ = ∫_0^L τ̄/(J G) \[rad\] (eq. 29),
+/// computed as ∫_0^L F_c(η) C(η) dη (see the module docs).
+pub fn break_off_twist_rad(model: &Model) -> f64 {
+    let profile = model.friction_profile();
+    twist_rad(model, |x| profile.static_torque_per_m(x))
+}
+
+/// Twist of the top relative to the bit held by a torque profile τ(x) = ∫_x^L q with
+/// `torque_per_m` q(x) \[N m/m\], at rest: ∫_0^L τ/(J G) dx = ∫_0^L q C dx \[rad\].
+fn twist_rad(model: &Model, torque_per_m: impl Fn(f64) -> f64) -> f64 {
+    integrate_piecewise(
+        &model.friction_profile().breakpoints_m(),
+        0.0,
+        model.string.length_m(),
+        |x| torque_per_m(x) * compliance_to(model, x),
+    )
+}
