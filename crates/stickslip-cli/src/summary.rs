@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 use std::time::Duration;
+use stickslip::friction::LoadFigures;
 use stickslip::{Case, CaseSpec, Grid, RPM, RunOutput};
 use stickslip_case::LoadedCase;
 
@@ -46,6 +47,9 @@ pub struct Resolved {
     /// Break-off torque τ̄(0) = ∫₀ᴸ F_c dx [N m] (paper eq. 27): the surface torque
     /// that frees the whole string from rest, bit off bottom.
     pub break_off_torque_nm: f64,
+    /// Static loads, bit off bottom: hook load, largest normal force and dogleg
+    /// severity, rotating friction torque (MODEL.md §3).
+    pub loads: LoadFigures,
     /// The computational grid.
     pub grid: GridInfo,
     /// Times of the saved depth profiles [s].
@@ -156,6 +160,7 @@ impl Resolved {
         let grid = Grid::new(model, &case.numerics);
         let well = &model.well;
         let length = model.string.length_m();
+        let profile = model.friction_profile();
         let max_inc = well
             .stations()
             .iter()
@@ -203,7 +208,8 @@ impl Resolved {
                 .iter()
                 .map(|s| s.travel_time_s())
                 .sum(),
-            break_off_torque_nm: model.friction_profile().integral(0.0, length),
+            break_off_torque_nm: profile.integral(0.0, length),
+            loads: profile.figures(),
             grid: GridInfo {
                 cells: grid.cells(),
                 dt_s: grid.dt_s,
