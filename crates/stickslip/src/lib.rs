@@ -10,6 +10,7 @@
 //! J ρ ∂ω/∂t + ∂τ/∂x = −k_t ρ J ω − F(ω, x)                 (paper eqs. 2-3)
 //! F ∈ [−F_c, F_c] if |ω| < ω_c,  F = sign(ω) f_rat F_c otherwise   (eq. 4)
 //! F_c = μ sin(inc) ρ g A r_o                               (eq. 6, gravity)
+//! F_c = μ r_o |σ_e dt/dx + W_b (e_z − cos(inc) t)|          (soft-string, MODEL.md §3)
 //! I_TD dω_TD/dt = τ_m − τ(0),  τ_m = k_p e + k_i ∫e dt     (eqs. 7-10)
 //! ```
 //!
