@@ -100,7 +100,20 @@ impl OutputDir {
             return Err(fail(
                 target,
                 "write the output folder there",
-                io::Error::new(io::ErrorKind::AlreadyExists, "a file of that name exists"),
+                io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    "a file of that name exists; give a folder name",
+                ),
+            ));
+        }
+        if let Some(file) = target.ancestors().skip(1).find(|a| a.is_file()) {
+            return Err(fail(
+                target,
+                "create the output folder",
+                io::Error::new(
+                    io::ErrorKind::NotADirectory,
+                    format!("{} is a file, not a folder", file.display()),
+                ),
             ));
         }
         let name = target
@@ -255,6 +268,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("a file of that name exists"), "{err}");
+        let err = OutputDir::create(&base.join("file/run"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("file is a file, not a folder"), "{err}");
         fs::remove_dir_all(&base).unwrap();
     }
 }

@@ -10,6 +10,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::OnceLock;
 use stickslip::{Profile, RPM, Trend};
@@ -263,7 +264,14 @@ impl Figure for TrendPlot<'_> {
             Stroke::Solid,
             "bit",
         )?;
-        legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        legend_row(
+            &upper,
+            &[
+                ("setpoint", SETPOINT, Stroke::Dashed),
+                ("top drive", TOP_DRIVE, Stroke::Solid),
+                ("bit", BIT, Stroke::Solid),
+            ],
+        )?;
 
         let knm = |v: &[f64]| v.iter().map(|x| x / 1e3).collect::<Vec<f64>>();
         let motor = knm(&self.trend.motor_torque_nm);
@@ -294,9 +302,52 @@ impl Figure for TrendPlot<'_> {
             Stroke::Dashed,
             format!("break-off torque {bo:.1} kN m"),
         )?;
-        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        let bo_label = format!("break-off torque {bo:.1} kN m");
+        legend_row(
+            &lower,
+            &[
+                ("motor torque", MOTOR, Stroke::Solid),
+                (&bo_label, BREAK_OFF, Stroke::Dashed),
+            ],
+        )?;
         Ok(())
     }
+}
+
+/// A legend in one row at the top right of `area`, beside the panel's caption and
+/// clear of the data.
+fn legend_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, Stroke)],
+) -> DrawResult<DB::ErrorType> {
+    const KEY: i32 = 30;
+    const GAP: i32 = 8;
+    const SPACING: i32 = 26;
+    let style = text(17);
+    let mut widths = Vec::with_capacity(entries.len());
+    for (label, _, _) in entries {
+        widths.push(area.estimate_text_size(label, &style)?.0 as i32);
+    }
+    let total: i32 = widths.iter().map(|w| KEY + GAP + w + SPACING).sum::<i32>() - SPACING;
+    let (w, _) = area.dim_in_pixel();
+    let mut x = w as i32 - 28 - total;
+    let y = 22;
+    for ((label, color, stroke), width) in entries.iter().zip(widths) {
+        let key = vec![(x, y), (x + KEY, y)];
+        match stroke {
+            Stroke::Solid => area.draw(&PathElement::new(key, color.stroke_width(3)))?,
+            Stroke::Dashed => {
+                area.draw(&DashedPathElement::new(key, 7, 5, color.stroke_width(2)))?
+            }
+        }
+        area.draw_text(
+            label,
+            &style.pos(Pos::new(HPos::Left, VPos::Center)),
+            (x + KEY + GAP, y),
+        )?;
+        x += KEY + GAP + width + SPACING;
+    }
+    Ok(())
 }
 
 /// A colour for snapshot `i` of `n`: along the viridis colour map, dark to light.

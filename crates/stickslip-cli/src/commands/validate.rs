@@ -3,7 +3,7 @@
 use super::CaseArgs;
 use crate::summary::Resolved;
 use stickslip::top_drive::Setpoint;
-use stickslip::{Case, RPM};
+use stickslip::{Case, RPM, Scheme};
 
 /// Check a case file and print what it resolves to, without running it.
 ///
@@ -58,10 +58,10 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "String, top to bit:\n  {:<3} {:<28} {:>16} {:>8} {:>8} {:>11} {:>10} {:>7} {:>6} {:>6} {:>7} {:>7}",
+        "String, top to bit:\n  {:<3} {:<28} {:>17} {:>8} {:>8} {:>11} {:>10} {:>7} {:>6} {:>6} {:>7} {:>7}",
         "#",
         "name",
-        "MD (m)",
+        "MD top-bottom (m)",
         "length",
         "OD (mm)",
         "J (m^4)",
@@ -76,7 +76,7 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         let name: String = x.name.chars().take(28).collect();
         let _ = writeln!(
             s,
-            "  {:<3} {:<28} {:>7.1}-{:>8.1} {:>8.1} {:>8.1} {:>11.4e} {:>10.4e} {:>7.1} {:>6.1} {:>6.0} {:>7.0} {:>7}",
+            "  {:<3} {:<28} {:>8.1}-{:>8.1} {:>8.1} {:>8.1} {:>11.4e} {:>10.4e} {:>7.1} {:>6.1} {:>6.0} {:>7.0} {:>7}",
             i,
             name,
             x.top_md_m,
@@ -101,12 +101,12 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let f = &m.friction;
     let _ = writeln!(
         s,
-        "Friction: {:?} normal force, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
+        "Friction: normal force {:?}, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
         f.normal_force,
-        f.static_coefficient,
-        f.dynamic_ratio,
-        f.threshold_speed_rad_s,
-        f.viscous_damping_per_s
+        num(f.static_coefficient),
+        num(f.dynamic_ratio),
+        num(f.threshold_speed_rad_s),
+        num(f.viscous_damping_per_s)
     );
     let _ = writeln!(
         s,
@@ -129,11 +129,11 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     };
     let _ = writeln!(
         s,
-        "Top drive: I = {} kg m^2, kp = {} N m s/rad, ki = {} N m/rad, sample {} s\n  setpoint {setpoint}{}{}",
-        td.inertia_kg_m2,
-        td.kp_nm_s_per_rad,
-        td.ki_nm_per_rad,
-        td.controller_period_s,
+        "Top drive: I = {} kg m^2, kp = {} N m s/rad, ki = {} N m/rad, controller period {} s\n  setpoint {setpoint}{}{}",
+        num(td.inertia_kg_m2),
+        num(td.kp_nm_s_per_rad),
+        num(td.ki_nm_per_rad),
+        num(td.controller_period_s),
         td.setpoint_filter_s
             .map_or(String::new(), |t| format!(", filtered with {t} s")),
         td.max_torque_nm
@@ -141,10 +141,19 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     );
     let _ = writeln!(s);
     let g = &r.grid;
+    let scheme = match case.numerics.scheme {
+        Scheme::Upwind { courant } => {
+            format!(
+                "first-order upwind scheme (Courant number at most {})",
+                num(courant)
+            )
+        }
+        Scheme::Characteristic => "characteristic scheme (Courant number 1)".to_string(),
+    };
     let _ = writeln!(
         s,
-        "Grid: {:?}, {} cells, dt = {:.4e} s ({} steps per controller sample), largest Courant number {:.4}",
-        case.numerics.scheme, g.cells, g.dt_s, g.steps_per_controller_sample, g.max_courant
+        "Grid: {}, {} cells, dt = {:.4e} s ({} steps per controller sample), largest Courant number {:.4}",
+        scheme, g.cells, g.dt_s, g.steps_per_controller_sample, g.max_courant
     );
     for (i, x) in r.sections.iter().enumerate() {
         let _ = writeln!(
@@ -170,4 +179,32 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         );
     }
     s
+}
+
+/// `v` with up to six significant digits and no trailing zeros.
+fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_read_short() {
+        assert_eq!(num(0.08333333333333333), "0.0833333");
+        assert_eq!(num(38000.0), "38000");
+        assert_eq!(num(0.01), "0.01");
+        assert_eq!(num(61e9), "61000000000");
+        assert_eq!(num(0.0), "0");
+    }
 }

@@ -1,0 +1,103 @@
+//! The shipped examples read as the library's reference problems, and the authors'
+//! reference case file is accepted exactly as written.
+
+use std::path::{Path, PathBuf};
+use stickslip::samples;
+use stickslip_case::{Override, load};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn example(name: &str) -> PathBuf {
+    repo().join("examples").join(name)
+}
+
+#[test]
+fn well_b_reference_example_is_the_reference_sample() {
+    let loaded = load(&example("well-b-reference.toml"), &[]).unwrap();
+    assert_eq!(loaded.spec, samples::well_b_reference());
+}
+
+#[test]
+fn shared_reference_case_is_accepted_as_written() {
+    // The shared material sits beside the repository (in CI too); skip if absent.
+    let shared = repo().join("../shared/reference/well-b-2500m-40rpm/case.toml");
+    if !shared.exists() {
+        eprintln!("skipped: {} not found", shared.display());
+        return;
+    }
+    let loaded = load(&shared, &[]).unwrap();
+    assert_eq!(loaded.spec, samples::well_b_reference());
+    let copy = std::fs::read_to_string(example("well-b-reference.toml")).unwrap();
+    assert_eq!(copy, std::fs::read_to_string(&shared).unwrap());
+}
+
+#[test]
+fn well_a_example_is_the_well_a_sample() {
+    let loaded = load(&example("well-a.toml"), &[]).unwrap();
+    assert_eq!(loaded.spec, samples::well_a());
+}
+
+#[test]
+fn stop_restart_is_well_a_with_a_schedule() {
+    let loaded = load(&example("stop-restart.toml"), &[]).unwrap();
+    let mut expected = samples::well_a();
+    let spec = &loaded.spec;
+    assert_eq!(spec.well, expected.well);
+    assert_eq!(spec.string, expected.string);
+    assert_eq!(spec.friction, expected.friction);
+    let rows = spec.top_drive.setpoint_schedule.clone().unwrap();
+    assert_eq!(rows.first(), Some(&[0.0, 60.0]));
+    assert!(rows.iter().any(|r| r[0] >= 30.0 && r[1] == 0.0), "stops");
+    assert_eq!(rows.last().map(|r| r[1]), Some(60.0), "restarts");
+    expected.top_drive.setpoint_rpm = None;
+    expected.top_drive.setpoint_schedule = Some(rows);
+    assert_eq!(spec.top_drive, expected.top_drive);
+}
+
+#[test]
+fn well_3d_reads_its_survey_file() {
+    let loaded = load(&example("well-3d.toml"), &[]).unwrap();
+    let survey = &loaded.spec.well.survey;
+    assert_eq!(survey.len(), 33);
+    assert_eq!(survey[0], [0.0, 0.0, 0.0]);
+    assert!(
+        loaded.spec.well.survey_file.is_none(),
+        "resolved into survey"
+    );
+    assert_eq!(
+        loaded.survey_file.as_deref(),
+        Some(example("well-3d-survey.csv").as_path())
+    );
+    let azimuths: Vec<f64> = survey.iter().map(|r| r[2]).collect();
+    let turn = azimuths.iter().cloned().fold(0.0, f64::max)
+        - azimuths[6..].iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(turn >= 90.0, "the well turns by {turn} deg");
+    assert_eq!(loaded.case.model.string.sections().len(), 3);
+}
+
+#[test]
+fn overrides_change_the_resolved_case() {
+    let overrides: Vec<Override> = [
+        "friction.dynamic_ratio=0.5",
+        "string[1].length_m=200",
+        "simulation.scheme=characteristic",
+        "simulation.profile_times_s=[1, 2.5]",
+        "initial.locked_torque_fraction=0.5",
+    ]
+    .iter()
+    .map(|a| a.parse().unwrap())
+    .collect();
+    let loaded = load(&example("well-a.toml"), &overrides).unwrap();
+    let s = &loaded.spec;
+    assert_eq!(s.friction.dynamic_ratio, 0.5);
+    assert_eq!(s.string[1].length_m, Some(200.0));
+    assert_eq!(
+        s.simulation.scheme,
+        stickslip::spec::SchemeSpec::Characteristic
+    );
+    assert_eq!(s.simulation.profile_times_s, vec![1.0, 2.5]);
+    assert_eq!(s.initial.locked_torque_fraction, 0.5);
+    assert_eq!(loaded.case.model.string.sections()[1].length_m, 200.0);
+}
