@@ -27,9 +27,9 @@ pub struct SectionGrid {
     pub cells: usize,
     /// Global index of the first cell.
     pub first_cell: usize,
-    /// Measured depth of the top of the section [m].
+    /// Measured depth of the top of the section \[m\].
     pub top_md_m: f64,
-    /// Cell size [m].
+    /// Cell size \[m\].
     pub dx_m: f64,
     /// Courant number c dt / dx.
     pub courant: f64,
@@ -44,13 +44,13 @@ pub struct SectionGrid {
 /// The grid of one model under one set of numerics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
     /// Time steps per controller sample.
     pub substeps: usize,
     /// Sections, top to bit.
     pub sections: Vec<SectionGrid>,
-    /// Cell-centre measured depth [m], per cell.
+    /// Cell-centre measured depth \[m\], per cell.
     pub cell_md_m: Vec<f64>,
     /// Static Coulomb bound per unit inertia F_c / (J ρ) [rad/s²], per cell.
     pub static_accel: Vec<f64>,

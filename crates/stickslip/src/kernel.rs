@@ -24,7 +24,7 @@
 pub struct SectionStep {
     /// Courant number ν = c dt / dx, in (0, 1].
     pub courant: f64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
     /// Viscous damping rate k_t [1/s].
     pub damping_per_s: f64,

@@ -77,11 +77,11 @@ pub struct Numerics {
 /// What to run and what to record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration_s: f64,
-    /// Trend sample period [s], a whole multiple of the controller period.
+    /// Trend sample period \[s\], a whole multiple of the controller period.
     pub output_period_s: f64,
-    /// Times [s] at which depth profiles are saved (rounded to the nearest
+    /// Times \[s\] at which depth profiles are saved (rounded to the nearest
     /// controller sample).
     pub profile_times_s: Vec<f64>,
 }

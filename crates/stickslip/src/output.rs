@@ -9,7 +9,7 @@ use crate::solver::{Simulator, State};
 /// commanded at that time (held until the next controller sample).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trend {
-    /// Time [s].
+    /// Time \[s\].
     pub time_s: Vec<f64>,
     /// Top-drive speed [rad/s].
     pub top_drive_speed_rad_s: Vec<f64>,
@@ -52,9 +52,9 @@ impl Trend {
 /// Torque and speed against measured depth at one time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
-    /// Time of the snapshot [s].
+    /// Time of the snapshot \[s\].
     pub time_s: f64,
-    /// Cell-centre measured depth [m].
+    /// Cell-centre measured depth \[m\].
     pub md_m: Vec<f64>,
     /// Torque [N m].
     pub torque_nm: Vec<f64>,
@@ -67,7 +67,7 @@ pub struct Profile {
 pub struct RunStats {
     /// Cells on the grid.
     pub cells: usize,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
     /// Steps per controller sample.
     pub substeps: usize,

@@ -14,9 +14,9 @@
 use crate::spec::*;
 use std::f64::consts::PI;
 
-/// Drill-pipe OD and ID of the paper's wells [m] (5¾" pipe of the reference code).
+/// Drill-pipe OD and ID of the paper's wells \[m\] (5¾" pipe of the reference code).
 pub const PIPE_OD_M: f64 = 0.146529;
-/// Drill-pipe ID [m].
+/// Drill-pipe ID \[m\].
 pub const PIPE_ID_M: f64 = 0.123024;
 
 /// The paper's start-up: the default top drive and controller, the setpoint filtered

@@ -31,7 +31,7 @@ pub struct State {
     beta: Vec<f64>,
 }
 
-/// Energy bookkeeping over a run [J]: what the motor put in and where it went.
+/// Energy bookkeeping over a run \[J\]: what the motor put in and where it went.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EnergyLedger {
     /// ∫ τ_m ω_TD dt.
@@ -42,7 +42,7 @@ pub struct EnergyLedger {
     pub viscous_j: f64,
 }
 
-/// Kinetic and strain energy of a state [J].
+/// Kinetic and strain energy of a state \[J\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Energy {
     /// ½ I_TD ω_TD².
@@ -200,7 +200,7 @@ impl<'m> Simulator<'m> {
         self.state = state;
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time_s(&self) -> f64 {
         self.state.steps as f64 * self.grid.dt_s
     }

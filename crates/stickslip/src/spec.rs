@@ -33,7 +33,7 @@ pub struct CaseSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WellSpec {
-    /// Measured depth of the bit [m].
+    /// Measured depth of the bit \[m\].
     pub bit_depth_m: f64,
     /// Survey stations `[MD m, inclination deg, azimuth deg]`, first at MD 0,
     /// strictly increasing in MD.
@@ -59,26 +59,26 @@ pub struct SectionSpec {
     /// Name shown in tables and plots.
     #[serde(default)]
     pub name: String,
-    /// Length [m]; omitted on exactly one section, which then fills up to surface.
+    /// Length \[m\]; omitted on exactly one section, which then fills up to surface.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub length_m: Option<f64>,
-    /// Outer diameter [m].
+    /// Outer diameter \[m\].
     pub od_m: f64,
-    /// Inner diameter [m] (0 for a solid bar). May be omitted when both
+    /// Inner diameter \[m\] (0 for a solid bar). May be omitted when both
     /// `polar_moment_m4` and `area_m2` are given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub id_m: Option<f64>,
-    /// Shear modulus G [Pa].
+    /// Shear modulus G \[Pa\].
     pub shear_modulus_pa: f64,
     /// Density of the steel ρ [kg/m³].
     pub density_kg_m3: f64,
-    /// Polar moment J [m⁴]; replaces π/32 (OD⁴ − ID⁴) when given.
+    /// Polar moment J \[m⁴\]; replaces π/32 (OD⁴ − ID⁴) when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub polar_moment_m4: Option<f64>,
-    /// Steel cross-section A [m²]; replaces π/4 (OD² − ID²) when given.
+    /// Steel cross-section A \[m²\]; replaces π/4 (OD² − ID²) when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub area_m2: Option<f64>,
-    /// Contact radius r_o [m]; replaces OD/2 when given.
+    /// Contact radius r_o \[m\]; replaces OD/2 when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outer_radius_m: Option<f64>,
     /// Mass per metre m' [kg/m] for the weight, where it differs from ρ A (drill pipe
@@ -128,9 +128,9 @@ pub struct FrictionSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntervalSpec {
-    /// Top of the interval, measured depth [m].
+    /// Top of the interval, measured depth \[m\].
     pub from_md_m: f64,
-    /// Bottom of the interval, measured depth [m], greater than `from_md_m` and not
+    /// Bottom of the interval, measured depth \[m\], greater than `from_md_m` and not
     /// below the last survey station.
     pub to_md_m: f64,
     /// Static friction coefficient μ in the interval [-].
@@ -155,16 +155,16 @@ pub struct TopDriveSpec {
     /// Integral gain k_i [N m/rad]; default 100e3 (paper section 2.4).
     #[serde(default = "default_ki")]
     pub ki_nm_per_rad: f64,
-    /// Controller sample period T_s [s]; default 0.01 (100 Hz, reference code `MAIN.m`).
+    /// Controller sample period T_s \[s\]; default 0.01 (100 Hz, reference code `MAIN.m`).
     #[serde(default = "default_controller_period")]
     pub controller_period_s: f64,
-    /// Constant setpoint [rpm]. Exactly one of `setpoint_rpm` and `setpoint_schedule`.
+    /// Constant setpoint \[rpm\]. Exactly one of `setpoint_rpm` and `setpoint_schedule`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_rpm: Option<f64>,
     /// Piecewise-linear setpoint, rows `[time s, rpm]`, held after the last row.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_schedule: Option<Vec<[f64; 2]>>,
-    /// Time constant of a first-order setpoint filter [s]; none when omitted.
+    /// Time constant of a first-order setpoint filter \[s\]; none when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_filter_s: Option<f64>,
     /// Motor torque limit [N m], symmetric; none when omitted.
@@ -227,9 +227,9 @@ pub enum SchemeSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration_s: f64,
-    /// Trend sample period [s], a whole multiple of the controller period; default
+    /// Trend sample period \[s\], a whole multiple of the controller period; default
     /// 0.01 (the reference run's and the paper's field data rate, 100 Hz).
     #[serde(default = "default_output_period")]
     pub output_period_s: f64,
@@ -242,7 +242,7 @@ pub struct SimulationSpec {
     /// Courant number for `upwind`, in (0, 1]; default 0.99 (reference code).
     #[serde(default = "default_courant")]
     pub courant: f64,
-    /// Times [s] at which depth profiles of torque and speed are saved.
+    /// Times \[s\] at which depth profiles of torque and speed are saved.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub profile_times_s: Vec<f64>,
 }

@@ -15,19 +15,19 @@ use std::f64::consts::PI;
 pub struct Section {
     /// Name from the case.
     pub name: String,
-    /// Measured depth of the top of the section [m].
+    /// Measured depth of the top of the section \[m\].
     pub top_md_m: f64,
-    /// Length [m].
+    /// Length \[m\].
     pub length_m: f64,
-    /// Outer diameter [m].
+    /// Outer diameter \[m\].
     pub od_m: f64,
-    /// Polar moment J [m⁴].
+    /// Polar moment J \[m⁴\].
     pub polar_moment_m4: f64,
-    /// Steel area A [m²].
+    /// Steel area A \[m²\].
     pub area_m2: f64,
-    /// Contact radius r_o [m].
+    /// Contact radius r_o \[m\].
     pub outer_radius_m: f64,
-    /// Shear modulus G [Pa].
+    /// Shear modulus G \[Pa\].
     pub shear_modulus_pa: f64,
     /// Density ρ [kg/m³].
     pub density_kg_m3: f64,
@@ -37,7 +37,7 @@ pub struct Section {
 }
 
 impl Section {
-    /// Measured depth of the bottom of the section [m].
+    /// Measured depth of the bottom of the section \[m\].
     pub fn bottom_md_m(&self) -> f64 {
         self.top_md_m + self.length_m
     }
@@ -68,7 +68,7 @@ impl Section {
             * self.linear_mass_kg_per_m
             * (1.0 - mud_density_kg_m3 / self.density_kg_m3)
     }
-    /// One-way travel time of a torsional wave through the section [s].
+    /// One-way travel time of a torsional wave through the section \[s\].
     pub fn travel_time_s(&self) -> f64 {
         self.length_m / self.wave_speed_m_s()
     }
@@ -139,7 +139,7 @@ impl DrillString {
     pub fn sections(&self) -> &[Section] {
         &self.sections
     }
-    /// Total length L [m] (= bit depth).
+    /// Total length L \[m\] (= bit depth).
     pub fn length_m(&self) -> f64 {
         self.sections.iter().map(|s| s.length_m).sum()
     }

@@ -80,11 +80,11 @@ pub struct TopDrive {
     pub kp_nm_s_per_rad: f64,
     /// Integral gain k_i [N m/rad].
     pub ki_nm_per_rad: f64,
-    /// Controller sample period T_s [s].
+    /// Controller sample period T_s \[s\].
     pub controller_period_s: f64,
     /// Setpoint.
     pub setpoint: Setpoint,
-    /// First-order setpoint filter time constant T_f [s], if any.
+    /// First-order setpoint filter time constant T_f \[s\], if any.
     pub setpoint_filter_s: Option<f64>,
     /// Symmetric motor torque limit [N m], if any.
     pub max_torque_nm: Option<f64>,
@@ -95,7 +95,7 @@ pub struct TopDrive {
 pub struct ControllerState {
     /// Filtered setpoint ω_SP [rad/s].
     pub setpoint_rad_s: f64,
-    /// ∫ e dt [rad].
+    /// ∫ e dt \[rad\].
     pub integral_rad: f64,
     /// Motor torque commanded at the last sample, held until the next [N m].
     pub motor_torque_nm: f64,

@@ -14,28 +14,28 @@ use crate::error::{ModelError, finite, in_range, non_negative, positive};
 /// A survey station in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Station {
-    /// Measured depth [m].
+    /// Measured depth \[m\].
     pub md_m: f64,
-    /// Inclination from vertical [rad].
+    /// Inclination from vertical \[rad\].
     pub inclination_rad: f64,
-    /// Azimuth from north, clockwise [rad].
+    /// Azimuth from north, clockwise \[rad\].
     pub azimuth_rad: f64,
 }
 
 /// A point on the well path.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathPoint {
-    /// Measured depth [m].
+    /// Measured depth \[m\].
     pub md_m: f64,
-    /// Inclination [rad].
+    /// Inclination \[rad\].
     pub inclination_rad: f64,
-    /// Azimuth [rad], in [0, 2π).
+    /// Azimuth \[rad\], in [0, 2π).
     pub azimuth_rad: f64,
-    /// North [m].
+    /// North \[m\].
     pub north_m: f64,
-    /// East [m].
+    /// East \[m\].
     pub east_m: f64,
-    /// True vertical depth [m].
+    /// True vertical depth \[m\].
     pub tvd_m: f64,
 }
 
@@ -53,13 +53,13 @@ pub struct Well {
 struct Arc {
     /// Index of the station at the top of the interval.
     interval: usize,
-    /// The depth, clamped to the interval [m].
+    /// The depth, clamped to the interval \[m\].
     md_m: f64,
     /// Fraction f of the interval above `md_m`.
     fraction: f64,
-    /// Interval length ΔMD [m].
+    /// Interval length ΔMD \[m\].
     length_m: f64,
-    /// Dogleg angle β [rad].
+    /// Dogleg angle β \[rad\].
     beta: f64,
     /// Unit tangents at the top and bottom stations.
     ta: Vec3,
@@ -199,7 +199,7 @@ impl Well {
     pub fn stations(&self) -> &[Station] {
         &self.stations
     }
-    /// Bit depth [m].
+    /// Bit depth \[m\].
     pub fn bit_depth_m(&self) -> f64 {
         self.bit_depth_m
     }
@@ -281,7 +281,7 @@ impl Well {
         ]
     }
 
-    /// Inclination at `md_m` [rad].
+    /// Inclination at `md_m` \[rad\].
     pub fn inclination_at(&self, md_m: f64) -> f64 {
         self.point_at(md_m).inclination_rad
     }
@@ -309,7 +309,7 @@ impl Well {
         Ok(self)
     }
 
-    /// Measured depth of the last survey station [m]: the end of the well.
+    /// Measured depth of the last survey station \[m\]: the end of the well.
     pub fn survey_end_md_m(&self) -> f64 {
         self.stations.last().map_or(0.0, |s| s.md_m)
     }
