@@ -48,7 +48,7 @@
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::spec::{FrictionSpec, NormalForceSpec};
 use crate::string::DrillString;
-use crate::well::{PathPoint, Well};
+use crate::well::Well;
 use serde::Serialize;
 
 /// Acceleration of gravity [m/s²] (the value of the paper's reference code).
@@ -67,9 +67,9 @@ pub enum NormalForce {
 /// Friction coefficients over the measured-depth interval [from, to).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionInterval {
-    /// Top [m].
+    /// Top \[m\].
     pub from_md_m: f64,
-    /// Bottom [m].
+    /// Bottom \[m\].
     pub to_md_m: f64,
     /// Static friction coefficient μ.
     pub static_coefficient: f64,
@@ -181,22 +181,43 @@ impl Friction {
     }
 }
 
-/// Everything the static loads give at one measured depth: path, tension, normal force
-/// and friction bound.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StringLoad {
-    /// The point on the well path (position, inclination, azimuth).
-    pub point: PathPoint,
-    /// Dogleg severity [rad/m].
-    pub dogleg_severity_rad_per_m: f64,
-    /// Effective tension σ_e [N] (positive in tension).
-    pub tension_n: f64,
-    /// Normal force per metre F_N [N/m] of the case's normal-force model.
-    pub normal_force_n_per_m: f64,
-    /// Static friction torque per metre F_c [N m/m].
-    pub static_torque_nm_per_m: f64,
-    /// Dynamic friction torque per metre f_rat F_c [N m/m].
-    pub dynamic_torque_nm_per_m: f64,
+/// The static loads sampled along the string, one column per quantity (for tables,
+/// CSV files, JSON and plots).
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct LoadProfile {
+    /// Measured depth \[m\].
+    pub md_m: Vec<f64>,
+    /// North \[m\].
+    pub north_m: Vec<f64>,
+    /// East \[m\].
+    pub east_m: Vec<f64>,
+    /// True vertical depth \[m\].
+    pub tvd_m: Vec<f64>,
+    /// Inclination \[deg\].
+    pub inclination_deg: Vec<f64>,
+    /// Azimuth \[deg\].
+    pub azimuth_deg: Vec<f64>,
+    /// Dogleg severity \[deg/30 m\] (of the survey interval below a station).
+    pub dogleg_severity_deg_per_30m: Vec<f64>,
+    /// Effective tension σ_e \[N\] (positive in tension).
+    pub tension_n: Vec<f64>,
+    /// Normal force per metre F_N of the case's normal-force model \[N/m\].
+    pub normal_force_n_per_m: Vec<f64>,
+    /// Static friction torque per metre F_c \[N m/m\].
+    pub static_torque_nm_per_m: Vec<f64>,
+    /// Dynamic friction torque per metre f_rat F_c \[N m/m\].
+    pub dynamic_torque_nm_per_m: Vec<f64>,
+}
+
+impl LoadProfile {
+    /// Number of depths.
+    pub fn len(&self) -> usize {
+        self.md_m.len()
+    }
+    /// True when there are no depths.
+    pub fn is_empty(&self) -> bool {
+        self.md_m.is_empty()
+    }
 }
 
 /// Figures of the static loads of a string in its well, bit off bottom, for tables
@@ -207,9 +228,9 @@ pub struct LoadFigures {
     pub normal_force: NormalForce,
     /// Density of the fluid in the hole [kg/m³].
     pub mud_density_kg_m3: f64,
-    /// Weight of the string in air Σ g m' L [N].
+    /// Weight of the string in air Σ g m' L \[N\].
     pub weight_in_air_n: f64,
-    /// Off-bottom hook load σ_e(0) [N]: buoyed string weight carried at the surface
+    /// Off-bottom hook load σ_e(0) \[N\]: buoyed string weight carried at the surface
     /// (without the travelling block).
     pub hook_load_n: f64,
     /// Largest normal force per metre along the string [N/m].
@@ -233,9 +254,9 @@ pub struct FrictionProfile<'a> {
     string: &'a DrillString,
     well: &'a Well,
     friction: &'a Friction,
-    /// Effective tension at the bottom of each section [N].
+    /// Effective tension at the bottom of each section \[N\].
     tension_below_n: Vec<f64>,
-    /// TVD of the bottom of each section [m].
+    /// TVD of the bottom of each section \[m\].
     bottom_tvd_m: Vec<f64>,
 }
 
@@ -263,7 +284,7 @@ impl<'a> FrictionProfile<'a> {
         }
     }
 
-    /// Effective tension σ_e(x) = ∫_x^L W_b cos(inc) dξ [N] of the string hanging with
+    /// Effective tension σ_e(x) = ∫_x^L W_b cos(inc) dξ \[N\] of the string hanging with
     /// the bit off bottom (0 at the bit, buoyed with the well's mud density).
     pub fn tension_n(&self, md_m: f64) -> f64 {
         let md = md_m.clamp(0.0, self.string.length_m());
@@ -272,7 +293,7 @@ impl<'a> FrictionProfile<'a> {
         self.tension_below_n[k] + w_b * (self.bottom_tvd_m[k] - self.well.point_at(md).tvd_m)
     }
 
-    /// Off-bottom hook load σ_e(0) [N]: the buoyed weight of the string carried at
+    /// Off-bottom hook load σ_e(0) \[N\]: the buoyed weight of the string carried at
     /// the surface (without the travelling block).
     pub fn hook_load_n(&self) -> f64 {
         self.tension_n(0.0)
@@ -313,17 +334,27 @@ impl<'a> FrictionProfile<'a> {
         self.friction.coefficients_at(md_m).1 * self.static_torque_per_m(md_m)
     }
 
-    /// All static loads at `md_m`.
-    pub fn load_at(&self, md_m: f64) -> StringLoad {
-        let f_c = self.static_torque_per_m(md_m);
-        StringLoad {
-            point: self.well.point_at(md_m),
-            dogleg_severity_rad_per_m: self.well.dogleg_severity_at(md_m),
-            tension_n: self.tension_n(md_m),
-            normal_force_n_per_m: self.normal_force_per_m(md_m),
-            static_torque_nm_per_m: f_c,
-            dynamic_torque_nm_per_m: self.friction.coefficients_at(md_m).1 * f_c,
+    /// All static loads at the depths `md_m`.
+    pub fn sample(&self, md_m: &[f64]) -> LoadProfile {
+        let mut p = LoadProfile::default();
+        for &md in md_m {
+            let point = self.well.point_at(md);
+            let (_, f_rat) = self.friction.coefficients_at(md);
+            let f_c = self.static_torque_per_m(md);
+            p.md_m.push(md);
+            p.north_m.push(point.north_m);
+            p.east_m.push(point.east_m);
+            p.tvd_m.push(point.tvd_m);
+            p.inclination_deg.push(point.inclination_rad.to_degrees());
+            p.azimuth_deg.push(point.azimuth_rad.to_degrees());
+            p.dogleg_severity_deg_per_30m
+                .push(self.well.dogleg_severity_deg_per_30m_at(md));
+            p.tension_n.push(self.tension_n(md));
+            p.normal_force_n_per_m.push(self.normal_force_per_m(md));
+            p.static_torque_nm_per_m.push(f_c);
+            p.dynamic_torque_nm_per_m.push(f_rat * f_c);
         }
+        p
     }
 
     /// The figures of these loads. The largest normal force is searched at 1 m
