@@ -8,7 +8,7 @@
 //!   [`stickslip::Case::new`]. Every failure is a [`CaseError`] whose message names
 //!   the file and line (or the `--set` argument), the key, the value and what is
 //!   allowed.
-//! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`) and
+//! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`, `well.csv`) and
 //!   [`output::OutputDir`], which writes a whole output folder or nothing.
 //!
 //! ```no_run

@@ -5,6 +5,11 @@
 //! * `profiles.csv`: one row per cell per snapshot, header [`PROFILES_HEADER`]: the
 //!   snapshot time, cell-centre measured depth, torque and speed there, and the
 //!   break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at that depth.
+//! * `well.csv`: the well path and the static loads along the string, bit off bottom,
+//!   one row per depth, header [`WELL_HEADER`]: position (north, east, TVD),
+//!   inclination and azimuth in degrees, dogleg severity in deg/30 m, effective
+//!   tension, normal force per metre and the static and dynamic friction torque per
+//!   metre of the case's normal-force model (MODEL.md §3).
 //!
 //! [`OutputDir`] writes into a hidden temporary folder beside the target and renames
 //! it into place at the end, so a failed run leaves no half-written folder behind.
@@ -13,6 +18,7 @@ use crate::error::CaseError;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use stickslip::friction::LoadProfile;
 use stickslip::{Profile, RPM, Trend};
 
 /// Header of `trend.csv`.
@@ -21,6 +27,11 @@ pub const TREND_HEADER: &str =
 
 /// Header of `profiles.csv`.
 pub const PROFILES_HEADER: &str = "time_s,md_m,torque_nm,speed_rpm,break_off_torque_nm";
+
+/// Header of `well.csv`.
+pub const WELL_HEADER: &str = "md_m,north_m,east_m,tvd_m,inclination_deg,azimuth_deg,\
+dogleg_severity_deg_per_30m,tension_n,normal_force_n_per_m,static_friction_nm_per_m,\
+dynamic_friction_nm_per_m";
 
 /// Decimals that print every multiple of `period_s` exactly (at most 9).
 pub fn time_decimals(period_s: f64) -> usize {
@@ -70,6 +81,29 @@ pub fn write_profiles_csv(
                 break_off_nm.get(j).copied().unwrap_or(f64::NAN),
             )?;
         }
+    }
+    w.flush()
+}
+
+/// Write the static loads `loads` as `well.csv`.
+pub fn write_well_csv(mut w: impl Write, loads: &LoadProfile) -> io::Result<()> {
+    writeln!(w, "{WELL_HEADER}")?;
+    for j in 0..loads.len() {
+        writeln!(
+            w,
+            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.1},{:.3},{:.4},{:.4}",
+            loads.md_m[j],
+            loads.north_m[j],
+            loads.east_m[j],
+            loads.tvd_m[j],
+            loads.inclination_deg[j],
+            loads.azimuth_deg[j],
+            loads.dogleg_severity_deg_per_30m[j],
+            loads.tension_n[j],
+            loads.normal_force_n_per_m[j],
+            loads.static_torque_nm_per_m[j],
+            loads.dynamic_torque_nm_per_m[j],
+        )?;
     }
     w.flush()
 }
