@@ -101,3 +101,38 @@ fn overrides_change_the_resolved_case() {
     assert_eq!(s.initial.locked_torque_fraction, 0.5);
     assert_eq!(loaded.case.model.string.sections()[1].length_m, 200.0);
 }
+
+/// The ```toml blocks of a Markdown file.
+fn toml_blocks(markdown: &str) -> Vec<String> {
+    let mut blocks = Vec::new();
+    let mut current: Option<String> = None;
+    for line in markdown.lines() {
+        match &mut current {
+            None if line.trim_start().starts_with("```toml") => current = Some(String::new()),
+            Some(block) if line.trim_start().starts_with("```") => {
+                blocks.push(std::mem::take(block));
+                current = None;
+            }
+            Some(block) => {
+                block.push_str(line);
+                block.push('\n');
+            }
+            None => {}
+        }
+    }
+    blocks
+}
+
+#[test]
+fn cases_in_the_readme_and_the_format_doc_are_valid() {
+    for doc in ["README.md", "docs/case-format.md"] {
+        let text = std::fs::read_to_string(repo().join(doc)).unwrap();
+        let blocks = toml_blocks(&text);
+        assert!(!blocks.is_empty(), "{doc} has a case");
+        for block in blocks {
+            if let Err(e) = stickslip_case::load_str(Path::new(doc), block.clone(), &[]) {
+                panic!("{doc}: {e}\n{block}");
+            }
+        }
+    }
+}

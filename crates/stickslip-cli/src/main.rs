@@ -21,7 +21,17 @@ use std::process::ExitCode;
 /// in a TOML case file (see docs/case-format.md and the files in examples/), then
 /// run `stickslip simulate CASE --out DIR`.
 #[derive(Debug, Parser)]
-#[command(name = "stickslip", version, propagate_version = true)]
+#[command(
+    name = "stickslip",
+    version,
+    propagate_version = true,
+    after_help = "Examples:\n  \
+        stickslip validate examples/well-a.toml\n  \
+        stickslip simulate examples/well-a.toml --out out/well-a\n  \
+        stickslip simulate examples/well-a.toml --out out/mu04 --set friction.static_coefficient=0.4\n\n\
+        Exit codes: 0 done; 2 bad input (case file, --set, output folder), with a message \
+        naming the file, line and key; 1 any other failure."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -148,7 +148,21 @@ fn well_a_writes_trend_profiles_summary_and_plots() {
 #[test]
 fn every_example_runs() {
     let dir = Scratch::new("examples");
-    for name in ["well-b-reference", "stop-restart", "well-3d"] {
+    let mut names: Vec<String> = std::fs::read_dir(repo().join("examples"))
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            name.strip_suffix(".toml").map(str::to_string)
+        })
+        .collect();
+    names.sort();
+    for required in ["well-a", "well-b-reference", "stop-restart", "well-3d"] {
+        assert!(
+            names.iter().any(|n| n == required),
+            "examples/{required}.toml"
+        );
+    }
+    for name in names.iter().filter(|n| *n != "well-a") {
         let out = dir.path(name);
         let o = simulate(
             &example(&format!("{name}.toml")),
