@@ -64,6 +64,15 @@ pub enum NormalForce {
     SoftString,
 }
 
+impl std::fmt::Display for NormalForce {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            NormalForce::Gravity => "gravity (eq. 6)",
+            NormalForce::SoftString => "soft-string",
+        })
+    }
+}
+
 /// Friction coefficients over the measured-depth interval [from, to).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionInterval {

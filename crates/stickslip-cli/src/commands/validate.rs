@@ -101,18 +101,43 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let f = &m.friction;
     let _ = writeln!(
         s,
-        "Friction: normal force {:?}, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
+        "Friction: normal force {}, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
         f.normal_force,
         num(f.static_coefficient),
         num(f.dynamic_ratio),
         num(f.threshold_speed_rad_s),
         num(f.viscous_damping_per_s)
     );
+    for iv in &f.intervals {
+        let _ = writeln!(
+            s,
+            "  {:.1}-{:.1} m: mu = {}, f_rat = {}",
+            iv.from_md_m,
+            iv.to_md_m,
+            num(iv.static_coefficient),
+            num(iv.dynamic_ratio)
+        );
+    }
     let _ = writeln!(
         s,
         "  break-off torque (paper eq. 27): {:.0} N m = {:.2} kN m",
         r.break_off_torque_nm,
         r.break_off_torque_nm / 1e3
+    );
+    let l = &r.loads;
+    let _ = writeln!(
+        s,
+        "  off bottom: hook load {:.1} kN (mud {} kg/m^3; string {:.1} kN in air), rotating \
+         friction torque {:.2} kN m\n  normal force up to {:.0} N/m at {:.0} m; dogleg \
+         severity up to {:.2} deg/30 m from {:.0} m",
+        l.hook_load_n / 1e3,
+        num(l.mud_density_kg_m3),
+        l.weight_in_air_n / 1e3,
+        l.rotating_friction_torque_nm / 1e3,
+        l.max_normal_force_n_per_m,
+        l.max_normal_force_md_m,
+        l.max_dogleg_severity_deg_per_30m,
+        l.max_dogleg_severity_md_m
     );
     let _ = writeln!(s);
     let td = &m.top_drive;
