@@ -1,7 +1,7 @@
 //! Survey CSV files: `well.survey_file`.
 //!
-//! Three comma-separated columns per line: measured depth [m], inclination [deg],
-//! azimuth [deg]. Blank lines and lines starting with `#` are skipped; the first
+//! Three comma-separated columns per line: measured depth \[m\], inclination \[deg\],
+//! azimuth \[deg\]. Blank lines and lines starting with `#` are skipped; the first
 //! other line may be a header (any text, three columns).
 
 use crate::error::{CaseError, Location};

@@ -33,7 +33,7 @@ pub struct TrendPlot<'a> {
     pub title: &'a str,
     /// The trend.
     pub trend: &'a Trend,
-    /// Speed setpoint at the trend's times [rpm].
+    /// Speed setpoint at the trend's times \[rpm\].
     pub setpoint_rpm: &'a [f64],
     /// Break-off torque [N m].
     pub break_off_torque_nm: f64,
@@ -45,7 +45,7 @@ pub struct ProfilesPlot<'a> {
     pub title: &'a str,
     /// Snapshots in time order.
     pub profiles: &'a [Profile],
-    /// Depths of the break-off torque profile [m], increasing.
+    /// Depths of the break-off torque profile \[m\], increasing.
     pub break_off_md_m: &'a [f64],
     /// Break-off torque τ̄ at those depths [N m].
     pub break_off_nm: &'a [f64],

@@ -40,9 +40,9 @@ pub struct Resolved {
     pub well: WellInfo,
     /// Sections, top to bit, with their lengths and properties.
     pub sections: Vec<SectionInfo>,
-    /// String length [m] (= bit depth).
+    /// String length \[m\] (= bit depth).
     pub string_length_m: f64,
-    /// One-way travel time of a torsional wave from top drive to bit [s].
+    /// One-way travel time of a torsional wave from top drive to bit \[s\].
     pub travel_time_s: f64,
     /// Break-off torque τ̄(0) = ∫₀ᴸ F_c dx [N m] (paper eq. 27): the surface torque
     /// that frees the whole string from rest, bit off bottom.
@@ -52,20 +52,20 @@ pub struct Resolved {
     pub loads: LoadFigures,
     /// The computational grid.
     pub grid: GridInfo,
-    /// Times of the saved depth profiles [s].
+    /// Times of the saved depth profiles \[s\].
     pub profile_times_s: Vec<f64>,
 }
 
 /// Well geometry figures.
 #[derive(Debug, Clone, Serialize)]
 pub struct WellInfo {
-    /// Measured depth of the bit [m].
+    /// Measured depth of the bit \[m\].
     pub bit_depth_m: f64,
-    /// True vertical depth of the bit [m].
+    /// True vertical depth of the bit \[m\].
     pub bit_tvd_m: f64,
     /// Survey stations.
     pub stations: usize,
-    /// Largest inclination along the string [deg].
+    /// Largest inclination along the string \[deg\].
     pub max_inclination_deg: f64,
 }
 
@@ -74,31 +74,31 @@ pub struct WellInfo {
 pub struct SectionInfo {
     /// Name.
     pub name: String,
-    /// Top and bottom measured depth [m].
+    /// Top and bottom measured depth \[m\].
     pub top_md_m: f64,
-    /// Bottom measured depth [m].
+    /// Bottom measured depth \[m\].
     pub bottom_md_m: f64,
-    /// Length [m].
+    /// Length \[m\].
     pub length_m: f64,
-    /// Outer diameter [m].
+    /// Outer diameter \[m\].
     pub od_m: f64,
-    /// Polar moment J [m⁴].
+    /// Polar moment J \[m⁴\].
     pub polar_moment_m4: f64,
-    /// Steel area A [m²].
+    /// Steel area A \[m²\].
     pub area_m2: f64,
-    /// Contact radius r_o [m].
+    /// Contact radius r_o \[m\].
     pub outer_radius_m: f64,
-    /// Shear modulus G [Pa].
+    /// Shear modulus G \[Pa\].
     pub shear_modulus_pa: f64,
-    /// Density ρ [kg/m³].
+    /// Density ρ \[kg/m³\].
     pub density_kg_m3: f64,
-    /// Torsional wave speed √(G/ρ) [m/s].
+    /// Torsional wave speed √(G/ρ) \[m/s\].
     pub wave_speed_m_s: f64,
     /// Characteristic impedance J √(G ρ) [N m s/rad].
     pub impedance_nm_s_per_rad: f64,
     /// Cells on the grid.
     pub cells: usize,
-    /// Cell size [m].
+    /// Cell size \[m\].
     pub dx_m: f64,
     /// Courant number c dt / dx.
     pub courant: f64,
@@ -109,7 +109,7 @@ pub struct SectionInfo {
 pub struct GridInfo {
     /// Cells along the string.
     pub cells: usize,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
     /// Time steps per controller sample.
     pub steps_per_controller_sample: usize,
@@ -124,15 +124,15 @@ pub struct GridInfo {
 /// Figures of a finished run.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunStatistics {
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub simulated_s: f64,
     /// Cells on the grid.
     pub cells: usize,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
     /// Time steps taken.
     pub steps: u64,
-    /// Wall-clock time of the time loop [s].
+    /// Wall-clock time of the time loop \[s\].
     pub wall_time_s: f64,
     /// Cell updates per second of wall time.
     pub cell_updates_per_second: f64,
@@ -147,9 +147,9 @@ pub struct TrendFigures {
     pub max_motor_torque_nm: f64,
     /// Largest surface string torque [N m].
     pub max_surface_torque_nm: f64,
-    /// Smallest and largest top-drive speed [rpm].
+    /// Smallest and largest top-drive speed \[rpm\].
     pub top_drive_speed_rpm: [f64; 2],
-    /// Smallest and largest bit speed [rpm].
+    /// Smallest and largest bit speed \[rpm\].
     pub bit_speed_rpm: [f64; 2],
 }
 
