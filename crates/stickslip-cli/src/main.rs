@@ -41,6 +41,9 @@ struct Cli {
 enum Command {
     Simulate(commands::simulate::Args),
     Validate(commands::validate::Args),
+    Analyze(commands::analyze::Args),
+    Bode(commands::bode::Args),
+    Validation(commands::validation::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +51,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Validate(args) => commands::validate::run(args),
+        Command::Analyze(args) => commands::analyze::run(args),
+        Command::Bode(args) => commands::bode::run(args),
+        Command::Validation(args) => commands::validation::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,6 +15,11 @@ use std::path::Path;
 use std::sync::OnceLock;
 use stickslip::{Profile, RPM, Trend};
 
+mod bode;
+mod validation;
+pub use bode::{BodePlot, write_bode};
+pub use validation::{ValidationPlot, ValidationPoint, write_validation};
+
 /// Pixel size of both figures.
 const SIZE: (u32, u32) = (1400, 900);
 /// Font family name used throughout (registered from the embedded font).

@@ -5,7 +5,7 @@
 use serde::Serialize;
 use std::time::Duration;
 use stickslip::friction::LoadFigures;
-use stickslip::{Case, CaseSpec, Grid, RPM, RunOutput};
+use stickslip::{Analysis, Case, CaseSpec, Grid, Metrics, RPM, RunOutput};
 use stickslip_case::LoadedCase;
 
 /// Everything `simulate` records about a run.
@@ -31,6 +31,11 @@ pub struct Summary {
     pub run: RunStatistics,
     /// Extremes of the trend.
     pub trend: TrendFigures,
+    /// The paper's predictions of the limit cycle (MODEL.md §6), from the case alone.
+    pub analysis: Analysis,
+    /// Stick-slip metrics observed in the trend (its second half); `null` when the
+    /// trend is too short to hold any.
+    pub metrics: Option<Metrics>,
 }
 
 /// What a case resolves to, before any time step.
@@ -265,6 +270,8 @@ impl Summary {
                 top_drive_speed_rpm: range(&t.top_drive_speed_rad_s, RPM),
                 bit_speed_rpm: range(&t.bit_speed_rad_s, RPM),
             },
+            analysis: Analysis::new(&loaded.case.model),
+            metrics: Metrics::new(t).ok(),
         }
     }
 }

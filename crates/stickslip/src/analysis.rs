@@ -102,7 +102,7 @@ impl std::fmt::Display for Warning {
                 min_torque_nm,
             } => write!(
                 f,
-                "dynamic ratio {dynamic_ratio} is below 0.5: the torque minimum \
+                "dynamic ratio {dynamic_ratio:.3} is below 0.5: the torque minimum \
                  {:.1} kN m is negative, expect negative motor torque",
                 min_torque_nm / 1e3
             ),
@@ -166,13 +166,22 @@ impl Analysis {
         let profile = model.friction_profile();
         let length = model.string.length_m();
         let break_off_torque_nm = profile.integral(0.0, length);
-        let sliding_torque_nm = profile.dynamic_integral(0.0, length);
         let break_off_twist_rad = break_off_twist_rad(model);
-        let sliding_twist_rad = twist_rad(model, |x| profile.dynamic_torque_per_m(x));
-        let f_rat = if break_off_torque_nm > 0.0 {
-            sliding_torque_nm / break_off_torque_nm
+        // One f_rat for the whole string: the paper's forms, exactly.
+        let uniform = model.friction.intervals.is_empty();
+        let f_case = model.friction.dynamic_ratio;
+        let (sliding_torque_nm, sliding_twist_rad) = if uniform {
+            (f_case * break_off_torque_nm, f_case * break_off_twist_rad)
         } else {
-            model.friction.dynamic_ratio
+            (
+                profile.dynamic_integral(0.0, length),
+                twist_rad(model, |x| profile.dynamic_torque_per_m(x)),
+            )
+        };
+        let f_rat = if uniform || break_off_torque_nm <= 0.0 {
+            f_case
+        } else {
+            sliding_torque_nm / break_off_torque_nm
         };
         let torque_amplitude_nm = 2.0 * (break_off_torque_nm - sliding_torque_nm);
         let min_torque_nm = break_off_torque_nm - torque_amplitude_nm;

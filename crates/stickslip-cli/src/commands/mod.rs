@@ -1,8 +1,11 @@
 //! The commands, one module each, and what they share: the case-file arguments and
 //! the error report.
 
+pub mod analyze;
+pub mod bode;
 pub mod simulate;
 pub mod validate;
+pub mod validation;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

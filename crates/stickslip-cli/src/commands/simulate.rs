@@ -136,6 +136,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             summary.trend.bit_speed_rpm[0],
             summary.trend.bit_speed_rpm[1],
         );
+        print!("{}", limit_cycle_report(&summary));
         let files = if args.no_plots {
             "trend.csv, profiles.csv, summary.json"
         } else {
@@ -144,6 +145,48 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("wrote {}/: {files}", dir.display());
     }
     Ok(())
+}
+
+/// The observed limit cycle against the paper's predictions, a few lines.
+fn limit_cycle_report(summary: &Summary) -> String {
+    let a = &summary.analysis;
+    let seconds = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{v:.2} s"));
+    let predicted = format!(
+        "predicted {} (eq. 35), {}",
+        seconds(a.predicted_period_s),
+        a.regime
+    );
+    let Some(m) = &summary.metrics else {
+        return format!("limit cycle: trend too short for metrics; {predicted}\n");
+    };
+    let mut s = format!(
+        "limit cycle over {:.1}-{:.1} s: {}; period {} (bit events), {} (torque \
+         autocorrelation); {predicted}\n",
+        m.window_start_s,
+        m.window_end_s,
+        if m.stick_slip {
+            "stick-slip"
+        } else {
+            "no stick-slip"
+        },
+        seconds(m.period_events_s),
+        seconds(m.period_autocorrelation_s),
+    );
+    s += &format!(
+        "  motor torque {:.2} to {:.2} kN m, amplitude {:.2} kN m (predicted {:.2}, eq. 39); \
+         peak bit speed {:.1} rpm; stuck {:.0} % of the time; severity {}\n",
+        m.motor_torque_min_nm / 1e3,
+        m.motor_torque_max_nm / 1e3,
+        m.motor_torque_amplitude_nm / 1e3,
+        a.torque_amplitude_nm / 1e3,
+        m.bit_speed_max_rad_s / RPM,
+        100.0 * m.stuck_fraction,
+        m.severity.map_or_else(|| "-".into(), |v| format!("{v:.2}")),
+    );
+    for w in &a.warnings {
+        s += &format!("  warning: {w}\n");
+    }
+    s
 }
 
 /// The break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at the increasing depths

@@ -1,0 +1,140 @@
+//! `analyze`, `bode`, `validation` and the analysis in `simulate`'s summary, end to
+//! end through the binary.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_stickslip");
+
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// An empty scratch folder for one test (left in the temp dir on failure).
+fn scratch(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("stickslip-analysis-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn run(args: &[&str]) -> (Output, String) {
+    let out = Command::new(BIN).args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    (out, stdout)
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn analyze_prints_the_figures_as_json_and_as_a_table() {
+    let (_, text) = run(&["analyze", &example("well-a.toml"), "--json"]);
+    let v: Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "break_off_torque_nm",
+        "break_off_twist_rad",
+        "break_off_twist_turns",
+        "min_torque_nm",
+        "torque_amplitude_nm",
+        "buildup_time_s",
+        "fundamental_period_s",
+        "predicted_period_s",
+        "regime",
+        "break_off_profile",
+    ] {
+        assert!(v.get(key).is_some(), "no {key} in {text}");
+    }
+    assert!((v["fundamental_period_s"].as_f64().unwrap() - 4.53).abs() < 0.01);
+    assert_eq!(v["regime"], "inertia-dominated");
+
+    let (_, table) = run(&[
+        "analyze",
+        &example("well-b-reference.toml"),
+        "--set",
+        "friction.dynamic_ratio=0.4",
+    ]);
+    assert!(table.contains("break-off torque"), "{table}");
+    assert!(table.contains("20.54 kN m"), "{table}");
+    assert!(
+        table.contains("warning: dynamic ratio 0.400 is below 0.5"),
+        "{table}"
+    );
+}
+
+#[test]
+fn bode_writes_fig_8_for_well_a() {
+    let dir = scratch("bode");
+    let (_, text) = run(&[
+        "bode",
+        &example("well-a.toml"),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(text.contains("fundamental period t_fp"), "{text}");
+    let csv = std::fs::read_to_string(dir.join("bode.csv")).unwrap();
+    assert!(csv.starts_with("frequency_hz,magnitude_db,phase_deg,"));
+    assert!(csv.lines().count() > 1000);
+    let v = json(&dir.join("bode.json"));
+    let f1 = v["resonances"][0]["frequency_hz"].as_f64().unwrap();
+    assert!((f1 - 0.22).abs() < 0.005, "{f1}");
+    assert_eq!(v["resonances"].as_array().unwrap().len(), 4);
+    assert_eq!(v["anti_resonances"].as_array().unwrap().len(), 3);
+    assert!(dir.join("bode.png").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_summary_holds_analysis_and_metrics() {
+    let dir = scratch("simulate");
+    let (_, text) = run(&[
+        "simulate",
+        &example("well-b-reference.toml"),
+        "--out",
+        dir.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert!(
+        text.contains("limit cycle over 30.0-60.0 s: stick-slip"),
+        "{text}"
+    );
+    let v = json(&dir.join("summary.json"));
+    assert!((v["analysis"]["break_off_torque_nm"].as_f64().unwrap() - 20.54e3).abs() < 10.0);
+    assert_eq!(v["metrics"]["stick_slip"], true);
+    assert!((v["metrics"]["period_s"].as_f64().unwrap() - 10.0).abs() < 0.1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn validation_writes_the_page() {
+    let dir = scratch("validation");
+    run(&[
+        "validation",
+        &example("well-a.toml"),
+        "--out",
+        dir.to_str().unwrap(),
+        "--rpm",
+        "20",
+        "--dynamic-ratio",
+        "0.7,1.0",
+        "--quiet",
+    ]);
+    let page = std::fs::read_to_string(dir.join("validation.md")).unwrap();
+    assert!(page.contains("## Findings"), "{page}");
+    assert!(page.contains("| 20 | 0.70 | stick-dominated |"), "{page}");
+    let csv = std::fs::read_to_string(dir.join("validation.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3);
+    assert!(dir.join("img/validation.png").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

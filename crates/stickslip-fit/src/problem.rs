@@ -1,0 +1,617 @@
+//! One fitting problem: a base case, a record, how the model is driven, and the two
+//! error windows of paper section 5.2. [`Problem::evaluate`] is the one simulation
+//! every search is built on.
+//!
+//! The recorded torque is the top-drive (motor) torque τ_m as the rig logs it: the
+//! drive's current, so it holds the top drive's inertia (paper section 5.1). It is
+//! compared with the simulated τ_m = τ(0) + I_TD dω_TD/dt (paper eq. 10).
+//!
+//! **Windows.** With P the limit-cycle period of the record (the autocorrelation of
+//! its torque in its second half, [`stickslip::Metrics`]) and t_pk the break-off
+//! peak (the largest torque within one period of the torque first reaching half its
+//! maximum), the *initial* window runs from the start of the record to t_pk + P (the
+//! build-up, the break-off peak, the drop-off and the next release: the first cycle
+//! and a half) and the *subsequent* window from there to the end, or over a given
+//! number of cycles. Without a period (no oscillation) the whole record is the
+//! initial window.
+//!
+//! **Smoothing.** The motor torque of a prescribed speed holds I_TD dω/dt, which
+//! differentiates the record's speed noise: 0.3 rpm of noise at 100 Hz is about
+//! 13 kN m of torque noise on a 2900 kg m² top drive. The recorded speed is
+//! prescribed as it is (the string is driven by the real motion; smoothing it would
+//! change the friction's response, which is not linear), and the simulated and the
+//! recorded torque are both passed through the same centred moving average before
+//! they are compared. A linear filter commutes with d/dt, so the inertia terms of
+//! both stay alike, and the differentiated noise falls with the window's width
+//! (to about 0.6 kN m for 0.3 rpm over 0.2 s).
+//!
+//! **Error.** Per window the root-mean-square difference e_w = √(Σ (τ_sim − τ_rec)²/n_w)
+//! [N m]; the objective is E = √((e_i² + e_s²)/2), so each window counts alike
+//! whatever its length. The paper's colour axis is the L2 norm √Σ(τ_sim − τ_rec)²,
+//! which is e_w √n_w and is reported too.
+
+use crate::error::FitError;
+use crate::parameter::{Bounded, Parameter};
+use serde::Serialize;
+use std::ops::Range;
+use stickslip::top_drive::{Drive, Setpoint};
+use stickslip::{Case, CaseSpec, Metrics, MetricsSettings, Simulator, Trend};
+
+/// Fewest record rows a fit accepts.
+pub const MIN_ROWS: usize = 20;
+
+/// What sets the top-drive speed in the fitted simulations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DriveMode {
+    /// The recorded top-drive speed is prescribed (smoothed), the motor torque is what
+    /// that motion takes. Needs no controller gains, setpoint filter or torque limit
+    /// of the rig, which are seldom known, and the simulated surface boundary is the
+    /// recorded one, so the error measures the string and its friction alone.
+    #[default]
+    RecordedSpeed,
+    /// The case's top drive and PI controller, with the case's setpoint, as in a
+    /// simulation. Only as good as the case's gains and setpoint.
+    Controller,
+}
+
+impl DriveMode {
+    /// Why this mode, for the record of a fit.
+    pub fn reason(self) -> &'static str {
+        match self {
+            DriveMode::RecordedSpeed => {
+                "the recorded top-drive speed is prescribed: the rig's controller gains, \
+                 setpoint filter and torque limit are not needed, and the surface boundary \
+                 of every simulation is the recorded one, so the torque error measures the \
+                 string and its friction alone"
+            }
+            DriveMode::Controller => {
+                "the case's PI controller drives the top drive with the case's setpoint: the \
+                 simulated speed is compared with the recorded one, not imposed"
+            }
+        }
+    }
+}
+
+/// How the problem is set up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProblemSettings {
+    /// What drives the top drive.
+    pub drive: DriveMode,
+    /// Width of the centred moving average applied to the recorded and the simulated
+    /// torque before they are compared [s]; 0 for none (module docs).
+    pub smoothing_s: f64,
+    /// Width of the centred moving average applied to the recorded speed before it
+    /// drives the simulation [s]; 0 for none (module docs).
+    pub speed_smoothing_s: f64,
+    /// Limit-cycle period [s]; `None` to take it from the record.
+    pub period_s: Option<f64>,
+    /// Cycles in the subsequent window; `None` for the rest of the record.
+    pub subsequent_cycles: Option<f64>,
+    /// Compare the subsequent window at the best shift of the simulation.
+    pub align_subsequent: bool,
+}
+
+impl Default for ProblemSettings {
+    fn default() -> Self {
+        Self {
+            drive: DriveMode::RecordedSpeed,
+            smoothing_s: 0.2,
+            speed_smoothing_s: 0.1,
+            period_s: None,
+            subsequent_cycles: Some(2.0),
+            align_subsequent: true,
+        }
+    }
+}
+
+/// The two error windows, in record rows and record time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Windows {
+    /// Limit-cycle period used [s]; `None` when the record shows none.
+    pub period_s: Option<f64>,
+    /// Time of the break-off peak [s, record time].
+    pub peak_time_s: f64,
+    /// Initial window `[start, end)` [s, record time].
+    pub initial_s: (f64, f64),
+    /// Subsequent window `[start, end)` [s, record time]; empty when start = end.
+    pub subsequent_s: (f64, f64),
+    /// Rows of the initial window.
+    #[serde(skip)]
+    pub initial: Range<usize>,
+    /// Rows of the subsequent window.
+    #[serde(skip)]
+    pub subsequent: Range<usize>,
+}
+
+impl Windows {
+    /// Find the windows of `record` (module docs).
+    pub fn find(record: &Trend, settings: &ProblemSettings) -> Self {
+        let t = &record.time_s;
+        let tau = &record.motor_torque_nm;
+        let n = t.len();
+        let period_s = settings.period_s.or_else(|| record_period_s(record));
+        let max = tau.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let rise = tau.iter().position(|&x| x >= 0.5 * max).unwrap_or(0);
+        let search_end = match period_s {
+            Some(p) => t.partition_point(|&x| x < t[rise] + p),
+            None => n,
+        }
+        .max(rise + 1);
+        let peak = (rise..search_end)
+            .max_by(|&a, &b| tau[a].total_cmp(&tau[b]).then(b.cmp(&a)))
+            .unwrap_or(rise);
+        let peak_time_s = t[peak];
+        let split = period_s.map_or(n, |p| t.partition_point(|&x| x < peak_time_s + p));
+        let end = match (period_s, settings.subsequent_cycles) {
+            (Some(p), Some(c)) => t.partition_point(|&x| x < peak_time_s + p + c * p),
+            _ => n,
+        }
+        .max(split);
+        let time_at = |i: usize| if i < n { t[i] } else { t[n - 1] };
+        Self {
+            period_s,
+            peak_time_s,
+            initial_s: (t[0], time_at(split)),
+            subsequent_s: (time_at(split), time_at(end)),
+            initial: 0..split,
+            subsequent: split..end,
+        }
+    }
+}
+
+/// The limit-cycle period of a record from the autocorrelation of its torque.
+fn record_period_s(record: &Trend) -> Option<f64> {
+    // Metrics reads bit events from the bit speed; only the autocorrelation of the
+    // torque is used here, so a record without bit speed lends the top-drive speed.
+    let mut trend = record.clone();
+    if trend.bit_speed_rad_s.len() != trend.time_s.len() {
+        trend.bit_speed_rad_s = trend.top_drive_speed_rad_s.clone();
+    }
+    trend.surface_torque_nm.clear();
+    Metrics::with_settings(&trend, &MetricsSettings::default())
+        .ok()
+        .and_then(|m| m.period_autocorrelation_s)
+}
+
+/// The error of one simulation against the record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// The trial values, in the order of the problem's parameters.
+    pub values: Vec<f64>,
+    /// Objective E = √((e_i² + e_s²)/2) [N m] (module docs).
+    pub objective_nm: f64,
+    /// RMS torque error over the initial window [N m].
+    pub rms_initial_nm: f64,
+    /// RMS torque error over the subsequent window [N m]; `None` if it is empty.
+    pub rms_subsequent_nm: Option<f64>,
+    /// L2 norm of the error over the initial window [N m] (the paper's colour axis).
+    pub l2_initial_nm: f64,
+    /// L2 norm of the error over the subsequent window [N m].
+    pub l2_subsequent_nm: Option<f64>,
+    /// False when the simulation was stopped early (the objective is then a lower
+    /// bound, see [`Problem::evaluate_within`]) or failed.
+    pub complete: bool,
+}
+
+impl Evaluation {
+    /// The score of a simulation that failed (blew up): `score` for every error.
+    pub fn failed(values: &[f64], score: f64) -> Self {
+        Self {
+            values: values.to_vec(),
+            objective_nm: score,
+            rms_initial_nm: score,
+            rms_subsequent_nm: None,
+            l2_initial_nm: score,
+            l2_subsequent_nm: None,
+            complete: false,
+        }
+    }
+}
+
+/// A base case, a record and the windows: everything a trial simulation needs.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    base: CaseSpec,
+    record: Trend,
+    parameters: Vec<Bounded>,
+    settings: ProblemSettings,
+    /// The prescribed speed, `(time since the record's start s, rad/s)`.
+    speed: Option<Setpoint>,
+    /// The recorded torque the simulations are compared with, smoothed [N m].
+    target_nm: Vec<f64>,
+    windows: Windows,
+    duration_s: f64,
+}
+
+impl Problem {
+    /// Set up the problem of fitting `parameters` of `base` to `record` (a trend
+    /// whose motor torque is the recorded torque; the bit speed may be empty).
+    /// `base` is the case as given (its numerics are used as they are).
+    pub fn new(
+        base: &CaseSpec,
+        record: &Trend,
+        parameters: &[Bounded],
+        settings: &ProblemSettings,
+    ) -> Result<Self, FitError> {
+        check_record(record)?;
+        if parameters.is_empty() {
+            return Err(FitError::BadParameters("none given".into()));
+        }
+        for (i, p) in parameters.iter().enumerate() {
+            p.validate()?;
+            if parameters[..i].iter().any(|q| q.parameter == p.parameter) {
+                return Err(FitError::BadParameters(format!(
+                    "{} is given twice",
+                    p.parameter
+                )));
+            }
+        }
+        let s = settings;
+        if !(s.smoothing_s >= 0.0 && s.smoothing_s.is_finite()) {
+            return Err(FitError::BadSetting {
+                name: "smoothing_s",
+                value: s.smoothing_s,
+                allowed: "must be 0 (none) or a positive number of seconds",
+            });
+        }
+        for (name, v) in [
+            ("period_s", s.period_s),
+            ("subsequent_cycles", s.subsequent_cycles),
+        ] {
+            if let Some(v) = v
+                && !(v > 0.0 && v.is_finite())
+            {
+                return Err(FitError::BadSetting {
+                    name,
+                    value: v,
+                    allowed: "must be greater than 0",
+                });
+            }
+        }
+        // Validate the base case once, so that a bad case fails here and not in a
+        // worker thread.
+        let case = Case::new(base)?;
+        let ts = case.model.top_drive.controller_period_s;
+        let t0 = record.time_s[0];
+        let span = record.time_s[record.len() - 1] - t0;
+        let duration_s = (span / ts).ceil().max(1.0) * ts;
+        let speed = match s.drive {
+            DriveMode::RecordedSpeed => Some(Setpoint::Schedule(
+                record
+                    .time_s
+                    .iter()
+                    .map(|t| t - t0)
+                    .zip(moving_average(
+                        &record.time_s,
+                        &record.top_drive_speed_rad_s,
+                        s.speed_smoothing_s,
+                    ))
+                    .collect(),
+            )),
+            DriveMode::Controller => None,
+        };
+        let target_nm = moving_average(&record.time_s, &record.motor_torque_nm, s.smoothing_s);
+        Ok(Self {
+            base: base.clone(),
+            record: record.clone(),
+            parameters: parameters.to_vec(),
+            settings: settings.clone(),
+            speed,
+            target_nm,
+            windows: Windows::find(record, settings),
+            duration_s,
+        })
+    }
+
+    /// The parameters being fitted, with their bounds.
+    pub fn parameters(&self) -> &[Bounded] {
+        &self.parameters
+    }
+    /// The record.
+    pub fn record(&self) -> &Trend {
+        &self.record
+    }
+    /// The recorded torque the simulations are compared with, smoothed (module
+    /// docs) [N m].
+    pub fn target_torque_nm(&self) -> &[f64] {
+        &self.target_nm
+    }
+    /// The error windows.
+    pub fn windows(&self) -> &Windows {
+        &self.windows
+    }
+    /// The settings.
+    pub fn settings(&self) -> &ProblemSettings {
+        &self.settings
+    }
+    /// The base case as given.
+    pub fn base(&self) -> &CaseSpec {
+        &self.base
+    }
+
+    /// The base case with `values` (one per parameter, clipped to the bounds) set.
+    pub fn spec_with(&self, values: &[f64]) -> CaseSpec {
+        let mut spec = self.base.clone();
+        for (b, &v) in self.parameters.iter().zip(values) {
+            b.parameter.set(&mut spec, b.clamp(v));
+        }
+        spec.simulation.duration_s = self.duration_s;
+        spec.simulation.profile_times_s.clear();
+        spec
+    }
+
+    /// The case of a trial: the base case with `values`, its drive, the output at
+    /// every controller sample.
+    fn case_with(&self, values: &[f64]) -> Result<Case, FitError> {
+        let mut case = Case::new(&self.spec_with(values))?;
+        case.run.output_period_s = case.model.top_drive.controller_period_s;
+        if let Some(speed) = &self.speed {
+            case.model.top_drive.drive = Drive::PrescribedSpeed(speed.clone());
+        }
+        Ok(case)
+    }
+
+    /// Simulate the record with `values`: the trend, its times shifted to record time,
+    /// sampled every controller period.
+    pub fn simulate(&self, values: &[f64]) -> Result<Trend, FitError> {
+        let mut trend = stickslip::simulate(&self.case_with(values)?)?.trend;
+        let t0 = self.record.time_s[0];
+        trend.time_s.iter_mut().for_each(|t| *t += t0);
+        Ok(trend)
+    }
+
+    /// Simulate with `values` and measure the error against the record.
+    pub fn evaluate(&self, values: &[f64]) -> Result<Evaluation, FitError> {
+        self.evaluate_within(values, f64::INFINITY)
+    }
+
+    /// As [`Problem::evaluate`], but stop the simulation once the initial window is
+    /// past if its error alone puts the objective above `limit_nm`: the evaluation is
+    /// then incomplete, its objective a lower bound (√(e_i²/2)) and no subsequent
+    /// error. Searches use this to spend little on hopeless trial points.
+    pub fn evaluate_within(&self, values: &[f64], limit_nm: f64) -> Result<Evaluation, FitError> {
+        let case = self.case_with(values)?;
+        let mut sim = Simulator::new(&case.model, &case.numerics);
+        let ts = case.model.top_drive.controller_period_s;
+        let samples = (self.duration_s / ts).round() as usize;
+        let t0 = self.record.time_s[0];
+        // The initial window is known once the moving average past its end is.
+        let check_s = self.windows.initial_s.1 - t0 + 0.5 * self.settings.smoothing_s;
+        let mut checked = !limit_nm.is_finite() || self.windows.subsequent.is_empty();
+        let mut time_s = Vec::with_capacity(samples + 1);
+        let mut torque = Vec::with_capacity(samples + 1);
+        for k in 0..=samples {
+            time_s.push(t0 + k as f64 * ts);
+            torque.push(sim.motor_torque_nm());
+            if !checked && k as f64 * ts >= check_s {
+                checked = true;
+                let partial = self.evaluation(values, &self.compared_torque(&time_s, &torque));
+                let bound = partial.rms_initial_nm / std::f64::consts::SQRT_2;
+                if bound > limit_nm {
+                    return Ok(Evaluation {
+                        objective_nm: bound,
+                        rms_subsequent_nm: None,
+                        l2_subsequent_nm: None,
+                        complete: false,
+                        ..partial
+                    });
+                }
+            }
+            if k < samples {
+                sim.advance_sample()?;
+            }
+        }
+        sim.check_finite()?;
+        let simulated = self.compared_torque(&time_s, &torque);
+        Ok(self.evaluation(values, &simulated))
+    }
+
+    /// The simulated motor torque (`torque_nm` at the record-time `time_s`) as it is
+    /// compared with the record: at each record time (linear interpolation), smoothed
+    /// as the record is.
+    pub fn compared_torque(&self, time_s: &[f64], torque_nm: &[f64]) -> Vec<f64> {
+        let at_record: Vec<f64> = self
+            .record
+            .time_s
+            .iter()
+            .map(|&t| interpolate(time_s, torque_nm, t))
+            .collect();
+        moving_average(&self.record.time_s, &at_record, self.settings.smoothing_s)
+    }
+
+    /// The error of `simulated` (at the record's times) over the windows.
+    pub fn evaluation(&self, values: &[f64], simulated: &[f64]) -> Evaluation {
+        let sum_sq = |rows: &Range<usize>| -> f64 {
+            rows.clone()
+                .map(|i| (simulated[i] - self.target_nm[i]).powi(2))
+                .sum()
+        };
+        let w = &self.windows;
+        let ss_i = sum_sq(&w.initial);
+        let rms_i = (ss_i / w.initial.len().max(1) as f64).sqrt();
+        let (rms_s, l2_s) = if w.subsequent.is_empty() {
+            (None, None)
+        } else {
+            let ss = if self.settings.align_subsequent {
+                self.aligned_sum_sq(simulated)
+            } else {
+                sum_sq(&w.subsequent)
+            };
+            (
+                Some((ss / w.subsequent.len() as f64).sqrt()),
+                Some(ss.sqrt()),
+            )
+        };
+        let objective_nm = match rms_s {
+            Some(e_s) => (0.5 * (rms_i * rms_i + e_s * e_s)).sqrt(),
+            None => rms_i,
+        };
+        Evaluation {
+            values: values.to_vec(),
+            objective_nm,
+            rms_initial_nm: rms_i,
+            rms_subsequent_nm: rms_s,
+            l2_initial_nm: ss_i.sqrt(),
+            l2_subsequent_nm: l2_s,
+            complete: true,
+        }
+    }
+
+    /// The least mean-square error over the subsequent window with the simulation
+    /// shifted by up to half a period either way, times the window's rows.
+    fn aligned_sum_sq(&self, simulated: &[f64]) -> f64 {
+        let w = &self.windows;
+        let n = simulated.len() as isize;
+        let rows = w.subsequent.len();
+        let dt = (self.record.time_s[self.record.len() - 1] - self.record.time_s[0])
+            / (self.record.len() - 1) as f64;
+        let max_lag = (0.5 * w.period_s.unwrap_or(0.0) / dt).round() as isize;
+        let mut best = f64::INFINITY;
+        for lag in -max_lag..=max_lag {
+            let (mut ss, mut count) = (0.0, 0usize);
+            for i in w.subsequent.clone() {
+                let j = i as isize + lag;
+                if j >= 0 && j < n {
+                    ss += (simulated[j as usize] - self.target_nm[i]).powi(2);
+                    count += 1;
+                }
+            }
+            if count * 2 >= rows {
+                best = best.min(ss / count as f64);
+            }
+        }
+        best * rows as f64
+    }
+
+    /// Residual weights: each row's residual times its weight, squared and summed, is
+    /// E² (so each window counts alike).
+    pub fn residual_weights(&self) -> Vec<f64> {
+        let w = &self.windows;
+        let n = self.record.len();
+        let mut out = vec![0.0; n];
+        let parts = if w.subsequent.is_empty() { 1.0 } else { 2.0 };
+        for rows in [&w.initial, &w.subsequent] {
+            let wt = (1.0 / (parts * rows.len().max(1) as f64)).sqrt();
+            for i in rows.clone() {
+                out[i] = wt;
+            }
+        }
+        out
+    }
+
+    /// The value of `parameter` in the base case.
+    pub fn base_value(&self, parameter: Parameter) -> f64 {
+        parameter.get(&self.base)
+    }
+}
+
+fn check_record(record: &Trend) -> Result<(), FitError> {
+    let n = record.time_s.len();
+    if n < MIN_ROWS {
+        return Err(FitError::RecordTooShort {
+            rows: n,
+            min: MIN_ROWS,
+        });
+    }
+    let columns: [(&'static str, &Vec<f64>); 2] = [
+        ("top_drive_speed_rad_s", &record.top_drive_speed_rad_s),
+        ("motor_torque_nm", &record.motor_torque_nm),
+    ];
+    for (column, v) in columns {
+        if v.len() != n {
+            return Err(FitError::ColumnLength {
+                column,
+                len: v.len(),
+                expected: n,
+            });
+        }
+    }
+    for i in 0..n {
+        let finite = record.time_s[i].is_finite()
+            && record.top_drive_speed_rad_s[i].is_finite()
+            && record.motor_torque_nm[i].is_finite();
+        if !finite {
+            return Err(FitError::BadRecord {
+                row: i,
+                what: "a value is not a finite number".into(),
+            });
+        }
+        if i > 0 && record.time_s[i] <= record.time_s[i - 1] {
+            return Err(FitError::BadRecord {
+                row: i,
+                what: format!(
+                    "time {} s is not after the row before ({} s)",
+                    record.time_s[i],
+                    record.time_s[i - 1]
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `y` at `t` by linear interpolation in the increasing `ts`, held at the ends.
+pub fn interpolate(ts: &[f64], y: &[f64], t: f64) -> f64 {
+    let i = ts.partition_point(|&x| x <= t);
+    if i == 0 {
+        return y[0];
+    }
+    if i == ts.len() {
+        return y[ts.len() - 1];
+    }
+    let f = (t - ts[i - 1]) / (ts[i] - ts[i - 1]);
+    y[i - 1] + f * (y[i] - y[i - 1])
+}
+
+/// Centred moving average of `y` over a window `width_s` wide (shrunk to fit at the
+/// ends of the record, so a start from rest stays at rest). Prefix sums keep it
+/// linear in the length.
+pub fn moving_average(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
+    if width_s <= 0.0 || t.len() < 3 {
+        return y.to_vec();
+    }
+    let n = t.len();
+    let mut prefix = Vec::with_capacity(n + 1);
+    prefix.push(0.0);
+    for v in y {
+        prefix.push(prefix[prefix.len() - 1] + v);
+    }
+    let half = 0.5 * width_s;
+    (0..n)
+        .map(|i| {
+            // The half width that fits on both sides of row i.
+            let h = half.min(t[i] - t[0]).min(t[n - 1] - t[i]);
+            let lo = t.partition_point(|&x| x < t[i] - h - 1e-12);
+            let hi = t.partition_point(|&x| x <= t[i] + h + 1e-12);
+            (prefix[hi] - prefix[lo]) / (hi - lo) as f64
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moving_average_keeps_a_ramp_and_its_ends() {
+        let t: Vec<f64> = (0..101).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = t.iter().map(|x| 3.0 * x).collect();
+        let s = moving_average(&t, &y, 0.2);
+        for (a, b) in s.iter().zip(&y) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        let rest = moving_average(&t, &vec![0.0; 101], 0.2);
+        assert!(rest.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn interpolates_and_holds_at_the_ends() {
+        let ts = [0.0, 1.0, 2.0];
+        let y = [0.0, 10.0, 30.0];
+        assert_eq!(interpolate(&ts, &y, -1.0), 0.0);
+        assert_eq!(interpolate(&ts, &y, 0.5), 5.0);
+        assert_eq!(interpolate(&ts, &y, 1.5), 20.0);
+        assert_eq!(interpolate(&ts, &y, 9.0), 30.0);
+    }
+}

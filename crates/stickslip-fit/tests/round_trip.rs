@@ -1,0 +1,79 @@
+//! Round trip: a record simulated with known friction, plus noise, is fitted back.
+
+use stickslip::samples;
+use stickslip_fit::synthetic::noisy_record;
+use stickslip_fit::{
+    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
+};
+
+/// Well B (the authors' reference case) at 200 cells, `duration_s` long.
+fn small_well_b(duration_s: f64) -> stickslip::CaseSpec {
+    let mut spec = samples::well_b_reference();
+    spec.simulation.cells = 200;
+    spec.simulation.duration_s = duration_s;
+    spec
+}
+
+#[test]
+fn a_noisy_record_is_fitted_back_within_5_percent() {
+    // 40 s: the start-up, the break-off peak near 9 s and about three 10 s cycles.
+    let truth = small_well_b(40.0);
+    let (mu, ratio, threshold) = (
+        truth.friction.static_coefficient,
+        truth.friction.dynamic_ratio,
+        truth.friction.threshold_speed_rad_s,
+    );
+    // Torque noise 120 N m (0.6 % of the 20.5 kN m break-off torque), speed noise
+    // 0.1 rpm, both white at the record's 100 Hz.
+    let rec = noisy_record(&truth, 120.0, 0.1 * stickslip::RPM, 0x5eed_1234_abcd_0001).unwrap();
+    // Start from a case that is wrong in all three.
+    let mut base = truth.clone();
+    base.friction.static_coefficient = 0.5;
+    base.friction.dynamic_ratio = 0.9;
+    base.friction.threshold_speed_rad_s = 0.5;
+    let settings = ProblemSettings {
+        drive: DriveMode::RecordedSpeed,
+        ..ProblemSettings::default()
+    };
+    let problem = Problem::new(&base, &rec, &default_parameters(false), &settings).unwrap();
+    let w = problem.windows();
+    println!(
+        "windows: period {:?} s, peak at {:.2} s, initial {:?}, subsequent {:?}",
+        w.period_s, w.peak_time_s, w.initial_s, w.subsequent_s
+    );
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    for e in &result.estimates {
+        println!(
+            "{} = {:.4} ± {:?} (bounds {}..{})",
+            e.parameter, e.value, e.standard_error, e.lower, e.upper
+        );
+    }
+    println!(
+        "error {:.1} N m (initial {:.1}, subsequent {:?}); {} simulations ({} on the grid), grid best {:?}",
+        result.best.objective_nm,
+        result.best.rms_initial_nm,
+        result.best.rms_subsequent_nm,
+        result.simulations,
+        result.grid_simulations,
+        result.grid_best.values
+    );
+    let value = |p: Parameter| {
+        result
+            .estimates
+            .iter()
+            .find(|e| e.parameter == p)
+            .unwrap()
+            .value
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let (mu_fit, ratio_fit) = (
+        value(Parameter::StaticCoefficient),
+        value(Parameter::DynamicRatio),
+    );
+    println!(
+        "true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.4}, {ratio_fit:.4}, {:.4}",
+        value(Parameter::ThresholdSpeed)
+    );
+    assert!(rel(mu_fit, mu) < 0.05, "mu {mu_fit} vs {mu}");
+    assert!(rel(ratio_fit, ratio) < 0.05, "ratio {ratio_fit} vs {ratio}");
+}
