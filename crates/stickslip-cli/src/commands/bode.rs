@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// Highest frequency of the sweep [Hz].
+    /// Highest frequency of the sweep, in Hz.
     #[arg(long, default_value_t = 2.0, value_name = "HZ")]
     pub max_frequency_hz: f64,
 
@@ -67,7 +67,7 @@ struct BodeSummary<'a> {
     viscous_damping_per_s: f64,
     max_frequency_hz: f64,
     points: usize,
-    /// The first resonance [Hz] and the fundamental period t_fp = 1/f₁ [s].
+    /// The first resonance \[Hz\] and the fundamental period t_fp = 1/f₁ \[s\].
     fundamental_frequency_hz: Option<f64>,
     fundamental_period_s: Option<f64>,
     /// Peaks of |Z_in|: clamped-top, free-bit modes.

@@ -38,7 +38,7 @@ pub struct Args {
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// Setpoints of the sweep [rpm], comma separated.
+    /// Setpoints of the sweep in rpm, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "20,40,60,80,120")]
     pub rpm: Vec<f64>,
 
@@ -67,7 +67,7 @@ struct SweepCase {
     file: String,
     title: String,
     spec: CaseSpec,
-    /// First resonance of the string [Hz] (independent of rpm and f_rat).
+    /// First resonance of the string \[Hz\] (independent of rpm and f_rat).
     first_resonance_hz: Option<f64>,
 }
 

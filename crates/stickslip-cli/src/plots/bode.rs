@@ -16,7 +16,7 @@ pub struct BodePlot<'a> {
     pub title: &'a str,
     /// The sweep.
     pub sweep: &'a Sweep,
-    /// Right end of the frequency axis [Hz].
+    /// Right end of the frequency axis \[Hz\].
     pub max_frequency_hz: f64,
 }
 
