@@ -150,6 +150,14 @@ pub enum CaseError {
         /// What is wrong and what is allowed.
         message: String,
     },
+    /// A record CSV (`stickslip fit --data`) that cannot be used.
+    #[error("{at}: {message}{}", at.snippet())]
+    Record {
+        /// Where.
+        at: Box<Location>,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
     /// A case the model rejects (impossible string or well, a number out of range).
     #[error("{at}: {source}{}", at.snippet())]
     Model {

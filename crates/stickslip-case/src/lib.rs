@@ -8,6 +8,9 @@
 //!   [`stickslip::Case::new`]. Every failure is a [`CaseError`] whose message names
 //!   the file and line (or the `--set` argument), the key, the value and what is
 //!   allowed.
+//! * [`record`] reads a recorded start-up (CSV of time, top-drive speed, torque and
+//!   optionally bit speed; column names, units and a time window mapped by a
+//!   [`record::RecordFormat`]) into a [`stickslip::Trend`] for fitting.
 //! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`, `well.csv`) and
 //!   [`output::OutputDir`], which writes a whole output folder or nothing.
 //!
@@ -23,6 +26,7 @@ pub mod error;
 pub mod key;
 pub mod output;
 pub mod overrides;
+pub mod record;
 mod source;
 pub mod survey;
 

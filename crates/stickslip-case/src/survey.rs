@@ -76,7 +76,12 @@ pub(crate) fn parse(source: &SourceText) -> Result<SurveyCsv, CaseError> {
 }
 
 /// The location of the start of column `c` (0-based) on line `line_no`.
-fn column_location(source: &SourceText, line_no: usize, raw: &str, c: usize) -> Location {
+pub(crate) fn column_location(
+    source: &SourceText,
+    line_no: usize,
+    raw: &str,
+    c: usize,
+) -> Location {
     let offset_in_line: usize = raw.split(',').take(c).map(|f| f.len() + 1).sum();
     let field = raw.split(',').nth(c).unwrap_or("");
     let lead = field.len() - field.trim_start().len();

@@ -16,7 +16,7 @@ pub struct MapAxes {
     pub static_coefficient: Vec<f64>,
     /// Dynamic ratios f_rat.
     pub dynamic_ratio: Vec<f64>,
-    /// Threshold speeds ω_c [rad/s], one map each.
+    /// Threshold speeds ω_c \[rad/s\], one map each.
     pub threshold_speed_rad_s: Vec<f64>,
 }
 
@@ -59,7 +59,7 @@ impl MapAxes {
 pub struct ErrorMap {
     /// The axes.
     pub axes: MapAxes,
-    /// One evaluation per point, values `[μ, f_rat, ω_c]`.
+    /// One evaluation per point, values `\[μ, f_rat, ω_c\]`.
     pub points: Vec<Evaluation>,
     /// Simulations that failed (scored as missing, NaN).
     pub failed_simulations: usize,

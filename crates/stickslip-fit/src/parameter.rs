@@ -15,7 +15,7 @@ pub enum Parameter {
     /// Dynamic-to-static ratio f_rat (`friction.dynamic_ratio`).
     #[serde(rename = "dynamic_ratio")]
     DynamicRatio,
-    /// Threshold speed ω_c [rad/s] (`friction.threshold_speed_rad_s`).
+    /// Threshold speed ω_c \[rad/s\] (`friction.threshold_speed_rad_s`).
     #[serde(rename = "threshold_speed_rad_s")]
     ThresholdSpeed,
     /// Locked-in torque at t = 0 as a fraction of the break-off profile
@@ -70,7 +70,7 @@ impl Parameter {
     }
 
     /// Default search bounds: wide enough for field data (the paper's maps span
-    /// μ, f_rat ∈ [0.2, 0.8] and ω_c ∈ [0.5, 2] rad/s; its Well B fit has μ = 0.885).
+    /// μ, f_rat ∈ \[0.2, 0.8\] and ω_c ∈ \[0.5, 2\] rad/s; its Well B fit has μ = 0.885).
     pub fn default_bounds(self) -> (f64, f64) {
         match self {
             Parameter::StaticCoefficient => (0.02, 2.0),

@@ -26,7 +26,7 @@
 //! (to about 0.6 kN m for 0.3 rpm over 0.2 s).
 //!
 //! **Error.** Per window the root-mean-square difference e_w = √(Σ (τ_sim − τ_rec)²/n_w)
-//! [N m]; the objective is E = √((e_i² + e_s²)/2), so each window counts alike
+//! \[N m\]; the objective is E = √((e_i² + e_s²)/2), so each window counts alike
 //! whatever its length. The paper's colour axis is the L2 norm √Σ(τ_sim − τ_rec)²,
 //! which is e_w √n_w and is reported too.
 
@@ -79,12 +79,12 @@ pub struct ProblemSettings {
     /// What drives the top drive.
     pub drive: DriveMode,
     /// Width of the centred moving average applied to the recorded and the simulated
-    /// torque before they are compared [s]; 0 for none (module docs).
+    /// torque before they are compared \[s\]; 0 for none (module docs).
     pub smoothing_s: f64,
     /// Width of the centred moving average applied to the recorded speed before it
-    /// drives the simulation [s]; 0 for none (module docs).
+    /// drives the simulation \[s\]; 0 for none (module docs).
     pub speed_smoothing_s: f64,
-    /// Limit-cycle period [s]; `None` to take it from the record.
+    /// Limit-cycle period \[s\]; `None` to take it from the record.
     pub period_s: Option<f64>,
     /// Cycles in the subsequent window; `None` for the rest of the record.
     pub subsequent_cycles: Option<f64>,
@@ -108,13 +108,13 @@ impl Default for ProblemSettings {
 /// The two error windows, in record rows and record time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Windows {
-    /// Limit-cycle period used [s]; `None` when the record shows none.
+    /// Limit-cycle period used \[s\]; `None` when the record shows none.
     pub period_s: Option<f64>,
-    /// Time of the break-off peak [s, record time].
+    /// Time of the break-off peak \[s, record time\].
     pub peak_time_s: f64,
-    /// Initial window `[start, end)` [s, record time].
+    /// Initial window `[start, end)` \[s, record time\].
     pub initial_s: (f64, f64),
-    /// Subsequent window `[start, end)` [s, record time]; empty when start = end.
+    /// Subsequent window `[start, end)` \[s, record time\]; empty when start = end.
     pub subsequent_s: (f64, f64),
     /// Rows of the initial window.
     #[serde(skip)]
@@ -179,15 +179,15 @@ fn record_period_s(record: &Trend) -> Option<f64> {
 pub struct Evaluation {
     /// The trial values, in the order of the problem's parameters.
     pub values: Vec<f64>,
-    /// Objective E = √((e_i² + e_s²)/2) [N m] (module docs).
+    /// Objective E = √((e_i² + e_s²)/2) \[N m\] (module docs).
     pub objective_nm: f64,
-    /// RMS torque error over the initial window [N m].
+    /// RMS torque error over the initial window \[N m\].
     pub rms_initial_nm: f64,
-    /// RMS torque error over the subsequent window [N m]; `None` if it is empty.
+    /// RMS torque error over the subsequent window \[N m\]; `None` if it is empty.
     pub rms_subsequent_nm: Option<f64>,
-    /// L2 norm of the error over the initial window [N m] (the paper's colour axis).
+    /// L2 norm of the error over the initial window \[N m\] (the paper's colour axis).
     pub l2_initial_nm: f64,
-    /// L2 norm of the error over the subsequent window [N m].
+    /// L2 norm of the error over the subsequent window \[N m\].
     pub l2_subsequent_nm: Option<f64>,
     /// False when the simulation was stopped early (the objective is then a lower
     /// bound, see [`Problem::evaluate_within`]) or failed.
@@ -218,7 +218,7 @@ pub struct Problem {
     settings: ProblemSettings,
     /// The prescribed speed, `(time since the record's start s, rad/s)`.
     speed: Option<Setpoint>,
-    /// The recorded torque the simulations are compared with, smoothed [N m].
+    /// The recorded torque the simulations are compared with, smoothed \[N m\].
     target_nm: Vec<f64>,
     windows: Windows,
     duration_s: f64,
@@ -313,7 +313,7 @@ impl Problem {
         &self.record
     }
     /// The recorded torque the simulations are compared with, smoothed (module
-    /// docs) [N m].
+    /// docs) \[N m\].
     pub fn target_torque_nm(&self) -> &[f64] {
         &self.target_nm
     }

@@ -108,7 +108,7 @@ pub struct SearchProgress {
 /// very bad rather than stopping the search.
 struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
     problem: &'a Problem,
-    /// The best complete objective so far [N m], as f64 bits.
+    /// The best complete objective so far \[N m\], as f64 bits.
     best_bits: AtomicU64,
     done: AtomicUsize,
     failed: AtomicUsize,
@@ -120,7 +120,7 @@ struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
 /// above this many times the best so far.
 const ABORT_FACTOR: f64 = 2.0;
 
-/// Error given to a simulation that failed [N m].
+/// Error given to a simulation that failed \[N m\].
 const FAILED_NM: f64 = 1e30;
 
 impl<F: Fn(SearchProgress) + Sync> Scorer<'_, F> {
