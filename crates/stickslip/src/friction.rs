@@ -376,8 +376,7 @@ impl<'a> FrictionProfile<'a> {
             let inside = 1e-9 * length.max(1.0);
             for j in 0..=pieces {
                 let x = w[0] + (w[1] - w[0]) * j as f64 / pieces as f64;
-                let x = x.clamp(w[0] + inside, w[1] - inside);
-                let f = self.normal_force_per_m(x);
+                let f = self.normal_force_per_m(x.clamp(w[0] + inside, w[1] - inside));
                 if f > max_fn.0 {
                     max_fn = (f, x);
                 }
