@@ -1,8 +1,9 @@
 //! The plots, after the paper's Figs. 5-7: `trend.png` (speeds; motor torque with the
 //! break-off torque dashed) and `profiles.png` (torque and speed against measured
 //! depth, depth downwards, at the snapshot times, with the break-off torque
-//! profile). Each is drawn once for any plotters backend and written as PNG and
-//! SVG. The font is embedded in the binary, so no system fonts are needed.
+//! profile), and `well.png` (the well path coloured by normal force, with tension,
+//! normal force and dogleg severity along the string; [`well`]). Each is drawn once
+//! for any plotters backend and written as PNG and SVG. The font is embedded in the binary, so no system fonts are needed.
 
 use anyhow::anyhow;
 use plotters::coord::Shift;
@@ -17,8 +18,10 @@ use stickslip::{Profile, RPM, Trend};
 
 mod bode;
 mod validation;
+mod well;
 pub use bode::{BodePlot, write_bode};
 pub use validation::{ValidationPlot, ValidationPoint, write_validation};
+pub use well::{WellPlot, write_well};
 
 /// Pixel size of both figures.
 const SIZE: (u32, u32) = (1400, 900);

@@ -88,10 +88,13 @@ fn well_a_writes_trend_profiles_summary_and_plots() {
         "profiles.png",
         "trend.svg",
         "profiles.svg",
+        "well.csv",
+        "well.png",
+        "well.svg",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
-    for png in ["trend.png", "profiles.png"] {
+    for png in ["trend.png", "profiles.png", "well.png"] {
         let bytes = std::fs::read(out.join(png)).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png} is a PNG");
     }
@@ -420,4 +423,42 @@ fn a_run_that_blows_up_leaves_no_output() {
         ],
         &["non-finite"],
     );
+}
+
+/// The soft-string example: well.csv holds the path and the static loads from the
+/// top to the bit; summary.json and validate give the hook load (issue #6).
+#[test]
+fn soft_string_example_writes_the_well_loads() {
+    let dir = Scratch::new("soft-string");
+    let out = dir.path("run");
+    let o = simulate(&example("well-3d-soft-string.toml"), &out, &["--no-plots"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let well = std::fs::read_to_string(out.join("well.csv")).unwrap();
+    let mut lines = well.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "md_m");
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 200 + 2, "the top, every cell, the bit");
+    let tension = header.iter().position(|h| *h == "tension_n").unwrap();
+    let (top, bit) = (&rows[0], &rows[rows.len() - 1]);
+    assert_eq!((top[0], bit[0]), (0.0, 3000.0));
+    assert!((top[tension] - 834_026.1).abs() < 0.2, "{}", top[tension]);
+    assert_eq!(bit[tension], 0.0);
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let loads = &summary["resolved"]["loads"];
+    assert_eq!(loads["normal_force"], "soft-string");
+    assert!((loads["hook_load_n"].as_f64().unwrap() - 834_026.05).abs() < 0.01);
+
+    let o = stickslip(&["validate", &example("well-3d-soft-string.toml")]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("normal force soft-string"), "{text}");
+    assert!(
+        text.contains("0.0-1500.0 m: mu = 0.2, f_rat = 0.75"),
+        "{text}"
+    );
+    assert!(text.contains("hook load 834.0 kN"), "{text}");
 }

@@ -2,13 +2,14 @@
 //! the summary and the plots into DIR, all of them or none.
 
 use super::CaseArgs;
-use crate::plots::{self, ProfilesPlot, TrendPlot};
+use crate::plots::{self, ProfilesPlot, TrendPlot, WellPlot};
 use crate::progress::Progress;
 use crate::summary::{Resolved, Summary};
 use anyhow::Context;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
+use stickslip::friction::{Friction, FrictionProfile, NormalForce};
 use stickslip::{Model, RPM};
 use stickslip_case::output::{self, OutputDir};
 
@@ -19,9 +20,10 @@ const DEFAULT_SNAPSHOTS: usize = 6;
 ///
 /// Writes into DIR: trend.csv (time series: top-drive speed, motor torque, surface
 /// torque, bit speed), profiles.csv (torque and speed against measured depth at the
-/// snapshot times), summary.json (the case as resolved and the run's figures), and
-/// the plots trend.png / profiles.png (and .svg). DIR appears complete or not at
-/// all; an existing DIR is replaced.
+/// snapshot times), well.csv (the well path and the static loads along the string:
+/// tension, normal force, dogleg severity), summary.json (the case as resolved and
+/// the run's figures), and the plots trend.png / profiles.png / well.png (and .svg).
+/// DIR appears complete or not at all; an existing DIR is replaced.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip simulate examples/well-a.toml --out out/well-a\n  \
@@ -35,7 +37,8 @@ pub struct Args {
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// Skip the plots (for batch runs): only trend.csv, profiles.csv, summary.json.
+    /// Skip the plots (for batch runs): only trend.csv, profiles.csv, well.csv,
+    /// summary.json.
     #[arg(long)]
     pub no_plots: bool,
 
@@ -72,6 +75,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(|p| p.md_m.clone())
         .unwrap_or_default();
     let break_off = break_off_profile(&case.model, &md);
+    // The static profiles at the top, the cell centres and the bit.
+    let length = case.model.string.length_m();
+    let mut depths = vec![0.0];
+    depths.extend_from_slice(&md);
+    depths.push(length);
+    let loads = case.model.friction_profile().sample(&depths);
+    out.write("well.csv", |w| output::write_well_csv(w, &loads))?;
     out.write("trend.csv", |w| {
         output::write_trend_csv(w, &result.trend, settings.output_period_s)
     })?;
@@ -102,17 +112,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             &out.path_of("trend.svg"),
         )
         .context("drawing trend.png")?;
-        let length = case.model.string.length_m();
-        let mut bo_md = vec![0.0];
-        bo_md.extend_from_slice(&md);
-        bo_md.push(length);
         let mut bo = vec![summary.resolved.break_off_torque_nm];
         bo.extend_from_slice(&break_off);
         bo.push(0.0);
         let profiles_plot = ProfilesPlot {
             title: &case.title,
             profiles: &result.profiles,
-            break_off_md_m: &bo_md,
+            break_off_md_m: &depths,
             break_off_nm: &bo,
         };
         plots::write_profiles(
@@ -121,6 +127,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             &out.path_of("profiles.svg"),
         )
         .context("drawing profiles.png")?;
+        let gravity = gravity_normal_force(&case.model, &depths);
+        let well_plot = WellPlot {
+            title: &case.title,
+            loads: &loads,
+            model: &case.model.friction.normal_force.to_string(),
+            mud_density_kg_m3: case.model.well.mud_density_kg_m3(),
+            gravity_normal_force_n_per_m: gravity.as_deref(),
+        };
+        plots::write_well(
+            &well_plot,
+            &out.path_of("well.png"),
+            &out.path_of("well.svg"),
+        )
+        .context("drawing well.png")?;
     }
     let dir = out.commit()?;
     if !args.quiet {
@@ -138,9 +158,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
         print!("{}", limit_cycle_report(&summary));
         let files = if args.no_plots {
-            "trend.csv, profiles.csv, summary.json"
+            "trend.csv, profiles.csv, well.csv, summary.json"
         } else {
-            "trend.csv, profiles.csv, summary.json, trend.png, profiles.png"
+            "trend.csv, profiles.csv, well.csv, summary.json, trend.png, profiles.png, well.png"
         };
         println!("wrote {}/: {files}", dir.display());
     }
@@ -187,6 +207,24 @@ fn limit_cycle_report(summary: &Summary) -> String {
         s += &format!("  warning: {w}\n");
     }
     s
+}
+
+/// The normal force of paper eq. 6 at `md_m`, for comparison, when `model` uses
+/// another normal-force model.
+fn gravity_normal_force(model: &Model, md_m: &[f64]) -> Option<Vec<f64>> {
+    if model.friction.normal_force == NormalForce::Gravity {
+        return None;
+    }
+    let friction = Friction {
+        normal_force: NormalForce::Gravity,
+        ..model.friction.clone()
+    };
+    let profile = FrictionProfile::new(&model.string, &model.well, &friction);
+    Some(
+        md_m.iter()
+            .map(|&x| profile.normal_force_per_m(x))
+            .collect(),
+    )
 }
 
 /// The break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at the increasing depths
