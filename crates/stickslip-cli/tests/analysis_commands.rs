@@ -138,3 +138,28 @@ fn validation_writes_the_page() {
     assert!(dir.join("img/validation.png").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `analyze` adds the static loads of the soft-string model (issue #6): figures and a
+/// table at the breakpoints; in JSON the figures and the profile on the depths of the
+/// break-off profile.
+#[test]
+fn analyze_reports_the_static_loads() {
+    let (_, text) = run(&["analyze", &example("well-3d-soft-string.toml")]);
+    assert!(
+        text.contains("soft-string normal force, mud 1200"),
+        "{text}"
+    );
+    assert!(text.contains("834.0 kN"), "{text}");
+    assert!(text.contains("largest dogleg severity"), "{text}");
+    let (_, text) = run(&["analyze", &example("well-3d-soft-string.toml"), "--json"]);
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert!((v["loads"]["hook_load_n"].as_f64().unwrap() - 834_026.05).abs() < 0.01);
+    assert_eq!(v["loads"]["max_normal_force_md_m"], 2800.0);
+    let depths = v["break_off_profile"]["md_m"].as_array().unwrap();
+    let tension = v["load_profile"]["tension_n"].as_array().unwrap();
+    assert_eq!(v["load_profile"]["md_m"].as_array().unwrap(), depths);
+    assert_eq!(tension.len(), depths.len());
+    assert_eq!(tension.last().unwrap().as_f64(), Some(0.0));
+    // The break-off torque is still the first key: the analysis is unchanged.
+    assert!(v["break_off_torque_nm"].as_f64().unwrap() > 19_000.0);
+}

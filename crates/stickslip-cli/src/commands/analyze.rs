@@ -2,7 +2,9 @@
 //! cycle from the string and the survey alone (MODEL.md §6, paper section 4).
 
 use super::CaseArgs;
+use serde::Serialize;
 use stickslip::analysis::Analysis;
+use stickslip::friction::{LoadFigures, LoadProfile};
 use stickslip::{RPM, Regime};
 
 /// Predict the stick-slip limit cycle without simulating it.
@@ -28,17 +30,104 @@ pub struct Args {
     pub json: bool,
 }
 
+/// What `analyze --json` prints: the analysis, then the static loads (MODEL.md §3).
+#[derive(Serialize)]
+struct Json<'a> {
+    #[serde(flatten)]
+    analysis: &'a Analysis,
+    /// Hook load, largest normal force and dogleg severity, rotating friction torque.
+    loads: LoadFigures,
+    /// Path, tension, normal force and dogleg severity at the depths of
+    /// `break_off_profile`.
+    load_profile: LoadProfile,
+}
+
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
-    let analysis = Analysis::new(&loaded.case.model);
+    let model = &loaded.case.model;
+    let analysis = Analysis::new(model);
+    let profile = model.friction_profile();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&analysis)?);
+        let json = Json {
+            analysis: &analysis,
+            loads: profile.figures(),
+            load_profile: profile.sample(&analysis.break_off_profile.md_m),
+        };
+        println!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         println!("{}: {}", loaded.path.display(), loaded.case.title);
         print!("{}", report(&analysis));
+        let at_breakpoints = profile.sample(&profile.breakpoints_m());
+        print!("{}", loads_report(&profile.figures(), &at_breakpoints));
     }
     Ok(())
+}
+
+/// The static loads: figures, then a table at the depths of `rows` (the friction
+/// profile's breakpoints: survey stations, section ends, friction-interval edges),
+/// each row holding the values of the interval below its depth.
+pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\nStatic loads, bit off bottom: {} normal force, mud {} kg/m^3 (MODEL.md section 3)",
+        f.normal_force, f.mud_density_kg_m3
+    );
+    let rows_of_figures = [
+        (
+            "hook load",
+            "σ_e(0)",
+            format!("{:.1}", f.hook_load_n / 1e3),
+            "kN",
+            format!("string in air {:.1} kN", f.weight_in_air_n / 1e3),
+        ),
+        (
+            "rotating friction torque",
+            "",
+            format!("{:.2}", f.rotating_friction_torque_nm / 1e3),
+            "kN m",
+            "∫ f_rat F_c: steady rotation less viscous torque".into(),
+        ),
+        (
+            "largest normal force",
+            "F_N",
+            format!("{:.1}", f.max_normal_force_n_per_m),
+            "N/m",
+            format!("at {:.0} m", f.max_normal_force_md_m),
+        ),
+        (
+            "largest dogleg severity",
+            "DLS",
+            format!("{:.2}", f.max_dogleg_severity_deg_per_30m),
+            "°/30m",
+            format!("from {:.0} m", f.max_dogleg_severity_md_m),
+        ),
+    ];
+    for (name, symbol, value, unit, note) in rows_of_figures {
+        let _ = writeln!(s, "  {name:<28} {symbol:<6} {value:>17} {unit:<6} {note}");
+    }
+    let _ = writeln!(
+        s,
+        "\n  {:>8} {:>8} {:>7} {:>7} {:>9} {:>10} {:>9} {:>9}",
+        "MD m", "TVD m", "inc deg", "azi deg", "DLS d/30m", "tension kN", "F_N N/m", "F_c Nm/m"
+    );
+    for j in 0..rows.len() {
+        let _ = writeln!(
+            s,
+            "  {:>8.1} {:>8.1} {:>7.2} {:>7.2} {:>9.2} {:>10.1} {:>9.1} {:>9.2}",
+            rows.md_m[j],
+            rows.tvd_m[j],
+            rows.inclination_deg[j],
+            rows.azimuth_deg[j],
+            rows.dogleg_severity_deg_per_30m[j],
+            rows.tension_n[j] / 1e3,
+            rows.normal_force_n_per_m[j],
+            rows.static_torque_nm_per_m[j],
+        );
+    }
+    s
 }
 
 /// A number with `decimals`, or "-" when there is none.
