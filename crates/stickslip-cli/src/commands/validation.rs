@@ -416,6 +416,7 @@ fn page(cases: &[SweepCase], runs: &[Run], command: &str) -> String {
 /// The findings, each with the numbers it rests on.
 fn findings(s: &mut String, cases: &[SweepCase], runs: &[Run]) {
     let _ = writeln!(s, "## Findings\n");
+    summary(s, runs);
     // Fundamental period and Fig. 8.
     let resonances: Vec<String> = cases
         .iter()
@@ -575,9 +576,9 @@ fn findings(s: &mut String, cases: &[SweepCase], runs: &[Run]) {
             s,
             "  Run again with the `characteristic` scheme (no numerical diffusion, \
              docs/numerics.md), {} of these {} show stick-slip after all{}: near the \
-             boundary the string is bistable and which cycle it settles on depends on \
-             the numerics (docs/numerics.md finds Well A at 60 rpm sensitive in the \
-             same way). The paper's Fig. 10 shows the limit cycle disappearing between \
+             boundary, whether the string settles into stick-slip or steady rotation \
+             depends on the numerics (docs/numerics.md finds Well A at 60 rpm \
+             sensitive in the same way). The paper's Fig. 10 shows the limit cycle disappearing between \
              f_rat = 0.7 and 1 at 60 rpm; the estimates say nothing about where.\n",
             flipped.len(),
             missed.len(),
@@ -588,6 +589,70 @@ fn findings(s: &mut String, cases: &[SweepCase], runs: &[Run]) {
             }
         );
     }
+}
+
+/// The findings in a few sentences, from the same figures as the bullets below.
+fn summary(s: &mut String, runs: &[Run]) {
+    let median = |v: Vec<f64>| spread(v).map(|x| x.0);
+    let pct = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{:.0} %", 100.0 * v));
+    let ringing = median(
+        runs.iter()
+            .filter(|r| !r.metrics.stick_slip && r.analysis.regime == Regime::NoStickSlip)
+            .filter_map(|r| {
+                Some(r.metrics.period_autocorrelation_s? / r.analysis.fundamental_period_s?)
+            })
+            .collect(),
+    );
+    let periods = spread(runs.iter().filter_map(Run::period_ratio).collect());
+    let mut rpms: Vec<f64> = runs.iter().map(|r| r.rpm).collect();
+    rpms.sort_by(f64::total_cmp);
+    rpms.dedup();
+    let at = |rpm: f64, f: fn(&Run) -> Option<f64>| {
+        median(runs.iter().filter(|r| r.rpm == rpm).filter_map(f).collect())
+    };
+    let missed = runs.iter().filter(|r| r.missed()).count();
+    let predicted = runs
+        .iter()
+        .filter(|r| r.analysis.regime != Regime::NoStickSlip)
+        .count();
+    let _ = write!(s, "In short: ");
+    if let Some(r) = ringing {
+        let _ = write!(
+            s,
+            "the fundamental period holds (the free string rings at {:.2} t_fp). ",
+            r
+        );
+    }
+    if let Some((m, lo, hi)) = periods {
+        let (verb, side) = if m < 1.0 {
+            ("overestimates", "shorter")
+        } else {
+            ("underestimates", "longer")
+        };
+        let _ = write!(
+            s,
+            "Eq. 35 {verb} the stick-slip period: the simulated period is {} {side} \
+             in the median (ratio {lo:.2} to {hi:.2}). ",
+            pct(Some((1.0 - m).abs())),
+        );
+    }
+    if let (Some(&lo), Some(&hi)) = (rpms.first(), rpms.last()) {
+        let _ = write!(
+            s,
+            "The break-off torque is the cycle's peak motor torque to {} at {lo} rpm \
+             but is exceeded by {} at {hi} rpm, and eq. 39's amplitude misses by a \
+             median {:+.2} τ̄_m at {lo} rpm and {:+.2} τ̄_m at {hi} rpm. ",
+            pct(at(lo, Run::peak_ratio).map(|x| (x - 1.0).abs())),
+            pct(at(hi, Run::peak_ratio).map(|x| x - 1.0)),
+            at(lo, Run::amplitude_miss).unwrap_or(f64::NAN),
+            at(hi, Run::amplitude_miss).unwrap_or(f64::NAN),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Whether there is stick-slip at all is not predicted: {missed} of the {predicted} \
+         runs the analysis expects in stick-slip rotate steadily.\n"
+    );
 }
 
 /// One table: a row per run of `case`.
