@@ -1,7 +1,8 @@
 //! Agreement with the authors' reference code (MATLAB, run under GNU Octave):
 //! Well B, bit at 2500 m, 40 rpm start-up, 1000 cells, 60 s.
 
-use stickslip::{Case, RPM, samples, simulate};
+use stickslip::metrics::Metrics;
+use stickslip::{Case, RPM, Trend, samples, simulate};
 
 /// Columns of the reference trend: time, top-drive rpm, motor torque, bit rpm.
 fn reference() -> Vec<[f64; 4]> {
@@ -13,27 +14,6 @@ fn reference() -> Vec<[f64; 4]> {
             [v[0], v[1], v[2], v[3]]
         })
         .collect()
-}
-
-/// Period from the upward zero crossings of the bit speed minus its mean, after `t0`.
-fn period(t: &[f64], y: &[f64], t0: f64) -> f64 {
-    let sel: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= t0).collect();
-    let mean = sel.iter().map(|&i| y[i]).sum::<f64>() / sel.len() as f64;
-    let mut ups = vec![];
-    for w in sel.windows(2) {
-        let (a, b) = (y[w[0]] - mean, y[w[1]] - mean);
-        if a < 0.0 && b >= 0.0 {
-            ups.push(t[w[0]] + (t[w[1]] - t[w[0]]) * (-a) / (b - a));
-        }
-    }
-    // Skip chatter: keep crossings at least 2 s apart.
-    let mut kept: Vec<f64> = vec![];
-    for u in ups {
-        if kept.last().is_none_or(|&k| u - k > 2.0) {
-            kept.push(u);
-        }
-    }
-    (kept[kept.len() - 1] - kept[0]) / (kept.len() - 1) as f64
 }
 
 #[test]
@@ -62,10 +42,27 @@ fn reference_run_matches_motor_torque_and_period() {
         rms * 100.0
     );
 
-    let t: Vec<f64> = r.iter().map(|x| x[0]).collect();
-    let bit_ref: Vec<f64> = r.iter().map(|x| x[3]).collect();
-    let bit_sim: Vec<f64> = out.trend.bit_speed_rad_s.iter().map(|w| w / RPM).collect();
-    let (p_ref, p_sim) = (period(&t, &bit_ref, 15.0), period(&t, &bit_sim, 15.0));
-    println!("limit-cycle period: reference {p_ref:.3} s, stickslip {p_sim:.3} s");
-    assert!((p_ref - p_sim).abs() < 0.05 * p_ref);
+    // The limit cycle, measured the same way on both trends (the reference has no
+    // string-torque column; its motor torque stands in for it).
+    let reference_trend = Trend {
+        time_s: r.iter().map(|x| x[0]).collect(),
+        top_drive_speed_rad_s: r.iter().map(|x| x[1] * RPM).collect(),
+        motor_torque_nm: r.iter().map(|x| x[2]).collect(),
+        surface_torque_nm: r.iter().map(|x| x[2]).collect(),
+        bit_speed_rad_s: r.iter().map(|x| x[3] * RPM).collect(),
+    };
+    let ours = Metrics::new(&out.trend).unwrap();
+    let theirs = Metrics::new(&reference_trend).unwrap();
+    let (p_ours, p_ref) = (ours.period_s.unwrap(), theirs.period_s.unwrap());
+    println!(
+        "limit cycle: period {p_ours:.3} s (reference {p_ref:.3} s); motor torque {:.0} to {:.0} N m (reference {:.0} to {:.0} N m)",
+        ours.motor_torque_min_nm,
+        ours.motor_torque_max_nm,
+        theirs.motor_torque_min_nm,
+        theirs.motor_torque_max_nm
+    );
+    assert!(ours.stick_slip && theirs.stick_slip);
+    assert!((p_ours - p_ref).abs() < 0.01 * p_ref);
+    assert!((ours.motor_torque_max_nm - theirs.motor_torque_max_nm).abs() < 0.005 * peak);
+    assert!((ours.motor_torque_min_nm - theirs.motor_torque_min_nm).abs() < 0.005 * peak);
 }
