@@ -250,11 +250,23 @@ pub fn break_off_profile(model: &Model, intervals: usize) -> BreakOffProfile {
         .collect();
     md_m.sort_by(f64::total_cmp);
     md_m.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * length.max(1.0));
-    let torque_nm = md_m
-        .iter()
-        .map(|&x| break_off_torque_nm(model, x))
-        .collect();
+    let torque_nm = break_off_torques_nm(model, &md_m);
     BreakOffProfile { md_m, torque_nm }
+}
+
+/// τ̄(x) \[N m\] at the increasing depths `md_m`, summed upwards from the bit one
+/// interval at a time (each interval an exact quadrature).
+pub fn break_off_torques_nm(model: &Model, md_m: &[f64]) -> Vec<f64> {
+    let profile = model.friction_profile();
+    let mut below = model.string.length_m();
+    let mut acc = 0.0;
+    let mut out = vec![0.0; md_m.len()];
+    for (j, &x) in md_m.iter().enumerate().rev() {
+        acc += profile.integral(x, below);
+        out[j] = acc;
+        below = x;
+    }
+    out
 }
 
 /// Torsional compliance from the top down to `md_m`, C = ∫_0^x dξ/(J G) \[rad/(N m)\].

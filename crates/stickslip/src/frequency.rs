@@ -234,6 +234,16 @@ enum Kind {
 }
 
 impl Kind {
+    /// Whether the middle of three neighbouring magnitudes is a peak or a dip.
+    fn of(a: f64, b: f64, c: f64) -> Option<Self> {
+        if b > a && b >= c {
+            Some(Kind::Peak)
+        } else if b < a && b <= c {
+            Some(Kind::Dip)
+        } else {
+            None
+        }
+    }
     /// The quantity to maximise.
     fn score(self, z: Complex) -> f64 {
         match self {
@@ -348,11 +358,7 @@ impl Response {
         let mut anti_resonances = vec![];
         for i in 1..n - 1 {
             let [a, b, c] = [-1, 0, 1].map(|d| points[(i as isize + d) as usize].impedance.abs());
-            let kind = if b > a && b >= c {
-                Kind::Peak
-            } else if b < a && b <= c {
-                Kind::Dip
-            } else {
+            let Some(kind) = Kind::of(a, b, c) else {
                 continue;
             };
             let e = self.refine(kind, grid[i - 1], grid[i + 1]);
@@ -385,7 +391,7 @@ impl Response {
         let mut f = [0.0, step, 2.0 * step];
         let mut z = f.map(|f| self.impedance(f).abs());
         while f[1] < limit {
-            if z[1] > z[0] && z[1] >= z[2] {
+            if Kind::of(z[0], z[1], z[2]) == Some(Kind::Peak) {
                 return Some(self.refine(Kind::Peak, f[0], f[2]).frequency_hz);
             }
             f = [f[1], f[2], f[2] + step];

@@ -168,7 +168,7 @@ fn mean(v: &[f64]) -> f64 {
 }
 
 /// Median of a sorted slice; `None` if empty.
-fn median(sorted: &[f64]) -> Option<f64> {
+pub fn median(sorted: &[f64]) -> Option<f64> {
     let n = sorted.len();
     match n {
         0 => None,

@@ -74,7 +74,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .first()
         .map(|p| p.md_m.clone())
         .unwrap_or_default();
-    let break_off = break_off_profile(&case.model, &md);
+    let break_off = stickslip::analysis::break_off_torques_nm(&case.model, &md);
     // The static profiles at the top, the cell centres and the bit.
     let length = case.model.string.length_m();
     let mut depths = vec![0.0];
@@ -225,19 +225,4 @@ fn gravity_normal_force(model: &Model, md_m: &[f64]) -> Option<Vec<f64>> {
             .map(|&x| profile.normal_force_per_m(x))
             .collect(),
     )
-}
-
-/// The break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at the increasing depths
-/// `md_m`, summed upwards from the bit one interval at a time.
-pub fn break_off_profile(model: &Model, md_m: &[f64]) -> Vec<f64> {
-    let profile = model.friction_profile();
-    let mut below = model.string.length_m();
-    let mut acc = 0.0;
-    let mut out = vec![0.0; md_m.len()];
-    for (j, &x) in md_m.iter().enumerate().rev() {
-        acc += profile.integral(x, below);
-        out[j] = acc;
-        below = x;
-    }
-    out
 }

@@ -11,6 +11,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 use stickslip::frequency::Response;
+use stickslip::metrics::median;
 use stickslip::spec::SchemeSpec;
 use stickslip::{Analysis, Case, CaseSpec, Metrics, Regime, simulate};
 
@@ -343,17 +344,8 @@ fn one_run(
 
 /// Median and range of `v`; `None` if empty.
 fn spread(mut v: Vec<f64>) -> Option<(f64, f64, f64)> {
-    if v.is_empty() {
-        return None;
-    }
     v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let median = if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    };
-    Some((median, v[0], v[n - 1]))
+    Some((median(&v)?, *v.first()?, *v.last()?))
 }
 
 /// "median 0.80 (0.72 to 0.88, 40 runs)".
@@ -593,22 +585,21 @@ fn findings(s: &mut String, cases: &[SweepCase], runs: &[Run]) {
 
 /// The findings in a few sentences, from the same figures as the bullets below.
 fn summary(s: &mut String, runs: &[Run]) {
-    let median = |v: Vec<f64>| spread(v).map(|x| x.0);
+    let mid = |v: Vec<f64>| spread(v).map(|x| x.0);
     let pct = |v: Option<f64>| v.map_or_else(|| "-".into(), |v| format!("{:.0} %", 100.0 * v));
-    let ringing = median(
-        runs.iter()
-            .filter(|r| !r.metrics.stick_slip && r.analysis.regime == Regime::NoStickSlip)
-            .filter_map(|r| {
-                Some(r.metrics.period_autocorrelation_s? / r.analysis.fundamental_period_s?)
-            })
-            .collect(),
-    );
+    let ringing = mid(runs
+        .iter()
+        .filter(|r| !r.metrics.stick_slip && r.analysis.regime == Regime::NoStickSlip)
+        .filter_map(|r| {
+            Some(r.metrics.period_autocorrelation_s? / r.analysis.fundamental_period_s?)
+        })
+        .collect());
     let periods = spread(runs.iter().filter_map(Run::period_ratio).collect());
     let mut rpms: Vec<f64> = runs.iter().map(|r| r.rpm).collect();
     rpms.sort_by(f64::total_cmp);
     rpms.dedup();
     let at = |rpm: f64, f: fn(&Run) -> Option<f64>| {
-        median(runs.iter().filter(|r| r.rpm == rpm).filter_map(f).collect())
+        mid(runs.iter().filter(|r| r.rpm == rpm).filter_map(f).collect())
     };
     let missed = runs.iter().filter(|r| r.missed()).count();
     let predicted = runs
