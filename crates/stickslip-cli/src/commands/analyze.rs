@@ -106,7 +106,7 @@ pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
         ),
     ];
     for (name, symbol, value, unit, note) in rows_of_figures {
-        let _ = writeln!(s, "  {name:<28} {symbol:<6} {value:>17} {unit:<6} {note}");
+        let _ = writeln!(s, "{}", table_row(name, symbol, &value, unit, &note));
     }
     let _ = writeln!(
         s,
@@ -128,6 +128,18 @@ pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
         );
     }
     s
+}
+
+/// One row of the tables: name, symbol, value, unit and a note (an equation).
+fn table_row(name: &str, symbol: &str, value: &str, unit: &str, note: &str) -> String {
+    // Pad by what the terminal shows: a combining macron (τ̄, φ̄) takes no column.
+    let shown = symbol
+        .chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    let pad = " ".repeat(6usize.saturating_sub(shown));
+    let line = format!("  {name:<28} {symbol}{pad} {value:>17} {unit:<6} {note}");
+    line.trim_end().to_string()
 }
 
 /// A number with `decimals`, or "-" when there is none.
@@ -227,14 +239,7 @@ pub fn report(a: &Analysis) -> String {
         ("regime", "", a.regime.to_string(), "", "eqs. 36-37"),
     ];
     for (name, symbol, value, unit, eq) in rows {
-        // Pad by what the terminal shows: a combining macron (τ̄, φ̄) takes no column.
-        let shown = symbol
-            .chars()
-            .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
-            .count();
-        let pad = " ".repeat(6usize.saturating_sub(shown));
-        let line = format!("  {name:<28} {symbol}{pad} {value:>17} {unit:<6} {eq}");
-        let _ = writeln!(s, "{}", line.trim_end());
+        let _ = writeln!(s, "{}", table_row(name, symbol, &value, unit, eq));
     }
     let why = match (a.regime, a.buildup_time_s, a.fundamental_period_s) {
         (Regime::InertiaDominated, Some(b), Some(f)) => {
