@@ -127,20 +127,16 @@ impl<'m> Simulator<'m> {
     /// τ̄(x) = ∫_x^L F_c dξ (paper eq. 26, exact integral at cell centres), the top
     /// drive at rest holding it, and the controller sampled at t = 0.
     pub fn set_locked_torque(&mut self, fraction: f64) {
-        let profile = self.model.friction_profile();
-        let length = self.model.string.length_m();
         let n = self.grid.cells();
-        let mut torque = vec![0.0; n];
-        if fraction != 0.0 {
-            let mut acc = profile.integral(self.grid.cell_md_m[n - 1], length);
-            torque[n - 1] = acc;
-            for j in (0..n - 1).rev() {
-                acc += profile.integral(self.grid.cell_md_m[j], self.grid.cell_md_m[j + 1]);
-                torque[j] = acc;
-            }
-        }
+        let torque: Vec<f64> = if fraction == 0.0 {
+            vec![0.0; n]
+        } else {
+            crate::analysis::break_off_torques_nm(self.model, &self.grid.cell_md_m)
+                .iter()
+                .map(|t| t * fraction)
+                .collect()
+        };
         let omega = vec![0.0; n];
-        let torque: Vec<f64> = torque.iter().map(|t| t * fraction).collect();
         self.set_profiles(&omega, &torque);
         self.state.steps = 0;
         self.state.omega_td_rad_s = match &self.model.top_drive.drive {
