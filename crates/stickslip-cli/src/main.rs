@@ -41,6 +41,9 @@ struct Cli {
 enum Command {
     Simulate(commands::simulate::Args),
     Validate(commands::validate::Args),
+    Sweep(commands::sweep::Args),
+    Merge(commands::merge::Args),
+    Fit(Box<commands::fit::Args>),
     Analyze(commands::analyze::Args),
     Bode(commands::bode::Args),
     Validation(commands::validation::Args),
@@ -51,6 +54,9 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Validate(args) => commands::validate::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
+        Command::Merge(args) => commands::merge::run(args),
+        Command::Fit(args) => commands::fit::run(args),
         Command::Analyze(args) => commands::analyze::run(args),
         Command::Bode(args) => commands::bode::run(args),
         Command::Validation(args) => commands::validation::run(args),

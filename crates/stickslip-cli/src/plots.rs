@@ -17,9 +17,13 @@ use std::sync::OnceLock;
 use stickslip::{Profile, RPM, Trend};
 
 mod bode;
+mod fit;
+mod sweep;
 mod validation;
 mod well;
 pub use bode::{BodePlot, write_bode};
+pub use fit::{ErrorMapsPlot, FitPlot, write_error_maps, write_fit};
+pub use sweep::{SweepPlot, write_sweep};
 pub use validation::{ValidationPlot, ValidationPoint, write_validation};
 pub use well::{WellPlot, write_well};
 

@@ -7,7 +7,7 @@
 //! compared with the simulated τ_m = τ(0) + I_TD dω_TD/dt (paper eq. 10).
 //!
 //! **Windows.** With P the limit-cycle period of the record (the autocorrelation of
-//! its torque in its second half, [`stickslip::Metrics`]) and t_pk the break-off
+//! its torque from the rise to the break-off peak on, [`stickslip::Metrics`]) and t_pk the break-off
 //! peak (the largest torque within one period of the torque first reaching half its
 //! maximum), the *initial* window runs from the start of the record to t_pk + P (the
 //! build-up, the break-off peak, the drop-off and the next release: the first cycle
@@ -130,9 +130,11 @@ impl Windows {
         let t = &record.time_s;
         let tau = &record.motor_torque_nm;
         let n = t.len();
-        let period_s = settings.period_s.or_else(|| record_period_s(record));
         let max = tau.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let rise = tau.iter().position(|&x| x >= 0.5 * max).unwrap_or(0);
+        let period_s = settings
+            .period_s
+            .or_else(|| record_period_s(record, t[rise]));
         let search_end = match period_s {
             Some(p) => t.partition_point(|&x| x < t[rise] + p),
             None => n,
@@ -160,8 +162,10 @@ impl Windows {
     }
 }
 
-/// The limit-cycle period of a record from the autocorrelation of its torque.
-fn record_period_s(record: &Trend) -> Option<f64> {
+/// The limit-cycle period of a record from the autocorrelation of its torque from
+/// `from_s` (the rise to the break-off peak) to the end: the longest stretch that
+/// holds cycles, so that periods up to half of it are found.
+fn record_period_s(record: &Trend, from_s: f64) -> Option<f64> {
     // Metrics reads bit events from the bit speed; only the autocorrelation of the
     // torque is used here, so a record without bit speed lends the top-drive speed.
     let mut trend = record.clone();
@@ -169,7 +173,12 @@ fn record_period_s(record: &Trend) -> Option<f64> {
         trend.bit_speed_rad_s = trend.top_drive_speed_rad_s.clone();
     }
     trend.surface_torque_nm.clear();
-    Metrics::with_settings(&trend, &MetricsSettings::default())
+    let (t0, t1) = (trend.time_s[0], trend.time_s[trend.len() - 1]);
+    let settings = MetricsSettings {
+        window_fraction: ((t1 - from_s) / (t1 - t0)).clamp(0.05, 1.0),
+        ..MetricsSettings::default()
+    };
+    Metrics::with_settings(&trend, &settings)
         .ok()
         .and_then(|m| m.period_autocorrelation_s)
 }

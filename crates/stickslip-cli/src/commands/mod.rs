@@ -3,7 +3,10 @@
 
 pub mod analyze;
 pub mod bode;
+pub mod fit;
+pub mod merge;
 pub mod simulate;
+pub mod sweep;
 pub mod validate;
 pub mod validation;
 
@@ -50,9 +53,9 @@ impl CaseArgs {
 
 /// Is this error the user's input (exit code 2) rather than a failure of ours (1)?
 fn is_bad_input(error: &anyhow::Error) -> bool {
-    error
-        .chain()
-        .any(|c| c.is::<CaseError>() || c.is::<stickslip::ModelError>())
+    error.chain().any(|c| {
+        c.is::<CaseError>() || c.is::<stickslip::ModelError>() || c.is::<stickslip_fit::FitError>()
+    })
 }
 
 /// Print `error` on stderr, each cause once, and give the exit code.

@@ -1,0 +1,504 @@
+//! `stickslip fit CASE --data RECORD.csv --out DIR`: estimate the static friction
+//! coefficient, the dynamic ratio and the threshold speed (and optionally the
+//! locked-in torque) from a recorded start-up (paper section 5.2).
+
+use super::CaseArgs;
+use super::sweep::thread_pool;
+use crate::plots::{self, ErrorMapsPlot, FitPlot};
+use crate::progress::Progress;
+use anyhow::Context;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::Instant;
+use stickslip_case::output::OutputDir;
+use stickslip_case::record::{self, RecordFormat, SpeedUnit, TorqueUnit};
+use stickslip_fit::{
+    Bounded, DriveMode, ErrorMap, Evaluation, MapAxes, Parameter, Problem, ProblemSettings,
+    SearchSettings, Windows, default_parameters, error_map, fit, linspace,
+};
+
+/// Fit the friction of a case to a recorded rotational start-up, bit off bottom.
+///
+/// The record is a CSV of time, top-drive speed and top-drive torque as the rig logs
+/// it (optionally bit speed); see docs/sweep-and-fit.md. By default the recorded
+/// top-drive speed drives the model (no controller gains needed) and the static
+/// coefficient, the dynamic ratio and the threshold speed are found by minimising
+/// the RMS error between recorded and simulated torque over the first cycle and a
+/// half and over the two cycles after it (paper section 5.2): a coarse grid, then
+/// Nelder-Mead from its best points, then a linearised uncertainty. With --grid the
+/// error is mapped over (μ, f_rat) for each threshold instead, as the paper's Figs.
+/// 13-14. The case's numerics (scheme, cells) are used as given. Writes DIR/fit.json
+/// (estimates, standard errors, error, simulations, wall time), DIR/fit.png
+/// (recorded against fitted torque and speed), and with --grid DIR/error-map.csv and
+/// DIR/error-maps.png. DIR appears complete or not at all.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    stickslip fit examples/well-b-reference.toml --data examples/well-b-startup-record.csv --out out/fit\n  \
+    stickslip fit case.toml --data rig.csv --out out/fit --torque-unit ft-lbf --time-column Time --window 120:170\n  \
+    stickslip fit case.toml --data rig.csv --out out/maps --grid --grid-thresholds 0.5,1,1.5,2")]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+
+    /// The recorded start-up (CSV with a header line).
+    #[arg(long, value_name = "RECORD.csv")]
+    pub data: PathBuf,
+
+    /// Folder for fit.json and the plots (created, or replaced if it exists).
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// The record's time column [s].
+    #[arg(long, value_name = "NAME", default_value = "time_s")]
+    pub time_column: String,
+    /// The record's top-drive speed column.
+    #[arg(long, value_name = "NAME", default_value = "top_drive_speed_rpm")]
+    pub speed_column: String,
+    /// The record's top-drive torque column.
+    #[arg(long, value_name = "NAME", default_value = "torque_nm")]
+    pub torque_column: String,
+    /// The record's bit speed column (read if present; an error if named and missing).
+    #[arg(long, value_name = "NAME")]
+    pub bit_speed_column: Option<String>,
+    /// Unit of the speed columns: rpm or rad/s.
+    #[arg(long, value_name = "UNIT", default_value = "rpm", value_parser = clap::value_parser!(SpeedUnitArg))]
+    pub speed_unit: SpeedUnitArg,
+    /// Unit of the torque column: N.m, kN.m or ft-lbf.
+    #[arg(long, value_name = "UNIT", default_value = "N.m", value_parser = clap::value_parser!(TorqueUnitArg))]
+    pub torque_unit: TorqueUnitArg,
+    /// Use only the rows with FROM ≤ time ≤ TO [s, record time].
+    #[arg(long, value_name = "FROM:TO", value_parser = parse_range)]
+    pub window: Option<(f64, f64)>,
+
+    /// What drives the model: `recorded-speed` (the record's top-drive speed, no
+    /// controller gains needed) or `controller` (the case's PI controller and setpoint).
+    #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_drive)]
+    pub drive: DriveMode,
+
+    /// Also fit the locked-in torque at the start (initial.locked_torque_fraction).
+    #[arg(long)]
+    pub fit_locked_torque: bool,
+
+    /// Bounds of the static coefficient μ.
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    pub mu_bounds: Option<(f64, f64)>,
+    /// Bounds of the dynamic ratio f_rat.
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    pub ratio_bounds: Option<(f64, f64)>,
+    /// Bounds of the threshold speed [rad/s].
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    pub threshold_bounds: Option<(f64, f64)>,
+
+    /// Limit-cycle period [s] for the error windows (default: from the record).
+    #[arg(long, value_name = "S")]
+    pub period_s: Option<f64>,
+    /// Cycles in the subsequent window, or `all` for the rest of the record.
+    #[arg(long, value_name = "N", default_value = "2", value_parser = parse_cycles)]
+    pub subsequent_cycles: Cycles,
+    /// Compare the subsequent window at the same time, without the best shift of up
+    /// to half a period.
+    #[arg(long)]
+    pub no_align: bool,
+    /// Moving-average width applied to both torques before comparing [s].
+    #[arg(long, value_name = "S", default_value_t = 0.2)]
+    pub smoothing_s: f64,
+    /// Moving-average width applied to the recorded speed that drives the model [s].
+    #[arg(long, value_name = "S", default_value_t = 0.1)]
+    pub speed_smoothing_s: f64,
+    /// Local searches from the best coarse-grid points.
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub starts: usize,
+
+    /// Map the error over a (μ, f_rat) grid per threshold (paper Figs. 13-14) instead
+    /// of searching for the optimum.
+    #[arg(long)]
+    pub grid: bool,
+    /// μ values of the map.
+    #[arg(long, value_name = "START:STOP:N", default_value = "0.2:0.8:13", value_parser = parse_axis)]
+    pub grid_mu: Axis,
+    /// f_rat values of the map.
+    #[arg(long, value_name = "START:STOP:N", default_value = "0.2:0.8:13", value_parser = parse_axis)]
+    pub grid_ratio: Axis,
+    /// Threshold speeds of the maps [rad/s], comma separated.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        default_value = "0.5,1,1.5,2"
+    )]
+    pub grid_thresholds: Vec<f64>,
+
+    /// Simulations run at once (default: the available cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+
+    /// No progress bar and no report on stdout; errors are still printed.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `--speed-unit`, parsed by the record module.
+#[derive(Debug, Clone, Copy)]
+pub struct SpeedUnitArg(SpeedUnit);
+impl std::str::FromStr for SpeedUnitArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.parse().map(SpeedUnitArg)
+    }
+}
+/// `--torque-unit`, parsed by the record module.
+#[derive(Debug, Clone, Copy)]
+pub struct TorqueUnitArg(TorqueUnit);
+impl std::str::FromStr for TorqueUnitArg {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        s.parse().map(TorqueUnitArg)
+    }
+}
+
+/// `--subsequent-cycles`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cycles(Option<f64>);
+
+fn parse_cycles(arg: &str) -> Result<Cycles, String> {
+    if arg.trim() == "all" {
+        return Ok(Cycles(None));
+    }
+    match arg.trim().parse::<f64>() {
+        Ok(n) if n > 0.0 && n.is_finite() => Ok(Cycles(Some(n))),
+        _ => Err(format!(
+            "`{arg}`: a number of cycles greater than 0, or `all`"
+        )),
+    }
+}
+
+fn parse_range(arg: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("`{arg}`: expected two numbers A:B with A < B, e.g. 0.2:0.8");
+    let (a, b) = arg.split_once(':').ok_or_else(bad)?;
+    let (a, b): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if a.is_finite() && b.is_finite() && a < b {
+        Ok((a, b))
+    } else {
+        Err(bad())
+    }
+}
+
+/// A map axis, START:STOP:N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis(Vec<f64>);
+
+fn parse_axis(arg: &str) -> Result<Axis, String> {
+    let bad = || format!("`{arg}`: expected START:STOP:N, e.g. 0.2:0.8:13");
+    let parts: Vec<&str> = arg.split(':').map(str::trim).collect();
+    let [a, b, n] = parts[..] else {
+        return Err(bad());
+    };
+    let (a, b): (f64, f64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+    let n: usize = n.parse().ok().filter(|&n| n >= 1).ok_or_else(bad)?;
+    Ok(Axis(linspace(a, b, n)))
+}
+
+fn parse_drive(arg: &str) -> Result<DriveMode, String> {
+    match arg {
+        "recorded-speed" => Ok(DriveMode::RecordedSpeed),
+        "controller" => Ok(DriveMode::Controller),
+        _ => Err(format!("`{arg}`: use recorded-speed or controller")),
+    }
+}
+
+/// `fit.json`.
+#[derive(Debug, Serialize)]
+struct FitJson<'a> {
+    stickslip_version: &'static str,
+    case_file: String,
+    record_file: String,
+    overrides: Vec<String>,
+    /// `optimise` or `grid`.
+    mode: &'static str,
+    drive: DriveMode,
+    drive_reason: &'static str,
+    /// The estimates, by parameter name.
+    estimates: BTreeMap<&'static str, f64>,
+    /// Standard errors (linearised, see docs), by parameter name.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    standard_errors: BTreeMap<&'static str, f64>,
+    /// Parameters whose estimate lies on a search bound.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    at_bound: Vec<&'static str>,
+    /// `--set` arguments that put the estimates into the case.
+    set: Vec<String>,
+    /// The error at the estimates.
+    error: &'a Evaluation,
+    windows: &'a Windows,
+    bounds: &'a [Bounded],
+    /// Correlation of the estimates, rows and columns in the order of `bounds`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    correlation: Option<&'a Vec<Vec<f64>>>,
+    simulations: usize,
+    grid_simulations: usize,
+    failed_simulations: usize,
+    wall_time_s: f64,
+    threads: usize,
+    cells: usize,
+    scheme: String,
+}
+
+/// Run the command.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let loaded = args.case.load()?;
+    let format = RecordFormat {
+        time_column: args.time_column.clone(),
+        speed_column: args.speed_column.clone(),
+        speed_unit: args.speed_unit.0,
+        torque_column: args.torque_column.clone(),
+        torque_unit: args.torque_unit.0,
+        bit_speed_column: args
+            .bit_speed_column
+            .clone()
+            .unwrap_or_else(|| RecordFormat::default().bit_speed_column),
+        bit_speed_required: args.bit_speed_column.is_some(),
+        window_s: args.window,
+        ..RecordFormat::default()
+    };
+    let rec = record::read(&args.data, &format)?;
+    let settings = ProblemSettings {
+        drive: args.drive,
+        smoothing_s: args.smoothing_s,
+        speed_smoothing_s: args.speed_smoothing_s,
+        period_s: args.period_s,
+        subsequent_cycles: args.subsequent_cycles.0,
+        align_subsequent: !args.no_align,
+    };
+    let map_axes = MapAxes {
+        static_coefficient: args.grid_mu.0.clone(),
+        dynamic_ratio: args.grid_ratio.0.clone(),
+        threshold_speed_rad_s: args.grid_thresholds.clone(),
+    };
+    let parameters = if args.grid {
+        map_axes.parameters()?
+    } else {
+        let mut p = default_parameters(args.fit_locked_torque);
+        for b in &mut p {
+            let given = match b.parameter {
+                Parameter::StaticCoefficient => args.mu_bounds,
+                Parameter::DynamicRatio => args.ratio_bounds,
+                Parameter::ThresholdSpeed => args.threshold_bounds,
+                Parameter::LockedTorqueFraction => None,
+            };
+            if let Some((lo, hi)) = given {
+                *b = b.with_bounds(lo, hi);
+            }
+        }
+        p
+    };
+    let problem = Problem::new(&loaded.spec, &rec.trend, &parameters, &settings)?;
+    let out = OutputDir::create(&args.out)?;
+    let (pool, threads) = thread_pool(args.jobs)?;
+    let progress = Mutex::new(Progress::new(
+        if args.grid { "mapping" } else { "fitting" },
+        args.quiet,
+    ));
+    let report = |done: usize, planned: usize| {
+        if let Ok(mut p) = progress.lock() {
+            p.update(done as f64 / planned.max(1) as f64);
+        }
+    };
+    let start = Instant::now();
+    let (best, search, map) = if args.grid {
+        let map = pool.install(|| error_map(&problem, &map_axes, &report))?;
+        let best = map
+            .best()
+            .cloned()
+            .context("every simulation of the map failed")?;
+        (best, None, Some(map))
+    } else {
+        let search = SearchSettings {
+            starts: args.starts,
+            ..SearchSettings::default()
+        };
+        let result = pool.install(|| fit(&problem, &search, &|p| report(p.done, p.planned)))?;
+        (result.best.clone(), Some(result), None)
+    };
+    let wall = start.elapsed().as_secs_f64();
+    if let Ok(p) = progress.lock() {
+        p.finish();
+    }
+    let fitted = problem
+        .simulate(&best.values)
+        .context("simulating the fitted case")?;
+
+    let names: Vec<&'static str> = parameters.iter().map(|b| b.parameter.name()).collect();
+    let estimates: BTreeMap<&'static str, f64> = names
+        .iter()
+        .copied()
+        .zip(best.values.iter().copied())
+        .collect();
+    let mut standard_errors = BTreeMap::new();
+    let mut at_bound = vec![];
+    if let Some(r) = &search {
+        for e in &r.estimates {
+            if let Some(se) = e.standard_error {
+                standard_errors.insert(e.parameter.name(), se);
+            }
+            if e.at_bound {
+                at_bound.push(e.parameter.name());
+            }
+        }
+    }
+    let set: Vec<String> = parameters
+        .iter()
+        .zip(&best.values)
+        .map(|(b, v)| format!("{}={v:.6}", b.parameter.case_key()))
+        .collect();
+    let spec = &loaded.spec.simulation;
+    let json = FitJson {
+        stickslip_version: env!("CARGO_PKG_VERSION"),
+        case_file: args.case.case.display().to_string(),
+        record_file: args.data.display().to_string(),
+        overrides: args.case.override_args(),
+        mode: if args.grid { "grid" } else { "optimise" },
+        drive: args.drive,
+        drive_reason: args.drive.reason(),
+        estimates,
+        standard_errors,
+        at_bound,
+        set: set.clone(),
+        error: &best,
+        windows: problem.windows(),
+        bounds: problem.parameters(),
+        correlation: search.as_ref().and_then(|r| r.correlation.as_ref()),
+        simulations: search
+            .as_ref()
+            .map_or(map.as_ref().map_or(0, |m| m.points.len()), |r| {
+                r.simulations
+            }),
+        grid_simulations: search.as_ref().map_or(0, |r| r.grid_simulations),
+        failed_simulations: search
+            .as_ref()
+            .map_or(map.as_ref().map_or(0, |m| m.failed_simulations), |r| {
+                r.failed_simulations
+            }),
+        wall_time_s: wall,
+        threads,
+        cells: spec.cells,
+        scheme: format!("{:?}", spec.scheme).to_lowercase(),
+    };
+    out.write("fit.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &json)?;
+        writeln!(w)
+    })?;
+    let w = problem.windows();
+    let marks: Vec<f64> = [w.initial_s.1, w.subsequent_s.1]
+        .into_iter()
+        .filter(|&t| t < rec.trend.time_s[rec.trend.len() - 1])
+        .collect();
+    let mut title = String::from("Fitted");
+    for (b, v) in parameters.iter().zip(&best.values) {
+        let symbol = match b.parameter {
+            Parameter::StaticCoefficient => "μ",
+            Parameter::DynamicRatio => "f_rat",
+            Parameter::ThresholdSpeed => "ω_c",
+            Parameter::LockedTorqueFraction => "locked torque",
+        };
+        let _ = write!(title, " {symbol} = {v:.3},");
+    }
+    title.pop();
+    // The torque as compared: the fitted run smoothed as the record is.
+    let mut shown = fitted.clone();
+    shown.time_s.clone_from(&rec.trend.time_s);
+    shown.motor_torque_nm = problem.compared_torque(&fitted.time_s, &fitted.motor_torque_nm);
+    shown.top_drive_speed_rad_s = rec
+        .trend
+        .time_s
+        .iter()
+        .map(|&t| {
+            stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.top_drive_speed_rad_s, t)
+        })
+        .collect();
+    shown.bit_speed_rad_s = rec
+        .trend
+        .time_s
+        .iter()
+        .map(|&t| stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.bit_speed_rad_s, t))
+        .collect();
+    let plot = FitPlot {
+        title: &title,
+        record: &rec.trend,
+        fitted: &shown,
+        window_marks_s: &marks,
+    };
+    plots::write_fit(&plot, &out.path_of("fit.png"), &out.path_of("fit.svg"))
+        .context("drawing fit.png")?;
+    if let Some(map) = &map {
+        out.write("error-map.csv", |w| write_map_csv(w, map))?;
+        plots::write_error_maps(
+            &ErrorMapsPlot { map },
+            &out.path_of("error-maps.png"),
+            &out.path_of("error-maps.svg"),
+        )
+        .context("drawing error-maps.png")?;
+    }
+    let dir = out.commit()?;
+    if !args.quiet {
+        println!(
+            "{} simulations in {wall:.1} s on {threads} threads ({} cells, {:?} drive); error {:.0} N m RMS \
+             (initial {:.0}, subsequent {})",
+            json.simulations,
+            spec.cells,
+            args.drive,
+            best.objective_nm,
+            best.rms_initial_nm,
+            best.rms_subsequent_nm
+                .map_or("-".into(), |v| format!("{v:.0}"))
+        );
+        for (n, v) in names.iter().zip(&best.values) {
+            let se = json
+                .standard_errors
+                .get(n)
+                .map_or(String::new(), |s| format!(" ± {s:.2e}"));
+            println!("  {n} = {v:.4}{se}");
+        }
+        println!("rerun the case with: --set {}", set.join(" --set "));
+        println!(
+            "wrote {}/: fit.json, fit.png{}",
+            dir.display(),
+            if map.is_some() {
+                ", error-map.csv, error-maps.png"
+            } else {
+                ""
+            }
+        );
+    }
+    Ok(())
+}
+
+/// `error-map.csv`: one row per grid point.
+fn write_map_csv(w: &mut impl Write, map: &ErrorMap) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "static_coefficient,dynamic_ratio,threshold_speed_rad_s,rms_initial_nm,rms_subsequent_nm,l2_initial_nm,l2_subsequent_nm,objective_nm"
+    )?;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.3}"));
+    for e in &map.points {
+        writeln!(
+            w,
+            "{},{},{},{:.3},{},{:.3},{},{:.3}",
+            e.values[0],
+            e.values[1],
+            e.values[2],
+            e.rms_initial_nm,
+            opt(e.rms_subsequent_nm),
+            e.l2_initial_nm,
+            opt(e.l2_subsequent_nm),
+            e.objective_nm
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,406 @@
+//! `sweep.png` of `stickslip sweep` and `merge`: with one varied key the metrics
+//! against it (severity, period, torque), observed and predicted; with two, a map of
+//! the stick-slip severity over the grid with the stick-slip boundary drawn between
+//! the cells that are in stick-slip and those that are not (a stability map).
+
+use super::{
+    Axes, DrawResult, Figure, GRID, Stroke, legend_row, padded_range, panel, series, snapshot_color,
+};
+use crate::commands::sweep::Table;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+
+const OBSERVED: RGBColor = RGBColor(31, 119, 180);
+const PREDICTED: RGBColor = RGBColor(214, 39, 40);
+const LOWER: RGBColor = RGBColor(255, 127, 14);
+const NO_DATA: RGBColor = RGBColor(200, 200, 200);
+
+/// One run as the plot needs it.
+#[derive(Debug, Clone, PartialEq)]
+struct Point {
+    x: f64,
+    y: f64,
+    stick_slip: Option<bool>,
+    severity: Option<f64>,
+    period_s: Option<f64>,
+    predicted_period_s: Option<f64>,
+    torque_max_nm: Option<f64>,
+    torque_min_nm: Option<f64>,
+    predicted_min_nm: Option<f64>,
+    break_off_nm: Option<f64>,
+}
+
+/// What `sweep.png` shows.
+pub struct SweepPlot {
+    title: String,
+    keys: Vec<String>,
+    points: Vec<Point>,
+}
+
+impl SweepPlot {
+    /// The plot of a table with one or two varied keys whose values are numbers;
+    /// `None` otherwise.
+    pub fn of(table: &Table, title: String) -> Option<Self> {
+        if table.keys.is_empty() || table.keys.len() > 2 {
+            return None;
+        }
+        let mut points = Vec::with_capacity(table.rows.len());
+        for (_, row) in &table.rows {
+            let x = table.number(row, &table.keys[0])?;
+            let y = match table.keys.get(1) {
+                Some(k) => table.number(row, k)?,
+                None => 0.0,
+            };
+            let n = |c: &str| table.number(row, c);
+            points.push(Point {
+                x,
+                y,
+                stick_slip: table.cell(row, "stick_slip").map(|c| c == "true"),
+                severity: n("severity"),
+                period_s: n("period_s"),
+                predicted_period_s: n("predicted_period_s"),
+                torque_max_nm: n("motor_torque_max_nm"),
+                torque_min_nm: n("motor_torque_min_nm"),
+                predicted_min_nm: n("predicted_min_torque_nm"),
+                break_off_nm: n("break_off_torque_nm"),
+            });
+        }
+        points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        Some(Self {
+            title,
+            keys: table.keys.clone(),
+            points,
+        })
+    }
+}
+
+/// Write `sweep.png` and its SVG twin.
+pub fn write_sweep(plot: &SweepPlot, png: &Path, svg: &Path) -> anyhow::Result<()> {
+    super::write_figure(plot, png, svg)
+}
+
+impl Figure for SweepPlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
+        root.fill(&WHITE)?;
+        let root = root.titled(&format!("Sweep of {}", self.title), super::text(26))?;
+        if self.keys.len() == 2 {
+            self.draw_map(&root)
+        } else {
+            self.draw_lines(&root)
+        }
+    }
+}
+
+/// The distinct values of `v`, sorted.
+pub(super) fn distinct(v: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut out: Vec<f64> = v.collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * a.abs().max(1.0));
+    out
+}
+
+/// Index of `v` in the sorted distinct `values`.
+pub(super) fn index_of(values: &[f64], v: f64) -> usize {
+    values
+        .partition_point(|&x| x < v - 1e-12 * v.abs().max(1.0))
+        .min(values.len() - 1)
+}
+
+/// The cell edges of each value: halfway to its neighbours (a lone value gets ±0.5).
+fn edges(values: &[f64]) -> Vec<(f64, f64)> {
+    let n = values.len();
+    let half = |i: usize, j: usize| 0.5 * (values[j] - values[i]);
+    (0..n)
+        .map(|i| {
+            let below = if i > 0 { Some(half(i - 1, i)) } else { None };
+            let above = if i + 1 < n {
+                Some(half(i, i + 1))
+            } else {
+                None
+            };
+            let (b, a) = match (below, above) {
+                (Some(b), Some(a)) => (b, a),
+                (Some(b), None) => (b, b),
+                (None, Some(a)) => (a, a),
+                (None, None) => (0.5, 0.5),
+            };
+            (values[i] - b, values[i] + a)
+        })
+        .collect()
+}
+
+/// Values over a grid of sorted distinct `xs` and `ys` (`values[i][j]` at xs[i],
+/// ys[j]; `None` for no result), drawn as cells coloured from `lo` to `hi`.
+pub(super) struct Cells<'a> {
+    pub xs: &'a [f64],
+    pub ys: &'a [f64],
+    pub values: &'a [Vec<Option<f64>>],
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Cells<'_> {
+    /// The colour of `v` along viridis from `lo` to `hi`.
+    pub fn color(&self, v: f64) -> RGBColor {
+        let f = ((v - self.lo) / (self.hi - self.lo).max(1e-300)).clamp(0.0, 1.0);
+        snapshot_color((1000.0 * f) as usize, 1001)
+    }
+
+    /// The x and y ranges that hold every cell.
+    pub fn ranges(&self) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+        let (xe, ye) = (edges(self.xs), edges(self.ys));
+        (xe[0].0..xe[xe.len() - 1].1, ye[0].0..ye[ye.len() - 1].1)
+    }
+
+    /// Draw the cells; with `flags`, an edge between neighbours whose flags differ.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        chart: &mut super::Chart<'_, DB>,
+        flags: Option<&[Vec<Option<bool>>]>,
+    ) -> DrawResult<DB::ErrorType> {
+        let (xe, ye) = (edges(self.xs), edges(self.ys));
+        for (i, column) in self.values.iter().enumerate() {
+            for (j, v) in column.iter().enumerate() {
+                let fill = v
+                    .filter(|v| v.is_finite())
+                    .map_or(NO_DATA, |v| self.color(v));
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(xe[i].0, ye[j].0), (xe[i].1, ye[j].1)],
+                    fill.filled(),
+                )))?;
+            }
+        }
+        let Some(flags) = flags else { return Ok(()) };
+        let line = BLACK.stroke_width(4);
+        for i in 0..self.xs.len() {
+            for j in 0..self.ys.len() {
+                let here = flags[i][j];
+                let differs =
+                    |other: Option<bool>| matches!((here, other), (Some(a), Some(b)) if a != b);
+                if here == Some(true) {
+                    chart.draw_series(std::iter::once(Circle::new(
+                        (self.xs[i], self.ys[j]),
+                        4,
+                        BLACK.filled(),
+                    )))?;
+                }
+                if i + 1 < self.xs.len() && differs(flags[i + 1][j]) {
+                    let x = xe[i].1;
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(x, ye[j].0), (x, ye[j].1)],
+                        line,
+                    )))?;
+                }
+                if j + 1 < self.ys.len() && differs(flags[i][j + 1]) {
+                    let y = ye[j].1;
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(xe[i].0, y), (xe[i].1, y)],
+                        line,
+                    )))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A vertical colour bar from `lo` (bottom) to `hi` in `area`, titled `label`.
+    pub fn bar<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        label: &str,
+    ) -> DrawResult<DB::ErrorType> {
+        let (w, h) = area.dim_in_pixel();
+        let (x0, x1) = (20, 50.min(w as i32));
+        let (y0, y1) = (70, h as i32 - 70);
+        let steps = 100;
+        for k in 0..steps {
+            let f = k as f64 / steps as f64;
+            let ya = y1 - ((y1 - y0) as f64 * (f + 1.0 / steps as f64)) as i32;
+            let yb = y1 - ((y1 - y0) as f64 * f) as i32;
+            let v = self.lo + f * (self.hi - self.lo);
+            area.draw(&Rectangle::new(
+                [(x0, ya), (x1, yb)],
+                self.color(v).filled(),
+            ))?;
+        }
+        area.draw(&Rectangle::new([(x0, y0), (x1, y1)], GRID.stroke_width(1)))?;
+        let style = super::text(17).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw_text(&format!("{:.2}", self.hi), &style, (x1 + 6, y0))?;
+        area.draw_text(&format!("{:.2}", self.lo), &style, (x1 + 6, y1))?;
+        area.draw_text(label, &style, (x0 - 10, y0 - 30))?;
+        Ok(())
+    }
+}
+
+impl SweepPlot {
+    fn draw_map<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> DrawResult<DB::ErrorType> {
+        let (strip, body) = root.split_vertically(40);
+        let (map_area, bar_area) = body.split_horizontally(super::SIZE.0 as i32 - 150);
+        let xs = distinct(self.points.iter().map(|p| p.x));
+        let ys = distinct(self.points.iter().map(|p| p.y));
+        let mut values = vec![vec![None; ys.len()]; xs.len()];
+        let mut flags = vec![vec![None; ys.len()]; xs.len()];
+        for p in &self.points {
+            let (i, j) = (index_of(&xs, p.x), index_of(&ys, p.y));
+            values[i][j] = p.severity;
+            flags[i][j] = p.stick_slip;
+        }
+        let hi = self
+            .points
+            .iter()
+            .filter_map(|p| p.severity)
+            .fold(0.0f64, f64::max)
+            .max(1e-9);
+        let cells = Cells {
+            xs: &xs,
+            ys: &ys,
+            values: &values,
+            lo: 0.0,
+            hi,
+        };
+        let (x, y) = cells.ranges();
+        let mut chart = panel(
+            &map_area,
+            Axes {
+                caption: "Stick-slip severity (max - min bit speed) / (2 mean)",
+                x,
+                y,
+                x_desc: &self.keys[0],
+                y_desc: &self.keys[1],
+                y_is_depth: false,
+            },
+        )?;
+        cells.draw(&mut chart, Some(&flags))?;
+        cells.bar(&bar_area, "severity")?;
+        strip.draw_text(
+            "dots: in stick-slip; black line: stick-slip boundary; grey: no result",
+            &super::text(17).pos(Pos::new(HPos::Left, VPos::Center)),
+            (96, 22),
+        )?;
+        Ok(())
+    }
+
+    fn draw_lines<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> DrawResult<DB::ErrorType> {
+        let (strip, body) = root.split_vertically(40);
+        let areas = body.split_evenly((1, 3));
+        let xs: Vec<f64> = self.points.iter().map(|p| p.x).collect();
+        let x = padded_range(xs.iter().copied(), &[]);
+        let pick = |f: fn(&Point) -> Option<f64>| -> Vec<(f64, f64)> {
+            self.points
+                .iter()
+                .filter_map(|p| f(p).map(|v| (p.x, v)))
+                .collect()
+        };
+        // Severity, with stick-slip runs filled.
+        let severity = pick(|p| p.severity);
+        let mut chart = panel(
+            &areas[0],
+            Axes {
+                caption: "Severity (filled: in stick-slip)",
+                x: x.clone(),
+                y: padded_range(severity.iter().map(|v| v.1), &[0.0]),
+                x_desc: &self.keys[0],
+                y_desc: "(max - min) / (2 mean) bit speed",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            severity.iter().copied(),
+            OBSERVED,
+            Stroke::Solid,
+            "severity",
+        )?;
+        for p in &self.points {
+            if let Some(s) = p.severity {
+                let style = if p.stick_slip == Some(true) {
+                    OBSERVED.filled()
+                } else {
+                    WHITE.filled()
+                };
+                chart.draw_series(std::iter::once(Circle::new((p.x, s), 6, style)))?;
+                chart.draw_series(std::iter::once(Circle::new(
+                    (p.x, s),
+                    6,
+                    OBSERVED.stroke_width(2),
+                )))?;
+            }
+        }
+        // Period.
+        let observed = pick(|p| p.period_s);
+        let predicted = pick(|p| p.predicted_period_s);
+        let mut chart = panel(
+            &areas[1],
+            Axes {
+                caption: "Period",
+                x: x.clone(),
+                y: padded_range(observed.iter().chain(&predicted).map(|v| v.1), &[0.0]),
+                x_desc: &self.keys[0],
+                y_desc: "period (s)",
+                y_is_depth: false,
+            },
+        )?;
+        series(&mut chart, observed, OBSERVED, Stroke::Solid, "simulated")?;
+        series(&mut chart, predicted, PREDICTED, Stroke::Dashed, "eq. 35")?;
+        // Torque.
+        let knm = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
+            v.into_iter().map(|(a, b)| (a, b / 1e3)).collect()
+        };
+        let max = knm(pick(|p| p.torque_max_nm));
+        let min = knm(pick(|p| p.torque_min_nm));
+        let predicted_min = knm(pick(|p| p.predicted_min_nm));
+        let break_off = knm(pick(|p| p.break_off_nm));
+        let mut chart = panel(
+            &areas[2],
+            Axes {
+                caption: "Motor torque over the second half",
+                x,
+                y: padded_range(
+                    max.iter()
+                        .chain(&min)
+                        .chain(&predicted_min)
+                        .chain(&break_off)
+                        .map(|v| v.1),
+                    &[0.0],
+                ),
+                x_desc: &self.keys[0],
+                y_desc: "torque (kN m)",
+                y_is_depth: false,
+            },
+        )?;
+        series(&mut chart, max, OBSERVED, Stroke::Solid, "max")?;
+        series(&mut chart, min, LOWER, Stroke::Solid, "min")?;
+        series(
+            &mut chart,
+            break_off,
+            PREDICTED,
+            Stroke::Dashed,
+            "break-off, eq. 27",
+        )?;
+        series(
+            &mut chart,
+            predicted_min,
+            LOWER,
+            Stroke::Dashed,
+            "min, eq. 30",
+        )?;
+        legend_row(
+            &strip,
+            &[
+                ("simulated", OBSERVED, Stroke::Solid),
+                ("simulated min", LOWER, Stroke::Solid),
+                ("paper's estimate", PREDICTED, Stroke::Dashed),
+                ("estimated min", LOWER, Stroke::Dashed),
+            ],
+        )?;
+        Ok(())
+    }
+}

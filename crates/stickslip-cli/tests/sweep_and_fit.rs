@@ -1,0 +1,285 @@
+//! `sweep`, `merge` and `fit` end to end through the binary: the paper's Fig. 10 as a
+//! sweep, resuming and sharding, a fit of a small synthetic record, and bad input.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_stickslip");
+
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// An empty scratch folder for one test (left in the temp dir on failure).
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("stickslip-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stickslip(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = stickslip(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Rows of a sweep table as (run, cells by column name).
+fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_reproduces_fig_10_stick_slip_up_to_0_9_none_at_1_0() {
+    let dir = scratch("fig10");
+    let out = dir.join("fig10");
+    ok(&[
+        "sweep",
+        &example("well-a.toml"),
+        "--vary",
+        "friction.dynamic_ratio=0.5:1.0:6",
+        "--set",
+        "simulation.cells=300",
+        "--set",
+        "simulation.duration_s=80",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let mut table = rows(&out.join("sweep.csv"));
+    table.sort_by_key(|r| r["run"].parse::<usize>().unwrap());
+    let got: Vec<(String, String)> = table
+        .iter()
+        .map(|r| (r["friction.dynamic_ratio"].clone(), r["stick_slip"].clone()))
+        .collect();
+    println!("Well A, mu 0.5, 60 rpm, 300 cells, 80 s: {got:?}");
+    for r in &table {
+        let ratio: f64 = r["friction.dynamic_ratio"].parse().unwrap();
+        assert_eq!(r["status"], "ok");
+        assert_eq!(
+            r["stick_slip"] == "true",
+            ratio < 0.95,
+            "f_rat {ratio}: {r:?}"
+        );
+    }
+    assert_eq!(table.len(), 6);
+    assert!(out.join("sweep.png").is_file() && out.join("sweep.svg").is_file());
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_and_shards_merge_into_the_same_table() {
+    let dir = scratch("resume");
+    let base = [
+        "sweep",
+        &example("well-b-reference.toml"),
+        "--vary",
+        "top_drive.setpoint_rpm=30:60:2",
+        "--vary",
+        "friction.dynamic_ratio=0.6,0.8",
+        "--set",
+        "simulation.cells=100",
+        "--set",
+        "simulation.duration_s=10",
+        "--quiet",
+    ];
+    let with = |extra: &[&str]| -> Vec<String> {
+        base.iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+    };
+    let full = dir.join("full");
+    let args = with(&["--out", full.to_str().unwrap()]);
+    ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let table = full.join("sweep.csv");
+    let whole = std::fs::read_to_string(&table).unwrap();
+    assert_eq!(whole.lines().count(), 5);
+
+    // Cut the table after two runs and half a third, as a killed run leaves it.
+    let lines: Vec<&str> = whole.lines().collect();
+    let cut = format!(
+        "{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        &lines[3][..10]
+    );
+    std::fs::write(&table, cut).unwrap();
+    let report = ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(report.is_empty(), "quiet: {report}");
+    let resumed = std::fs::read_to_string(&table).unwrap();
+    let sorted = |t: &str| {
+        let mut v: Vec<String> = t
+            .lines()
+            .map(|l| l.split(',').take(13).collect::<Vec<_>>().join(","))
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(&resumed), sorted(&whole));
+
+    // The same sweep in two shards, merged.
+    let shards = dir.join("shards");
+    for s in ["1/2", "2/2"] {
+        let args = with(&["--shard", s, "--out", shards.to_str().unwrap()]);
+        ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+    assert!(shards.join("sweep-shard-1-of-2.csv").is_file());
+    ok(&[
+        "merge",
+        shards.to_str().unwrap(),
+        "--out",
+        shards.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let merged = std::fs::read_to_string(shards.join("sweep.csv")).unwrap();
+    assert_eq!(sorted(&merged), sorted(&whole));
+
+    // Another sweep into the same folder is refused.
+    let out = stickslip(&[
+        "sweep",
+        &example("well-b-reference.toml"),
+        "--vary",
+        "friction.dynamic_ratio=0.6,0.8",
+        "--out",
+        full.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("it is of another sweep"));
+}
+
+/// A 30 s synthetic record of Well B at 150 cells, written as a rig CSV.
+fn write_record(path: &Path) {
+    let mut spec = stickslip::samples::well_b_reference();
+    spec.simulation.cells = 150;
+    spec.simulation.duration_s = 30.0;
+    spec.friction.static_coefficient = 0.35;
+    let rec =
+        stickslip_fit::synthetic::noisy_record(&spec, 100.0, 0.05 * stickslip::RPM, 3).unwrap();
+    let mut csv = String::from("Time,TD speed,Torque\n");
+    for i in 0..rec.len() {
+        csv.push_str(&format!(
+            "{:.2},{:.4},{:.2}\n",
+            rec.time_s[i],
+            rec.top_drive_speed_rad_s[i],
+            rec.motor_torque_nm[i] / 1e3
+        ));
+    }
+    std::fs::write(path, csv).unwrap();
+}
+
+#[test]
+fn fit_writes_estimates_and_plots_and_names_bad_records() {
+    let dir = scratch("fit");
+    let case = example("well-b-reference.toml");
+    let bad_out = dir.join("bad");
+    let bad_out = bad_out.to_str().unwrap();
+    let record = dir.join("rig.csv");
+    write_record(&record);
+    let out = dir.join("fit");
+    let mapped = [
+        "--time-column",
+        "Time",
+        "--speed-column",
+        "TD speed",
+        "--speed-unit",
+        "rad/s",
+        "--torque-column",
+        "Torque",
+        "--torque-unit",
+        "kN.m",
+    ];
+    let mut args = vec![
+        "fit",
+        &case,
+        "--set",
+        "simulation.cells=150",
+        "--data",
+        record.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--starts",
+        "2",
+        "--quiet",
+    ];
+    args.extend(mapped);
+    ok(&args);
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    for key in [
+        "static_coefficient",
+        "dynamic_ratio",
+        "threshold_speed_rad_s",
+    ] {
+        assert!(json["estimates"][key].is_f64(), "{key}: {json}");
+    }
+    let mu = json["estimates"]["static_coefficient"].as_f64().unwrap();
+    assert!((mu - 0.35).abs() < 0.05, "mu {mu}");
+    assert_eq!(json["drive"], "recorded-speed");
+    assert!(json["simulations"].as_u64().unwrap() > 10);
+    assert!(json["wall_time_s"].as_f64().unwrap() > 0.0);
+    assert!(out.join("fit.png").is_file());
+
+    // A missing column, named with the file and the line.
+    let bad = stickslip(&[
+        "fit",
+        &case,
+        "--data",
+        record.to_str().unwrap(),
+        "--out",
+        bad_out,
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("rig.csv, line 1: no column `time_s`") && err.contains("--time-column"),
+        "{err}"
+    );
+    assert!(!dir.join("bad").exists());
+
+    // Time that goes back.
+    let text = std::fs::read_to_string(&record).unwrap();
+    let backwards = text.replacen("\n0.05,", "\n0.01,", 1);
+    let file = dir.join("back.csv");
+    std::fs::write(&file, backwards).unwrap();
+    let mut args = vec![
+        "fit",
+        &case,
+        "--data",
+        file.to_str().unwrap(),
+        "--out",
+        bad_out,
+    ];
+    args.extend(mapped);
+    let bad = stickslip(&args);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("back.csv, line 7, column 1: column Time: time 0.01 s is not after 0.04 s"),
+        "{err}"
+    );
+}
