@@ -52,7 +52,7 @@ pub struct Args {
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// The record's time column [s].
+    /// The record's time column (s).
     #[arg(long, value_name = "NAME", default_value = "time_s")]
     pub time_column: String,
     /// The record's top-drive speed column.
@@ -70,7 +70,7 @@ pub struct Args {
     /// Unit of the torque column: N.m, kN.m or ft-lbf.
     #[arg(long, value_name = "UNIT", default_value = "N.m", value_parser = clap::value_parser!(TorqueUnitArg))]
     pub torque_unit: TorqueUnitArg,
-    /// Use only the rows with FROM ≤ time ≤ TO [s, record time].
+    /// Use only the rows with FROM ≤ time ≤ TO (s, record time).
     #[arg(long, value_name = "FROM:TO", value_parser = parse_range)]
     pub window: Option<(f64, f64)>,
 
@@ -89,11 +89,11 @@ pub struct Args {
     /// Bounds of the dynamic ratio f_rat.
     #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
     pub ratio_bounds: Option<(f64, f64)>,
-    /// Bounds of the threshold speed [rad/s].
+    /// Bounds of the threshold speed (rad/s).
     #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
     pub threshold_bounds: Option<(f64, f64)>,
 
-    /// Limit-cycle period [s] for the error windows (default: from the record).
+    /// Limit-cycle period (s) for the error windows (default: from the record).
     #[arg(long, value_name = "S")]
     pub period_s: Option<f64>,
     /// Cycles in the subsequent window, or `all` for the rest of the record.
@@ -103,10 +103,10 @@ pub struct Args {
     /// to half a period.
     #[arg(long)]
     pub no_align: bool,
-    /// Moving-average width applied to both torques before comparing [s].
+    /// Moving-average width applied to both torques before comparing (s).
     #[arg(long, value_name = "S", default_value_t = 0.2)]
     pub smoothing_s: f64,
-    /// Moving-average width applied to the recorded speed that drives the model [s].
+    /// Moving-average width applied to the recorded speed that drives the model (s).
     #[arg(long, value_name = "S", default_value_t = 0.1)]
     pub speed_smoothing_s: f64,
     /// Local searches from the best coarse-grid points.
@@ -123,7 +123,7 @@ pub struct Args {
     /// f_rat values of the map.
     #[arg(long, value_name = "START:STOP:N", default_value = "0.2:0.8:13", value_parser = parse_axis)]
     pub grid_ratio: Axis,
-    /// Threshold speeds of the maps [rad/s], comma separated.
+    /// Threshold speeds of the maps (rad/s), comma separated.
     #[arg(
         long,
         value_name = "LIST",

@@ -25,7 +25,7 @@ pub struct FitPlot<'a> {
     /// The simulation with the estimates at the record's times, its torque smoothed
     /// as it is compared with the record.
     pub fitted: &'a Trend,
-    /// Window boundaries [s, record time].
+    /// Window boundaries \[s, record time\].
     pub window_marks_s: &'a [f64],
 }
 

@@ -131,8 +131,8 @@ fn edges(values: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Values over a grid of sorted distinct `xs` and `ys` (`values[i][j]` at xs[i],
-/// ys[j]; `None` for no result), drawn as cells coloured from `lo` to `hi`.
+/// Values over a grid of sorted distinct `xs` and `ys` (`values[i][j]` at `xs[i]`,
+/// `ys[j]`; `None` for no result), drawn as cells coloured from `lo` to `hi`.
 pub(super) struct Cells<'a> {
     pub xs: &'a [f64],
     pub ys: &'a [f64],
