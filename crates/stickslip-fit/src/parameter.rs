@@ -85,7 +85,8 @@ impl Parameter {
     pub fn default_grid_points(self) -> usize {
         match self {
             Parameter::StaticCoefficient | Parameter::DynamicRatio => 6,
-            Parameter::ThresholdSpeed | Parameter::LockedTorqueFraction => 5,
+            Parameter::ThresholdSpeed => 5,
+            Parameter::LockedTorqueFraction => 3,
         }
     }
 

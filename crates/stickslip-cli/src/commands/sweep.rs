@@ -399,10 +399,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .iter()
         .map(|&i| run_overrides(&args.case.overrides, vary, &run_values(vary, i)))
         .collect::<Result<_, _>>()?;
-    overrides
-        .par_iter()
-        .map(|o| stickslip_case::load_str(path, text.clone(), o).map(|_| ()))
-        .collect::<Result<Vec<()>, CaseError>>()?;
+    let (pool, threads) = thread_pool(args.jobs)?;
+    pool.install(|| {
+        overrides
+            .par_iter()
+            .map(|o| stickslip_case::load_str(path, text.clone(), o).map(|_| ()))
+            .collect::<Result<Vec<()>, CaseError>>()
+    })?;
 
     fs::create_dir_all(&args.out).map_err(|source| CaseError::Output {
         path: args.out.clone(),
@@ -429,7 +432,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .and_then(|()| file.flush())
             .map_err(|source| output_error(&table_path, "write", source))?;
     }
-    let (pool, threads) = thread_pool(args.jobs)?;
     let progress = Mutex::new((Progress::new("sweep", args.quiet), 0usize, file));
     let start = Instant::now();
     let written: Vec<Result<(), io::Error>> = pool.install(|| {
