@@ -3,35 +3,12 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_stickslip");
+mod common;
+use common::{example, ok};
 
-fn example(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-/// An empty scratch folder for one test (left in the temp dir on failure).
 fn scratch(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("stickslip-analysis-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn run(args: &[&str]) -> (Output, String) {
-    let out = Command::new(BIN).args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    (out, stdout)
+    common::scratch("analysis", name)
 }
 
 fn json(path: &Path) -> Value {
@@ -40,7 +17,7 @@ fn json(path: &Path) -> Value {
 
 #[test]
 fn analyze_prints_the_figures_as_json_and_as_a_table() {
-    let (_, text) = run(&["analyze", &example("well-a.toml"), "--json"]);
+    let text = ok(&["analyze", &example("well-a.toml"), "--json"]);
     let v: Value = serde_json::from_str(&text).unwrap();
     for key in [
         "break_off_torque_nm",
@@ -59,7 +36,7 @@ fn analyze_prints_the_figures_as_json_and_as_a_table() {
     assert!((v["fundamental_period_s"].as_f64().unwrap() - 4.53).abs() < 0.01);
     assert_eq!(v["regime"], "inertia-dominated");
 
-    let (_, table) = run(&[
+    let table = ok(&[
         "analyze",
         &example("well-b-reference.toml"),
         "--set",
@@ -76,7 +53,7 @@ fn analyze_prints_the_figures_as_json_and_as_a_table() {
 #[test]
 fn bode_writes_fig_8_for_well_a() {
     let dir = scratch("bode");
-    let (_, text) = run(&[
+    let text = ok(&[
         "bode",
         &example("well-a.toml"),
         "--out",
@@ -98,7 +75,7 @@ fn bode_writes_fig_8_for_well_a() {
 #[test]
 fn simulate_summary_holds_analysis_and_metrics() {
     let dir = scratch("simulate");
-    let (_, text) = run(&[
+    let text = ok(&[
         "simulate",
         &example("well-b-reference.toml"),
         "--out",
@@ -119,7 +96,7 @@ fn simulate_summary_holds_analysis_and_metrics() {
 #[test]
 fn validation_writes_the_page() {
     let dir = scratch("validation");
-    run(&[
+    ok(&[
         "validation",
         &example("well-a.toml"),
         "--out",
@@ -144,14 +121,14 @@ fn validation_writes_the_page() {
 /// break-off profile.
 #[test]
 fn analyze_reports_the_static_loads() {
-    let (_, text) = run(&["analyze", &example("well-3d-soft-string.toml")]);
+    let text = ok(&["analyze", &example("well-3d-soft-string.toml")]);
     assert!(
         text.contains("soft-string normal force, mud 1200"),
         "{text}"
     );
     assert!(text.contains("834.0 kN"), "{text}");
     assert!(text.contains("largest dogleg severity"), "{text}");
-    let (_, text) = run(&["analyze", &example("well-3d-soft-string.toml"), "--json"]);
+    let text = ok(&["analyze", &example("well-3d-soft-string.toml"), "--json"]);
     let v: Value = serde_json::from_str(&text).unwrap();
     assert!((v["loads"]["hook_load_n"].as_f64().unwrap() - 834_026.05).abs() < 0.01);
     assert_eq!(v["loads"]["max_normal_force_md_m"], 2800.0);
