@@ -151,7 +151,8 @@ pub struct Metrics {
     pub bit_speed_mean_rad_s: f64,
     /// Fraction of the window with the bit at rest.
     pub stuck_fraction: f64,
-    /// Stick-slip severity (max − min)/(2 mean) of bit speed; `None` if the mean ≤ 0.
+    /// Stick-slip severity (max − min)/(2 mean) of bit speed; `None` while the bit is
+    /// not turning (its mean speed no more than `rest_speed_rad_s`).
     pub severity: Option<f64>,
 }
 
@@ -419,7 +420,8 @@ impl Metrics {
             bit_speed_min_rad_s: bit_min,
             bit_speed_mean_rad_s: bit_mean,
             stuck_fraction: stuck as f64 / rows as f64,
-            severity: (bit_mean > 0.0).then(|| (bit_max - bit_min) / (2.0 * bit_mean)),
+            // Undefined while the bit has not broken free (its mean speed at rest level).
+            severity: (bit_mean > rest).then(|| (bit_max - bit_min) / (2.0 * bit_mean)),
         })
     }
 }

@@ -159,3 +159,17 @@ fn malformed_trends_are_rejected_with_their_data() {
         Err(MetricsError::TooShort { rows: 1, .. })
     ));
 }
+
+/// Before the string breaks free the bit barely creeps: no severity is reported
+/// (the ratio of a range to a near-zero mean would be meaningless).
+#[test]
+fn no_severity_while_the_bit_has_not_broken_free() {
+    let mut spec = samples::well_a();
+    spec.simulation.duration_s = 5.0;
+    spec.simulation.cells = 300;
+    let out = simulate(&Case::new(&spec).unwrap()).unwrap();
+    let m = Metrics::new(&out.trend).unwrap();
+    assert!(!m.stick_slip);
+    assert!(m.stuck_fraction > 0.9);
+    assert_eq!(m.severity, None);
+}
