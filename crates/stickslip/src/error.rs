@@ -142,6 +142,17 @@ pub enum ModelError {
         mud_density_kg_m3: f64,
         density_kg_m3: f64,
     },
+    /// A profile snapshot time outside the run.
+    #[error(
+        "simulation.profile_times_s[{index}] = {time_s} s: must lie in [0, {duration_s}] \
+         (the run's duration_s); when shortening a run, drop or change the snapshot times \
+         too, e.g. --set 'simulation.profile_times_s=[]' for the default ones"
+    )]
+    ProfileTimeOutsideRun {
+        index: usize,
+        time_s: f64,
+        duration_s: f64,
+    },
     /// A run whose state became NaN or infinite.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \

@@ -164,12 +164,15 @@ impl Case {
         }
         let mut profile_times_s = Vec::with_capacity(sim.profile_times_s.len());
         for (i, &t) in sim.profile_times_s.iter().enumerate() {
-            profile_times_s.push(in_range(
-                format!("simulation.profile_times_s[{i}]"),
-                t,
-                0.0,
-                duration_s,
-            )?);
+            let t = crate::error::finite(format!("simulation.profile_times_s[{i}]"), t)?;
+            if !(0.0..=duration_s).contains(&t) {
+                return Err(ModelError::ProfileTimeOutsideRun {
+                    index: i,
+                    time_s: t,
+                    duration_s,
+                });
+            }
+            profile_times_s.push(t);
         }
         Ok(Self {
             title: spec.title.clone(),

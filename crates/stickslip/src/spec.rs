@@ -161,7 +161,8 @@ pub struct TopDriveSpec {
     /// Constant setpoint \[rpm\]. Exactly one of `setpoint_rpm` and `setpoint_schedule`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_rpm: Option<f64>,
-    /// Piecewise-linear setpoint, rows `[time s, rpm]`, held after the last row.
+    /// Piecewise-linear setpoint, rows `[time s, rpm]`, held before the first and
+    /// after the last row.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_schedule: Option<Vec<[f64; 2]>>,
     /// Time constant of a first-order setpoint filter \[s\]; none when omitted.
