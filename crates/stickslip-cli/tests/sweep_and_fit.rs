@@ -27,15 +27,21 @@ fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
         .collect()
 }
 
+/// Fig. 10 of the paper: stick-slip for f_rat up to 0.9, none at 1.0. Only the part
+/// that is robust across grids and schemes is asserted: stick-slip at 0.7, 0.8 and
+/// 0.9, steady rotation at 1.0. At 0.5 and 0.6 (up to about 0.7) steady rotation and
+/// the stick-slip limit cycle coexist, and which one the start-up falls into depends
+/// on the grid: stick-slip at 300 cells, steady rotation at 1000. So those ratios are
+/// not run here (the paper's figure shows one of the two attractors).
 #[test]
-fn sweep_reproduces_fig_10_stick_slip_up_to_0_9_none_at_1_0() {
+fn sweep_reproduces_fig_10_stick_slip_at_0_7_to_0_9_none_at_1_0() {
     let dir = scratch("fig10");
     let out = dir.join("fig10");
     ok(&[
         "sweep",
         &example("well-a.toml"),
         "--vary",
-        "friction.dynamic_ratio=0.5:1.0:6",
+        "friction.dynamic_ratio=0.7:1.0:4",
         "--set",
         "simulation.cells=300",
         "--set",
@@ -60,7 +66,7 @@ fn sweep_reproduces_fig_10_stick_slip_up_to_0_9_none_at_1_0() {
             "f_rat {ratio}: {r:?}"
         );
     }
-    assert_eq!(table.len(), 6);
+    assert_eq!(table.len(), 4);
     assert!(out.join("sweep.png").is_file() && out.join("sweep.svg").is_file());
 }
 
@@ -144,6 +150,143 @@ fn an_interrupted_sweep_resumes_and_shards_merge_into_the_same_table() {
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("it is of another sweep"));
+}
+
+/// Resuming after the case, --set or --vary changed is refused (exit 2) rather than
+/// mixing stale rows in; so is a table without its fingerprint, and a merge of shards
+/// of different sweeps.
+#[test]
+fn a_changed_sweep_is_not_resumed_and_mismatched_shards_are_not_merged() {
+    let dir = scratch("fingerprint");
+    let sweep = |duration: &str, extra: &[&str]| -> std::process::Output {
+        let set = format!("simulation.duration_s={duration}");
+        let mut args = vec![
+            "sweep",
+            &example("well-b-reference.toml"),
+            "--vary",
+            "friction.dynamic_ratio=0.6,0.8",
+            "--set",
+            "simulation.cells=60",
+            "--set",
+            set.as_str(),
+            "--no-plots",
+            "--quiet",
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        args.extend(extra.iter().map(|s| s.to_string()));
+        stickslip(&args.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let out = dir.join("run");
+    let out_arg = out.to_str().unwrap();
+    let first = sweep("4", &["--out", out_arg]);
+    assert!(first.status.success(), "{first:?}");
+    let print = std::fs::read_to_string(out.join("sweep.fingerprint")).unwrap();
+    assert!(print.starts_with("fnv1a64:"), "{print}");
+    // The same sweep resumes (nothing to do) and keeps its fingerprint.
+    assert!(sweep("4", &["--out", out_arg]).status.success());
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.fingerprint")).unwrap(),
+        print
+    );
+
+    // Another --set on the same varied keys and values: refused, the table untouched.
+    let table = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let changed = sweep("5", &["--out", out_arg]);
+    assert_eq!(changed.status.code(), Some(2), "{changed:?}");
+    let err = String::from_utf8_lossy(&changed.stderr);
+    assert!(
+        err.contains(out_arg)
+            && err.contains("what changed is not known")
+            && err.contains("new --out"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+        table
+    );
+
+    // A table with runs and no fingerprint: refused too.
+    std::fs::remove_file(out.join("sweep.fingerprint")).unwrap();
+    let bare = sweep("4", &["--out", out_arg]);
+    assert_eq!(bare.status.code(), Some(2), "{bare:?}");
+    assert!(String::from_utf8_lossy(&bare.stderr).contains("no sweep.fingerprint"));
+    // A table with a header and no run is started afresh.
+    std::fs::write(
+        out.join("sweep.csv"),
+        table.lines().next().unwrap().to_string() + "\n",
+    )
+    .unwrap();
+    assert!(sweep("5", &["--out", out_arg]).status.success());
+    assert_eq!(rows(&out.join("sweep.csv")).len(), 2);
+
+    // Shards of two different sweeps in one folder: not merged.
+    let shards = dir.join("shards");
+    let shards_arg = shards.to_str().unwrap();
+    assert!(
+        sweep("4", &["--shard", "1/2", "--out", shards_arg])
+            .status
+            .success()
+    );
+    assert!(
+        sweep("5", &["--shard", "2/2", "--out", shards_arg])
+            .status
+            .success()
+    );
+    assert!(shards.join("sweep-shard-2-of-2.fingerprint").is_file());
+    let merge = stickslip(&["merge", shards_arg, "--out", shards_arg, "--quiet"]);
+    assert_eq!(merge.status.code(), Some(2), "{merge:?}");
+    let err = String::from_utf8_lossy(&merge.stderr);
+    assert!(
+        err.contains("sweep-shard-2-of-2.csv") && err.contains("not shards of one sweep"),
+        "{err}"
+    );
+    assert!(!shards.join("sweep.csv").exists());
+    // Redone with the first sweep's settings, the shards merge, fingerprint and all.
+    std::fs::remove_file(shards.join("sweep-shard-2-of-2.csv")).unwrap();
+    assert!(
+        sweep("4", &["--shard", "2/2", "--out", shards_arg])
+            .status
+            .success()
+    );
+    ok(&[
+        "merge",
+        shards_arg,
+        "--out",
+        shards_arg,
+        "--quiet",
+        "--no-plots",
+    ]);
+    assert_eq!(
+        std::fs::read_to_string(shards.join("sweep.fingerprint")).unwrap(),
+        print
+    );
+}
+
+/// `validation` with an output folder it cannot create fails at once, as bad input.
+#[test]
+fn validation_refuses_an_output_folder_it_cannot_create_before_running() {
+    let dir = scratch("validation-out");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let bad = file.join("out");
+    let start = std::time::Instant::now();
+    let out = stickslip(&[
+        "validation",
+        &example("well-a.toml"),
+        "--out",
+        bad.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(bad.to_str().unwrap()) && err.contains("cannot create the output folder"),
+        "{err}"
+    );
+    // Before any simulation: the default grid takes far longer than this.
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
 }
 
 /// A 30 s synthetic record of Well B at 150 cells, written as a rig CSV.

@@ -1,7 +1,7 @@
 //! `stickslip merge SHARD... --out DIR`: join the tables of a sharded sweep into one
 //! `sweep.csv`, in run order, and draw its plots.
 
-use super::sweep::{Table, write_plots};
+use super::sweep::{Table, fingerprint_file, read_fingerprint, write_plots};
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -10,7 +10,9 @@ use stickslip_case::CaseError;
 /// Join the CSV tables of `stickslip sweep --shard I/N` runs into DIR/sweep.csv.
 ///
 /// Each argument is a shard's table or a folder, whose sweep-shard-*.csv files are
-/// taken. The tables must vary the same keys. Rows are written in run order; a run in
+/// taken. The tables must vary the same keys and carry the same fingerprint (the
+/// `.fingerprint` file `sweep` writes beside each: the same case, --set, --vary and
+/// stickslip version). Rows are written in run order; a run in
 /// more than one table is kept once (the first). Missing runs are reported. Then the
 /// plots of `stickslip sweep` are drawn.
 #[derive(Debug, clap::Args)]
@@ -77,7 +79,35 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let files = table_files(&args.inputs)?;
     let mut merged: Option<Table> = None;
     let mut duplicates = 0;
+    let mut fingerprint: Option<(String, &PathBuf)> = None;
     for file in &files {
+        let Some(print) = read_fingerprint(file)? else {
+            return Err(CaseError::Record {
+                at: Box::new(stickslip_case::Location::file(file)),
+                message: format!(
+                    "no {} beside it, so it is not known which case, --set and --vary made \
+                     its runs: not merged",
+                    fingerprint_file(file).display()
+                ),
+            }
+            .into());
+        };
+        match &fingerprint {
+            None => fingerprint = Some((print, file)),
+            Some((first, first_file)) if *first != print => {
+                return Err(CaseError::Record {
+                    at: Box::new(stickslip_case::Location::file(file)),
+                    message: format!(
+                        "its fingerprint {print} differs from {first} of {}: the shards were \
+                         run with another case, --set, --vary or stickslip version (what \
+                         changed is not known); not shards of one sweep",
+                        first_file.display()
+                    ),
+                }
+                .into());
+            }
+            Some(_) => {}
+        }
         let text = fs::read_to_string(file).map_err(|source| CaseError::Read {
             path: file.clone(),
             what: "the shard table",
@@ -116,6 +146,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         source,
     })?;
     let path = args.out.join("sweep.csv");
+    if let Some((print, _)) = &fingerprint {
+        let print_path = fingerprint_file(&path);
+        fs::write(&print_path, format!("{print}\n")).map_err(|source| CaseError::Output {
+            path: print_path.clone(),
+            action: "write the sweep fingerprint".into(),
+            source,
+        })?;
+    }
     write_whole(&path, &table.to_csv())?;
     let plot = if args.no_plots {
         None

@@ -414,7 +414,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     })?;
     let keys: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
     let table_path = args.out.join(table_name(args.shard));
-    let done = resume(&table_path, &keys, vary)?;
+    let fingerprint = fingerprint(path, &text, &args.case.overrides, vary)?;
+    let fingerprint_path = fingerprint_file(&table_path);
+    let done = resume(&table_path, &keys, vary, &fingerprint)?;
     let pending: Vec<(usize, &Vec<Override>)> = mine
         .iter()
         .copied()
@@ -422,12 +424,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .filter(|(i, _)| !done.contains(i))
         .collect();
 
+    if done.is_empty() {
+        // A new table (or one without a finished run): its fingerprint first, so that
+        // a row is never without one.
+        fs::write(&fingerprint_path, format!("{fingerprint}\n")).map_err(|source| {
+            CaseError::Output {
+                path: fingerprint_path.clone(),
+                action: "write the sweep fingerprint".into(),
+                source,
+            }
+        })?;
+    }
     let mut file = OpenOptions::new()
         .create(true)
         .append(true)
         .open(&table_path)
         .map_err(|source| output_error(&table_path, "open", source))?;
     if done.is_empty() {
+        // A header without rows is written again from the start, not repeated.
+        file.set_len(0)
+            .map_err(|source| output_error(&table_path, "truncate", source))?;
         writeln!(file, "{}", Table::header(&keys))
             .and_then(|()| file.flush())
             .map_err(|source| output_error(&table_path, "write", source))?;
@@ -524,9 +540,106 @@ fn output_error(path: &Path, action: &str, source: io::Error) -> CaseError {
     }
 }
 
+/// The file beside a sweep table holding its fingerprint: `sweep.fingerprint` for
+/// `sweep.csv`, `sweep-shard-I-of-N.fingerprint` for a shard.
+pub fn fingerprint_file(table: &Path) -> PathBuf {
+    table.with_extension("fingerprint")
+}
+
+/// The fingerprint stored beside a sweep table (`None` if there is none).
+pub fn read_fingerprint(table: &Path) -> Result<Option<String>, CaseError> {
+    let path = fingerprint_file(table);
+    match fs::read_to_string(&path) {
+        Ok(t) => Ok(Some(t.trim().to_string())),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+        Err(source) => Err(CaseError::Read {
+            path,
+            what: "the sweep fingerprint",
+            source,
+        }),
+    }
+}
+
+/// The fingerprint of a sweep's definition: FNV-1a 64 of the canonical JSON (keys
+/// sorted) of the resolved case after `--set`, the `--vary` keys and values and the
+/// stickslip version. The shard is left out, so that the shards of one sweep share
+/// it. The case is taken with the varied keys at their first values (run 0): the
+/// base's own values of those keys reach no run, and this case is valid whenever
+/// the sweep is.
+fn fingerprint(
+    path: &Path,
+    text: &str,
+    overrides: &[Override],
+    vary: &[Vary],
+) -> Result<String, CaseError> {
+    let run0 = run_overrides(overrides, vary, &run_values(vary, 0))?;
+    let loaded = stickslip_case::load_str(path, text.to_string(), &run0)?;
+    let spec = serde_json::to_value(&loaded.spec).map_err(|e| CaseError::Output {
+        path: path.to_path_buf(),
+        action: "fingerprint the case".into(),
+        source: io::Error::other(e),
+    })?;
+    let definition = serde_json::json!({
+        "case": spec,
+        "vary": vary
+            .iter()
+            .map(|v| serde_json::json!({ "key": v.key, "values": v.values }))
+            .collect::<Vec<_>>(),
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    let mut canonical = String::new();
+    canonical_json(&definition, &mut canonical);
+    Ok(format!("fnv1a64:{:016x}", fnv1a_64(canonical.as_bytes())))
+}
+
+/// JSON text with object keys sorted, whatever order the map keeps them in.
+fn canonical_json(value: &serde_json::Value, out: &mut String) {
+    use serde_json::Value;
+    match value {
+        Value::Object(map) => {
+            let mut entries: Vec<_> = map.iter().collect();
+            entries.sort_by(|a, b| a.0.cmp(b.0));
+            out.push('{');
+            for (i, (k, v)) in entries.into_iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                out.push_str(&Value::String(k.clone()).to_string());
+                out.push(':');
+                canonical_json(v, out);
+            }
+            out.push('}');
+        }
+        Value::Array(items) => {
+            out.push('[');
+            for (i, v) in items.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                canonical_json(v, out);
+            }
+            out.push(']');
+        }
+        scalar => out.push_str(&scalar.to_string()),
+    }
+}
+
+/// FNV-1a, 64 bits: stable across Rust releases, unlike `DefaultHasher`.
+fn fnv1a_64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
 /// The runs already in an existing table of this sweep; an error if the table is of
-/// another sweep. A cut-off last line is removed from the file.
-fn resume(path: &Path, keys: &[String], vary: &[Vary]) -> Result<Vec<usize>, CaseError> {
+/// another sweep, or has rows and no fingerprint or another one. A cut-off last line
+/// is removed from the file.
+fn resume(
+    path: &Path,
+    keys: &[String],
+    vary: &[Vary],
+    fingerprint: &str,
+) -> Result<Vec<usize>, CaseError> {
     let text = match fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(vec![]),
@@ -560,6 +673,40 @@ fn resume(path: &Path, keys: &[String], vary: &[Vary]) -> Result<Vec<usize>, Cas
             )));
         }
         done.push(*run);
+    }
+    if !done.is_empty() {
+        let stored = read_fingerprint(path)?;
+        if stored.as_deref() != Some(fingerprint) {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            let file = fingerprint_file(path);
+            let name = file.file_name().map_or_else(
+                || file.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            let why = match stored {
+                None => format!(
+                    "{} has finished runs but no {name}, so it is not known which case, \
+                     --set and --vary made them",
+                    path.file_name().map_or_else(
+                        || path.display().to_string(),
+                        |n| n.to_string_lossy().into_owned()
+                    ),
+                ),
+                Some(s) => format!(
+                    "its runs were made with another case, --set, --vary or stickslip \
+                     version ({name} is {s}, this sweep's {fingerprint}); what changed is \
+                     not known"
+                ),
+            };
+            return Err(CaseError::Output {
+                path: dir.to_path_buf(),
+                action: "resume the sweep".into(),
+                source: io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!("{why}: use a new --out (or remove the table) rather than mix runs"),
+                ),
+            });
+        }
     }
     let complete = text.rfind('\n').map_or(0, |i| i + 1);
     if complete < text.len() {

@@ -14,6 +14,7 @@ use stickslip::frequency::Response;
 use stickslip::metrics::median;
 use stickslip::spec::SchemeSpec;
 use stickslip::{Analysis, Case, CaseSpec, Metrics, Regime, simulate};
+use stickslip_case::CaseError;
 
 /// Compare the paper's estimates with simulations over a sweep (the validation page).
 ///
@@ -154,6 +155,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             spec: loaded.spec,
         });
     }
+    // The output folder is made (and tried) before the runs, not after them.
+    prepare_output(&args.out)?;
     let mut jobs = vec![];
     for case in 0..cases.len() {
         for &rpm in &args.rpm {
@@ -185,8 +188,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let wall_s = start.elapsed().as_secs_f64();
 
-    std::fs::create_dir_all(args.out.join("img"))
-        .with_context(|| format!("creating {}", args.out.join("img").display()))?;
     let command = command_line(args);
     let page = page(&cases, &runs, &command);
     write(&args.out.join("validation.md"), &page)?;
@@ -225,8 +226,37 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn write(path: &Path, text: &str) -> anyhow::Result<()> {
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+fn write(path: &Path, text: &str) -> Result<(), CaseError> {
+    std::fs::write(path, text).map_err(|source| CaseError::Output {
+        path: path.to_path_buf(),
+        action: format!(
+            "write {}",
+            path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into()
+            )
+        ),
+        source,
+    })
+}
+
+/// Create `DIR` and `DIR/img` and check that a file can be written there, so that a
+/// bad --out fails at once, as bad input (exit 2), not after every simulation.
+fn prepare_output(dir: &Path) -> Result<(), CaseError> {
+    let img = dir.join("img");
+    std::fs::create_dir_all(&img).map_err(|source| CaseError::Output {
+        path: img.clone(),
+        action: "create the output folder".into(),
+        source,
+    })?;
+    let probe = dir.join(".validation-write-check");
+    std::fs::write(&probe, b"")
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|source| CaseError::Output {
+            path: dir.to_path_buf(),
+            action: "write in the output folder".into(),
+            source,
+        })
 }
 
 /// The command line that makes this page, for its header.
