@@ -44,11 +44,11 @@ fn main() {
     ];
     for (e, t) in result.estimates.iter().zip(truth_values) {
         println!(
-            "  {:<22} true {t:<6} fitted {:.4} ({:+.2} %), standard error {:.2e}",
+            "  {:<22} true {t:<6} fitted {:.4} ({:+.2} %), local standard error {:.2e}",
             e.parameter.name(),
             e.value,
             100.0 * (e.value - t) / t,
-            e.standard_error.unwrap_or(f64::NAN)
+            e.local_standard_error.unwrap_or(f64::NAN)
         );
     }
     println!(

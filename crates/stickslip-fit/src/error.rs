@@ -1,6 +1,7 @@
 //! Why a fit cannot be made. Every message names the value and what is allowed.
 
 use crate::parameter::Parameter;
+use crate::problem::{MIN_DURATION_S, REST_SPAN_S};
 use stickslip::ModelError;
 use thiserror::Error;
 
@@ -17,6 +18,36 @@ pub enum FitError {
         rows: usize,
         /// Rows needed.
         min: usize,
+    },
+    /// A record whose top drive is not at rest at its start (the model starts from
+    /// rest).
+    #[error(
+        "the record starts at {start_s} s with the top drive turning at {speed_rpm:.1} rpm \
+         (mean over its first {REST_SPAN_S} s), above the {limit_rpm:.1} rpm taken as rest; \
+         the model starts from rest, so the record must start before the top drive turns: \
+         start the window earlier (--window FROM:TO)"
+    )]
+    NotFromRest {
+        /// Record time of the first row \[s\].
+        start_s: f64,
+        /// Mean top-drive speed at the start \[rpm\].
+        speed_rpm: f64,
+        /// Largest speed taken as rest \[rpm\].
+        limit_rpm: f64,
+    },
+    /// A record too short to hold the break-off and about one cycle after it.
+    #[error(
+        "the record from {start_s} s to {end_s} s {what}; a fit needs the build-up, the \
+         break-off peak, the drop after it and about a cycle more (at least \
+         {MIN_DURATION_S} s): give a longer window (--window FROM:TO)"
+    )]
+    TooShortToFit {
+        /// Record time of the first row \[s\].
+        start_s: f64,
+        /// Record time of the last row \[s\].
+        end_s: f64,
+        /// What is missing.
+        what: String,
     },
     /// A record column of another length than `time_s`.
     #[error("record column {column} has {len} rows, time_s has {expected}")]

@@ -10,7 +10,7 @@
 //!
 //! * [`Problem`]: base case + record + drive mode + the two error windows (first cycle
 //!   and a half, subsequent cycles); [`Problem::evaluate`] is one simulation.
-//! * [`fit`]: coarse grid, Nelder-Mead from its best points, linearised uncertainty.
+//! * [`fit`]: coarse grid, Nelder-Mead from its best points, local standard errors and the spread over the starts.
 //! * [`error_map`]: the error over a (μ, f_rat) grid per threshold (paper Figs. 13-14).
 //! * [`synthetic`]: records simulated with known friction plus noise, for tests.
 //!
@@ -23,7 +23,7 @@
 //! let problem = Problem::new(&case, &record, &default_parameters(false), &ProblemSettings::default())?;
 //! let result = fit(&problem, &SearchSettings::default(), &|_| {})?;
 //! for e in &result.estimates {
-//!     println!("{} = {:.3} ± {:?}", e.parameter, e.value, e.standard_error);
+//!     println!("{} = {:.3} ± {:?}", e.parameter, e.value, e.local_standard_error);
 //! }
 //! # Ok::<(), stickslip_fit::FitError>(())
 //! ```

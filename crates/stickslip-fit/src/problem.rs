@@ -15,6 +15,12 @@
 //! number of cycles. Without a period (no oscillation) the whole record is the
 //! initial window.
 //!
+//! **What a record must hold.** The model starts from rest, so the record must start
+//! with the top drive at rest ([`REST_FRACTION`] of its top speed), be at least
+//! [`MIN_DURATION_S`] long, and hold a break-off peak the torque drops from
+//! ([`MIN_DROP_FRACTION`]); [`Problem::new`] rejects any other record, which would
+//! fit to nonsense.
+//!
 //! **Smoothing.** The motor torque of a prescribed speed holds I_TD dω/dt, which
 //! differentiates the record's speed noise: 0.3 rpm of noise at 100 Hz is about
 //! 13 kN m of torque noise on a 2900 kg m² top drive. The recorded speed is
@@ -35,10 +41,30 @@ use crate::parameter::{Bounded, Parameter};
 use serde::Serialize;
 use std::ops::Range;
 use stickslip::top_drive::{Drive, Setpoint};
-use stickslip::{Case, CaseSpec, Metrics, MetricsSettings, Simulator, Trend};
+use stickslip::{Case, CaseSpec, Metrics, MetricsSettings, RPM, Simulator, Trend};
 
 /// Fewest record rows a fit accepts.
 pub const MIN_ROWS: usize = 20;
+
+/// Shortest record a fit accepts \[s\]: the build-up, the break-off and about a cycle
+/// after it take longer than this on any real string.
+pub const MIN_DURATION_S: f64 = 5.0;
+
+/// The start of a record over which its top-drive speed is averaged to tell whether
+/// the top drive starts at rest \[s\].
+pub const REST_SPAN_S: f64 = 0.05;
+
+/// The top drive is at rest at a record's start when its mean speed over the first
+/// [`REST_SPAN_S`] is at most this fraction of the record's largest speed (and at
+/// least [`REST_FLOOR_RPM`] is always allowed, for noise).
+pub const REST_FRACTION: f64 = 0.05;
+
+/// Speed always taken as rest at a record's start \[rpm\].
+pub const REST_FLOOR_RPM: f64 = 0.5;
+
+/// After the break-off peak the (smoothed) torque must fall by at least this
+/// fraction of its rise to the peak, or the record holds no break-off.
+pub const MIN_DROP_FRACTION: f64 = 0.1;
 
 /// What sets the top-drive speed in the fitted simulations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
@@ -56,6 +82,14 @@ pub enum DriveMode {
 }
 
 impl DriveMode {
+    /// The name of the mode, as `--drive` and `fit.json` spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            DriveMode::RecordedSpeed => "recorded-speed",
+            DriveMode::Controller => "controller",
+        }
+    }
+
     /// Why this mode, for the record of a fit.
     pub fn reason(self) -> &'static str {
         match self {
@@ -70,6 +104,12 @@ impl DriveMode {
                  simulated speed is compared with the recorded one, not imposed"
             }
         }
+    }
+}
+
+impl std::fmt::Display for DriveMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -301,6 +341,8 @@ impl Problem {
             DriveMode::Controller => None,
         };
         let target_nm = moving_average(&record.time_s, &record.motor_torque_nm, s.smoothing_s);
+        let windows = Windows::find(record, settings);
+        check_start_up(record, &target_nm, &windows)?;
         Ok(Self {
             base: base.clone(),
             record: record.clone(),
@@ -308,7 +350,7 @@ impl Problem {
             settings: settings.clone(),
             speed,
             target_nm,
-            windows: Windows::find(record, settings),
+            windows,
             duration_s,
         })
     }
@@ -556,6 +598,63 @@ fn check_record(record: &Trend) -> Result<(), FitError> {
                 ),
             });
         }
+    }
+    Ok(())
+}
+
+/// A record the model can be fitted to starts with the top drive at rest (the model
+/// starts from rest), is at least [`MIN_DURATION_S`] long, and holds a break-off:
+/// a torque peak that the smoothed torque `target_nm` falls from afterwards by at
+/// least [`MIN_DROP_FRACTION`] of its rise.
+fn check_start_up(record: &Trend, target_nm: &[f64], windows: &Windows) -> Result<(), FitError> {
+    let t = &record.time_s;
+    let n = t.len();
+    let (start_s, end_s) = (t[0], t[n - 1]);
+    let w = &record.top_drive_speed_rad_s;
+    let first = t.partition_point(|&x| x <= start_s + REST_SPAN_S).max(1);
+    let start_rpm = (w[..first].iter().sum::<f64>() / first as f64).abs() / RPM;
+    let top_rpm = w.iter().fold(0.0_f64, |m, v| m.max(v.abs())) / RPM;
+    let limit_rpm = (REST_FRACTION * top_rpm).max(REST_FLOOR_RPM);
+    if start_rpm > limit_rpm {
+        return Err(FitError::NotFromRest {
+            start_s,
+            speed_rpm: start_rpm,
+            limit_rpm,
+        });
+    }
+    if end_s - start_s < MIN_DURATION_S {
+        return Err(FitError::TooShortToFit {
+            start_s,
+            end_s,
+            what: format!("is {:.2} s long", end_s - start_s),
+        });
+    }
+    let peak = t.partition_point(|&x| x < windows.peak_time_s).min(n - 1);
+    let peak_nm = target_nm[peak];
+    let before = target_nm[..=peak]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let after = target_nm[peak..]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let rise = peak_nm - before;
+    if !(rise > 0.0 && peak_nm - after >= MIN_DROP_FRACTION * rise) {
+        return Err(FitError::TooShortToFit {
+            start_s,
+            end_s,
+            what: format!(
+                "has no torque peak followed by a drop (its largest torque, {:.0} N m at \
+                 {:.2} s, rises {:.0} N m and falls by {:.0} N m after it, less than {:.0} % \
+                 of the rise)",
+                peak_nm,
+                t[peak],
+                rise.max(0.0),
+                (peak_nm - after).max(0.0),
+                100.0 * MIN_DROP_FRACTION
+            ),
+        });
     }
     Ok(())
 }

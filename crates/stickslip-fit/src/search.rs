@@ -1,5 +1,5 @@
 //! The search for the best parameters: a coarse grid, then Nelder-Mead from its best
-//! points, then a linearised uncertainty.
+//! points, then local standard errors and the spread over the starts.
 //!
 //! 1. **Coarse grid** (in parallel): the Cartesian product of each parameter's grid
 //!    points across its bounds; the static coefficient's grid spans ±50 % around the
@@ -23,10 +23,15 @@
 //!    central differences (2 p simulations, steps of 1 % of each bound range), the
 //!    Gauss-Newton covariance C = g s² (JᵀJ)⁻¹, with s² = Σ r²/(n − p) and g = 1 + 2 Σ ρ_k
 //!    the residuals' autocorrelation summed up to its first zero (neighbouring
-//!    samples of a 100 Hz record are not independent errors). The standard errors
-//!    √C_jj describe how sharply the record pins a parameter; where the model itself
-//!    is in error, as with any field record, they are a sensitivity, not a
-//!    confidence interval.
+//!    samples of a 100 Hz record are not independent errors). These *local standard
+//!    errors* √C_jj come from the curvature of the objective at the optimum alone:
+//!    they say how sharply the record pins a parameter there, and they are a local
+//!    sensitivity, not a confidence interval. Even on an exact synthetic record the
+//!    actual error is 5-13 times larger (the objective of a stick-slip trend is not
+//!    quadratic beyond a small neighbourhood, and its valleys trade μ against f_rat).
+//!    A second, more honest spread is the standard deviation of the estimates over the
+//!    local searches that ended within [`CONVERGED_FRACTION`] of the best objective
+//!    ([`Estimate::start_spread`]).
 
 use crate::error::FitError;
 use crate::parameter::{Bounded, Parameter, linspace};
@@ -36,6 +41,14 @@ use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+/// An estimate is reported at a bound when it lies within this fraction of the
+/// bound range of it.
+pub const AT_BOUND_FRACTION: f64 = 0.01;
+
+/// Local searches whose objective ends within this fraction above the best count as
+/// converged for [`Estimate::start_spread`].
+pub const CONVERGED_FRACTION: f64 = 0.1;
 
 /// How hard to search.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,13 +78,20 @@ pub struct Estimate {
     pub parameter: Parameter,
     /// The estimate.
     pub value: f64,
-    /// Standard error (module docs); `None` if the curvature is singular there.
-    pub standard_error: Option<f64>,
+    /// Local standard error: from the curvature of the objective at the estimate
+    /// (module docs, step 3), a sensitivity that understates the actual error several
+    /// times; `None` if the curvature is singular there.
+    pub local_standard_error: Option<f64>,
+    /// Standard deviation of this parameter's estimate over the local searches that
+    /// ended within [`CONVERGED_FRACTION`] of the best objective; `None` when fewer
+    /// than two did.
+    pub start_spread: Option<f64>,
     /// The bounds searched.
     pub lower: f64,
     /// Upper bound searched.
     pub upper: f64,
-    /// True when the estimate lies on a bound (within 0.1 % of the range).
+    /// True when the estimate lies on a bound (within [`AT_BOUND_FRACTION`] of the
+    /// range).
     pub at_bound: bool,
 }
 
@@ -87,6 +107,9 @@ pub struct FitResult {
     /// Correlation matrix of the estimates (rows and columns in parameter order);
     /// `None` if the curvature is singular.
     pub correlation: Option<Vec<Vec<f64>>>,
+    /// Local searches that ended within [`CONVERGED_FRACTION`] of the best objective
+    /// (those [`Estimate::start_spread`] is over).
+    pub converged_starts: usize,
     /// Simulations run: grid, local searches and uncertainty.
     pub simulations: usize,
     /// Of those, on the coarse grid.
@@ -306,13 +329,27 @@ pub fn fit(
         .par_iter()
         .map(|start| local_search(&scorer, start, &spacing, settings))
         .collect();
+    let local = local
+        .into_iter()
+        .collect::<Result<Vec<Evaluation>, FitError>>()?;
     let mut best = grid_best.clone();
-    for e in local {
-        let e = e?;
+    for e in &local {
         if e.objective_nm < best.objective_nm {
-            best = e;
+            best = e.clone();
         }
     }
+    let converged: Vec<&Evaluation> = local
+        .iter()
+        .filter(|e| e.complete && e.objective_nm <= (1.0 + CONVERGED_FRACTION) * best.objective_nm)
+        .collect();
+    let spread = |j: usize| -> Option<f64> {
+        let m = converged.len();
+        (m >= 2).then(|| {
+            let mean = converged.iter().map(|e| e.values[j]).sum::<f64>() / m as f64;
+            let ss: f64 = converged.iter().map(|e| (e.values[j] - mean).powi(2)).sum();
+            (ss / (m - 1) as f64).sqrt()
+        })
+    };
     let (errors, correlation) = uncertainty(&scorer, &best);
     let estimates = bounds
         .iter()
@@ -321,10 +358,11 @@ pub fn fit(
         .map(|(j, (b, &value))| Estimate {
             parameter: b.parameter,
             value,
-            standard_error: errors.as_ref().map(|e| e[j]),
+            local_standard_error: errors.as_ref().map(|e| e[j]),
+            start_spread: spread(j),
             lower: b.lower,
             upper: b.upper,
-            at_bound: (value - b.lower).min(b.upper - value) <= 1e-3 * b.range(),
+            at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
         })
         .collect();
     Ok(FitResult {
@@ -332,6 +370,7 @@ pub fn fit(
         best,
         grid_best,
         correlation,
+        converged_starts: converged.len(),
         simulations: scorer.done.load(Ordering::Relaxed),
         grid_simulations,
         failed_simulations: scorer.failed.load(Ordering::Relaxed),

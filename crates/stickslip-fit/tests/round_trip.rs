@@ -44,8 +44,8 @@ fn a_noisy_record_is_fitted_back_within_5_percent() {
     let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
     for e in &result.estimates {
         println!(
-            "{} = {:.4} ± {:?} (bounds {}..{})",
-            e.parameter, e.value, e.standard_error, e.lower, e.upper
+            "{} = {:.4}, local s.e. {:?}, spread over starts {:?} (bounds {}..{})",
+            e.parameter, e.value, e.local_standard_error, e.start_spread, e.lower, e.upper
         );
     }
     println!(

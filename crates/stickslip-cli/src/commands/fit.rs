@@ -29,12 +29,16 @@ use stickslip_fit::{
 /// coefficient, the dynamic ratio and the threshold speed are found by minimising
 /// the RMS error between recorded and simulated torque over the first cycle and a
 /// half and over the two cycles after it (paper section 5.2): a coarse grid, then
-/// Nelder-Mead from its best points, then a linearised uncertainty. With --grid the
+/// Nelder-Mead from its best points, then local standard errors (a sensitivity from the
+/// curvature of the error, several times smaller than the actual error) and the
+/// spread of the estimates over the starts that converged. With --grid the
 /// error is mapped over (μ, f_rat) for each threshold instead, as the paper's Figs.
 /// 13-14. The case's numerics (scheme, cells) are used as given. Writes DIR/fit.json
-/// (estimates, standard errors, error, simulations, wall time), DIR/fit.png
+/// (estimates, local standard errors, spread over starts, error, simulations, wall
+/// time), DIR/fit.png
 /// (recorded against fitted torque and speed), and with --grid DIR/error-map.csv and
-/// DIR/error-maps.png. DIR appears complete or not at all.
+/// DIR/error-maps.png. DIR appears complete or not at all. The record must start with
+/// the top drive at rest and hold the break-off and about a cycle (at least 5 s).
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip fit examples/well-b-reference.toml --data examples/well-b-startup-record.csv --out out/fit\n  \
@@ -226,11 +230,21 @@ struct FitJson<'a> {
     drive_reason: &'static str,
     /// The estimates, by parameter name.
     estimates: BTreeMap<&'static str, f64>,
-    /// Standard errors (linearised, see docs), by parameter name.
+    /// Local standard errors by parameter name: from the curvature of the error at
+    /// the estimates (Gauss-Newton), a local sensitivity that understates the actual
+    /// error several times even on an exact record; not a confidence interval.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    standard_errors: BTreeMap<&'static str, f64>,
-    /// Parameters whose estimate lies on a search bound.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    local_standard_errors: BTreeMap<&'static str, f64>,
+    /// Standard deviation of each estimate over the local searches that ended within
+    /// 10 % of the best error (`converged_starts` of them), by parameter name: a more
+    /// honest spread than the local standard errors. Empty with fewer than two.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    start_spread: BTreeMap<&'static str, f64>,
+    /// Local searches that ended within 10 % of the best error.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    converged_starts: Option<usize>,
+    /// Parameters whose estimate lies within 1 % of the range of a search bound
+    /// (always written; empty when none is).
     at_bound: Vec<&'static str>,
     /// `--set` arguments that put the estimates into the case.
     set: Vec<String>,
@@ -298,7 +312,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         p
     };
-    let problem = Problem::new(&loaded.spec, &rec.trend, &parameters, &settings)?;
+    let problem =
+        Problem::new(&loaded.spec, &rec.trend, &parameters, &settings).with_context(|| {
+            format!(
+                "cannot fit to the record {}{}",
+                args.data.display(),
+                args.window
+                    .map_or(String::new(), |(a, b)| format!(" with --window {a}:{b}"))
+            )
+        })?;
     let out = OutputDir::create(&args.out)?;
     let (pool, threads) = thread_pool(args.jobs)?;
     let progress = Mutex::new(Progress::new(
@@ -340,17 +362,68 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .copied()
         .zip(best.values.iter().copied())
         .collect();
-    let mut standard_errors = BTreeMap::new();
+    let mut local_standard_errors = BTreeMap::new();
+    let mut start_spread = BTreeMap::new();
     let mut at_bound = vec![];
+    let mut warnings = vec![];
     if let Some(r) = &search {
         for e in &r.estimates {
-            if let Some(se) = e.standard_error {
-                standard_errors.insert(e.parameter.name(), se);
+            let name = e.parameter.name();
+            if let Some(se) = e.local_standard_error {
+                local_standard_errors.insert(name, se);
+            }
+            if let Some(s) = e.start_spread {
+                start_spread.insert(name, s);
             }
             if e.at_bound {
-                at_bound.push(e.parameter.name());
+                at_bound.push(name);
+                let bound = if e.value - e.lower <= e.upper - e.value {
+                    e.lower
+                } else {
+                    e.upper
+                };
+                let option = match e.parameter {
+                    Parameter::StaticCoefficient => "; widen --mu-bounds",
+                    Parameter::DynamicRatio => "; widen --ratio-bounds",
+                    Parameter::ThresholdSpeed => "; widen --threshold-bounds",
+                    Parameter::LockedTorqueFraction => "",
+                };
+                warnings.push(format!(
+                    "{name} = {:.4} lies within {:.0} % of the range of its search bound {bound} \
+                     (bounds {}:{}): the best fit may lie outside them, or the record may not \
+                     pin it{option}",
+                    e.value,
+                    100.0 * stickslip_fit::search::AT_BOUND_FRACTION,
+                    e.lower,
+                    e.upper
+                ));
+            }
+            if let Some(se) = e.local_standard_error
+                && se > e.value.abs()
+            {
+                warnings.push(format!(
+                    "{name} = {:.4} has a local standard error of {se:.3e}, more than the \
+                     estimate itself: the record does not pin it",
+                    e.value
+                ));
             }
         }
+    }
+    let w = problem.windows();
+    if w.subsequent.is_empty() {
+        warnings.push(format!(
+            "the subsequent window is empty (the record ends at {:.2} s, before one period \
+             after the break-off peak at {:.2} s{}): only the start-up is compared",
+            w.initial_s.1,
+            w.peak_time_s,
+            w.period_s
+                .map_or(", and shows no period".into(), |p| format!(
+                    " plus {p:.2} s"
+                ))
+        ));
+    }
+    for text in &warnings {
+        eprintln!("warning: {text}");
     }
     let set: Vec<String> = parameters
         .iter()
@@ -367,7 +440,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         drive: args.drive,
         drive_reason: args.drive.reason(),
         estimates,
-        standard_errors,
+        local_standard_errors,
+        start_spread,
+        converged_starts: search.as_ref().map(|r| r.converged_starts),
         at_bound,
         set: set.clone(),
         error: &best,
@@ -394,7 +469,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         serde_json::to_writer_pretty(&mut *w, &json)?;
         writeln!(w)
     })?;
-    let w = problem.windows();
     let marks: Vec<f64> = [w.initial_s.1, w.subsequent_s.1]
         .into_iter()
         .filter(|&t| t < rec.trend.time_s[rec.trend.len() - 1])
@@ -448,7 +522,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let dir = out.commit()?;
     if !args.quiet {
         println!(
-            "{} simulations in {wall:.1} s on {threads} threads ({} cells, {:?} drive); error {:.0} N m RMS \
+            "{} simulations in {wall:.1} s on {threads} threads ({} cells, {} drive); error {:.0} N m RMS \
              (initial {:.0}, subsequent {})",
             json.simulations,
             spec.cells,
@@ -460,10 +534,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
         for (n, v) in names.iter().zip(&best.values) {
             let se = json
-                .standard_errors
+                .local_standard_errors
                 .get(n)
-                .map_or(String::new(), |s| format!(" ± {s:.2e}"));
-            println!("  {n} = {v:.4}{se}");
+                .map_or(String::new(), |s| {
+                    format!(" ± {s:.2e} (local standard error)")
+                });
+            let spread = json.start_spread.get(n).map_or(String::new(), |s| {
+                format!(
+                    ", spread {s:.2e} over {} converged starts",
+                    json.converged_starts.unwrap_or(0)
+                )
+            });
+            println!("  {n} = {v:.4}{se}{spread}");
+        }
+        if let Some(c) = json.converged_starts
+            && c < 2
+        {
+            println!(
+                "  ({c} local search ended within 10 % of the best error: no spread over starts)"
+            );
         }
         println!("rerun the case with: --set {}", set.join(" --set "));
         println!(

@@ -1,0 +1,151 @@
+//! `fit` refuses records it cannot fit to (a window that starts with the top drive
+//! turning, one too short to hold the break-off and a cycle), always writes
+//! `at_bound`, warns about estimates on a bound, and names its drive as fit.json does.
+
+use serde_json::Value;
+use std::path::PathBuf;
+
+mod common;
+use common::{example, ok, stickslip};
+
+fn scratch(name: &str) -> PathBuf {
+    common::scratch("fit-checks", name)
+}
+
+/// `fit` of the bundled Well B record with `extra` arguments, at 100 cells.
+fn fit_args<'a>(record: &'a str, case: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "fit",
+        case,
+        "--set",
+        "simulation.cells=100",
+        "--data",
+        record,
+        "--out",
+        out,
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
+/// A bad window stops with exit code 2 and a message holding every one of `wanted`,
+/// and writes no output folder.
+fn rejected(window: &str, wanted: &[&str]) {
+    let dir = scratch(&window.replace(':', "-"));
+    let (case, record) = (
+        example("well-b-reference.toml"),
+        example("well-b-startup-record.csv"),
+    );
+    let out = dir.join("out");
+    let out_s = out.to_str().unwrap();
+    let run = stickslip(&fit_args(&record, &case, out_s, &["--window", window]));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "--window {window}: {err}");
+    for w in wanted {
+        assert!(err.contains(w), "--window {window}: no `{w}` in {err}");
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_window_that_starts_with_the_top_drive_turning_is_refused() {
+    rejected(
+        "40:41",
+        &[
+            "well-b-startup-record.csv",
+            "--window 40:41",
+            "the top drive turning at",
+            "rpm",
+            "the model starts from rest",
+            "--window FROM:TO",
+        ],
+    );
+}
+
+#[test]
+fn a_window_too_short_for_the_break_off_and_a_cycle_is_refused() {
+    rejected(
+        "0:3",
+        &[
+            "well-b-startup-record.csv",
+            "--window 0:3",
+            "is 3.00 s long",
+            "at least 5 s",
+        ],
+    );
+    // Long enough, from rest, but cut before the break-off peak.
+    rejected(
+        "0:9",
+        &[
+            "--window 0:9",
+            "no torque peak followed by a drop",
+            "--window FROM:TO",
+        ],
+    );
+}
+
+#[test]
+fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
+    let dir = scratch("at-bound");
+    let (case, record) = (
+        example("well-b-reference.toml"),
+        example("well-b-startup-record.csv"),
+    );
+
+    // One point of a map: nothing is searched, nothing is at a bound.
+    let grid = dir.join("grid");
+    let stdout = ok(&fit_args(
+        &record,
+        &case,
+        grid.to_str().unwrap(),
+        &[
+            "--window",
+            "0:30",
+            "--grid",
+            "--grid-mu",
+            "0.35:0.35:1",
+            "--grid-ratio",
+            "0.6:0.6:1",
+            "--grid-thresholds",
+            "1.2",
+        ],
+    ));
+    assert!(stdout.contains("recorded-speed drive"), "{stdout}");
+    assert!(!stdout.contains("RecordedSpeed"), "{stdout}");
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(grid.join("fit.json")).unwrap()).unwrap();
+    assert_eq!(json["at_bound"], Value::Array(vec![]), "{json}");
+    assert_eq!(json["drive"], "recorded-speed");
+
+    // μ held below the record's 0.35: the estimate ends on the upper bound.
+    let out = dir.join("search");
+    let run = stickslip(&fit_args(
+        &record,
+        &case,
+        out.to_str().unwrap(),
+        &[
+            "--window",
+            "0:30",
+            "--mu-bounds",
+            "0.1:0.3",
+            "--starts",
+            "2",
+            "--quiet",
+        ],
+    ));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{err}");
+    assert!(
+        err.contains("warning: static_coefficient") && err.contains("--mu-bounds"),
+        "{err}"
+    );
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let at_bound = json["at_bound"].as_array().expect("at_bound is a list");
+    assert!(
+        at_bound.contains(&Value::from("static_coefficient")),
+        "{json}"
+    );
+    assert!(json["local_standard_errors"].is_object(), "{json}");
+    assert!(json.get("standard_errors").is_none(), "{json}");
+}
