@@ -187,7 +187,7 @@ pub(crate) fn plain_words(message: &str) -> String {
         .replace("unknown field", "unknown key")
         .replace("missing field", "missing key")
         .replace("expected f64", "expected a number")
-        .replace("expected usize", "expected a positive whole number")
+        .replace("expected usize", "expected a whole number")
         .replace("expected a sequence", "expected an array")
         .replace("expected map", "expected a table")
         .replace("unknown variant", "unknown value");
