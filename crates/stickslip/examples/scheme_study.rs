@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 use stickslip::spec::{CaseSpec, SchemeSpec};
-use stickslip::{Case, Trend, samples, simulate};
+use stickslip::{Case, Metrics, Trend, samples, simulate};
 
 fn run(spec: &CaseSpec, scheme: SchemeSpec, cells: usize) -> (Trend, f64, usize) {
     let mut spec = spec.clone();
@@ -31,34 +31,15 @@ fn rms_rel(a: &Trend, fine: &Trend, until_s: f64) -> f64 {
     (se / n as f64).sqrt() / peak
 }
 
-/// Limit cycle over the last half of the run: mean period from upward crossings of
-/// the motor torque through its mean (2 % hysteresis), and torque max / min.
+/// Limit cycle over the last half of the run, as `stickslip::metrics` observes it:
+/// period (NaN without stick-slip) and motor torque max / min.
 fn cycle(a: &Trend) -> (f64, f64, f64) {
-    let half = a.len() / 2;
-    let tq = &a.motor_torque_nm[half..];
-    let t = &a.time_s[half..];
-    let mean = tq.iter().sum::<f64>() / tq.len() as f64;
-    let (max, min) = tq
-        .iter()
-        .fold((f64::MIN, f64::MAX), |(hi, lo), x| (hi.max(*x), lo.min(*x)));
-    let band = 0.02 * (max - min);
-    let mut armed = false;
-    let mut ups = vec![];
-    for i in 1..tq.len() {
-        if tq[i] < mean - band {
-            armed = true;
-        }
-        if armed && tq[i] >= mean + band {
-            ups.push(t[i]);
-            armed = false;
-        }
-    }
-    let period = if ups.len() > 1 {
-        (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
-    } else {
-        f64::NAN
-    };
-    (period, max, min)
+    let m = Metrics::new(a).expect("a long enough trend");
+    (
+        m.period_s.unwrap_or(f64::NAN),
+        m.motor_torque_max_nm,
+        m.motor_torque_min_nm,
+    )
 }
 
 fn main() {

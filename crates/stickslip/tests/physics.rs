@@ -5,13 +5,18 @@
 use stickslip::spec::{CaseSpec, SchemeSpec};
 use stickslip::{Case, RPM, Simulator, samples, simulate};
 
+/// Hold the top still: a top drive of enormous inertia and no controller.
+fn hold_top(spec: &mut CaseSpec) {
+    spec.top_drive.inertia_kg_m2 = 1e30;
+    spec.top_drive.kp_nm_s_per_rad = 0.0;
+    spec.top_drive.ki_nm_per_rad = 0.0;
+}
+
 /// A frictionless, undamped uniform pipe with the top held still (a top drive of
 /// enormous inertia and no controller), for wave tests.
 fn free_pipe(length_m: f64, cells: usize, scheme: SchemeSpec, courant: f64) -> Case {
     let mut spec = samples::uniform(length_m, 30.0, 0.0);
-    spec.top_drive.inertia_kg_m2 = 1e30;
-    spec.top_drive.kp_nm_s_per_rad = 0.0;
-    spec.top_drive.ki_nm_per_rad = 0.0;
+    hold_top(&mut spec);
     spec.simulation.cells = cells;
     spec.simulation.scheme = scheme;
     spec.simulation.courant = courant;
@@ -107,9 +112,7 @@ fn pipe_collar_interface_reflects_and_transmits_by_the_impedance_ratio() {
         Some(4.0 * std::f64::consts::PI / 32.0 * (0.146529f64.powi(4) - 0.123024f64.powi(4)));
     collar.area_m2 = Some(0.01);
     spec.string.push(collar);
-    spec.top_drive.inertia_kg_m2 = 1e30;
-    spec.top_drive.kp_nm_s_per_rad = 0.0;
-    spec.top_drive.ki_nm_per_rad = 0.0;
+    hold_top(&mut spec);
     spec.simulation.cells = 1000;
     spec.simulation.scheme = SchemeSpec::Characteristic;
     let case = Case::new(&spec).unwrap();
@@ -289,9 +292,7 @@ fn smooth_error(scheme: SchemeSpec, cells: usize, fine: &[f64]) -> (f64, Vec<f64
     let c = (61e9f64 / 7850.0).sqrt();
     let mut spec = samples::uniform(100.0 * c * 0.01, 30.0, 0.0);
     spec.friction.viscous_damping_per_s = 0.5;
-    spec.top_drive.inertia_kg_m2 = 1e30;
-    spec.top_drive.kp_nm_s_per_rad = 0.0;
-    spec.top_drive.ki_nm_per_rad = 0.0;
+    hold_top(&mut spec);
     spec.simulation.cells = cells;
     spec.simulation.scheme = scheme;
     spec.simulation.courant = 0.8;
