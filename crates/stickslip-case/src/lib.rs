@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod folder;
 pub mod key;
 pub mod output;
 pub mod overrides;
@@ -54,6 +55,16 @@ pub struct LoadedCase {
     pub survey_file: Option<PathBuf>,
     /// The validated case.
     pub case: Case,
+}
+
+impl LoadedCase {
+    /// The files the case was read from (the case file and its survey file), which an
+    /// output folder must not hold.
+    pub fn input_files(&self) -> Vec<&Path> {
+        std::iter::once(self.path.as_path())
+            .chain(self.survey_file.as_deref())
+            .collect()
+    }
 }
 
 /// Read, override, resolve and validate the case file at `path`.

@@ -49,7 +49,17 @@ enum Command {
     Validation(commands::validation::Args),
 }
 
+/// Exit code after SIGINT or SIGTERM (128 + SIGINT, as shells report it).
+const EXIT_INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
+    // Stopped by Ctrl-C or SIGTERM: remove the partial output folders and files, so
+    // that an interrupted run leaves nothing behind (a sweep's table stays resumable).
+    let _ = ctrlc::set_handler(|| {
+        stickslip_case::folder::remove_partials();
+        eprintln!("stickslip: interrupted; partial output removed");
+        std::process::exit(EXIT_INTERRUPTED);
+    });
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Simulate(args) => commands::simulate::run(args),

@@ -184,12 +184,31 @@ fn every_example_runs() {
 fn rerun_replaces_the_output_folder() {
     let dir = Scratch::new("rerun");
     let out = dir.path("run");
-    std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("stale.txt"), "old").unwrap();
     let o = simulate(&example("well-a.toml"), &out, &["--no-plots"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!out.join("stale.txt").exists());
+    let first = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    // The same command again replaces its own earlier output, whole.
+    let o = simulate(
+        &example("well-a.toml"),
+        &out,
+        &["--no-plots", "--set", "friction.dynamic_ratio=0.8"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        first
+    );
     assert!(out.join("trend.csv").exists());
+    assert_eq!(dir.entries(), vec!["run"]);
+    // A file of the user's in it stops the next run, and stays.
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = simulate(&example("well-a.toml"), &out, &["--no-plots"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("notes.txt"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
     assert_eq!(dir.entries(), vec!["run"]);
 }
 

@@ -101,7 +101,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         resonances: &sweep.resonances,
         anti_resonances: &sweep.anti_resonances,
     };
-    let out = OutputDir::create(&args.out)?;
+    let out = OutputDir::create(&args.out, "bode", &loaded.input_files())?;
     out.write("bode.csv", |w| write_bode_csv(w, &sweep))?;
     out.write("bode.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;

@@ -321,7 +321,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     .map_or(String::new(), |(a, b)| format!(" with --window {a}:{b}"))
             )
         })?;
-    let out = OutputDir::create(&args.out)?;
+    let mut inputs = loaded.input_files();
+    inputs.push(&args.data);
+    let out = OutputDir::create(&args.out, "fit", &inputs)?;
     let (pool, threads) = thread_pool(args.jobs)?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },

@@ -1,11 +1,14 @@
 //! `stickslip merge SHARD... --out DIR`: join the tables of a sharded sweep into one
 //! `sweep.csv`, in run order, and draw its plots.
 
-use super::sweep::{Table, fingerprint_file, read_fingerprint, write_plots};
+use super::sweep::{
+    Fingerprint, Table, fingerprint_file, fingerprint_text, read_fingerprint, write_plots,
+};
 use std::fs;
 use std::io;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use stickslip_case::CaseError;
+use stickslip_case::folder::{WorkFolder, write_atomic};
 
 /// Join the CSV tables of `stickslip sweep --shard I/N` runs into DIR/sweep.csv.
 ///
@@ -13,8 +16,9 @@ use stickslip_case::CaseError;
 /// taken. The tables must vary the same keys and carry the same fingerprint (the
 /// `.fingerprint` file `sweep` writes beside each: the same case, --set, --vary and
 /// stickslip version). Rows are written in run order; a run in
-/// more than one table is kept once (the first). Missing runs are reported. Then the
-/// plots of `stickslip sweep` are drawn.
+/// more than one table is kept once (the first). A corrupt row is refused (exit 2,
+/// file and line named); missing runs are listed and the merge refused unless
+/// --allow-missing is given. Then the plots of `stickslip sweep` are drawn.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip merge out/map --out out/map\n  \
@@ -27,6 +31,11 @@ pub struct Args {
     /// Folder for the merged sweep.csv and the plots (created if missing).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+
+    /// Write the merged table even when runs of the sweep are missing (they are
+    /// listed); without it an incomplete merge is refused.
+    #[arg(long)]
+    pub allow_missing: bool,
 
     /// Skip the plots.
     #[arg(long)]
@@ -79,7 +88,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let files = table_files(&args.inputs)?;
     let mut merged: Option<Table> = None;
     let mut duplicates = 0;
-    let mut fingerprint: Option<(String, &PathBuf)> = None;
+    let mut fingerprint: Option<(Fingerprint, &PathBuf)> = None;
     for file in &files {
         let Some(print) = read_fingerprint(file)? else {
             return Err(CaseError::Record {
@@ -94,13 +103,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         };
         match &fingerprint {
             None => fingerprint = Some((print, file)),
-            Some((first, first_file)) if *first != print => {
+            Some((first, first_file)) if first.print != print.print => {
                 return Err(CaseError::Record {
                     at: Box::new(stickslip_case::Location::file(file)),
                     message: format!(
-                        "its fingerprint {print} differs from {first} of {}: the shards were \
+                        "its fingerprint {} differs from {} of {}: the shards were \
                          run with another case, --set, --vary or stickslip version (what \
                          changed is not known); not shards of one sweep",
+                        print.print,
+                        first.print,
                         first_file.display()
                     ),
                 }
@@ -114,6 +125,32 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             source,
         })?;
         let table = Table::parse(file, &text)?;
+        if let Some(d) = table.defects.first() {
+            // A corrupt row is never taken as done, nor silently left out.
+            return Err(CaseError::Record {
+                at: Box::new(stickslip_case::Location::File {
+                    path: file.clone(),
+                    line: Some(d.line),
+                    column: None,
+                    text: None,
+                }),
+                message: format!(
+                    "{}{}; not a finished run ({} such rows in this table): rerun the \
+                     shard's `stickslip sweep` command, which does such runs again",
+                    d.run.map_or(String::new(), |r| format!("run {r}: ")),
+                    d.why,
+                    table.defects.len()
+                ),
+            }
+            .into());
+        }
+        if text.rfind('\n').map_or(0, |i| i + 1) < text.len() {
+            eprintln!(
+                "warning: {}: its last line is cut off (a run stopped while it was \
+                 written); that run counts as missing",
+                file.display()
+            );
+        }
         match &mut merged {
             None => merged = Some(table),
             Some(m) => {
@@ -140,40 +177,67 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let mut table = merged.unwrap_or_default();
     table.rows.sort_by_key(|r| r.0);
-    fs::create_dir_all(&args.out).map_err(|source| CaseError::Output {
-        path: args.out.clone(),
-        action: "create the output folder".into(),
-        source,
-    })?;
-    let path = args.out.join("sweep.csv");
+    let total = fingerprint.as_ref().and_then(|(f, _)| f.runs);
+    let Some(total) = total else {
+        return Err(CaseError::Record {
+            at: Box::new(stickslip_case::Location::file(
+                fingerprint.map_or_else(|| files[0].clone(), |(_, f)| fingerprint_file(f)),
+            )),
+            message: "it does not say how many runs the sweep has (written by an older \
+                      stickslip), so missing runs cannot be told: rerun the shards"
+                .into(),
+        }
+        .into());
+    };
+    let missing: Vec<usize> = (0..total)
+        .filter(|i| table.rows.binary_search_by_key(i, |r| r.0).is_err())
+        .collect();
+    if !missing.is_empty() && !args.allow_missing {
+        return Err(CaseError::Record {
+            at: Box::new(stickslip_case::Location::file(&files[0])),
+            message: format!(
+                "the tables hold {} of the sweep's {total} runs; missing: {}. Run the \
+                 shards that hold them (again: `stickslip sweep ... --shard I/N` resumes), \
+                 or merge anyway with --allow-missing",
+                table.rows.len(),
+                runs_text(&missing)
+            ),
+        }
+        .into());
+    }
+    let folder = WorkFolder::open(&args.out, "sweep", &[])?;
+    let path = folder.claim("sweep.csv")?;
     if let Some((print, _)) = &fingerprint {
         let print_path = fingerprint_file(&path);
-        fs::write(&print_path, format!("{print}\n")).map_err(|source| CaseError::Output {
-            path: print_path.clone(),
-            action: "write the sweep fingerprint".into(),
-            source,
-        })?;
+        let name = print_path
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
+        folder.write(&name, fingerprint_text(print).as_bytes())?;
     }
-    write_whole(&path, &table.to_csv())?;
+    write_atomic(&path, table.to_csv().as_bytes())?;
     let plot = if args.no_plots {
         None
     } else {
-        write_plots(&table, &args.out, format!("{} merged tables", files.len()))?
+        write_plots(&table, &folder, format!("{} merged tables", files.len()))?
     };
+    if !missing.is_empty() {
+        eprintln!(
+            "warning: {} of {total} runs missing (--allow-missing): {}",
+            missing.len(),
+            runs_text(&missing)
+        );
+    }
     if !args.quiet {
-        let last = table.rows.last().map_or(0, |r| r.0 + 1);
-        let missing: Vec<String> = (0..last)
-            .filter(|i| table.rows.binary_search_by_key(i, |r| r.0).is_err())
-            .map(|i| i.to_string())
-            .collect();
         println!(
-            "{} runs from {} tables ({duplicates} duplicates dropped); {}",
+            "{} of {total} runs from {} tables ({duplicates} duplicates dropped); {}",
             table.rows.len(),
             files.len(),
             if missing.is_empty() {
-                "no run missing up to the last".to_string()
+                "no run missing".to_string()
             } else {
-                format!("missing runs: {}", missing.join(", "))
+                format!("{} missing", missing.len())
             }
         );
         println!(
@@ -185,15 +249,30 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Write `text` to `path` through a temporary file beside it, so that a reader never
-/// sees half a table.
-fn write_whole(path: &Path, text: &str) -> Result<(), CaseError> {
-    let temp = path.with_extension("csv.partial");
-    fs::write(&temp, text)
-        .and_then(|()| fs::rename(&temp, path))
-        .map_err(|source| CaseError::Output {
-            path: path.to_path_buf(),
-            action: "write the merged table".into(),
-            source,
-        })
+/// Run numbers as ranges: `0-3, 7, 9-10`.
+fn runs_text(runs: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < runs.len() {
+        let mut j = i;
+        while j + 1 < runs.len() && runs[j + 1] == runs[j] + 1 {
+            j += 1;
+        }
+        parts.push(if j == i {
+            runs[i].to_string()
+        } else {
+            format!("{}-{}", runs[i], runs[j])
+        });
+        i = j + 1;
+    }
+    parts.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn runs_read_as_ranges() {
+        assert_eq!(super::runs_text(&[0, 1, 2, 3, 7, 9, 10]), "0-3, 7, 9-10");
+        assert_eq!(super::runs_text(&[5]), "5");
+    }
 }

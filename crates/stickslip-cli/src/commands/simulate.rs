@@ -23,7 +23,8 @@ const DEFAULT_SNAPSHOTS: usize = 6;
 /// snapshot times), well.csv (the well path and the static loads along the string:
 /// tension, normal force, dogleg severity), summary.json (the case as resolved and
 /// the run's figures), and the plots trend.png / profiles.png / well.png (and .svg).
-/// DIR appears complete or not at all; an existing DIR is replaced.
+/// DIR appears complete or not at all. An existing DIR is replaced only when it
+/// holds nothing but an earlier output of `stickslip simulate`.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip simulate examples/well-a.toml --out out/well-a\n  \
@@ -33,7 +34,8 @@ pub struct Args {
     #[command(flatten)]
     pub case: CaseArgs,
 
-    /// Folder to write the results into (created, or replaced if it exists).
+    /// Folder to write the results into: new, empty, or an earlier output of this
+    /// command (replaced); never a folder holding other files or an input.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
 
@@ -58,7 +60,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .collect();
     }
     let resolved = Resolved::of(case, &settings.profile_times_s);
-    let out = OutputDir::create(&args.out)?;
+    let out = OutputDir::create(&args.out, "simulate", &loaded.input_files())?;
 
     let mut progress = Progress::new("simulating", args.quiet);
     let start = Instant::now();

@@ -17,6 +17,7 @@ use std::str::FromStr;
 use std::sync::Mutex;
 use std::time::Instant;
 use stickslip::{Analysis, Metrics, RPM};
+use stickslip_case::folder::{WorkFolder, write_atomic};
 use stickslip_case::{CaseError, KeyPath, Override};
 
 /// Run a case over a grid of values of one or more of its keys (a stability map).
@@ -172,14 +173,32 @@ pub const COLUMNS: [&str; 21] = [
     "error",
 ];
 
+/// The values of the `regime` column.
+const REGIMES: [&str; 3] = ["inertia-dominated", "stick-dominated", "no-stick-slip"];
+
 /// A sweep table: `run`, a column per varied key, then [`COLUMNS`]. Cells are kept as
 /// text; [`Table::number`] reads one as a number.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Table {
     /// The varied keys.
     pub keys: Vec<String>,
-    /// Rows: the run index and its cells after `run`.
+    /// Rows: the run index and its cells after `run`; only rows that pass the checks
+    /// of a finished run.
     pub rows: Vec<(usize, Vec<String>)>,
+    /// Rows that did not pass them: not runs that are done.
+    pub defects: Vec<Defect>,
+}
+
+/// A row of a sweep table that is not a finished run (corrupt, cut, or of another
+/// format).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Defect {
+    /// Line in the file, 1-based.
+    pub line: usize,
+    /// The run number, when it could be read.
+    pub run: Option<usize>,
+    /// What is wrong.
+    pub why: String,
 }
 
 impl Table {
@@ -229,21 +248,112 @@ impl Table {
                 ));
             }
         };
-        let mut rows = Vec::new();
+        let mut table = Self {
+            keys,
+            rows: Vec::new(),
+            defects: Vec::new(),
+        };
         for (i, line) in lines {
             let cells = split_csv(line);
-            if cells.len() != names.len() {
-                return Err(bad(
-                    i + 1,
-                    format!("{} cells, the header has {}", cells.len(), names.len()),
-                ));
+            let defect = if cells.len() != names.len() {
+                Some(format!(
+                    "{} cells, the header has {}",
+                    cells.len(),
+                    names.len()
+                ))
+            } else {
+                None
+            };
+            let run = cells[0].parse::<usize>().ok();
+            let defect = defect
+                .or_else(|| {
+                    run.is_none()
+                        .then(|| format!("run `{}` is not a run number", cells[0]))
+                })
+                .or_else(|| table.row_defect(&cells[1..]))
+                .or_else(|| {
+                    run.filter(|r| table.rows.iter().any(|(q, _)| q == r))
+                        .map(|r| format!("run {r} is in the table twice"))
+                });
+            match (defect, run) {
+                (None, Some(run)) => table.rows.push((run, cells[1..].to_vec())),
+                (Some(why), _) => table.defects.push(Defect {
+                    line: i + 1,
+                    run,
+                    why,
+                }),
+                (None, None) => unreachable!("a row without a run number is a defect"),
             }
-            let run = cells[0]
-                .parse::<usize>()
-                .map_err(|_| bad(i + 1, format!("run `{}` is not a run number", cells[0])))?;
-            rows.push((run, cells[1..].to_vec()));
         }
-        Ok(Self { keys, rows })
+        Ok(table)
+    }
+
+    /// Why a row (its cells after `run`) is not a finished run as `sweep` writes
+    /// one: a status of `ok` with every figure a number where one belongs, or
+    /// `failed` with its reason. `None` for a good row.
+    fn row_defect(&self, cells: &[String]) -> Option<String> {
+        let n = self.keys.len();
+        let cell = |name: &str| {
+            let i = n + COLUMNS.iter().position(|c| *c == name).unwrap_or(0);
+            cells.get(i).map_or("", String::as_str)
+        };
+        let number = |name: &str, required: bool| -> Option<String> {
+            let c = cell(name);
+            if c.is_empty() {
+                return required.then(|| format!("{name} is empty"));
+            }
+            match c.parse::<f64>() {
+                Ok(v) if v.is_finite() => None,
+                _ => Some(format!("{name} = `{c}` is not a number")),
+            }
+        };
+        match cell("status") {
+            "ok" => {
+                const REQUIRED: [&str; 12] = [
+                    "break_off_torque_nm",
+                    "predicted_min_torque_nm",
+                    "predicted_amplitude_nm",
+                    "motor_torque_max_nm",
+                    "motor_torque_min_nm",
+                    "motor_torque_amplitude_nm",
+                    "surface_torque_max_nm",
+                    "surface_torque_min_nm",
+                    "bit_speed_max_rpm",
+                    "bit_speed_min_rpm",
+                    "stuck_fraction",
+                    "wall_time_s",
+                ];
+                const OPTIONAL: [&str; 5] = [
+                    "buildup_time_s",
+                    "fundamental_period_s",
+                    "predicted_period_s",
+                    "period_s",
+                    "severity",
+                ];
+                REQUIRED
+                    .iter()
+                    .find_map(|c| number(c, true))
+                    .or_else(|| OPTIONAL.iter().find_map(|c| number(c, false)))
+                    .or_else(|| {
+                        (!matches!(cell("stick_slip"), "true" | "false")).then(|| {
+                            format!("stick_slip = `{}` is not true or false", cell("stick_slip"))
+                        })
+                    })
+                    .or_else(|| {
+                        (!REGIMES.contains(&cell("regime"))).then(|| {
+                            format!(
+                                "regime = `{}` is not one of {}",
+                                cell("regime"),
+                                REGIMES.join(", ")
+                            )
+                        })
+                    })
+            }
+            "failed" => cell("error")
+                .is_empty()
+                .then(|| "a failed run without its error".to_string()),
+            other => Some(format!("status `{other}` is not ok or failed")),
+        }
     }
 
     /// Column `name` of a row as a number (`None` if empty or not a number).
@@ -407,15 +517,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .collect::<Result<Vec<()>, CaseError>>()
     })?;
 
-    fs::create_dir_all(&args.out).map_err(|source| CaseError::Output {
-        path: args.out.clone(),
-        action: "create the output folder".into(),
-        source,
-    })?;
+    let folder = WorkFolder::open(&args.out, "sweep", &[path.as_path()])?;
     let keys: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
-    let table_path = args.out.join(table_name(args.shard));
+    let table_path = folder.claim(&table_name(args.shard))?;
     let fingerprint = fingerprint(path, &text, &args.case.overrides, vary)?;
     let fingerprint_path = fingerprint_file(&table_path);
+    folder.claim(
+        &fingerprint_path
+            .file_name()
+            .unwrap_or_default()
+            .to_string_lossy(),
+    )?;
     let done = resume(&table_path, &keys, vary, &fingerprint)?;
     let pending: Vec<(usize, &Vec<Override>)> = mine
         .iter()
@@ -427,13 +539,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if done.is_empty() {
         // A new table (or one without a finished run): its fingerprint first, so that
         // a row is never without one.
-        fs::write(&fingerprint_path, format!("{fingerprint}\n")).map_err(|source| {
-            CaseError::Output {
-                path: fingerprint_path.clone(),
-                action: "write the sweep fingerprint".into(),
-                source,
-            }
-        })?;
+        let stored = Fingerprint {
+            print: fingerprint.clone(),
+            runs: Some(total),
+        };
+        write_atomic(&fingerprint_path, stored.text().as_bytes())?;
     }
     let mut file = OpenOptions::new()
         .create(true)
@@ -490,7 +600,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let plot = if args.no_plots || args.shard.is_some() {
         None
     } else {
-        write_plots(&table, &args.out, args.case.case.display().to_string())?
+        write_plots(&table, &folder, args.case.case.display().to_string())?
     };
     if !args.quiet {
         let in_stick_slip = table
@@ -546,11 +656,43 @@ pub fn fingerprint_file(table: &Path) -> PathBuf {
     table.with_extension("fingerprint")
 }
 
+/// What is stored beside a sweep table: the fingerprint of its definition and the
+/// number of runs of the whole sweep (all shards).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Fingerprint {
+    /// `fnv1a64:` and 16 hex digits.
+    pub print: String,
+    /// Runs in the whole sweep.
+    pub runs: Option<usize>,
+}
+
+/// The text of a fingerprint file.
+pub fn fingerprint_text(f: &Fingerprint) -> String {
+    f.text()
+}
+
+impl Fingerprint {
+    /// The file's text.
+    fn text(&self) -> String {
+        match self.runs {
+            Some(n) => format!("{}\nruns {n}\n", self.print),
+            None => format!("{}\n", self.print),
+        }
+    }
+}
+
 /// The fingerprint stored beside a sweep table (`None` if there is none).
-pub fn read_fingerprint(table: &Path) -> Result<Option<String>, CaseError> {
+pub fn read_fingerprint(table: &Path) -> Result<Option<Fingerprint>, CaseError> {
     let path = fingerprint_file(table);
     match fs::read_to_string(&path) {
-        Ok(t) => Ok(Some(t.trim().to_string())),
+        Ok(t) => {
+            let mut lines = t.lines().map(str::trim);
+            let print = lines.next().unwrap_or("").to_string();
+            let runs = lines
+                .find_map(|l| l.strip_prefix("runs "))
+                .and_then(|n| n.trim().parse().ok());
+            Ok(Some(Fingerprint { print, runs }))
+        }
         Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
         Err(source) => Err(CaseError::Read {
             path,
@@ -675,7 +817,7 @@ fn resume(
         done.push(*run);
     }
     if !done.is_empty() {
-        let stored = read_fingerprint(path)?;
+        let stored = read_fingerprint(path)?.map(|f| f.print);
         if stored.as_deref() != Some(fingerprint) {
             let dir = path.parent().unwrap_or(Path::new("."));
             let file = fingerprint_file(path);
@@ -708,10 +850,19 @@ fn resume(
             });
         }
     }
+    for d in &table.defects {
+        eprintln!(
+            "warning: {}, line {}: {}{}; the run is done again",
+            path.display(),
+            d.line,
+            d.run.map_or(String::new(), |r| format!("run {r}: ")),
+            d.why
+        );
+    }
     let complete = text.rfind('\n').map_or(0, |i| i + 1);
-    if complete < text.len() {
-        fs::write(path, &text[..complete])
-            .map_err(|source| output_error(path, "repair", source))?;
+    if complete < text.len() || !table.defects.is_empty() {
+        // Keep the finished runs only: a cut-off last line or a corrupt row is run again.
+        write_atomic(path, table.to_csv().as_bytes())?;
     }
     done.sort_unstable();
     Ok(done)
@@ -719,12 +870,17 @@ fn resume(
 
 /// Draw `sweep.png` (and `.svg`) for one or two numeric varied keys; `None` when the
 /// table has more keys or a key that is not numeric.
-pub fn write_plots(table: &Table, dir: &Path, title: String) -> anyhow::Result<Option<PathBuf>> {
+pub fn write_plots(
+    table: &Table,
+    folder: &WorkFolder,
+    title: String,
+) -> anyhow::Result<Option<PathBuf>> {
     let Some(plot) = SweepPlot::of(table, title) else {
         return Ok(None);
     };
-    let png = dir.join("sweep.png");
-    plots::write_sweep(&plot, &png, &dir.join("sweep.svg")).context("drawing sweep.png")?;
+    let png = folder.claim("sweep.png")?;
+    let svg = folder.claim("sweep.svg")?;
+    plots::write_sweep(&plot, &png, &svg).context("drawing sweep.png")?;
     Ok(Some(png))
 }
 
@@ -753,23 +909,73 @@ mod tests {
         assert_eq!(run_values(&vary, 4), ["2", "y"]);
     }
 
+    /// A finished `ok` row's cells after `run` for one varied key of value `v`.
+    fn ok_row(v: &str) -> String {
+        format!(
+            "{v},ok,17000,5000,12000,2.5,4.5,7.1,inertia-dominated,true,6.9,20000,4000,16000,\
+             19000,3500,180,0,0.4,1.8,0.05,"
+        )
+    }
+
     #[test]
     fn a_table_reads_back_without_its_cut_off_line() {
         let keys = vec!["a".to_string()];
         let empty = ",".repeat(COLUMNS.len() - 2);
         let text = format!(
-            "{}\n0,1,ok{empty},\n1,2,failed{empty},{}\n2,3,ok",
+            "{}\n0,{}\n1,2,failed{empty},{}\n2,3,ok",
             Table::header(&keys),
+            ok_row("1"),
             quoted("boom, it \"failed\"")
         );
         let t = Table::parse(Path::new("s.csv"), &text).unwrap();
         assert_eq!(t.keys, keys);
         assert_eq!(t.rows.len(), 2);
+        assert!(t.defects.is_empty(), "{:?}", t.defects);
         assert_eq!(t.cell(&t.rows[0].1, "status"), Some("ok"));
         assert_eq!(
             t.cell(&t.rows[1].1, "error"),
             Some("\"boom, it \"\"failed\"\"\"")
         );
         assert_eq!(t.to_csv(), text[..text.rfind('\n').unwrap() + 1]);
+    }
+
+    #[test]
+    fn corrupt_rows_are_not_done() {
+        let keys = vec!["a".to_string()];
+        let good = ok_row("1");
+        let cases = [
+            (
+                good.replacen("17000", "1.2.3", 1),
+                "break_off_torque_nm = `1.2.3`",
+            ),
+            (good.replacen(",6.9,", ",NaN,", 1), "period_s = `NaN`"),
+            (good.replacen(",true,", ",yes,", 1), "stick_slip = `yes`"),
+            (
+                good.replacen("inertia-dominated", "sideways", 1),
+                "regime = `sideways`",
+            ),
+            (good.replacen(",ok,", ",done,", 1), "status `done`"),
+            (good.replacen("17000,", "", 1), "cells, the header has"),
+            (
+                format!("1,failed{}", ",".repeat(COLUMNS.len() - 1)),
+                "without its error",
+            ),
+        ];
+        for (row, why) in cases {
+            let text = format!("{}\n0,{good}\n1,{row}\n", Table::header(&keys));
+            let t = Table::parse(Path::new("s.csv"), &text).unwrap();
+            assert_eq!(t.rows.len(), 1, "{row}");
+            assert_eq!(t.defects.len(), 1, "{row}");
+            assert_eq!(t.defects[0].line, 3);
+            assert!(
+                t.defects[0].why.contains(why),
+                "{} lacks {why}",
+                t.defects[0].why
+            );
+        }
+        let twice = format!("{}\n0,{good}\n0,{good}\n", Table::header(&keys));
+        let t = Table::parse(Path::new("s.csv"), &twice).unwrap();
+        assert_eq!((t.rows.len(), t.defects.len()), (1, 1));
+        assert!(t.defects[0].why.contains("twice"));
     }
 }

@@ -6,6 +6,7 @@
 use crate::plots::{self, ValidationPlot, ValidationPoint};
 use anyhow::Context;
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -15,6 +16,7 @@ use stickslip::metrics::median;
 use stickslip::spec::SchemeSpec;
 use stickslip::{Analysis, Case, CaseSpec, Metrics, Regime, simulate};
 use stickslip_case::CaseError;
+use stickslip_case::output::OutputDir;
 
 /// Compare the paper's estimates with simulations over a sweep (the validation page).
 ///
@@ -156,7 +158,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         });
     }
     // The output folder is made (and tried) before the runs, not after them.
-    prepare_output(&args.out)?;
+    let inputs: Vec<&Path> = args.cases.iter().map(PathBuf::as_path).collect();
+    let out = OutputDir::create(&args.out, "validation", &inputs)?;
     let mut jobs = vec![];
     for case in 0..cases.len() {
         for &rpm in &args.rpm {
@@ -190,8 +193,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 
     let command = command_line(args);
     let page = page(&cases, &runs, &command);
-    write(&args.out.join("validation.md"), &page)?;
-    write(&args.out.join("validation.csv"), &csv(&cases, &runs))?;
+    out.write("validation.md", |w| w.write_all(page.as_bytes()))?;
+    let table = csv(&cases, &runs);
+    out.write("validation.csv", |w| w.write_all(table.as_bytes()))?;
     let points: Vec<ValidationPoint> = runs
         .iter()
         .filter_map(|r| {
@@ -210,12 +214,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         series_names: &names,
         points: &points,
     };
+    std::fs::create_dir_all(out.path_of("img")).map_err(|source| CaseError::Output {
+        path: args.out.join("img"),
+        action: "create the output folder".into(),
+        source,
+    })?;
     plots::write_validation(
         &plot,
-        &args.out.join("img/validation.png"),
-        &args.out.join("img/validation.svg"),
+        &out.path_of("img/validation.png"),
+        &out.path_of("img/validation.svg"),
     )
     .context("drawing validation.png")?;
+    out.commit()?;
     if !args.quiet {
         println!(
             "{} runs in {wall_s:.1} s; wrote {}: validation.md, validation.csv, img/validation.png",
@@ -224,39 +234,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-fn write(path: &Path, text: &str) -> Result<(), CaseError> {
-    std::fs::write(path, text).map_err(|source| CaseError::Output {
-        path: path.to_path_buf(),
-        action: format!(
-            "write {}",
-            path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into()
-            )
-        ),
-        source,
-    })
-}
-
-/// Create `DIR` and `DIR/img` and check that a file can be written there, so that a
-/// bad --out fails at once, as bad input (exit 2), not after every simulation.
-fn prepare_output(dir: &Path) -> Result<(), CaseError> {
-    let img = dir.join("img");
-    std::fs::create_dir_all(&img).map_err(|source| CaseError::Output {
-        path: img.clone(),
-        action: "create the output folder".into(),
-        source,
-    })?;
-    let probe = dir.join(".validation-write-check");
-    std::fs::write(&probe, b"")
-        .and_then(|()| std::fs::remove_file(&probe))
-        .map_err(|source| CaseError::Output {
-            path: dir.to_path_buf(),
-            action: "write in the output folder".into(),
-            source,
-        })
 }
 
 /// The command line that makes this page, for its header.
