@@ -153,6 +153,26 @@ pub enum ModelError {
         time_s: f64,
         duration_s: f64,
     },
+    /// A run shorter than one controller sample.
+    #[error(
+        "simulation.duration_s = {value} s: must be at least one controller period \
+         (top_drive.controller_period_s = {period_s} s)"
+    )]
+    RunTooShort { value: f64, period_s: f64 },
+    /// A trend period longer than the run: the trend would hold only its first row.
+    #[error(
+        "simulation.output_period_s = {value} s: must not be longer than simulation.duration_s \
+         = {duration_s} s (the trend would hold only the first row)"
+    )]
+    OutputPeriodTooLong { value: f64, duration_s: f64 },
+    /// A run (or a set of runs) that would exhaust the machine's memory or run for days.
+    #[error("{what} would need {needs}; the limit is {limit}: {hint}")]
+    TooLarge {
+        what: String,
+        needs: String,
+        limit: String,
+        hint: String,
+    },
     /// A run whose state became NaN or infinite.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \

@@ -343,12 +343,19 @@ impl Response {
         }
     }
 
+    /// Points of a sweep to `max_frequency_hz` at the step that resolves every peak
+    /// (what [`Response::sweep`] takes without `points`), as a number: it may be too
+    /// many to allocate, which callers check first.
+    pub fn default_points(&self, max_frequency_hz: f64) -> f64 {
+        (max_frequency_hz / self.resolving_step_hz()).ceil() + 1.0
+    }
+
     /// Sweep 0..`max_frequency_hz` on `points` evenly spaced frequencies (at least 3;
     /// `None`: a step of [`Response::resolving_step_hz`]), locating every interior
     /// peak and dip of |Z_in| and refining it by golden-section search.
     pub fn sweep(&self, max_frequency_hz: f64, points: Option<usize>) -> Sweep {
         let n = points
-            .unwrap_or_else(|| (max_frequency_hz / self.resolving_step_hz()).ceil() as usize + 1)
+            .unwrap_or_else(|| self.default_points(max_frequency_hz) as usize)
             .max(3);
         let grid: Vec<f64> = (0..n)
             .map(|i| max_frequency_hz * i as f64 / (n - 1) as f64)

@@ -65,41 +65,11 @@ impl Grid {
     pub fn new(model: &Model, numerics: &Numerics) -> Self {
         let sections = model.string.sections();
         let ts = model.top_drive.controller_period_s;
-        let length: f64 = model.string.length_m();
-        let (dt, cells, speeds): (f64, Vec<usize>, Vec<f64>) = match numerics.scheme {
-            Scheme::Upwind { courant } => {
-                let cells = share_cells(
-                    numerics.cells,
-                    &sections
-                        .iter()
-                        .map(|s| s.length_m / length)
-                        .collect::<Vec<_>>(),
-                );
-                let limit = sections
-                    .iter()
-                    .zip(&cells)
-                    .map(|(s, &n)| courant * s.length_m / n as f64 / s.wave_speed_m_s())
-                    .fold(f64::INFINITY, f64::min);
-                let m = (ts / limit * (1.0 - 1e-12)).ceil().max(1.0);
-                let speeds = sections.iter().map(|s| s.wave_speed_m_s()).collect();
-                (ts / m, cells, speeds)
-            }
-            Scheme::Characteristic => {
-                let travel: f64 = sections.iter().map(|s| s.travel_time_s()).sum();
-                let m = (numerics.cells as f64 * ts / travel).round().max(1.0);
-                let dt = ts / m;
-                let cells: Vec<usize> = sections
-                    .iter()
-                    .map(|s| ((s.travel_time_s() / dt).round() as usize).max(1))
-                    .collect();
-                let speeds = sections
-                    .iter()
-                    .zip(&cells)
-                    .map(|(s, &n)| s.length_m / (n as f64 * dt))
-                    .collect();
-                (dt, cells, speeds)
-            }
-        };
+        let Layout {
+            dt_s: dt,
+            cells,
+            wave_speeds_m_s: speeds,
+        } = Layout::of(model, numerics);
         let profile = model.friction_profile();
         let mut grid = Grid {
             dt_s: dt,
@@ -157,6 +127,71 @@ impl Grid {
             .sections
             .partition_point(|s| s.first_cell + s.cells <= cell);
         &self.sections[i.min(self.sections.len() - 1)]
+    }
+}
+
+/// The grid's sizes without its per-cell arrays: cells per section and the time
+/// step, cheap to compute for any size (for estimating a run before it is built).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// Time step \[s\].
+    pub dt_s: f64,
+    /// Cells per section, top to bit.
+    pub cells: Vec<usize>,
+    /// Wave speed used on the grid per section [m/s] (fitted for `characteristic`).
+    pub wave_speeds_m_s: Vec<f64>,
+}
+
+impl Layout {
+    /// The layout of `model` for `numerics` (module docs).
+    pub fn of(model: &Model, numerics: &Numerics) -> Self {
+        let sections = model.string.sections();
+        let ts = model.top_drive.controller_period_s;
+        let length: f64 = model.string.length_m();
+        let (dt_s, cells, wave_speeds_m_s) = match numerics.scheme {
+            Scheme::Upwind { courant } => {
+                let cells = share_cells(
+                    numerics.cells,
+                    &sections
+                        .iter()
+                        .map(|s| s.length_m / length)
+                        .collect::<Vec<_>>(),
+                );
+                let limit = sections
+                    .iter()
+                    .zip(&cells)
+                    .map(|(s, &n)| courant * s.length_m / n as f64 / s.wave_speed_m_s())
+                    .fold(f64::INFINITY, f64::min);
+                let m = (ts / limit * (1.0 - 1e-12)).ceil().max(1.0);
+                let speeds = sections.iter().map(|s| s.wave_speed_m_s()).collect();
+                (ts / m, cells, speeds)
+            }
+            Scheme::Characteristic => {
+                let travel: f64 = sections.iter().map(|s| s.travel_time_s()).sum();
+                let m = (numerics.cells as f64 * ts / travel).round().max(1.0);
+                let dt = ts / m;
+                let cells: Vec<usize> = sections
+                    .iter()
+                    .map(|s| ((s.travel_time_s() / dt).round() as usize).max(1))
+                    .collect();
+                let speeds = sections
+                    .iter()
+                    .zip(&cells)
+                    .map(|(s, &n)| s.length_m / (n as f64 * dt))
+                    .collect();
+                (dt, cells, speeds)
+            }
+        };
+        Self {
+            dt_s,
+            cells,
+            wave_speeds_m_s,
+        }
+    }
+
+    /// Total number of cells.
+    pub fn total_cells(&self) -> usize {
+        self.cells.iter().sum()
     }
 }
 

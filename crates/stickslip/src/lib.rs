@@ -38,6 +38,7 @@ pub mod kernel;
 pub mod metrics;
 pub mod model;
 pub mod output;
+pub mod resources;
 pub mod samples;
 pub mod solver;
 pub mod spec;

@@ -154,6 +154,18 @@ impl Case {
         let duration_s = positive("simulation.duration_s", sim.duration_s)?;
         let output_period_s = positive("simulation.output_period_s", sim.output_period_s)?;
         let ts = top_drive.controller_period_s;
+        if duration_s < ts * (1.0 - 1e-9) {
+            return Err(ModelError::RunTooShort {
+                value: duration_s,
+                period_s: ts,
+            });
+        }
+        if output_period_s > duration_s * (1.0 + 1e-9) {
+            return Err(ModelError::OutputPeriodTooLong {
+                value: output_period_s,
+                duration_s,
+            });
+        }
         let ratio = output_period_s / ts;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
             return Err(ModelError::NotMultipleOfSample {

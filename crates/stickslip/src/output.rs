@@ -40,13 +40,6 @@ impl Trend {
             bit_speed_rad_s: Vec::with_capacity(rows),
         }
     }
-    fn push(&mut self, sim: &Simulator) {
-        self.time_s.push(sim.time_s());
-        self.top_drive_speed_rad_s.push(sim.top_drive_speed());
-        self.motor_torque_nm.push(sim.motor_torque_nm());
-        self.surface_torque_nm.push(sim.surface_torque_nm());
-        self.bit_speed_rad_s.push(sim.bit_speed());
-    }
 }
 
 /// Torque and speed against measured depth at one time.
@@ -77,11 +70,195 @@ pub struct RunStats {
     pub max_courant: f64,
 }
 
+/// Rows of the trend a run holds in memory in each of its two buffers (1 048 576
+/// rows, 10 485 s at the default 0.01 s output period; 42 MB each). A longer run
+/// keeps its last rows and a thinned overview, and streams every row to the caller
+/// ([`run_streaming`]), so that its memory does not grow with its duration.
+pub const MAX_TREND_ROWS: usize = 1 << 20;
+
+/// One row of the trend.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrendRow {
+    /// Time \[s\].
+    pub time_s: f64,
+    /// Top-drive speed [rad/s].
+    pub top_drive_speed_rad_s: f64,
+    /// Motor torque [N m].
+    pub motor_torque_nm: f64,
+    /// String torque at the surface [N m].
+    pub surface_torque_nm: f64,
+    /// Bit speed [rad/s].
+    pub bit_speed_rad_s: f64,
+}
+
+impl TrendRow {
+    fn of(sim: &Simulator) -> Self {
+        Self {
+            time_s: sim.time_s(),
+            top_drive_speed_rad_s: sim.top_drive_speed(),
+            motor_torque_nm: sim.motor_torque_nm(),
+            surface_torque_nm: sim.surface_torque_nm(),
+            bit_speed_rad_s: sim.bit_speed(),
+        }
+    }
+
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self {
+            time_s: f(self.time_s, other.time_s),
+            top_drive_speed_rad_s: f(self.top_drive_speed_rad_s, other.top_drive_speed_rad_s),
+            motor_torque_nm: f(self.motor_torque_nm, other.motor_torque_nm),
+            surface_torque_nm: f(self.surface_torque_nm, other.surface_torque_nm),
+            bit_speed_rad_s: f(self.bit_speed_rad_s, other.bit_speed_rad_s),
+        }
+    }
+}
+
+/// Smallest and largest value of each trend column over a whole run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrendExtremes {
+    /// Column-wise minima.
+    pub min: TrendRow,
+    /// Column-wise maxima.
+    pub max: TrendRow,
+}
+
+impl TrendExtremes {
+    fn new() -> Self {
+        let fill = |v: f64| TrendRow {
+            time_s: v,
+            top_drive_speed_rad_s: v,
+            motor_torque_nm: v,
+            surface_torque_nm: v,
+            bit_speed_rad_s: v,
+        };
+        Self {
+            min: fill(f64::INFINITY),
+            max: fill(f64::NEG_INFINITY),
+        }
+    }
+
+    fn add(&mut self, row: TrendRow) {
+        self.min = self.min.zip(row, f64::min);
+        self.max = self.max.zip(row, f64::max);
+    }
+}
+
+impl Trend {
+    /// Append one row.
+    pub fn push_row(&mut self, r: &TrendRow) {
+        self.time_s.push(r.time_s);
+        self.top_drive_speed_rad_s.push(r.top_drive_speed_rad_s);
+        self.motor_torque_nm.push(r.motor_torque_nm);
+        self.surface_torque_nm.push(r.surface_torque_nm);
+        self.bit_speed_rad_s.push(r.bit_speed_rad_s);
+    }
+
+    /// Drop the first `n` rows.
+    fn drop_front(&mut self, n: usize) {
+        for c in [
+            &mut self.time_s,
+            &mut self.top_drive_speed_rad_s,
+            &mut self.motor_torque_nm,
+            &mut self.surface_torque_nm,
+            &mut self.bit_speed_rad_s,
+        ] {
+            c.drain(..n.min(c.len()));
+        }
+    }
+
+    /// Keep every other row, from the first.
+    fn thin(&mut self) {
+        for c in [
+            &mut self.time_s,
+            &mut self.top_drive_speed_rad_s,
+            &mut self.motor_torque_nm,
+            &mut self.surface_torque_nm,
+            &mut self.bit_speed_rad_s,
+        ] {
+            let mut i = 0;
+            c.retain(|_| {
+                i += 1;
+                i % 2 == 1
+            });
+        }
+    }
+}
+
+/// The trend of a run in bounded memory: all of it while it fits in `max_rows`, then
+/// its last `max_rows` rows (between `max_rows` and twice that while running) and an
+/// overview of every k-th row, k doubling whenever the overview fills.
+#[derive(Debug)]
+struct TrendKeeper {
+    max_rows: usize,
+    tail: Trend,
+    overview: Trend,
+    stride: u64,
+    rows: u64,
+    extremes: TrendExtremes,
+}
+
+impl TrendKeeper {
+    fn new(max_rows: usize, expected_rows: u64) -> Self {
+        let max_rows = max_rows.max(2);
+        let capacity = (expected_rows as usize).min(2 * max_rows);
+        Self {
+            max_rows,
+            tail: Trend::with_capacity(capacity),
+            overview: Trend::default(),
+            stride: 1,
+            rows: 0,
+            extremes: TrendExtremes::new(),
+        }
+    }
+
+    fn push(&mut self, row: TrendRow) {
+        self.extremes.add(row);
+        // Until the run outgrows `max_rows` the tail is the whole trend and the
+        // overview is not needed (nor allocated: the time loop of a run that fits
+        // allocates nothing).
+        if self.rows >= self.max_rows as u64 && self.rows.is_multiple_of(self.stride) {
+            self.overview.push_row(&row);
+            if self.overview.len() >= self.max_rows {
+                self.overview.thin();
+                self.stride *= 2;
+            }
+        }
+        self.tail.push_row(&row);
+        self.rows += 1;
+        if self.rows == self.max_rows as u64 {
+            self.overview = self.tail.clone();
+            self.overview.thin();
+            self.stride = 2;
+        }
+        if self.tail.len() >= 2 * self.max_rows {
+            self.tail.drop_front(self.max_rows);
+        }
+    }
+
+    /// The kept trend and, when it is not the whole run, the overview.
+    fn finish(mut self) -> (Trend, Option<Trend>, TrendExtremes, u64) {
+        if self.rows <= self.max_rows as u64 {
+            return (self.tail, None, self.extremes, self.rows);
+        }
+        let extra = self.tail.len().saturating_sub(self.max_rows);
+        self.tail.drop_front(extra);
+        (self.tail, Some(self.overview), self.extremes, self.rows)
+    }
+}
+
 /// Everything a run produces.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
-    /// Sampled trend.
+    /// Sampled trend: all of it, or for a run of more than [`MAX_TREND_ROWS`] rows
+    /// its last [`MAX_TREND_ROWS`] rows (the metrics' window).
     pub trend: Trend,
+    /// For a run whose `trend` is only its end: every k-th row of the whole run (k a
+    /// power of two, at most [`MAX_TREND_ROWS`] rows), for plots. `None` otherwise.
+    pub overview: Option<Trend>,
+    /// Extremes of each column over the whole run.
+    pub extremes: TrendExtremes,
+    /// Trend rows of the whole run (all passed to the sink of [`run_streaming`]).
+    pub trend_rows: u64,
     /// Profiles at the requested times, in time order.
     pub profiles: Vec<Profile>,
     /// State at the end.
@@ -101,7 +278,32 @@ pub fn run(
     model: &Model,
     numerics: &Numerics,
     settings: &RunSettings,
+    progress: impl FnMut(f64),
+) -> Result<RunOutput, ModelError> {
+    run_streaming(model, numerics, settings, progress, |_| {})
+}
+
+/// As [`run`], and every trend row is passed to `sink` as it is sampled (to write it
+/// out); the output holds at most [`MAX_TREND_ROWS`] of them in each of its buffers.
+pub fn run_streaming(
+    model: &Model,
+    numerics: &Numerics,
+    settings: &RunSettings,
+    progress: impl FnMut(f64),
+    sink: impl FnMut(&TrendRow),
+) -> Result<RunOutput, ModelError> {
+    run_bounded(model, numerics, settings, MAX_TREND_ROWS, progress, sink)
+}
+
+/// The run loop, keeping at most `max_rows` trend rows per buffer.
+#[doc(hidden)]
+pub fn run_bounded(
+    model: &Model,
+    numerics: &Numerics,
+    settings: &RunSettings,
+    max_rows: usize,
     mut progress: impl FnMut(f64),
+    mut sink: impl FnMut(&TrendRow),
 ) -> Result<RunOutput, ModelError> {
     let mut sim = Simulator::new(model, numerics);
     let ts = model.top_drive.controller_period_s;
@@ -115,14 +317,15 @@ pub fn run(
         .collect();
     profile_samples.sort_unstable();
     let mut next_profile = 0;
-    let rows = (samples / every + 1) as usize;
-    let mut trend = Trend::with_capacity(rows);
+    let mut trend = TrendKeeper::new(max_rows, samples / every + 1);
     let mut profiles = Vec::with_capacity(profile_samples.len());
     let report_every = (samples / 200).max(1);
     for k in 0..=samples {
         if k.is_multiple_of(every) {
             sim.check_finite()?;
-            trend.push(&sim);
+            let row = TrendRow::of(&sim);
+            sink(&row);
+            trend.push(row);
         }
         while next_profile < profile_samples.len() && profile_samples[next_profile].0 == k {
             profiles.push(Profile {
@@ -142,6 +345,7 @@ pub fn run(
         }
     }
     progress(1.0);
+    let (trend, overview, extremes, trend_rows) = trend.finish();
     let grid = sim.grid();
     let stats = RunStats {
         cells: grid.cells(),
@@ -152,8 +356,66 @@ pub fn run(
     };
     Ok(RunOutput {
         trend,
+        overview,
+        extremes,
+        trend_rows,
         profiles,
         final_state: sim.state().clone(),
         stats,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::samples;
+
+    /// A long run in bounded memory gives the same rows to its sink, the same end and
+    /// extremes, and an overview that is every k-th row of the whole trend.
+    #[test]
+    fn a_long_run_keeps_its_end_an_overview_and_streams_every_row() {
+        let mut spec = samples::uniform(1000.0, 60.0, 0.3);
+        spec.simulation.cells = 100;
+        spec.simulation.duration_s = 10.0;
+        let case = Case::new(&spec).unwrap();
+        let full = run(&case.model, &case.numerics, &case.run, |_| {}).unwrap();
+        let n = full.trend.len();
+        assert!(full.overview.is_none());
+        let max = 64;
+        assert!(n > 4 * max, "{n} rows");
+        let mut streamed = Trend::default();
+        let bounded = run_bounded(
+            &case.model,
+            &case.numerics,
+            &case.run,
+            max,
+            |_| {},
+            |r| streamed.push_row(r),
+        )
+        .unwrap();
+        assert_eq!(streamed, full.trend, "every row streamed, in order");
+        assert_eq!(bounded.trend_rows, n as u64);
+        assert_eq!(bounded.trend.len(), max);
+        assert_eq!(bounded.trend.time_s[..], full.trend.time_s[n - max..]);
+        assert_eq!(
+            bounded.trend.bit_speed_rad_s[..],
+            full.trend.bit_speed_rad_s[n - max..]
+        );
+        assert_eq!(bounded.extremes, full.extremes);
+        let ov = bounded.overview.unwrap();
+        assert!(ov.len() <= max && ov.len() >= max / 4, "{}", ov.len());
+        let stride = (ov.time_s[1] - ov.time_s[0]) / (full.trend.time_s[1] - full.trend.time_s[0]);
+        let k = stride.round() as usize;
+        assert!(k.is_power_of_two() && (stride - k as f64).abs() < 1e-6);
+        for (i, &t) in ov.time_s.iter().enumerate() {
+            assert_eq!(t, full.trend.time_s[i * k]);
+        }
+        assert_eq!(full.extremes.max.motor_torque_nm, {
+            full.trend
+                .motor_torque_nm
+                .iter()
+                .copied()
+                .fold(f64::MIN, f64::max)
+        });
+    }
 }

@@ -40,12 +40,12 @@ pub struct Args {
     pub out: PathBuf,
 
     /// Highest frequency of the sweep, in Hz.
-    #[arg(long, default_value_t = 2.0, value_name = "HZ")]
+    #[arg(long, default_value_t = 2.0, value_name = "HZ", value_parser = super::positive_number)]
     pub max_frequency_hz: f64,
 
     /// Frequencies in the sweep, evenly spaced from 0 (default: a step of a tenth of
     /// a resonance's half-power width, so that every peak is resolved).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = points)]
     pub points: Option<usize>,
 
     /// Skip the plot: only bode.csv and bode.json.
@@ -55,6 +55,20 @@ pub struct Args {
     /// No report on stdout; errors are still printed.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// Most frequencies in a sweep: a million points (8 MB a column) resolve any peak
+/// of a drill string below 100 Hz; more would only fill the disk.
+const MAX_POINTS: usize = 1_000_000;
+
+/// `--points`: from 3 to [`MAX_POINTS`].
+fn points(arg: &str) -> Result<usize, String> {
+    match arg.trim().parse::<usize>() {
+        Ok(n) if (3..=MAX_POINTS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{arg}`: expected a whole number of frequencies from 3 to {MAX_POINTS}"
+        )),
+    }
 }
 
 /// What `bode.json` holds.
@@ -78,15 +92,23 @@ struct BodeSummary<'a> {
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if !(args.max_frequency_hz.is_finite() && args.max_frequency_hz > 0.0) {
-        anyhow::bail!(
-            "--max-frequency-hz {}: must be a number greater than 0",
-            args.max_frequency_hz
-        );
-    }
     let loaded = args.case.load()?;
     let case = &loaded.case;
     let response = Response::new(&case.model);
+    let n = args.points.map_or_else(
+        || response.default_points(args.max_frequency_hz),
+        |n| n as f64,
+    );
+    if n > MAX_POINTS as f64 {
+        return Err(super::BadOption {
+            option: format!("--max-frequency-hz {}", args.max_frequency_hz),
+            message: format!(
+                "resolving every resonance up to there takes {n:.3e} frequencies, more than \
+                 {MAX_POINTS}: give a lower --max-frequency-hz, or --points N"
+            ),
+        }
+        .into());
+    }
     let sweep = response.sweep(args.max_frequency_hz, args.points);
     let first = sweep.resonances.first().map(|e| e.frequency_hz);
     let summary = BodeSummary {

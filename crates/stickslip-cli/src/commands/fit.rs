@@ -75,7 +75,7 @@ pub struct Args {
     #[arg(long, value_name = "UNIT", default_value = "N.m", value_parser = clap::value_parser!(TorqueUnitArg))]
     pub torque_unit: TorqueUnitArg,
     /// Use only the rows with FROM ≤ time ≤ TO (s, record time).
-    #[arg(long, value_name = "FROM:TO", value_parser = parse_range)]
+    #[arg(long, value_name = "FROM:TO", value_parser = parse_range, allow_hyphen_values = true)]
     pub window: Option<(f64, f64)>,
 
     /// What drives the model: `recorded-speed` (the record's top-drive speed, no
@@ -88,13 +88,13 @@ pub struct Args {
     pub fit_locked_torque: bool,
 
     /// Bounds of the static coefficient μ.
-    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range, allow_hyphen_values = true)]
     pub mu_bounds: Option<(f64, f64)>,
     /// Bounds of the dynamic ratio f_rat.
-    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range, allow_hyphen_values = true)]
     pub ratio_bounds: Option<(f64, f64)>,
     /// Bounds of the threshold speed (rad/s).
-    #[arg(long, value_name = "LO:HI", value_parser = parse_range)]
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range, allow_hyphen_values = true)]
     pub threshold_bounds: Option<(f64, f64)>,
 
     /// Limit-cycle period (s) for the error windows (default: from the record).
@@ -137,7 +137,7 @@ pub struct Args {
     pub grid_thresholds: Vec<f64>,
 
     /// Simulations run at once (default: the available cores).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::jobs_number)]
     pub jobs: Option<usize>,
 
     /// No progress bar and no report on stdout; errors are still printed.

@@ -12,6 +12,7 @@ pub mod validation;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use stickslip::resources::{Estimate, Limits, bytes_text};
 use stickslip_case::{CaseError, LoadedCase, Override};
 
 /// Exit code for bad input: a case file, a `--set`, an output folder (clap uses the
@@ -33,6 +34,114 @@ pub struct CaseArgs {
     /// more keys; later ones win.
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
     pub overrides: Vec<Override>,
+
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// What a command may use of the machine; checked on the estimate before a run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LimitArgs {
+    /// Largest memory a run (or the runs at once) may need, e.g. 4G, 512M, 2.5GB or
+    /// a number of bytes (default: half of this machine's memory). A case that needs
+    /// more is refused before anything is allocated.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size, global = true)]
+    pub max_memory: Option<f64>,
+
+    /// Longest estimated computing time, in hours (default 24): a run (or sweep) that
+    /// would take longer is refused with the figures. The estimate assumes 3e8
+    /// cell-updates per second per core.
+    #[arg(long, value_name = "H", default_value_t = 24.0, value_parser = positive_number, global = true)]
+    pub max_hours: f64,
+}
+
+impl LimitArgs {
+    /// The limits these options set.
+    pub fn limits(&self) -> Limits {
+        let (max_memory_bytes, memory_source) = match self.max_memory {
+            Some(b) => (b, "--max-memory".to_string()),
+            None => match machine_memory_bytes() {
+                Some(total) => (
+                    0.5 * total,
+                    format!("half of this machine's {}", bytes_text(total)),
+                ),
+                None => (8e9, "a default; this machine's memory is not known".into()),
+            },
+        };
+        Limits {
+            max_memory_bytes,
+            memory_source,
+            max_time_s: self.max_hours * 3600.0,
+        }
+    }
+}
+
+/// Total memory of this machine \[bytes\], from /proc/meminfo.
+fn machine_memory_bytes() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// `4G`, `512M`, `2.5GB`, `100k`, `1e10` → bytes (k, M, G, T are powers of 1000;
+/// Ki, Mi, Gi, Ti of 1024).
+pub fn parse_size(arg: &str) -> Result<f64, String> {
+    let t = arg.trim();
+    let split = t
+        .find(|c: char| c.is_ascii_alphabetic() && c != 'e' && c != 'E')
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let scale = match unit.trim().trim_end_matches(['B', 'b']) {
+        "" => 1.0,
+        "k" | "K" => 1e3,
+        "M" | "m" => 1e6,
+        "G" | "g" => 1e9,
+        "T" | "t" => 1e12,
+        "Ki" => 1024.0,
+        "Mi" => 1024f64.powi(2),
+        "Gi" => 1024f64.powi(3),
+        "Ti" => 1024f64.powi(4),
+        _ => {
+            return Err(format!(
+                "`{arg}`: unknown unit; use e.g. 4G, 512M, 2.5GB or bytes"
+            ));
+        }
+    };
+    match number.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v * scale),
+        _ => Err(format!(
+            "`{arg}`: expected a size greater than 0, e.g. 4G, 512M or 2.5GB"
+        )),
+    }
+}
+
+/// A finite number greater than 0 (for options).
+pub fn positive_number(arg: &str) -> Result<f64, String> {
+    match arg.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{arg}`: expected a number greater than 0")),
+    }
+}
+
+/// A whole number from 1 to 1024 (threads).
+pub fn jobs_number(arg: &str) -> Result<usize, String> {
+    match arg.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{arg}`: expected a whole number of threads from 1 to 1024"
+        )),
+    }
+}
+
+/// A bad command-line option found after parsing: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{option}: {message}")]
+pub struct BadOption {
+    /// The option as the user wrote it, e.g. `--rpm 0`.
+    pub option: String,
+    /// What is wrong and what is allowed.
+    pub message: String,
 }
 
 fn parse_override(arg: &str) -> Result<Override, String> {
@@ -40,9 +149,31 @@ fn parse_override(arg: &str) -> Result<Override, String> {
 }
 
 impl CaseArgs {
-    /// Read, resolve and validate the case.
+    /// Read, resolve and validate the case, and refuse it (with the figures) when
+    /// one run of it would need more memory or time than the limits allow.
     pub fn load(&self) -> anyhow::Result<LoadedCase> {
-        Ok(stickslip_case::load(&self.case, &self.overrides)?)
+        let loaded = stickslip_case::load(&self.case, &self.overrides)?;
+        self.check(&loaded, 1, 1)?;
+        Ok(loaded)
+    }
+
+    /// Check `runs` runs of `loaded`, `parallel` at a time, against the limits; the
+    /// estimate.
+    pub fn check(
+        &self,
+        loaded: &LoadedCase,
+        runs: usize,
+        parallel: usize,
+    ) -> Result<Estimate, CaseError> {
+        let c = &loaded.case;
+        let estimate = Estimate::of(&c.model, &c.numerics, &c.run);
+        estimate
+            .check(runs, parallel, &self.limits.limits())
+            .map_err(|source| CaseError::Model {
+                at: Box::new(stickslip_case::Location::file(&loaded.path)),
+                source,
+            })?;
+        Ok(estimate)
     }
 
     /// The overrides as given, for the record.
@@ -54,7 +185,11 @@ impl CaseArgs {
 /// Is this error the user's input (exit code 2) rather than a failure of ours (1)?
 fn is_bad_input(error: &anyhow::Error) -> bool {
     error.chain().any(|c| {
-        c.is::<CaseError>() || c.is::<stickslip::ModelError>() || c.is::<stickslip_fit::FitError>()
+        c.is::<CaseError>()
+            || c.is::<stickslip::ModelError>()
+            || c.is::<BadOption>()
+            || c.downcast_ref::<stickslip_fit::FitError>()
+                .is_some_and(|e| !matches!(e, stickslip_fit::FitError::Optimiser(_)))
     })
 }
 

@@ -58,7 +58,7 @@ pub struct Args {
     pub shard: Option<Shard>,
 
     /// Simulations run at once (default: the available cores).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::jobs_number)]
     pub jobs: Option<usize>,
 
     /// Skip the plots.
@@ -101,8 +101,16 @@ fn parse_vary(arg: &str) -> Result<Vary, String> {
         let n: usize = n
             .parse()
             .ok()
-            .filter(|&n| n >= 1)
-            .ok_or(format!("`{n}`: N must be a whole number from 1"))?;
+            .filter(|&n| (1..=MAX_VALUES).contains(&n))
+            .ok_or(format!(
+                "`{n}`: N must be a whole number from 1 to {MAX_VALUES}"
+            ))?;
+        if n > 1 && a == b {
+            return Err(format!(
+                "`{spec}`: START = STOP gives the same value {n} times; give one value, or \
+                 a range with STOP ≠ START"
+            ));
+        }
         stickslip_fit::linspace(a, b, n)
             .into_iter()
             .map(number_text)
@@ -113,11 +121,32 @@ fn parse_vary(arg: &str) -> Result<Vary, String> {
     if values.iter().any(String::is_empty) {
         return Err(format!("`{spec}`: an empty value"));
     }
+    if values.len() > MAX_VALUES {
+        return Err(format!(
+            "{} values; at most {MAX_VALUES} per key",
+            values.len()
+        ));
+    }
+    if let Some(v) = values
+        .iter()
+        .enumerate()
+        .find_map(|(i, v)| values[..i].contains(v).then_some(v))
+    {
+        return Err(format!(
+            "`{spec}`: the value {v} is given twice; each run would be done twice"
+        ));
+    }
     Ok(Vary {
         key: key.to_string(),
         values,
     })
 }
+
+/// Most values of one --vary key.
+const MAX_VALUES: usize = 10_000;
+
+/// Most runs in one sweep (all shards): a million rows of sweep.csv, about 200 MB.
+const MAX_RUNS: usize = 1_000_000;
 
 /// A number as short as it is exact to 10 decimals: 0.30000000000000004 → 0.3.
 fn number_text(v: f64) -> String {
@@ -500,7 +529,38 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         source,
     })?;
     let vary = &args.vary;
-    let total: usize = vary.iter().map(|v| v.values.len()).product();
+    for (i, v) in vary.iter().enumerate() {
+        let key = KeyPath::parse(&v.key).map_err(anyhow::Error::msg)?;
+        if let Some(w) = vary[..i]
+            .iter()
+            .find(|w| KeyPath::parse(&w.key).is_ok_and(|k| k == key))
+        {
+            return Err(super::BadOption {
+                option: format!("--vary {}", v.key),
+                message: format!(
+                    "the key is varied twice (also as --vary {}); give all its values in one \
+                     --vary",
+                    w.key
+                ),
+            }
+            .into());
+        }
+    }
+    let total = vary
+        .iter()
+        .try_fold(1usize, |n, v| n.checked_mul(v.values.len()))
+        .filter(|&n| n <= MAX_RUNS)
+        .ok_or_else(|| super::BadOption {
+            option: "--vary".into(),
+            message: format!(
+                "the product of the values is {} runs; at most {MAX_RUNS} in one sweep: vary \
+                 fewer values, or split the study into several sweeps",
+                vary.iter()
+                    .map(|v| v.values.len().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" × ")
+            ),
+        })?;
     let mine: Vec<usize> = (0..total)
         .filter(|i| args.shard.is_none_or(|s| i % s.count == s.index - 1))
         .collect();
@@ -510,6 +570,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(|&i| run_overrides(&args.case.overrides, vary, &run_values(vary, i)))
         .collect::<Result<_, _>>()?;
     let (pool, threads) = thread_pool(args.jobs)?;
+    // What the sweep will cost, from its first run: refused before any is done when
+    // the runs at once would not fit in memory or the whole would take days.
+    let run0 = run_overrides(&args.case.overrides, vary, &run_values(vary, 0))?;
+    let run0 = stickslip_case::load_str(path, text.clone(), &run0)?;
+    args.case.check(&run0, mine.len(), threads)?;
     pool.install(|| {
         overrides
             .par_iter()

@@ -43,24 +43,33 @@ pub struct Args {
     pub out: PathBuf,
 
     /// Setpoints of the sweep in rpm, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "20,40,60,80,120")]
+    #[arg(long, value_delimiter = ',', default_value = "20,40,60,80,120", value_parser = super::positive_number)]
     pub rpm: Vec<f64>,
 
     /// Dynamic-to-static friction ratios of the sweep, comma separated.
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "0.4,0.5,0.6,0.7,0.8,0.9,1.0"
+        default_value = "0.4,0.5,0.6,0.7,0.8,0.9,1.0",
+        value_parser = ratio
     )]
     pub dynamic_ratio: Vec<f64>,
 
     /// Simulations run at once (default: the available cores).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::jobs_number)]
     pub jobs: Option<usize>,
 
     /// No report on stdout; errors are still printed.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A friction ratio in [0, 1].
+fn ratio(arg: &str) -> Result<f64, String> {
+    match arg.trim().parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("`{arg}`: ratios must be numbers in [0, 1]")),
+    }
 }
 
 /// A case of the sweep, as loaded.
@@ -133,16 +142,6 @@ impl Run {
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    for &r in &args.rpm {
-        if !(r.is_finite() && r > 0.0) {
-            anyhow::bail!("--rpm {r}: setpoints must be numbers greater than 0");
-        }
-    }
-    for &f in &args.dynamic_ratio {
-        if !(0.0..=1.0).contains(&f) {
-            anyhow::bail!("--dynamic-ratio {f}: ratios must lie in [0, 1]");
-        }
-    }
     let mut cases = Vec::with_capacity(args.cases.len());
     for path in &args.cases {
         let loaded = stickslip_case::load(path, &[])?;

@@ -1,0 +1,237 @@
+//! What a run will cost, estimated before anything is allocated: cells, steps,
+//! cell-updates and memory, from the grid's [`Layout`] alone. Commands check the
+//! estimate against [`Limits`] and refuse, with the figures, a run that would exhaust
+//! the machine's memory or run for days.
+//!
+//! Memory: each cell holds seven `f64` in the time loop (α, β and their scratch
+//! copies, the friction bounds and the cell depth), three per depth-profile snapshot,
+//! and about a dozen more while the static loads along the string are sampled for the
+//! output (tension, normal force, position, ...). The trend holds five `f64` a row, at
+//! most [`crate::output::MAX_TREND_ROWS`] rows in each of its two bounded buffers
+//! (longer runs stream their rows to the caller instead of holding them). The
+//! estimate adds a quarter for allocator slack.
+
+use crate::error::ModelError;
+use crate::grid::Layout;
+use crate::model::{Model, Numerics, RunSettings};
+use crate::output::MAX_TREND_ROWS;
+
+/// `f64` per cell while a run steps: α, β, their scratch copies (with ghosts),
+/// F_c/(Jρ), f_rat F_c/(Jρ), cell depth.
+const F64_PER_CELL: f64 = 7.0;
+/// `f64` per cell per profile snapshot: depth, torque, speed.
+const F64_PER_CELL_SNAPSHOT: f64 = 3.0;
+/// `f64` per cell for the static loads sampled along the string for the output.
+const F64_PER_CELL_LOADS: f64 = 14.0;
+/// `f64` per trend row.
+const F64_PER_ROW: f64 = 5.0;
+/// Allocator slack and small buffers.
+const SLACK: f64 = 1.25;
+
+/// Cell-updates per second assumed for time estimates: the speed of this crate's
+/// time loop on one core of a machine of the 2020s without AVX2 (the README's
+/// portable build, 3.2e8), rounded down, so that estimates err long.
+pub const NOMINAL_CELL_UPDATES_PER_S: f64 = 3.0e8;
+
+/// The estimated cost of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// Cells on the grid.
+    pub cells: usize,
+    /// Time steps.
+    pub steps: f64,
+    /// Cells × steps.
+    pub cell_updates: f64,
+    /// Trend rows the run produces (streamed when more than fit in memory).
+    pub trend_rows: f64,
+    /// Peak memory of the run \[bytes\].
+    pub memory_bytes: f64,
+    /// Wall time at [`NOMINAL_CELL_UPDATES_PER_S`] on one core \[s\].
+    pub time_s: f64,
+}
+
+impl Estimate {
+    /// Estimate a run of `model` with `numerics` and `settings`, without building it.
+    pub fn of(model: &Model, numerics: &Numerics, settings: &RunSettings) -> Self {
+        let layout = Layout::of(model, numerics);
+        let cells = layout.total_cells();
+        let ts = model.top_drive.controller_period_s;
+        let samples = (settings.duration_s / ts).round();
+        let substeps = (ts / layout.dt_s).round();
+        let steps = samples * substeps;
+        let trend_rows = (samples / (settings.output_period_s / ts).round()).floor() + 1.0;
+        let kept_rows = trend_rows.min(2.0 * MAX_TREND_ROWS as f64);
+        let snapshots = settings.profile_times_s.len().max(6) as f64;
+        let per_cell = F64_PER_CELL + F64_PER_CELL_LOADS + F64_PER_CELL_SNAPSHOT * snapshots;
+        let memory_bytes = SLACK * 8.0 * (per_cell * cells as f64 + F64_PER_ROW * kept_rows);
+        let cell_updates = cells as f64 * steps;
+        Self {
+            cells,
+            steps,
+            cell_updates,
+            trend_rows,
+            memory_bytes,
+            time_s: cell_updates / NOMINAL_CELL_UPDATES_PER_S,
+        }
+    }
+
+    /// Check the estimate of `runs` such runs, `parallel` at a time, against
+    /// `limits`.
+    pub fn check(&self, runs: usize, parallel: usize, limits: &Limits) -> Result<(), ModelError> {
+        let parallel = parallel.clamp(1, runs.max(1));
+        let memory = self.memory_bytes * parallel as f64;
+        if memory > limits.max_memory_bytes {
+            return Err(ModelError::TooLarge {
+                what: if parallel > 1 {
+                    format!("{parallel} runs at once")
+                } else {
+                    "this run".into()
+                },
+                needs: format!(
+                    "about {} of memory ({} cells{}, {} trend rows)",
+                    bytes_text(memory),
+                    self.cells,
+                    if parallel > 1 { " each" } else { "" },
+                    count_text(self.trend_rows.min(2.0 * MAX_TREND_ROWS as f64)),
+                ),
+                limit: format!(
+                    "{} ({})",
+                    bytes_text(limits.max_memory_bytes),
+                    limits.memory_source
+                ),
+                hint: "use fewer cells (simulation.cells), or raise the limit with --max-memory"
+                    .into(),
+            });
+        }
+        let time = self.time_s * runs as f64 / parallel as f64;
+        if time > limits.max_time_s {
+            return Err(ModelError::TooLarge {
+                what: if runs > 1 {
+                    format!("{runs} runs")
+                } else {
+                    "this run".into()
+                },
+                needs: format!(
+                    "about {} of computing ({:.3e} cell-updates{} at {:.0e} per second per core)",
+                    duration_text(time),
+                    self.cell_updates * runs as f64,
+                    if runs > 1 {
+                        format!(" on {parallel} threads")
+                    } else {
+                        String::new()
+                    },
+                    NOMINAL_CELL_UPDATES_PER_S
+                ),
+                limit: duration_text(limits.max_time_s),
+                hint: "use fewer cells, a shorter simulation.duration_s or fewer runs, or raise \
+                       the limit with --max-hours"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What a command may use.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Memory \[bytes\].
+    pub max_memory_bytes: f64,
+    /// Where the memory limit comes from, for the message ("half of this machine's
+    /// 24 GiB", "--max-memory").
+    pub memory_source: String,
+    /// Estimated wall time \[s\].
+    pub max_time_s: f64,
+}
+
+/// `bytes` as `12.3 GB` / `456 MB` / `789 kB` (SI units).
+pub fn bytes_text(bytes: f64) -> String {
+    match bytes {
+        b if b >= 1e12 => format!("{:.1} TB", b / 1e12),
+        b if b >= 1e9 => format!("{:.1} GB", b / 1e9),
+        b if b >= 1e6 => format!("{:.0} MB", b / 1e6),
+        b => format!("{:.0} kB", b / 1e3),
+    }
+}
+
+/// `seconds` as `3.2 s`, `4.5 min`, `7.0 h`, `12 days`.
+pub fn duration_text(seconds: f64) -> String {
+    match seconds {
+        s if s >= 2.0 * 86400.0 => format!("{:.0} days", s / 86400.0),
+        s if s >= 3600.0 => format!("{:.1} h", s / 3600.0),
+        s if s >= 120.0 => format!("{:.1} min", s / 60.0),
+        s => format!("{s:.1} s"),
+    }
+}
+
+fn count_text(n: f64) -> String {
+    if n >= 1e6 {
+        format!("{:.1e}", n)
+    } else {
+        format!("{n:.0}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::samples;
+
+    #[test]
+    fn estimates_follow_the_grid_and_grow_with_cells_not_duration() {
+        let case = crate::Case::new(&samples::well_b_reference()).unwrap();
+        let e = Estimate::of(&case.model, &case.numerics, &case.run);
+        let grid = crate::Grid::new(&case.model, &case.numerics);
+        assert_eq!(e.cells, grid.cells());
+        let samples = (case.run.duration_s / case.model.top_drive.controller_period_s).round();
+        assert_eq!(e.steps, samples * grid.substeps as f64);
+        assert_eq!(e.cell_updates, e.cells as f64 * e.steps);
+        // 60 s at 0.01 s: 6001 rows.
+        assert_eq!(e.trend_rows, 6001.0);
+        // A 1000-cell run: well under 10 MB.
+        assert!(e.memory_bytes < 10e6, "{}", e.memory_bytes);
+        // A run a million times longer holds no more than the bounded trend buffers.
+        let mut long = case.run.clone();
+        long.duration_s *= 1e6;
+        let l = Estimate::of(&case.model, &case.numerics, &long);
+        assert!(l.memory_bytes < e.memory_bytes + 1.3 * 8.0 * 5.0 * 2.0 * MAX_TREND_ROWS as f64);
+        assert!((l.cell_updates / e.cell_updates - 1e6).abs() < 1.0);
+        // A billion cells: about 2 × 10¹¹ bytes, refused under a 12 GB limit.
+        let mut numerics = case.numerics;
+        numerics.cells = 1_000_000_000;
+        let big = Estimate::of(&case.model, &numerics, &case.run);
+        assert!(big.memory_bytes > 1e11, "{}", big.memory_bytes);
+        let limits = Limits {
+            max_memory_bytes: 12e9,
+            memory_source: "test".into(),
+            max_time_s: 86400.0,
+        };
+        let err = big.check(1, 1, &limits).unwrap_err().to_string();
+        assert!(
+            err.contains("memory") && err.contains("--max-memory"),
+            "{err}"
+        );
+        assert!(e.check(1, 1, &limits).is_ok());
+        // Ten million cells fit in memory but take months.
+        numerics.cells = 10_000_000;
+        let slow = Estimate::of(&case.model, &numerics, &case.run);
+        let err = slow.check(1, 1, &limits).unwrap_err().to_string();
+        assert!(err.contains("days") && err.contains("--max-hours"), "{err}");
+        // Memory counts the runs in parallel, time the runs over the threads.
+        let limits = Limits {
+            max_memory_bytes: 1.5 * e.memory_bytes,
+            ..limits
+        };
+        assert!(e.check(2, 2, &limits).is_err());
+        assert!(e.check(2, 1, &limits).is_ok());
+    }
+
+    #[test]
+    fn texts_read_well() {
+        assert_eq!(bytes_text(2.5e10), "25.0 GB");
+        assert_eq!(bytes_text(8.4e6), "8 MB");
+        assert_eq!(duration_text(90.0), "90.0 s");
+        assert_eq!(duration_text(7200.0), "2.0 h");
+        assert_eq!(duration_text(86400.0 * 30.0), "30 days");
+    }
+}
