@@ -16,6 +16,7 @@
 
 use std::io::{self, Write};
 use stickslip::friction::LoadProfile;
+use stickslip::output::TrendRow;
 use stickslip::{Profile, RPM, Trend};
 
 /// Header of `trend.csv`.
@@ -45,17 +46,33 @@ pub fn write_trend_csv(mut w: impl Write, trend: &Trend, output_period_s: f64) -
     let d = time_decimals(output_period_s);
     writeln!(w, "{TREND_HEADER}")?;
     for i in 0..trend.len() {
-        writeln!(
-            w,
-            "{:.d$},{:.6},{:.3},{:.3},{:.6}",
-            trend.time_s[i],
-            trend.top_drive_speed_rad_s[i] / RPM,
-            trend.motor_torque_nm[i],
-            trend.surface_torque_nm[i],
-            trend.bit_speed_rad_s[i] / RPM,
+        write_trend_row(
+            &mut w,
+            &TrendRow {
+                time_s: trend.time_s[i],
+                top_drive_speed_rad_s: trend.top_drive_speed_rad_s[i],
+                motor_torque_nm: trend.motor_torque_nm[i],
+                surface_torque_nm: trend.surface_torque_nm[i],
+                bit_speed_rad_s: trend.bit_speed_rad_s[i],
+            },
+            d,
         )?;
     }
     w.flush()
+}
+
+/// Write one row of `trend.csv` (after [`TREND_HEADER`]) with `decimals` for the time
+/// (see [`time_decimals`]); for streaming a long run's rows as they come.
+pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::Result<()> {
+    writeln!(
+        w,
+        "{:.decimals$},{:.6},{:.3},{:.3},{:.6}",
+        r.time_s,
+        r.top_drive_speed_rad_s / RPM,
+        r.motor_torque_nm,
+        r.surface_torque_nm,
+        r.bit_speed_rad_s / RPM,
+    )
 }
 
 /// Write `profiles` as CSV. `break_off_nm[j]` is the break-off torque at the depth

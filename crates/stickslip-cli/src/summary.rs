@@ -156,6 +156,8 @@ pub struct TrendFigures {
     pub top_drive_speed_rpm: [f64; 2],
     /// Smallest and largest bit speed \[rpm\].
     pub bit_speed_rpm: [f64; 2],
+    /// Rows of trend.csv.
+    pub rows: u64,
 }
 
 impl Resolved {
@@ -241,12 +243,8 @@ impl Summary {
         let simulated_s = t.time_s.last().copied().unwrap_or(0.0);
         let wall_s = wall.as_secs_f64().max(1e-9);
         let stats = &output.stats;
-        let range = |v: &[f64], scale: f64| {
-            v.iter()
-                .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| {
-                    [lo.min(x / scale), hi.max(x / scale)]
-                })
-        };
+        // Extremes over the whole run, also when only its end is held in memory.
+        let x = &output.extremes;
         Self {
             stickslip_version: env!("CARGO_PKG_VERSION"),
             title: loaded.spec.title.clone(),
@@ -265,10 +263,14 @@ impl Summary {
                 realtime_factor: simulated_s / wall_s,
             },
             trend: TrendFigures {
-                max_motor_torque_nm: range(&t.motor_torque_nm, 1.0)[1],
-                max_surface_torque_nm: range(&t.surface_torque_nm, 1.0)[1],
-                top_drive_speed_rpm: range(&t.top_drive_speed_rad_s, RPM),
-                bit_speed_rpm: range(&t.bit_speed_rad_s, RPM),
+                max_motor_torque_nm: x.max.motor_torque_nm,
+                max_surface_torque_nm: x.max.surface_torque_nm,
+                top_drive_speed_rpm: [
+                    x.min.top_drive_speed_rad_s / RPM,
+                    x.max.top_drive_speed_rad_s / RPM,
+                ],
+                bit_speed_rpm: [x.min.bit_speed_rad_s / RPM, x.max.bit_speed_rad_s / RPM],
+                rows: output.trend_rows,
             },
             analysis: Analysis::new(&loaded.case.model),
             metrics: Metrics::new(t).ok(),

@@ -16,7 +16,12 @@
 //!   (one whole cycle with a stick phase) and the last one is less than two periods
 //!   from the end of the window (it is still going on).
 //!
-//! Two estimates of the limit-cycle period:
+//! Two estimates of the limit-cycle period; the one reported is the autocorrelation's,
+//! because it counts every torque cycle, also those in which the bit barely stops
+//! (on the shipped 3-D example the bit rests for 0.1 s in some cycles and 1 s in
+//! others: the bit events see every other cycle, 7.09 s, the torque 4.66 s). The
+//! events are the cross-check; when the two differ by more than 10 %
+//! ([`Metrics::periods_disagree`]) the reports say so:
 //!
 //! * from bit events: the median interval between stick events, robust to a cycle
 //!   now and then that slips through without sticking. Stick events are used rather
@@ -37,6 +42,10 @@
 use crate::output::Trend;
 use serde::Serialize;
 use thiserror::Error;
+
+/// Relative difference above which the period from bit events and the one from
+/// the torque autocorrelation are said to disagree (10 %).
+pub const PERIOD_AGREEMENT: f64 = 0.1;
 
 /// Thresholds and window of the observed metrics.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,8 +138,13 @@ pub struct Metrics {
     pub period_events_spread_s: Option<f64>,
     /// Period from the autocorrelation of surface torque \[s\]; `None` if no peak.
     pub period_autocorrelation_s: Option<f64>,
-    /// The period reported: from events when in stick-slip, else the autocorrelation.
+    /// The period reported: from the torque autocorrelation (every cycle counts),
+    /// else from bit events while in stick-slip.
     pub period_s: Option<f64>,
+    /// In stick-slip, the two estimates differ by more than [`PERIOD_AGREEMENT`]:
+    /// usually cycles in which the bit barely stops (shorter than the shortest stick
+    /// phase), which the bit events do not count.
+    pub periods_disagree: bool,
     /// Largest motor torque in the window \[N m\].
     pub motor_torque_max_nm: f64,
     /// Smallest motor torque in the window \[N m\].
@@ -245,33 +259,8 @@ fn bit_events(t: &[f64], w: &[f64], th: &Thresholds) -> (Vec<f64>, Vec<f64>) {
 
 /// Period \[in samples\] from the autocorrelation of `x` (module docs).
 fn autocorrelation_period(x: &[f64]) -> Option<f64> {
-    let n = x.len();
-    // Prefix sums of x and x² give each overlap's means and energies in O(1).
-    let mut sum = vec![0.0; n + 1];
-    let mut sq = vec![0.0; n + 1];
-    for (i, v) in x.iter().enumerate() {
-        sum[i + 1] = sum[i] + v;
-        sq[i + 1] = sq[i] + v * v;
-    }
-    let max_lag = n / 2;
-    let r: Vec<f64> = (0..=max_lag)
-        .map(|k| {
-            let m = (n - k) as f64;
-            let (sa, sb) = (sum[n - k], sum[n] - sum[k]);
-            let (qa, qb) = (sq[n - k] - sa * sa / m, sq[n] - sq[k] - sb * sb / m);
-            let cross = x[..n - k]
-                .iter()
-                .zip(&x[k..])
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
-                - sa * sb / m;
-            if qa > 0.0 && qb > 0.0 {
-                cross / (qa * qb).sqrt()
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let r = autocorrelation(x);
+    let max_lag = r.len().checked_sub(1)?;
     let first_negative = r.iter().position(|&v| v < 0.0)?;
     let top = r[first_negative..]
         .iter()
@@ -290,6 +279,61 @@ fn autocorrelation_period(x: &[f64]) -> Option<f64> {
         0.0
     };
     Some(k as f64 + shift)
+}
+
+/// The correlation coefficients R(k), k = 0..=n/2, of the overlapping stretches
+/// x_0..x_{n−k} and x_k..x_n of `x` (module docs), in O(n log n): the lagged sums
+/// Σ x_i x_{i+k} for all k at once by FFT (zero-padded, so that no lag wraps around),
+/// each stretch's mean and energy from prefix sums. `x` is centred on its mean
+/// first, which leaves every R(k) as it is and keeps the sums well conditioned.
+pub fn autocorrelation(x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    if n < 2 {
+        return vec![1.0; n];
+    }
+    let max_lag = n / 2;
+    let centre = x.iter().sum::<f64>() / n as f64;
+    let len = (n + max_lag + 1).next_power_of_two();
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let forward = planner.plan_fft_forward(len);
+    let inverse = planner.plan_fft_inverse(len);
+    let mut buffer = forward.make_input_vec();
+    for (b, v) in buffer.iter_mut().zip(x) {
+        *b = v - centre;
+    }
+    let mut spectrum = forward.make_output_vec();
+    forward
+        .process(&mut buffer, &mut spectrum)
+        .expect("buffers of the planned length");
+    for c in &mut spectrum {
+        *c = realfft::num_complex::Complex::new(c.norm_sqr(), 0.0);
+    }
+    let mut lagged = inverse.make_output_vec();
+    inverse
+        .process(&mut spectrum, &mut lagged)
+        .expect("buffers of the planned length");
+    // Prefix sums of x and x² give each overlap's means and energies in O(1).
+    let mut sum = vec![0.0; n + 1];
+    let mut sq = vec![0.0; n + 1];
+    for (i, v) in x.iter().enumerate() {
+        let v = v - centre;
+        sum[i + 1] = sum[i] + v;
+        sq[i + 1] = sq[i] + v * v;
+    }
+    (0..=max_lag)
+        .map(|k| {
+            let m = (n - k) as f64;
+            let (sa, sb) = (sum[n - k], sum[n] - sum[k]);
+            let (qa, qb) = (sq[n - k] - sa * sa / m, sq[n] - sq[k] - sb * sb / m);
+            // The inverse transform is unnormalised: divide by its length.
+            let cross = lagged[k] / len as f64 - sa * sb / m;
+            if qa > 0.0 && qb > 0.0 {
+                (cross / (qa * qb).sqrt()).clamp(-1.0, 1.0)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 impl Metrics {
@@ -387,10 +431,12 @@ impl Metrics {
             _ => false,
         };
         let period_autocorrelation_s = autocorrelation_period(surface).map(|k| k * dt);
-        let period_s = if stick_slip {
-            period_events_s
-        } else {
-            period_autocorrelation_s
+        // The torque cycles count every cycle, also those in which the bit barely
+        // stops; the bit events are the cross-check (module docs).
+        let period_s = period_autocorrelation_s.or(period_events_s.filter(|_| stick_slip));
+        let periods_disagree = match (period_events_s, period_autocorrelation_s) {
+            (Some(e), Some(a)) if stick_slip => (e / a - 1.0).abs() > PERIOD_AGREEMENT,
+            _ => false,
         };
 
         let (motor_min, motor_max) = extremes(motor);
@@ -410,6 +456,7 @@ impl Metrics {
             period_events_spread_s,
             period_autocorrelation_s,
             period_s,
+            periods_disagree,
             motor_torque_max_nm: motor_max,
             motor_torque_min_nm: motor_min,
             motor_torque_amplitude_nm: motor_max - motor_min,

@@ -10,8 +10,13 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 use stickslip::friction::{Friction, FrictionProfile, NormalForce};
+use stickslip::resources::{Estimate, duration_text};
 use stickslip::{Model, RPM};
+use stickslip_case::CaseError;
 use stickslip_case::output::{self, OutputDir};
+
+/// Runs estimated longer than this \[s\] get a note before they start.
+const LONG_RUN_S: f64 = 60.0;
 
 /// Snapshots taken when the case gives no `simulation.profile_times_s`.
 const DEFAULT_SNAPSHOTS: usize = 6;
@@ -62,14 +67,51 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let resolved = Resolved::of(case, &settings.profile_times_s);
     let out = OutputDir::create(&args.out, "simulate", &loaded.input_files())?;
 
+    let estimate = Estimate::of(&case.model, &case.numerics, &settings);
+    if !args.quiet && estimate.time_s > LONG_RUN_S {
+        eprintln!(
+            "note: this run is estimated at {} ({:.2e} cell-updates); progress is shown, \
+             Ctrl-C stops it and leaves no output",
+            duration_text(estimate.time_s),
+            estimate.cell_updates
+        );
+    }
+    // The trend is written as it is sampled, so that a long run does not hold it.
+    let trend_path = out.path_of("trend.csv");
+    let mut trend_csv = std::fs::File::create(&trend_path)
+        .map(std::io::BufWriter::new)
+        .map_err(|source| CaseError::Output {
+            path: args.out.join("trend.csv"),
+            action: "write trend.csv".into(),
+            source,
+        })?;
+    let decimals = output::time_decimals(settings.output_period_s);
+    let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
     let mut progress = Progress::new("simulating", args.quiet);
     let start = Instant::now();
-    let result = stickslip::run(&case.model, &case.numerics, &settings, |f| {
-        progress.update(f)
-    });
+    let result = stickslip::output::run_streaming(
+        &case.model,
+        &case.numerics,
+        &settings,
+        |f| progress.update(f),
+        |row| {
+            if trend_error.is_none() {
+                trend_error = output::write_trend_row(&mut trend_csv, row, decimals).err();
+            }
+        },
+    );
     let wall = start.elapsed();
     progress.finish();
     let result = result?;
+    if let Some(source) = trend_error.or_else(|| trend_csv.flush().err()) {
+        return Err(CaseError::Output {
+            path: args.out.join("trend.csv"),
+            action: "write trend.csv".into(),
+            source,
+        }
+        .into());
+    }
+    drop(trend_csv);
 
     let md: Vec<f64> = result
         .profiles
@@ -84,9 +126,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     depths.push(length);
     let loads = case.model.friction_profile().sample(&depths);
     out.write("well.csv", |w| output::write_well_csv(w, &loads))?;
-    out.write("trend.csv", |w| {
-        output::write_trend_csv(w, &result.trend, settings.output_period_s)
-    })?;
     out.write("profiles.csv", |w| {
         output::write_profiles_csv(w, &result.profiles, &break_off)
     })?;
@@ -96,15 +135,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         writeln!(w)
     })?;
     if !args.no_plots {
-        let setpoint_rpm: Vec<f64> = result
-            .trend
+        // A long run plots its thinned overview (the whole run), a short one all rows.
+        let plotted = result.overview.as_ref().unwrap_or(&result.trend);
+        let setpoint_rpm: Vec<f64> = plotted
             .time_s
             .iter()
             .map(|&t| case.model.top_drive.setpoint.at(t) / RPM)
             .collect();
         let trend_plot = TrendPlot {
             title: &case.title,
-            trend: &result.trend,
+            trend: plotted,
             setpoint_rpm: &setpoint_rpm,
             break_off_torque_nm: summary.resolved.break_off_torque_nm,
         };
@@ -182,8 +222,8 @@ fn limit_cycle_report(summary: &Summary) -> String {
         return format!("limit cycle: trend too short for metrics; {predicted}\n");
     };
     let mut s = format!(
-        "limit cycle over {:.1}-{:.1} s: {}; period {} (bit events), {} (torque \
-         autocorrelation); {predicted}\n",
+        "limit cycle over {:.1}-{:.1} s: {}; period {} (torque cycles), {} (bit events); \
+         {predicted}\n",
         m.window_start_s,
         m.window_end_s,
         if m.stick_slip {
@@ -191,9 +231,13 @@ fn limit_cycle_report(summary: &Summary) -> String {
         } else {
             "no stick-slip"
         },
-        seconds(m.period_events_s),
         seconds(m.period_autocorrelation_s),
+        seconds(m.period_events_s),
     );
+    if m.periods_disagree {
+        s += "  note: the two periods disagree: in some cycles the bit stops for less than \
+              0.3 s, which the bit events do not count; the torque cycles count every cycle\n";
+    }
     s += &format!(
         "  motor torque {:.2} to {:.2} kN m, amplitude {:.2} kN m (predicted {:.2}, eq. 39); \
          peak bit speed {:.1} rpm; stuck {:.0} % of the time; severity {}\n",
