@@ -36,7 +36,7 @@
 //!
 //! f₁ is the first resonance of the string clamped at the top and free at the bit, the
 //! first peak of |Z_in| in [`crate::frequency`], with the model's damping k_t.
-//! ω_SP is the largest setpoint of the case. With f_rat = 1 the analysis predicts no
+//! ω_SP is the setpoint of largest magnitude. With f_rat = 1 the analysis predicts no
 //! stick-slip; the paper's Fig. 10 shows the limit cycle already gone somewhere between
 //! f_rat = 0.7 and 1, which this heuristic does not capture.
 
@@ -92,6 +92,13 @@ pub enum Warning {
     NoRotation,
     /// |Z_in| has no peak (damping past the first mode): no fundamental period.
     NoResonance,
+    /// The setpoint is negative (the string turned backwards): the model is the
+    /// same mirrored, so the figures are those of the speed's magnitude, with the
+    /// torques' signs reversed in a simulation.
+    ReverseRotation {
+        /// The setpoint of largest magnitude [rad/s].
+        setpoint_rad_s: f64,
+    },
 }
 
 impl std::fmt::Display for Warning {
@@ -107,6 +114,12 @@ impl std::fmt::Display for Warning {
                 min_torque_nm / 1e3
             ),
             Warning::NoRotation => write!(f, "the setpoint is 0: no build-up time or period"),
+            Warning::ReverseRotation { setpoint_rad_s } => write!(
+                f,
+                "the setpoint {:.1} rpm is negative (reverse rotation): the figures are for its \
+                 magnitude; torques in a simulation have the opposite sign",
+                setpoint_rad_s / crate::RPM
+            ),
             Warning::NoResonance => write!(
                 f,
                 "the string response has no resonance (overdamped): no fundamental period"
@@ -186,8 +199,16 @@ impl Analysis {
         let torque_amplitude_nm = 2.0 * (break_off_torque_nm - sliding_torque_nm);
         let min_torque_nm = break_off_torque_nm - torque_amplitude_nm;
         let rebuild_twist_rad = 2.0 * (break_off_twist_rad - sliding_twist_rad);
-        let setpoint_rad_s = model.top_drive.setpoint.max();
+        // The model is symmetric under ω → −ω: a string turned backwards winds up and
+        // slips alike, so the analysis takes the setpoint's magnitude.
+        let signed = model.top_drive.setpoint.largest_magnitude();
+        let setpoint_rad_s = signed.abs();
         let mut warnings = vec![];
+        if signed < 0.0 {
+            warnings.push(Warning::ReverseRotation {
+                setpoint_rad_s: signed,
+            });
+        }
         if min_torque_nm < 0.0 {
             warnings.push(Warning::NegativeMotorTorque {
                 dynamic_ratio: f_rat,

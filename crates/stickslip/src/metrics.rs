@@ -157,11 +157,13 @@ pub struct Metrics {
     pub surface_torque_min_nm: f64,
     /// Surface torque max − min \[N m\].
     pub surface_torque_amplitude_nm: f64,
-    /// Peak bit speed \[rad/s\].
+    /// Peak bit speed in the direction of rotation (the sign of the mean top-drive
+    /// speed; the same figures for a string turned backwards) \[rad/s\].
     pub bit_speed_max_rad_s: f64,
-    /// Lowest bit speed (negative: backward rotation) \[rad/s\].
+    /// Lowest bit speed in the direction of rotation (negative: the bit turns
+    /// against it) \[rad/s\].
     pub bit_speed_min_rad_s: f64,
-    /// Mean bit speed \[rad/s\].
+    /// Mean bit speed in the direction of rotation \[rad/s\].
     pub bit_speed_mean_rad_s: f64,
     /// Fraction of the window with the bit at rest.
     pub stuck_fraction: f64,
@@ -441,8 +443,15 @@ impl Metrics {
 
         let (motor_min, motor_max) = extremes(motor);
         let (surface_min, surface_max) = extremes(surface);
-        let (bit_min, bit_max) = extremes(w_bit);
-        let bit_mean = mean(w_bit);
+        // Bit speeds in the direction of rotation, so that a string turned backwards
+        // (a negative setpoint) has the same peak, mean and severity as forwards.
+        let sign = if mean_td < 0.0 { -1.0 } else { 1.0 };
+        let (bit_min, bit_max) = w_bit
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &w| {
+                (lo.min(sign * w), hi.max(sign * w))
+            });
+        let bit_mean = sign * mean(w_bit);
         let stuck = w_bit.iter().filter(|w| w.abs() <= rest).count();
         Ok(Self {
             window_start_s: t[0],

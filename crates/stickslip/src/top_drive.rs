@@ -47,6 +47,17 @@ impl Setpoint {
         }
     }
 
+    /// The target speed of largest magnitude, with its sign [rad/s].
+    pub fn largest_magnitude(&self) -> f64 {
+        match self {
+            Setpoint::Constant(w) => *w,
+            Setpoint::Schedule(rows) => rows
+                .iter()
+                .map(|r| r.1)
+                .fold(0.0, |m: f64, w| if w.abs() > m.abs() { w } else { m }),
+        }
+    }
+
     /// The largest target speed [rad/s].
     pub fn max(&self) -> f64 {
         match self {
