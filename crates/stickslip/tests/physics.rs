@@ -177,16 +177,18 @@ fn energy_balance(scheme: SchemeSpec) -> f64 {
     residual / l.motor_work_j
 }
 
+/// The ledger sums the source work with the mean speed over the source step, which is
+/// the exact change of the discrete energy, so what is left over is the top drive's
+/// explicit Euler step and, under upwind, the energy its numerical diffusion removes
+/// (never adds). Limits at about five times the residual achieved.
 #[test]
 fn stick_slip_run_balances_motor_work_with_energy_and_dissipation() {
-    for scheme in [SchemeSpec::Characteristic, SchemeSpec::Upwind] {
-        let r = energy_balance(scheme);
-        assert!(
-            r.abs() < 0.01,
-            "{scheme:?}: balance off by {:.3} %",
-            100.0 * r
-        );
-    }
+    // Characteristic: achieved −5.6e-6 of the motor work.
+    let r = energy_balance(SchemeSpec::Characteristic);
+    assert!(r.abs() < 3e-5, "characteristic: balance off by {r:.3e}");
+    // Upwind at Courant 0.99: achieved +5.6e-4, the numerical diffusion.
+    let r = energy_balance(SchemeSpec::Upwind);
+    assert!(r > 0.0 && r < 2.8e-3, "upwind: balance off by {r:.3e}");
 }
 
 /// Slow wind-up (5 rpm, below the threshold speed everywhere): the whole string stays
