@@ -6,10 +6,17 @@
 //!
 //! The controller runs at its own sample period T_s and holds τ_m between samples.
 //! Each sample, as in the reference code: move the filtered setpoint one step,
-//! ω_SP += (target − ω_SP) T_s / T_f; command τ_m = k_p e + k_i I with the integral
-//! from before the sample; then I += T_s e. With a torque limit the command is
-//! clipped and the integral is frozen while the clip acts against the error
+//! ω_SP += (target − ω_SP) T_s / T_f; command τ_m = τ_0 + k_p e + k_i I with the
+//! integral from before the sample; then I += T_s e. With a torque limit the command
+//! is clipped and the integral is frozen while the clip acts against the error
 //! (conditional integration, so the integrator does not wind up).
+//!
+//! τ_0 is the torque locked into the string at t = 0 ([`ControllerState::hold_torque_nm`],
+//! 0 for a start from rest): the controller starts holding it, with I = 0. For
+//! k_i > 0 this is the same controller as one whose integral starts at τ_0 / k_i;
+//! it also holds the string when k_i = 0, where a preset integral would be lost and
+//! the first sample would command k_p e = 0 and let the wound string spin the top
+//! drive back.
 
 use crate::error::{ModelError, finite, non_negative, positive};
 use crate::spec::TopDriveSpec;
@@ -97,6 +104,9 @@ pub struct ControllerState {
     pub setpoint_rad_s: f64,
     /// ∫ e dt \[rad\].
     pub integral_rad: f64,
+    /// The locked-in string torque at the top at t = 0, a constant term of the
+    /// command τ_m = τ_0 + k_p e + k_i I [N m] (module docs).
+    pub hold_torque_nm: f64,
     /// Motor torque commanded at the last sample, held until the next [N m].
     pub motor_torque_nm: f64,
 }
@@ -167,15 +177,13 @@ impl TopDrive {
     }
 
     /// The controller state at t = 0 that holds a string torque `tau0` at the top
-    /// with the top drive at rest: the integral is preset so that τ_m = τ(0).
+    /// with the top drive at rest: τ_0 = τ(0), no integral, so that τ_m = τ(0) at
+    /// zero error whatever the gains (also with k_i = 0).
     pub fn initial_controller(&self, tau0_nm: f64) -> ControllerState {
         ControllerState {
             setpoint_rad_s: 0.0,
-            integral_rad: if self.ki_nm_per_rad > 0.0 {
-                tau0_nm / self.ki_nm_per_rad
-            } else {
-                0.0
-            },
+            integral_rad: 0.0,
+            hold_torque_nm: tau0_nm,
             motor_torque_nm: tau0_nm,
         }
     }
@@ -192,7 +200,9 @@ impl TopDrive {
             None => target,
         };
         let e = state.setpoint_rad_s - omega_td;
-        let raw = self.kp_nm_s_per_rad * e + self.ki_nm_per_rad * state.integral_rad;
+        let raw = state.hold_torque_nm
+            + self.kp_nm_s_per_rad * e
+            + self.ki_nm_per_rad * state.integral_rad;
         let torque = match self.max_torque_nm {
             Some(m) => raw.clamp(-m, m),
             None => raw,

@@ -29,6 +29,100 @@ fn locked_in_torque_starts_at_the_given_fraction_of_break_off_and_is_held() {
     assert!(max_bit < 1e-9, "bit moved: {max_bit}");
 }
 
+/// A proportional-only controller (k_i = 0) has no integral to preset, yet it must
+/// hold the locked-in torque: at zero error the command is τ_0 = τ(0), not k_p e = 0
+/// (which let the wound string spin the top drive back from the first sample: the
+/// motor torque fell by all of τ_0 and the top drive reached −0.27 rad/s). What still
+/// moves is the scheme's slow relaxation of torque in stuck regions (docs/numerics.md),
+/// which the controller follows; it is the same with and without the integral.
+#[test]
+fn locked_in_torque_is_held_without_an_integral_gain() {
+    // (k_i, limit on the motor-torque change as a fraction of τ_0, limit on the
+    // top-drive speed [rad/s]), at about five times the figures achieved.
+    for (ki, torque_limit, speed_limit) in [
+        (100e3, 1.9e-2, 5e-4), // achieved 3.7e-3 and 9.9e-5 rad/s
+        (0.0, 1.7e-2, 4.6e-3), // achieved 3.4e-3 and 9.1e-4 rad/s
+    ] {
+        let mut spec = samples::well_b_reference();
+        spec.initial.locked_torque_fraction = 0.5;
+        spec.top_drive.ki_nm_per_rad = ki;
+        spec.top_drive.setpoint_rpm = Some(0.0);
+        spec.top_drive.setpoint_filter_s = None;
+        spec.simulation.duration_s = 5.0;
+        spec.simulation.cells = 500;
+        let case = Case::new(&spec).unwrap();
+        let out = simulate(&case).unwrap();
+        let tr = &out.trend;
+        let tau0 = tr.surface_torque_nm[0];
+        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let motor_dev: Vec<f64> = tr.motor_torque_nm.iter().map(|t| t - tau0).collect();
+        let (dev, speed) = (
+            max_abs(&motor_dev) / tau0,
+            max_abs(&tr.top_drive_speed_rad_s),
+        );
+        println!(
+            "k_i = {ki}, locked {tau0:.0} N m: motor torque off by at most {dev:.3e} of it, \
+             top drive at most {speed:.3e} rad/s, bit {:.3e} rad/s over 5 s",
+            max_abs(&tr.bit_speed_rad_s)
+        );
+        assert!(
+            tau0 > 5_000.0,
+            "half the 20.5 kN m break-off torque: {tau0}"
+        );
+        assert_eq!(tr.motor_torque_nm[0], tau0, "k_i = {ki}: held at t = 0");
+        assert!(
+            dev < torque_limit,
+            "k_i = {ki}: motor torque off by {dev:.3e}"
+        );
+        assert!(
+            speed < speed_limit,
+            "k_i = {ki}: top drive at {speed:.3e} rad/s"
+        );
+        assert!(
+            max_abs(&tr.bit_speed_rad_s) < 1e-9,
+            "k_i = {ki}: the bit moved"
+        );
+    }
+}
+
+/// Starting up from a locked-in torque, the first command (at t = 0, the setpoint
+/// filter's first step e_0 = ω_target T_s / T_f) is τ_0 + k_p e_0 with or without an
+/// integral gain, and the command never falls below τ_0 while the top drive winds up.
+#[test]
+fn start_up_from_a_locked_in_torque_does_not_kick_with_or_without_an_integral() {
+    let run = |ki: f64| {
+        let mut spec = samples::well_b_reference();
+        spec.initial.locked_torque_fraction = 0.5;
+        spec.top_drive.ki_nm_per_rad = ki;
+        spec.simulation.duration_s = 0.5;
+        spec.simulation.cells = 500;
+        let case = Case::new(&spec).unwrap();
+        (simulate(&case).unwrap().trend, case.model.top_drive)
+    };
+    for ki in [100e3, 0.0] {
+        let (tr, td) = run(ki);
+        let tau0 = tr.surface_torque_nm[0];
+        let e0 = 40.0 * RPM * td.controller_period_s / td.setpoint_filter_s.unwrap();
+        let first = tau0 + td.kp_nm_s_per_rad * e0;
+        assert!(
+            (tr.motor_torque_nm[0] - first).abs() < 1e-9 * first,
+            "k_i = {ki}: first command {} N m, expected τ_0 + k_p e_0 = {first} N m",
+            tr.motor_torque_nm[0]
+        );
+        let lowest = tr
+            .motor_torque_nm
+            .iter()
+            .fold(f64::INFINITY, |m, t| m.min(*t));
+        println!(
+            "k_i = {ki}: motor torque from {first:.1} N m, lowest {lowest:.1} N m (τ_0 {tau0:.1})"
+        );
+        assert!(
+            lowest >= tau0,
+            "k_i = {ki}: the command fell to {lowest} N m"
+        );
+    }
+}
+
 #[test]
 fn stop_and_restart_schedule_is_followed() {
     let mut spec = samples::well_b_reference();
@@ -50,16 +144,31 @@ fn stop_and_restart_schedule_is_followed() {
         let i = out.trend.time_s.partition_point(|x| *x < t);
         out.trend.top_drive_speed_rad_s[i] / RPM
     };
+    // The 40 rpm hold from 2 to 30 s is a stick-slip cycle; the integral action makes
+    // the mean error over it vanish up to the part of a cycle the window cuts.
+    let hold: Vec<f64> = out
+        .trend
+        .time_s
+        .iter()
+        .zip(&out.trend.top_drive_speed_rad_s)
+        .filter(|(t, _)| (10.0..30.0).contains(*t))
+        .map(|(_, w)| w / RPM)
+        .collect();
+    let mean = hold.iter().sum::<f64>() / hold.len() as f64;
     println!(
-        "top drive at 1, 20, 38, 49 s: {:.2} {:.2} {:.2} {:.2} rpm",
+        "top drive at 1, 20, 38, 49 s: {:.5} {:.5} {:.5} {:.5} rpm; mean over the hold \
+         10-30 s {mean:.5} rpm",
         at(1.0),
         at(20.0),
         at(38.0),
         at(49.0)
     );
-    assert!((at(1.0) - 20.0).abs() < 5.0);
-    assert!((at(38.0)).abs() < 2.0);
-    assert!((at(49.0) - 60.0).abs() < 6.0);
+    // Limits at about five times the errors achieved (in the comments, rpm).
+    assert!((at(1.0) - 20.0).abs() < 1.4, "ramp: {}", at(1.0)); // 0.28 off
+    assert!((at(20.0) - 40.0).abs() < 2.4, "hold: {}", at(20.0)); // 0.48
+    assert!((mean - 40.0).abs() < 2.5e-3, "hold mean: {mean}"); // 5e-4
+    assert!(at(38.0).abs() < 2.5e-3, "stopped: {}", at(38.0)); // 4.3e-4
+    assert!((at(49.0) - 60.0).abs() < 2.2, "restart: {}", at(49.0)); // 0.44
 }
 
 #[test]
@@ -102,7 +211,10 @@ fn a_run_that_blows_up_stops_with_the_time_and_depth() {
     match simulate(&case) {
         Err(ModelError::NonFiniteState { time_s, depth_m }) => {
             println!("non-finite at t = {time_s} s, {depth_m} m");
-            assert!(time_s > 0.0 && time_s < 60.0 && depth_m >= 0.0);
+            // The top drive's speed is what overflows (about 1e9 times per sample):
+            // within a second (achieved 0.25 s), at the top (depth 0).
+            assert!(time_s > 0.0 && time_s < 1.0, "t = {time_s} s");
+            assert_eq!(depth_m, 0.0, "the top drive fails first");
         }
         other => panic!("expected a non-finite error, got {other:?}"),
     }
