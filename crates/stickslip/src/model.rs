@@ -12,12 +12,18 @@ use crate::well::Well;
 /// The bit boundary: the torque the rock (or nothing) applies at x = L.
 ///
 /// The boundary is a function of the state, so a bit-rock law can be added as a
-/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (MODEL.md §2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (MODEL.md §2), with
+/// τ_b > 0 the torque the string delivers to the rock, which resists positive
+/// rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Bit {
     /// Off bottom: τ(L) = 0.
     #[default]
     OffBottom,
+    /// A constant bit torque τ_b [N m], whatever the bit speed: τ(L) = τ_b. Not a
+    /// bit-rock law (it turns a bit at rest backwards); it checks the boundary hook
+    /// that one would use. Case files have no key for it.
+    ConstantTorque(f64),
 }
 
 impl Bit {
@@ -25,6 +31,7 @@ impl Bit {
     pub fn torque_nm(&self, _omega_bit: f64, _t_s: f64) -> f64 {
         match self {
             Bit::OffBottom => 0.0,
+            Bit::ConstantTorque(t) => *t,
         }
     }
 }

@@ -40,6 +40,10 @@ pub struct EnergyLedger {
     pub coulomb_j: f64,
     /// Viscous dissipation ∫∫ k_t J ρ ω² dx dt.
     pub viscous_j: f64,
+    /// Largest |F| / F_c over every cell and step since the ledger was started (see
+    /// [`crate::kernel::SourceWork::max_friction_ratio`]): at most 1, the bound of the
+    /// Coulomb inclusion.
+    pub max_friction_ratio: f64,
 }
 
 /// Kinetic and strain energy of a state \[J\].
@@ -321,6 +325,7 @@ impl<'m> Simulator<'m> {
                 let m = sec.inertia_per_m * sec.dx_m;
                 ledger.coulomb_j += m * w.coulomb;
                 ledger.viscous_j += m * w.viscous;
+                ledger.max_friction_ratio = ledger.max_friction_ratio.max(w.max_friction_ratio);
             } else {
                 advance_section::<false>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
             }

@@ -2,7 +2,7 @@
 //! reflection, energy balance of a stick-slip run, break-off, the Fig. 10 bifurcation
 //! and the order of accuracy.
 
-use stickslip::spec::{CaseSpec, SchemeSpec};
+use stickslip::spec::{CaseSpec, SchemeSpec, SectionSpec};
 use stickslip::{Case, RPM, Simulator, samples, simulate};
 
 /// Hold the top still: a top drive of enormous inertia and no controller.
@@ -336,5 +336,300 @@ fn first_order_convergence_on_a_smooth_case() {
         for r in &rates {
             assert!(*r > 0.8, "{scheme:?}: order {r}");
         }
+    }
+}
+
+/// Riemann invariants (α, β) of every cell, top to bit.
+fn invariants(sim: &Simulator) -> Vec<(f64, f64)> {
+    let (w, tau) = (sim.speed_profile(), sim.torque_profile());
+    (0..w.len())
+        .map(|j| {
+            let z = sim.grid().section_of(j).impedance;
+            (w[j] + tau[j] / z, w[j] - tau[j] / z)
+        })
+        .collect()
+}
+
+/// A section of the given material and polar moment (area to match), `length_m` long.
+fn section(name: &str, length_m: Option<f64>, g_pa: f64, rho: f64, j_m4: f64) -> SectionSpec {
+    SectionSpec {
+        name: name.into(),
+        length_m,
+        od_m: 0.2,
+        id_m: None,
+        shear_modulus_pa: g_pa,
+        density_kg_m3: rho,
+        polar_moment_m4: Some(j_m4),
+        area_m2: Some(0.01),
+        outer_radius_m: Some(0.1),
+        linear_mass_kg_per_m: None,
+    }
+}
+
+/// Strings of three and four sections, of two materials (so two wave speeds): a pulse
+/// launched downwards in the top section sends back one echo from each interface and
+/// one from the bit. At the held top each echo is the incident pulse times
+/// Π_{i<k} T_i↓ T_i↑ · R_k, with Z̄_i = ζ_{i+1}/ζ_i, T↓ = 2/(1+Z̄), T↑ = 2Z̄/(1+Z̄),
+/// R = (1−Z̄)/(1+Z̄), and R = 1 at the free bit (MODEL.md §2); it arrives after
+/// (2 L_1 − x_0)/c_1 + 2 Σ_{i=2..k} L_i/c_i. Each echo is measured as the area of β in a
+/// window of the top section halfway up (area survives upwind's diffusion exactly) and
+/// its centroid, for both schemes.
+#[test]
+fn echoes_of_three_and_four_sections_follow_the_impedance_formula_and_travel_times() {
+    let j_pipe = std::f64::consts::PI / 32.0 * (0.146529f64.powi(4) - 0.123024f64.powi(4));
+    let (steel_g, steel_rho) = (61e9, 7850.0);
+    let (alu_g, alu_rho) = (26e9, 2800.0);
+    let all = [
+        section("steel pipe", None, steel_g, steel_rho, j_pipe),
+        section("aluminium pipe", Some(500.0), alu_g, alu_rho, 2.0 * j_pipe),
+        section("collar", Some(350.0), steel_g, steel_rho, 4.0 * j_pipe),
+        section(
+            "lighter collar",
+            Some(250.0),
+            steel_g,
+            steel_rho,
+            2.5 * j_pipe,
+        ),
+    ];
+    let (top_length, x0, width) = (900.0, 300.0, 15.0);
+    for n_sections in [3, 4] {
+        // Limits at about five times the worst achieved: on the coefficient against the
+        // grid's and the physical impedances, on the centroid [m].
+        for (scheme, limits) in [
+            // Exact transport: 4e-11; the wave-speed fit (up to 4.6e-4) moves the
+            // coefficients by up to 3.6e-4 and the echoes by up to 0.61 m.
+            (SchemeSpec::Characteristic, (2e-10, 1.8e-3, 3.0)),
+            // Diffusion leaves up to 2.7e-6 of an echo outside its window; the
+            // centroid moves at c to 7.7e-5 m.
+            (SchemeSpec::Upwind, (1.4e-5, 1.4e-5, 4e-4)),
+        ] {
+            let string = all[..n_sections].to_vec();
+            let length = top_length + string[1..].iter().map(|s| s.length_m.unwrap()).sum::<f64>();
+            let mut spec = samples::uniform(length, 30.0, 0.0);
+            spec.string = string;
+            hold_top(&mut spec);
+            spec.simulation.cells = 4000;
+            spec.simulation.scheme = scheme;
+            let case = Case::new(&spec).unwrap();
+            let sections = case.model.string.sections();
+            assert_eq!(sections.len(), n_sections);
+            let mut sim = Simulator::new(&case.model, &case.numerics);
+            launch_pulse(&mut sim, x0, width);
+            let grid = sim.grid().clone();
+            let dx1 = grid.sections[0].dx_m;
+            let top_cells = grid.sections[0].cells;
+            let incident: f64 = invariants(&sim)[..top_cells]
+                .iter()
+                .map(|(a, _)| a * dx1)
+                .sum();
+            // Echo coefficients from the impedances the grid uses (exact for upwind;
+            // characteristic fits wave speeds, so its impedances differ by up to
+            // `max_speed_fit`) and from the physical ones.
+            let coefficients = |z: &[f64]| {
+                let mut out = vec![];
+                let mut through = 1.0;
+                for w in z.windows(2) {
+                    let r = w[1] / w[0];
+                    out.push(through * (1.0 - r) / (1.0 + r));
+                    through *= 4.0 * r / ((1.0 + r) * (1.0 + r));
+                }
+                out.push(through);
+                out
+            };
+            let grid_z: Vec<f64> = grid.sections.iter().map(|s| s.impedance).collect();
+            let phys_z: Vec<f64> = sections.iter().map(|s| s.impedance()).collect();
+            let (exact, physical) = (coefficients(&grid_z), coefficients(&phys_z));
+            // Arrival times at the top, physical wave speeds.
+            let c1 = sections[0].wave_speed_m_s();
+            let mut arrivals = vec![];
+            let mut t = (2.0 * top_length - x0) / c1;
+            for s in &sections[1..] {
+                arrivals.push(t);
+                t += 2.0 * s.length_m / s.wave_speed_m_s();
+            }
+            arrivals.push(t);
+            // Watch each echo halfway up the top section, in a window of ±0.025 s of
+            // travel (no other arrival comes within 0.06 s of a primary one here).
+            let mid = top_length / 2.0;
+            let half = 0.025 * c1;
+            let md = grid.cell_md_m.clone();
+            for (k, t_arrival) in arrivals.iter().enumerate() {
+                let t_watch = t_arrival - mid / c1;
+                while sim.time_s() + 0.5 * grid.dt_s < t_watch {
+                    sim.step();
+                }
+                let moved = c1 * (sim.time_s() - t_watch); // echo centre above `mid`
+                let centre = mid - moved;
+                let (mut area, mut moment) = (0.0, 0.0);
+                for (j, (_, b)) in invariants(&sim)[..top_cells].iter().enumerate() {
+                    if (md[j] - centre).abs() < half {
+                        area += b * dx1;
+                        moment += b * dx1 * md[j];
+                    }
+                }
+                let coefficient = area / incident;
+                let offset = moment / area - centre;
+                let what = if k + 1 == n_sections {
+                    "bit".to_string()
+                } else {
+                    format!("interface {}", k + 1)
+                };
+                println!(
+                    "{n_sections} sections, {scheme:?}, echo of the {what}: {coefficient:.6} \
+                     (impedance formula {:.6} on the grid's impedances, {:.6} physical), \
+                     centroid {offset:+.3} m from c t",
+                    exact[k], physical[k]
+                );
+                let (limit_exact, limit_physical, limit_offset) = limits;
+                assert!(
+                    (coefficient - exact[k]).abs() < limit_exact,
+                    "{n_sections} sections, {scheme:?}, {what}: {coefficient} vs {}",
+                    exact[k]
+                );
+                assert!(
+                    (coefficient - physical[k]).abs() < limit_physical,
+                    "{n_sections} sections, {scheme:?}, {what}: {coefficient} vs {}",
+                    physical[k]
+                );
+                assert!(
+                    offset.abs() < limit_offset,
+                    "{n_sections} sections, {scheme:?}, {what}: {offset} m off"
+                );
+            }
+        }
+    }
+}
+
+/// A constant bit torque τ_b through the bit hook (`kernel::bit_inflow`): τ(L) = τ_b
+/// resists the rotation. From rest, with the top held, a wave τ = τ_b,
+/// ω = −τ_b/ζ runs up from the bit at c (the bit is decelerated backwards); in
+/// steady rotation the surface and motor torque carry exactly τ_b more.
+#[test]
+fn bit_torque_decelerates_the_bit_and_adds_itself_at_the_surface() {
+    let tau_b = 1500.0;
+    // From rest: exact for the characteristic scheme.
+    let mut case = free_pipe(2000.0, 400, SchemeSpec::Characteristic, 1.0);
+    case.model.bit = stickslip::Bit::ConstantTorque(tau_b);
+    let mut sim = Simulator::new(&case.model, &case.numerics);
+    let z = sim.grid().sections[0].impedance;
+    let c = sim.grid().sections[0].wave_speed_m_s;
+    for _ in 0..150 {
+        sim.step();
+    }
+    let front = 2000.0 - c * sim.time_s();
+    let (tau, w) = (sim.torque_profile(), sim.speed_profile());
+    let md = &sim.grid().cell_md_m;
+    println!(
+        "bit speed {:.6e} rad/s (−τ_b/ζ = {:.6e}), bit torque {:.3} N m, front at {front:.1} m",
+        sim.bit_speed(),
+        -tau_b / z,
+        tau[tau.len() - 1]
+    );
+    // Exact (achieved 0, up to rounding).
+    assert!((sim.bit_speed() + tau_b / z).abs() < 1e-12 * tau_b / z);
+    let dx = sim.grid().sections[0].dx_m;
+    for j in 0..md.len() {
+        let (want_tau, want_w) = if md[j] > front + dx {
+            (tau_b, -tau_b / z)
+        } else if md[j] < front - dx {
+            (0.0, 0.0)
+        } else {
+            continue;
+        };
+        assert!(
+            (tau[j] - want_tau).abs() < 1e-12 * tau_b && (w[j] - want_w).abs() < 1e-12 * tau_b / z,
+            "cell at {} m: τ {} ω {}",
+            md[j],
+            tau[j],
+            w[j]
+        );
+    }
+
+    // Steady rotation at 60 rpm of a pipe over a collar (so that the bit boundary takes
+    // the lowest section's impedance) with friction at f_rat = 1 (no stick-slip) and
+    // damping: the run with τ_b needs exactly τ_b more torque, at the same speed.
+    let end = |tau_b: f64| {
+        let mut spec = samples::uniform(2000.0, 30.0, 0.3);
+        let j_pipe = std::f64::consts::PI / 32.0 * (0.146529f64.powi(4) - 0.123024f64.powi(4));
+        spec.string
+            .push(section("collar", Some(200.0), 61e9, 7850.0, 4.0 * j_pipe));
+        spec.friction.viscous_damping_per_s = 1.0;
+        spec.top_drive = stickslip::spec::TopDriveSpec {
+            setpoint_rpm: Some(60.0),
+            setpoint_filter_s: Some(1.0),
+            ..Default::default()
+        };
+        spec.simulation.cells = 200;
+        spec.simulation.duration_s = 40.0;
+        let mut case = Case::new(&spec).unwrap();
+        case.model.bit = stickslip::Bit::ConstantTorque(tau_b);
+        let tr = simulate(&case).unwrap().trend;
+        let i = tr.len() - 1;
+        (
+            tr.surface_torque_nm[i],
+            tr.motor_torque_nm[i],
+            tr.top_drive_speed_rad_s[i],
+            tr.bit_speed_rad_s[i],
+        )
+    };
+    let (s0, m0, w0, b0) = end(0.0);
+    let (s1, m1, w1, b1) = end(tau_b);
+    println!(
+        "steady 60 rpm: surface torque {s0:.3} → {s1:.3} N m (+{:.4}), motor {m0:.3} → {m1:.3} \
+         (+{:.4}), bit {:.5} → {:.5} rad/s",
+        s1 - s0,
+        m1 - m0,
+        b0,
+        b1
+    );
+    // The transient of the added load has decayed to 9.4e-11 of τ_b in the surface and
+    // 2.5e-10 in the motor torque, 2.2e-11 and 2.6e-9 of the speed; limits at ~5x.
+    assert!(((s1 - s0) / tau_b - 1.0).abs() < 5e-10);
+    assert!(((m1 - m0) / tau_b - 1.0).abs() < 1.3e-9);
+    assert!((w1 - w0).abs() < 1.1e-10 * w0 && (b1 - b0).abs() < 1.3e-8 * w0);
+}
+
+/// The energy ledger is a diagnostic: keeping it must not change the trajectory by a
+/// single bit (the kernel's two instantiations compute the same cell values).
+#[test]
+fn energy_ledger_does_not_change_the_trajectory() {
+    for scheme in [SchemeSpec::Characteristic, SchemeSpec::Upwind] {
+        let mut spec = samples::well_b_reference();
+        spec.simulation.scheme = scheme;
+        spec.simulation.cells = 300;
+        let case = Case::new(&spec).unwrap();
+        let mut with = Simulator::new(&case.model, &case.numerics);
+        with.track_energy();
+        let mut without = Simulator::new(&case.model, &case.numerics);
+        // 20 s: the start-up, the break-off and the first stick-slip cycles.
+        for k in 0..2000 {
+            with.advance_sample().unwrap();
+            without.advance_sample().unwrap();
+            assert!(
+                with.state() == without.state(),
+                "{scheme:?}: the runs part at sample {k}"
+            );
+        }
+        assert!(with.ledger().unwrap().coulomb_j > 0.0 && without.ledger().is_none());
+    }
+}
+
+/// |F| ≤ F_c at every cell and step of a stick-slip run (the inclusion's bound,
+/// MODEL.md §3), and friction does reach the bound: the break-off saturates it.
+#[test]
+fn friction_never_exceeds_its_static_bound_in_a_stick_slip_run() {
+    for scheme in [SchemeSpec::Characteristic, SchemeSpec::Upwind] {
+        let mut spec = samples::well_b_reference();
+        spec.simulation.scheme = scheme;
+        let case = Case::new(&spec).unwrap();
+        let mut sim = Simulator::new(&case.model, &case.numerics);
+        sim.track_energy();
+        for _ in 0..6000 {
+            sim.advance_sample().unwrap();
+        }
+        let ratio = sim.ledger().unwrap().max_friction_ratio;
+        println!("{scheme:?}: largest |F|/F_c over 60 s: {ratio:.15}");
+        assert!(ratio <= 1.0 + 1e-12, "{scheme:?}: |F| reached {ratio} F_c");
+        assert!(ratio >= 1.0 - 1e-12, "{scheme:?}: friction never saturated");
     }
 }
