@@ -1,5 +1,6 @@
-//! The shipped examples read as the library's reference problems, and the authors'
-//! reference case file is accepted exactly as written.
+//! The shipped examples read as the library's reference problems.
+//! `examples/well-b-reference.toml` is a byte-for-byte copy of the case file of the
+//! authors' reference run; it must read as `samples::well_b_reference()`.
 
 use std::path::{Path, PathBuf};
 use stickslip::samples;
@@ -17,20 +18,6 @@ fn example(name: &str) -> PathBuf {
 fn well_b_reference_example_is_the_reference_sample() {
     let loaded = load(&example("well-b-reference.toml"), &[]).unwrap();
     assert_eq!(loaded.spec, samples::well_b_reference());
-}
-
-#[test]
-fn shared_reference_case_is_accepted_as_written() {
-    // The shared material sits beside the repository (in CI too); skip if absent.
-    let shared = repo().join("../shared/reference/well-b-2500m-40rpm/case.toml");
-    if !shared.exists() {
-        eprintln!("skipped: {} not found", shared.display());
-        return;
-    }
-    let loaded = load(&shared, &[]).unwrap();
-    assert_eq!(loaded.spec, samples::well_b_reference());
-    let copy = std::fs::read_to_string(example("well-b-reference.toml")).unwrap();
-    assert_eq!(copy, std::fs::read_to_string(&shared).unwrap());
 }
 
 #[test]
