@@ -15,7 +15,7 @@ fn small_well_b(duration_s: f64) -> stickslip::CaseSpec {
 }
 
 #[test]
-fn a_noisy_record_is_fitted_back_within_5_percent() {
+fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
     // 40 s: the start-up, the break-off peak near 9 s and about three 10 s cycles.
     let truth = small_well_b(40.0);
     let (mu, ratio, threshold) = (
@@ -57,23 +57,34 @@ fn a_noisy_record_is_fitted_back_within_5_percent() {
         result.grid_simulations,
         result.grid_best.values
     );
-    let value = |p: Parameter| {
-        result
-            .estimates
-            .iter()
-            .find(|e| e.parameter == p)
-            .unwrap()
-            .value
-    };
+    let estimate = |p: Parameter| result.estimates.iter().find(|e| e.parameter == p).unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b;
-    let (mu_fit, ratio_fit) = (
-        value(Parameter::StaticCoefficient),
-        value(Parameter::DynamicRatio),
+    let (mu_fit, ratio_fit, threshold_fit) = (
+        estimate(Parameter::StaticCoefficient).value,
+        estimate(Parameter::DynamicRatio).value,
+        estimate(Parameter::ThresholdSpeed).value,
     );
     println!(
-        "true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.4}, {ratio_fit:.4}, {:.4}",
-        value(Parameter::ThresholdSpeed)
+        "true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.4}, {ratio_fit:.4}, \
+         {threshold_fit:.4}"
     );
-    assert!(rel(mu_fit, mu) < 0.05, "mu {mu_fit} vs {mu}");
-    assert!(rel(ratio_fit, ratio) < 0.05, "ratio {ratio_fit} vs {ratio}");
+    // Every parameter is pinned by this record: off its bounds, with a local standard
+    // error far below the estimate (the fit command warns from 100 % on). So all
+    // three are asserted, ω_c too, at about five times the errors achieved (0.17 %,
+    // 0.18 %, 0.73 %).
+    for e in &result.estimates {
+        assert!(!e.at_bound, "{} at a bound: {}", e.parameter, e.value);
+        let se = e.local_standard_error.expect("a local standard error");
+        assert!(
+            se < 0.05 * e.value.abs(),
+            "{} not pinned: s.e. {se}",
+            e.parameter
+        );
+    }
+    assert!(rel(mu_fit, mu) < 0.01, "mu {mu_fit} vs {mu}");
+    assert!(rel(ratio_fit, ratio) < 0.01, "ratio {ratio_fit} vs {ratio}");
+    assert!(
+        rel(threshold_fit, threshold) < 0.037,
+        "threshold {threshold_fit} vs {threshold}"
+    );
 }
