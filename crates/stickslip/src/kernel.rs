@@ -40,9 +40,10 @@ pub struct SourceWork {
     pub coulomb: f64,
     /// Σ k_t ω ω̄ dt: viscous dissipation.
     pub viscous: f64,
-    /// Largest |F| / F_c over the cells (0 where F_c = 0 and F = 0, infinite where
-    /// F_c = 0 and F ≠ 0): at most 1, the bound of the inclusion (MODEL.md §3).
-    pub max_friction_ratio: f64,
+    /// Largest |F| − F_c over the cells, per unit J ρ [rad/s²] (−∞ for no cells): at
+    /// most 0, the bound of the inclusion (docs/model.md §3), and exactly 0 where
+    /// friction holds a cell at the bound.
+    pub max_friction_excess: f64,
 }
 
 /// Advance the cells of one section by one step.
@@ -53,7 +54,7 @@ pub struct SourceWork {
 /// (length n). `static_accel`, `dynamic_accel` are F_c/(Jρ) and f_rat F_c/(Jρ) per
 /// cell. With `ENERGY` the source work is summed (ω̄ is the mean speed over the
 /// source step, which makes the sum the exact change of the discrete energy) and the
-/// largest |F|/F_c is kept; without it the loop is the bare kernel. Both compute the
+/// largest |F| − F_c is kept; without it the loop is the bare kernel. Both compute the
 /// same cell values, bit for bit.
 #[inline]
 pub fn advance_section<const ENERGY: bool>(
@@ -78,7 +79,10 @@ pub fn advance_section<const ENERGY: bool>(
         threshold_rad_s: wc,
     } = p;
     let inv_dt = 1.0 / dt;
-    let mut work = SourceWork::default();
+    let mut work = SourceWork {
+        max_friction_excess: f64::NEG_INFINITY,
+        ..SourceWork::default()
+    };
     for j in 0..n {
         let a = alpha[j + 1];
         let b = beta[j + 1];
@@ -99,14 +103,7 @@ pub fn advance_section<const ENERGY: bool>(
             let w_bar = w_star + 0.5 * dt * s;
             work.coulomb += f * w_bar * dt;
             work.viscous += kt * w * w_bar * dt;
-            let ratio = if fs > 0.0 {
-                f.abs() / fs
-            } else if f == 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            };
-            work.max_friction_ratio = work.max_friction_ratio.max(ratio);
+            work.max_friction_excess = work.max_friction_excess.max(f.abs() - fs);
         }
     }
     work
@@ -168,19 +165,19 @@ mod tests {
         // ½ ω*² per unit J ρ dx, with ω* = (α_{j-1} + β_{j+1}) / 2.
         let w_star: f64 = 0.5 * (0.02 - 0.01);
         assert!((strong.coulomb - 0.5 * w_star * w_star).abs() < 1e-15);
-        assert!(strong.max_friction_ratio < 1.0);
+        assert!(strong.max_friction_excess < 0.0);
         // A weak bound cannot hold it: friction saturates at F_c, the cell moves.
         let weak = advance_section::<true>(&alpha, &beta, &mut a, &mut b, &[1.0], &[0.5], p);
         assert!((a[0] + b[0]) / 2.0 > 0.0);
         assert!(weak.coulomb > 0.0);
-        assert_eq!(weak.max_friction_ratio, 1.0);
+        assert_eq!(weak.max_friction_excess, 0.0);
     }
 
     #[test]
     fn creeping_cell_below_the_threshold_is_stopped_in_one_step() {
         // |ω| < ω_c and a bound that can hold it: friction takes the value that brings
         // the cell exactly to rest, against transport and viscous damping alike
-        // (F̃ = J ρ (ω*/dt − k_t ω), MODEL.md §5), so ω = 0 after the step.
+        // (F̃ = J ρ (ω*/dt − k_t ω), docs/model.md §5), so ω = 0 after the step.
         let p = SectionStep {
             courant: 0.6,
             dt_s: 1e-3,
@@ -196,7 +193,7 @@ mod tests {
         let a_star = 0.4 - 0.6 * (0.4 - 0.5);
         let b_star = 0.2 + 0.6 * (0.1 - 0.2);
         assert!((0.5 * (a[0] - b[0]) - 0.5 * (a_star - b_star)).abs() < 1e-15);
-        assert!(w.max_friction_ratio > 0.0 && w.max_friction_ratio < 1.0);
+        assert!(w.max_friction_excess < 0.0 && w.max_friction_excess > -1e4);
     }
 
     #[test]
@@ -216,7 +213,7 @@ mod tests {
             let expected = w0 - 1e-3 * (2.0 * w0 + 100.0 * w0.signum());
             assert!(((a[0] + b[0]) / 2.0 - expected).abs() < 1e-14, "ω0 {w0}");
             assert!(work.coulomb > 0.0 && work.viscous > 0.0);
-            assert_eq!(work.max_friction_ratio, 0.25);
+            assert_eq!(work.max_friction_excess, -300.0);
         }
     }
 }

@@ -12,7 +12,7 @@ use crate::well::Well;
 /// The bit boundary: the torque the rock (or nothing) applies at x = L.
 ///
 /// The boundary is a function of the state, so a bit-rock law can be added as a
-/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (MODEL.md §2), with
+/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (docs/model.md §2), with
 /// τ_b > 0 the torque the string delivers to the rock, which resists positive
 /// rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -32,7 +32,7 @@ pub struct State {
 }
 
 /// Energy bookkeeping over a run \[J\]: what the motor put in and where it went.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyLedger {
     /// ∫ τ_m ω_TD dt.
     pub motor_work_j: f64,
@@ -40,10 +40,21 @@ pub struct EnergyLedger {
     pub coulomb_j: f64,
     /// Viscous dissipation ∫∫ k_t J ρ ω² dx dt.
     pub viscous_j: f64,
-    /// Largest |F| / F_c over every cell and step since the ledger was started (see
-    /// [`crate::kernel::SourceWork::max_friction_ratio`]): at most 1, the bound of the
-    /// Coulomb inclusion.
-    pub max_friction_ratio: f64,
+    /// Largest |F| − F_c per unit J ρ [rad/s²] over every cell and step since the
+    /// ledger was started (see [`crate::kernel::SourceWork::max_friction_excess`]): at
+    /// most 0, the bound of the Coulomb inclusion; −∞ before the first step.
+    pub max_friction_excess: f64,
+}
+
+impl Default for EnergyLedger {
+    fn default() -> Self {
+        Self {
+            motor_work_j: 0.0,
+            coulomb_j: 0.0,
+            viscous_j: 0.0,
+            max_friction_excess: f64::NEG_INFINITY,
+        }
+    }
 }
 
 /// Kinetic and strain energy of a state \[J\].
@@ -325,7 +336,7 @@ impl<'m> Simulator<'m> {
                 let m = sec.inertia_per_m * sec.dx_m;
                 ledger.coulomb_j += m * w.coulomb;
                 ledger.viscous_j += m * w.viscous;
-                ledger.max_friction_ratio = ledger.max_friction_ratio.max(w.max_friction_ratio);
+                ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
             } else {
                 advance_section::<false>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
             }

@@ -370,7 +370,7 @@ fn section(name: &str, length_m: Option<f64>, g_pa: f64, rho: f64, j_m4: f64) ->
 /// launched downwards in the top section sends back one echo from each interface and
 /// one from the bit. At the held top each echo is the incident pulse times
 /// Π_{i<k} T_i↓ T_i↑ · R_k, with Z̄_i = ζ_{i+1}/ζ_i, T↓ = 2/(1+Z̄), T↑ = 2Z̄/(1+Z̄),
-/// R = (1−Z̄)/(1+Z̄), and R = 1 at the free bit (MODEL.md §2); it arrives after
+/// R = (1−Z̄)/(1+Z̄), and R = 1 at the free bit (docs/model.md §2); it arrives after
 /// (2 L_1 − x_0)/c_1 + 2 Σ_{i=2..k} L_i/c_i. Each echo is measured as the area of β in a
 /// window of the top section halfway up (area survives upwind's diffusion exactly) and
 /// its centroid, for both schemes.
@@ -615,7 +615,7 @@ fn energy_ledger_does_not_change_the_trajectory() {
 }
 
 /// |F| ≤ F_c at every cell and step of a stick-slip run (the inclusion's bound,
-/// MODEL.md §3), and friction does reach the bound: the break-off saturates it.
+/// docs/model.md §3), and friction does reach the bound: the break-off saturates it.
 #[test]
 fn friction_never_exceeds_its_static_bound_in_a_stick_slip_run() {
     for scheme in [SchemeSpec::Characteristic, SchemeSpec::Upwind] {
@@ -627,9 +627,23 @@ fn friction_never_exceeds_its_static_bound_in_a_stick_slip_run() {
         for _ in 0..6000 {
             sim.advance_sample().unwrap();
         }
-        let ratio = sim.ledger().unwrap().max_friction_ratio;
-        println!("{scheme:?}: largest |F|/F_c over 60 s: {ratio:.15}");
-        assert!(ratio <= 1.0 + 1e-12, "{scheme:?}: |F| reached {ratio} F_c");
-        assert!(ratio >= 1.0 - 1e-12, "{scheme:?}: friction never saturated");
+        let bound = sim
+            .grid()
+            .static_accel
+            .iter()
+            .fold(0.0f64, |m, a| m.max(*a));
+        let excess = sim.ledger().unwrap().max_friction_excess;
+        println!(
+            "{scheme:?}: largest |F| − F_c over 60 s: {excess:e} rad/s² (F_c up to {bound:.3} rad/s²)"
+        );
+        // |F| ≤ F_c (1 + 1e-12); achieved: exactly 0 (the clip returns F_c itself).
+        assert!(
+            excess <= 1e-12 * bound,
+            "{scheme:?}: |F| − F_c reached {excess}"
+        );
+        assert!(
+            excess >= -1e-12 * bound,
+            "{scheme:?}: friction never saturated"
+        );
     }
 }
