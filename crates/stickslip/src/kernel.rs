@@ -103,7 +103,12 @@ pub fn advance_section<const ENERGY: bool>(
             let w_bar = w_star + 0.5 * dt * s;
             work.coulomb += f * w_bar * dt;
             work.viscous += kt * w * w_bar * dt;
-            work.max_friction_excess = work.max_friction_excess.max(f.abs() - fs);
+            // A compare and a branch that is almost never taken: cheaper than
+            // f64::max, whose NaN rule sits on the loop-carried path.
+            let excess = f.abs() - fs;
+            if excess > work.max_friction_excess {
+                work.max_friction_excess = excess;
+            }
         }
     }
     work
