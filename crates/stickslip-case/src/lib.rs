@@ -228,6 +228,7 @@ pub fn model_error_key(error: &ModelError) -> Option<KeyPath> {
         "string",
         "friction",
         "top_drive",
+        "bit",
         "initial",
         "simulation",
     ];

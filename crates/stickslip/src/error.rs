@@ -153,6 +153,45 @@ pub enum ModelError {
         time_s: f64,
         duration_s: f64,
     },
+    /// A controller's table given with another controller.
+    #[error(
+        "{key} is given but top_drive.controller = \"{controller}\"; it applies only with \
+         controller = \"{wants}\" (remove the table or change the controller)"
+    )]
+    ControllerTable {
+        key: String,
+        controller: &'static str,
+        wants: String,
+    },
+    /// A tuning that needs the string's first resonance when the string has none.
+    #[error(
+        "{key}: the string has no torsional resonance below 100 quarter-wave frequencies \
+         (damped past its first mode), so the frequency to absorb cannot be computed; \
+         give it, in Hz, greater than 0"
+    )]
+    NoResonance { key: String },
+    /// A bit-friction key with the bit off bottom.
+    #[error(
+        "{key} is given but bit.state is \"off-bottom\" (the default); set \
+         bit.state = \"on-bottom\" for a bit on bottom, or remove the key"
+    )]
+    BitKeyOffBottom { key: String },
+    /// A key the on-bottom bit needs and the case does not give.
+    #[error("{key} is required with bit.state = \"on-bottom\" ({what})")]
+    MissingBitKey { key: String, what: &'static str },
+    /// A bit friction law that weakens faster than the string can carry away.
+    #[error(
+        "bit.decay_speed_rad_s = {value} rad/s: the bit friction would weaken with speed \
+         at (mu_s - mu_d) W r / omega_v = {slope_nm_s} N m s/rad, more than the impedance \
+         of the lowest section ({impedance_nm_s} N m s/rad), which makes the bit boundary \
+         ill-posed; it must be greater than {min} rad/s"
+    )]
+    BitWeakensTooFast {
+        value: f64,
+        slope_nm_s: f64,
+        impedance_nm_s: f64,
+        min: f64,
+    },
     /// A run whose state became NaN or infinite.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \

@@ -37,10 +37,28 @@
 //! ω(0)/ω_SP = C / (I_TD s + C + Z_in) = (k_p s + k_i) / (I_TD s² + k_p s + k_i + s Z_in).
 //! ```
 //!
+//! With Z-Torque's impedance feedback, τ_m = C (ω_SP − ω(0) − Z BP τ(0)) with the
+//! band-pass BP(s) = s t_hp / ((1 + s t_hp)(1 + s t_lp)), the closed loop is
+//! C / (I_TD s + C + Z_in + C Z BP Z_in).
+//!
+//! The reflection coefficient of a torsional wave arriving at the top drive: the top
+//! drive and its controller load the string with τ(0) = −Z_td ω(0) for a wave coming
+//! up (ω_SP = 0),
+//!
+//! ```text
+//! Z_td(s) = (I_TD s + C) / (1 + C Z BP),   R(f) = |(Z_td − ζ) / (Z_td + ζ)|,  s = j2πf
+//! ```
+//!
+//! with ζ the impedance of the top section: R = 1 reflects the whole wave (a stiff
+//! speed controller), R = 0 absorbs it. For the plain PI (Z = 0) Z_td = C̄ =
+//! k_p + k_i/s + I_TD s; the soft-speed tuning makes C̄(j2πf_c) = k_p.
+//!
 //! The controller is taken as continuous: its 100 Hz sampling and the setpoint filter
 //! are left out.
 
 use crate::model::Model;
+use crate::string::DrillString;
+use crate::top_drive::Controller;
 use serde::Serialize;
 use std::f64::consts::TAU;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -188,6 +206,10 @@ pub struct Response {
     top_drive_inertia_kg_m2: f64,
     kp_nm_s_per_rad: f64,
     ki_nm_per_rad: f64,
+    /// Z-Torque's feedback (Z, t_hp, t_lp), if any.
+    feedback: Option<(f64, f64, f64)>,
+    /// ζ of the top section [N m s/rad].
+    top_impedance: f64,
 }
 
 /// The response at one frequency.
@@ -201,6 +223,8 @@ pub struct ResponsePoint {
     pub bit_to_top: Complex,
     /// Closed loop with top drive and PI controller, ω(0)/ω_SP.
     pub closed_loop: Complex,
+    /// Reflection coefficient |R| of a wave arriving at the top drive.
+    pub reflection: f64,
 }
 
 /// A resonance (peak of |Z_in|) or anti-resonance (dip).
@@ -256,8 +280,25 @@ impl Kind {
 impl Response {
     /// The response of `model`'s string (with its k_t) and top drive.
     pub fn new(model: &Model) -> Self {
-        let links = model
-            .string
+        let td = &model.top_drive;
+        let feedback = match td.controller {
+            Controller::ZTorque(z) => Some((z.gain_rad_per_nm_s, z.highpass_s, z.lowpass_s)),
+            Controller::Pi | Controller::SoftSpeed { .. } => None,
+        };
+        Self {
+            top_drive_inertia_kg_m2: td.inertia_kg_m2,
+            kp_nm_s_per_rad: td.kp_nm_s_per_rad,
+            ki_nm_per_rad: td.ki_nm_per_rad,
+            feedback,
+            ..Self::of_string(&model.string, model.friction.viscous_damping_per_s)
+        }
+    }
+
+    /// The response of a string alone with damping rate `damping_per_s`, the top drive
+    /// without inertia or controller: enough for [`Response::impedance`] and the
+    /// resonances (the controllers' tuning needs them before the top drive exists).
+    pub fn of_string(string: &DrillString, damping_per_s: f64) -> Self {
+        let links = string
             .sections()
             .iter()
             .rev()
@@ -268,14 +309,74 @@ impl Response {
                 stiffness: s.torsional_stiffness(),
             })
             .collect();
-        let td = &model.top_drive;
         Self {
             links,
-            damping_per_s: model.friction.viscous_damping_per_s,
-            top_drive_inertia_kg_m2: td.inertia_kg_m2,
-            kp_nm_s_per_rad: td.kp_nm_s_per_rad,
-            ki_nm_per_rad: td.ki_nm_per_rad,
+            damping_per_s,
+            top_drive_inertia_kg_m2: 0.0,
+            kp_nm_s_per_rad: 0.0,
+            ki_nm_per_rad: 0.0,
+            feedback: None,
+            top_impedance: string.sections()[0].impedance(),
         }
+    }
+
+    /// Z-Torque's band-pass BP(s) times Z, or 0 without impedance feedback.
+    fn feedback_at(&self, s: Complex) -> Complex {
+        match self.feedback {
+            None => Complex::default(),
+            Some((z, t_hp, t_lp)) => {
+                let one = Complex::real(1.0);
+                s * (z * t_hp) / ((one + s * t_hp) * (one + s * t_lp))
+            }
+        }
+    }
+
+    /// The reflection coefficient |R(f)| = |(Z_td − ζ)/(Z_td + ζ)| of a wave arriving
+    /// at the top drive, with Z_td = (I_TD s + C)/(1 + C Z BP) (module docs). 1 at
+    /// f = 0, where the integral action clamps the speed.
+    pub fn reflection(&self, frequency_hz: f64) -> f64 {
+        let s = Complex::new(0.0, TAU * frequency_hz);
+        // Z_td = N / D with both multiplied by s: N = I s² + k_p s + k_i,
+        // D = s + (k_p s + k_i) Z BP.
+        let c = s * self.kp_nm_s_per_rad + Complex::real(self.ki_nm_per_rad);
+        let n = s * s * self.top_drive_inertia_kg_m2 + c;
+        let d = s + c * self.feedback_at(s);
+        let zd = d * self.top_impedance;
+        let r = ((n - zd) / (n + zd)).abs();
+        if r.is_finite() { r } else { 1.0 }
+    }
+
+    /// The frequency of least reflection in (0, `max_frequency_hz`] and |R| there:
+    /// a scan at `points` frequencies refined by golden-section search.
+    pub fn least_reflection(&self, max_frequency_hz: f64, points: usize) -> (f64, f64) {
+        let n = points.max(3);
+        let grid: Vec<f64> = (1..=n)
+            .map(|i| max_frequency_hz * i as f64 / n as f64)
+            .collect();
+        let (mut best, mut r_best) = (grid[0], self.reflection(grid[0]));
+        let mut k_best = 0;
+        for (k, &f) in grid.iter().enumerate() {
+            let r = self.reflection(f);
+            if r < r_best {
+                (best, r_best, k_best) = (f, r, k);
+            }
+        }
+        let lo = if k_best == 0 { 0.0 } else { grid[k_best - 1] };
+        let hi = grid[(k_best + 1).min(n - 1)];
+        let (mut a, mut b) = (lo, hi);
+        const INV_PHI: f64 = 0.618_033_988_749_894_8;
+        while b - a > 1e-10 * b.max(1e-3) {
+            let x1 = b - INV_PHI * (b - a);
+            let x2 = a + INV_PHI * (b - a);
+            if self.reflection(x1) < self.reflection(x2) {
+                b = x2;
+            } else {
+                a = x1;
+            }
+        }
+        let f = 0.5 * (a + b);
+        let r = self.reflection(f);
+        if r < r_best { (f, r) } else { (best, r_best) }
     }
 
     /// One-way travel time of a torsional wave from top to bit, Σ ℓ/c \[s\].
@@ -321,12 +422,16 @@ impl Response {
         let (tau, omega) = self.top_state(s);
         let z = tau / omega;
         let num = s * self.kp_nm_s_per_rad + Complex::real(self.ki_nm_per_rad);
-        let den = s * s * self.top_drive_inertia_kg_m2 + num + s * z;
+        let mut den = s * s * self.top_drive_inertia_kg_m2 + num + s * z;
+        if self.feedback.is_some() {
+            den = den + num * self.feedback_at(s) * z;
+        }
         ResponsePoint {
             frequency_hz,
             impedance: z,
             bit_to_top: Complex::real(1.0) / omega,
             closed_loop: num / den,
+            reflection: self.reflection(frequency_hz),
         }
     }
 

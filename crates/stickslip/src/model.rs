@@ -2,29 +2,182 @@
 //! drive, bit and initial state ([`Model`]), with the numerics ([`Numerics`]) and the
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
-use crate::error::{ModelError, in_range, positive};
+use crate::error::{ModelError, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
-use crate::spec::{CaseSpec, SchemeSpec};
+use crate::spec::{BitSpec, BitStateSpec, CaseSpec, SchemeSpec};
 use crate::string::DrillString;
-use crate::top_drive::TopDrive;
+use crate::top_drive::{TopDrive, Tuning};
 use crate::well::Well;
+
+/// Velocity-weakening bit-rock friction (after Brett 1992): the bit torque of a bit
+/// turning at ω is sign(ω) μ_b(|ω|) W r with
+///
+/// ```text
+/// μ_b(ω) = μ_d + (μ_s − μ_d) exp(−ω/ω_v)
+/// ```
+///
+/// and a bit at rest holds any torque up to μ_s W r (a set-valued law, like the
+/// along-string Coulomb inclusion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BitFriction {
+    /// Weight on bit W \[N\].
+    pub weight_on_bit_n: f64,
+    /// Bit radius r \[m\].
+    pub radius_m: f64,
+    /// Static coefficient μ_s.
+    pub static_coefficient: f64,
+    /// Dynamic coefficient μ_d ≤ μ_s.
+    pub dynamic_coefficient: f64,
+    /// Decay speed ω_v [rad/s].
+    pub decay_speed_rad_s: f64,
+}
+
+impl BitFriction {
+    /// μ_b(|ω|).
+    pub fn coefficient(&self, omega_rad_s: f64) -> f64 {
+        let (s, d) = (self.static_coefficient, self.dynamic_coefficient);
+        d + (s - d) * (-omega_rad_s.abs() / self.decay_speed_rad_s).exp()
+    }
+    /// The largest torque a bit at rest holds, μ_s W r [N m].
+    pub fn static_torque_nm(&self) -> f64 {
+        self.static_coefficient * self.weight_on_bit_n * self.radius_m
+    }
+    /// The torque of a sliding bit, sign(ω) μ_b(|ω|) W r [N m].
+    pub fn sliding_torque_nm(&self, omega_rad_s: f64) -> f64 {
+        (self.coefficient(omega_rad_s) * self.weight_on_bit_n * self.radius_m).copysign(omega_rad_s)
+    }
+    /// The steepest weakening of the sliding torque, (μ_s − μ_d) W r / ω_v [N m s/rad].
+    pub fn weakening_slope_nm_s(&self) -> f64 {
+        (self.static_coefficient - self.dynamic_coefficient) * self.weight_on_bit_n * self.radius_m
+            / self.decay_speed_rad_s
+    }
+}
 
 /// The bit boundary: the torque the rock (or nothing) applies at x = L.
 ///
-/// The boundary is a function of the state, so a bit-rock law can be added as a
-/// variant: the outgoing invariant is β(L) = α(L) − 2 τ_b / ζ (MODEL.md §2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The bit is a massless end: with α(L) arriving from above, speed and torque there
+/// satisfy ω_b = α − τ_b/ζ, and the invariant sent back up is β(L) = α − 2 τ_b/ζ
+/// (MODEL.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Bit {
     /// Off bottom: τ(L) = 0.
     #[default]
     OffBottom,
+    /// On bottom, with a bit-rock friction law.
+    OnBottom(BitFriction),
 }
 
 impl Bit {
-    /// Bit torque τ_b [N m] at bit speed `omega_bit` [rad/s] and time `t_s`.
-    pub fn torque_nm(&self, _omega_bit: f64, _t_s: f64) -> f64 {
+    /// Solve the bit boundary for the invariant `alpha` arriving from above, in a
+    /// section of impedance `impedance`: returns (β entering from below, bit torque
+    /// τ_b [N m], bit speed ω_b [rad/s]).
+    ///
+    /// On bottom the law is an inclusion: if the torque that holds the bit at rest,
+    /// ζ α, is within ±μ_s W r, the bit sticks (ω_b = 0, τ_b = ζ α); otherwise it
+    /// slides at the one ω_b > 0 (in the direction of α) with
+    /// ω_b + μ_b(ω_b) W r / ζ = |α|. That root is unique when the weakening slope
+    /// (μ_s − μ_d) W r / ω_v is below ζ (checked by [`Case::new`]); the left side is
+    /// then increasing and convex, and Newton's method from ω = |α| − μ_d W r / ζ
+    /// (right of the root) converges from above.
+    #[inline]
+    pub fn boundary(&self, alpha: f64, impedance: f64) -> (f64, f64, f64) {
         match self {
-            Bit::OffBottom => 0.0,
+            Bit::OffBottom => (alpha, 0.0, alpha),
+            Bit::OnBottom(f) => {
+                let hold = impedance * alpha;
+                if hold.abs() <= f.static_torque_nm() {
+                    return (-alpha, hold, 0.0);
+                }
+                let a = alpha.abs();
+                let k = f.weight_on_bit_n * f.radius_m / impedance;
+                let delta = f.static_coefficient - f.dynamic_coefficient;
+                let v = f.decay_speed_rad_s;
+                let mut w = a - k * f.dynamic_coefficient;
+                for _ in 0..60 {
+                    let e = (-w / v).exp();
+                    let g = w + k * (f.dynamic_coefficient + delta * e) - a;
+                    let dg = 1.0 - k * delta / v * e;
+                    let step = g / dg;
+                    w -= step;
+                    if step.abs() <= 1e-13 * (1.0 + w.abs()) {
+                        break;
+                    }
+                }
+                let w = w.max(0.0).copysign(alpha);
+                let tau = f.sliding_torque_nm(w);
+                (crate::kernel::bit_inflow(alpha, tau, impedance), tau, w)
+            }
+        }
+    }
+
+    /// The friction law, if on bottom.
+    pub fn friction(&self) -> Option<&BitFriction> {
+        match self {
+            Bit::OffBottom => None,
+            Bit::OnBottom(f) => Some(f),
+        }
+    }
+
+    /// Validate the `[bit]` table; `impedance` is ζ of the lowest section.
+    pub fn new(spec: &BitSpec, impedance: f64) -> Result<Self, ModelError> {
+        let given = [
+            ("bit.weight_on_bit_n", spec.weight_on_bit_n),
+            ("bit.radius_m", spec.radius_m),
+            ("bit.static_coefficient", spec.static_coefficient),
+            ("bit.dynamic_coefficient", spec.dynamic_coefficient),
+            ("bit.decay_speed_rad_s", spec.decay_speed_rad_s),
+        ];
+        match spec.state {
+            BitStateSpec::OffBottom => {
+                if let Some((key, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                    return Err(ModelError::BitKeyOffBottom {
+                        key: key.to_string(),
+                    });
+                }
+                Ok(Bit::OffBottom)
+            }
+            BitStateSpec::OnBottom => {
+                let need = |i: usize, what: &'static str| {
+                    let (key, v) = given[i];
+                    v.ok_or(ModelError::MissingBitKey {
+                        key: key.into(),
+                        what,
+                    })
+                };
+                let w = non_negative(given[0].0, need(0, "weight on bit, N")?)?;
+                let r = positive(given[1].0, need(1, "bit radius, m")?)?;
+                let mu_s = non_negative(given[2].0, need(2, "static bit friction coefficient")?)?;
+                let mu_d = in_range(
+                    given[3].0,
+                    need(
+                        3,
+                        "dynamic bit friction coefficient, at most the static one",
+                    )?,
+                    0.0,
+                    mu_s,
+                )?;
+                let v = positive(
+                    given[4].0,
+                    need(4, "decay speed of the bit friction, rad/s")?,
+                )?;
+                let f = BitFriction {
+                    weight_on_bit_n: w,
+                    radius_m: r,
+                    static_coefficient: mu_s,
+                    dynamic_coefficient: mu_d,
+                    decay_speed_rad_s: v,
+                };
+                let slope = f.weakening_slope_nm_s();
+                if slope >= impedance {
+                    return Err(ModelError::BitWeakensTooFast {
+                        value: v,
+                        slope_nm_s: slope,
+                        impedance_nm_s: impedance,
+                        min: v * slope / impedance,
+                    });
+                }
+                Ok(Bit::OnBottom(f))
+            }
         }
     }
 }
@@ -126,7 +279,17 @@ impl Case {
                 density_kg_m3: s.density_kg_m3,
             });
         }
-        let top_drive = TopDrive::new(&spec.top_drive)?;
+        let sections = string.sections();
+        let tuning = Tuning {
+            impedance_nm_s_per_rad: sections[0].impedance(),
+            first_resonance_hz: crate::frequency::Response::of_string(
+                &string,
+                friction.viscous_damping_per_s,
+            )
+            .first_resonance_hz(),
+        };
+        let top_drive = TopDrive::new(&spec.top_drive, tuning)?;
+        let bit = Bit::new(&spec.bit, sections[sections.len() - 1].impedance())?;
         let locked_torque_fraction = in_range(
             "initial.locked_torque_fraction",
             spec.initial.locked_torque_fraction,
@@ -181,7 +344,7 @@ impl Case {
                 string,
                 friction,
                 top_drive,
-                bit: Bit::OffBottom,
+                bit,
                 locked_torque_fraction,
             },
             numerics: Numerics {

@@ -122,6 +122,7 @@ pub fn well_b_reference() -> CaseSpec {
             viscous_damping_per_s: 0.08333333333333333,
         },
         top_drive: start_up(40.0),
+        bit: BitSpec::default(),
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -165,6 +166,7 @@ pub fn well_a() -> CaseSpec {
             viscous_damping_per_s: 0.1,
         },
         top_drive: start_up(60.0),
+        bit: BitSpec::default(),
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -197,6 +199,7 @@ pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
             setpoint_rpm: Some(0.0),
             ..TopDriveSpec::default()
         },
+        bit: BitSpec::default(),
         initial: InitialSpec::default(),
         simulation: upwind_run(10.0, 500),
     }
@@ -257,6 +260,7 @@ pub fn well_3d_soft_string() -> CaseSpec {
             viscous_damping_per_s: 0.1,
         },
         top_drive: start_up(60.0),
+        bit: BitSpec::default(),
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }

@@ -11,7 +11,7 @@
 
 use crate::error::ModelError;
 use crate::grid::Grid;
-use crate::kernel::{SectionStep, advance_section, bit_inflow, interface, top_inflow};
+use crate::kernel::{SectionStep, advance_section, interface, top_inflow};
 use crate::model::{Model, Numerics};
 use crate::top_drive::{ControllerState, Drive};
 
@@ -40,6 +40,8 @@ pub struct EnergyLedger {
     pub coulomb_j: f64,
     /// Viscous dissipation ∫∫ k_t J ρ ω² dx dt.
     pub viscous_j: f64,
+    /// Work of the bit against the rock ∫ τ_b ω_b dt (0 off bottom).
+    pub bit_j: f64,
 }
 
 /// Kinetic and strain energy of a state \[J\].
@@ -296,13 +298,12 @@ impl<'m> Simulator<'m> {
             st.beta[last_above + 1] = b_in;
         }
         let last = st.alpha.len() - 2;
-        let t = st.steps as f64 * self.grid.dt_s;
-        let bit_torque = self
-            .model
-            .bit
-            .torque_nm(0.5 * (st.alpha[last] + st.beta[last]), t);
         let z_bit = self.grid.sections[n_sec - 1].impedance;
-        st.beta[last + 1] = bit_inflow(st.alpha[last], bit_torque, z_bit);
+        let (beta_in, bit_torque, bit_speed) = self.model.bit.boundary(st.alpha[last], z_bit);
+        st.beta[last + 1] = beta_in;
+        if let Some(ledger) = self.ledger.as_mut() {
+            ledger.bit_j += bit_torque * bit_speed * self.grid.dt_s;
+        }
 
         // Transport and source, section by section.
         for (s, sec) in self.grid.sections.iter().enumerate() {

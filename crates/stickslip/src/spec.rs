@@ -22,6 +22,10 @@ pub struct CaseSpec {
     /// Top-drive inertia and speed controller.
     #[serde(default)]
     pub top_drive: TopDriveSpec,
+    /// The bit: off bottom (the paper's case, the default) or on bottom with a weight
+    /// on bit and a bit-rock friction law.
+    #[serde(default, skip_serializing_if = "BitSpec::is_off_bottom")]
+    pub bit: BitSpec,
     /// The state at t = 0.
     #[serde(default)]
     pub initial: InitialSpec,
@@ -168,9 +172,141 @@ pub struct TopDriveSpec {
     /// Time constant of a first-order setpoint filter \[s\]; none when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub setpoint_filter_s: Option<f64>,
-    /// Motor torque limit [N m], symmetric; none when omitted.
+    /// Motor torque limit [N m], symmetric; none when omitted. Every controller
+    /// clips its command to it and freezes its integral while clipped.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_torque_nm: Option<f64>,
+    /// Which speed controller: `"pi"` (default: the paper's stiff PI with
+    /// `kp_nm_s_per_rad`, `ki_nm_per_rad`), `"soft-speed"` or `"z-torque"`
+    /// (docs/controllers.md).
+    #[serde(default, skip_serializing_if = "ControllerSpec::is_pi")]
+    pub controller: ControllerSpec,
+    /// Overrides of the soft-speed tuning, `[top_drive.soft_speed]`; only with
+    /// `controller = "soft-speed"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub soft_speed: Option<SoftSpeedSpec>,
+    /// Overrides of the Z-Torque tuning, `[top_drive.z_torque]`; only with
+    /// `controller = "z-torque"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z_torque: Option<ZTorqueSpec>,
+}
+
+/// The top-drive speed controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerSpec {
+    /// The paper's digital PI speed controller (eqs. 7-10), gains `kp_nm_s_per_rad`
+    /// and `ki_nm_per_rad` of `[top_drive]`.
+    #[default]
+    Pi,
+    /// A PI tuned to absorb torsional waves at one frequency (Shell's soft-torque /
+    /// SoftSpeed): k_p = 4 ζ, k_i = (2π f_c)² I_TD (Aarsnes, di Meglio & Shor 2018,
+    /// eqs. 11-12).
+    SoftSpeed,
+    /// A stiff PI with impedance feedback of the band-passed string-torque estimate
+    /// (Z-Torque): k_p = 100 ζ, k_i = 5 I_TD /s², Z = 1/ζ (ibid., eqs. 14-15).
+    ZTorque,
+}
+
+impl ControllerSpec {
+    /// The default, `"pi"` (left out when a case is written back).
+    pub fn is_pi(&self) -> bool {
+        *self == ControllerSpec::Pi
+    }
+    /// The name in a case file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ControllerSpec::Pi => "pi",
+            ControllerSpec::SoftSpeed => "soft-speed",
+            ControllerSpec::ZTorque => "z-torque",
+        }
+    }
+}
+
+/// `[top_drive.soft_speed]`: each key replaces one value of the published tuning,
+/// which is computed from the string (ζ of the top section, its first torsional
+/// resonance f_c) and I_TD.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SoftSpeedSpec {
+    /// Proportional gain k_p [N m s/rad]; default 4 ζ (R(f_c) = 0.6).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp_nm_s_per_rad: Option<f64>,
+    /// Integral gain k_i [N m/rad]; default (2π f_c)² I_TD, which cancels the
+    /// top-drive inertia at f_c.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki_nm_per_rad: Option<f64>,
+    /// The frequency to absorb f_c \[Hz\]; default the string's first torsional
+    /// resonance (the first peak of |Z_in|, `stickslip bode`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub absorb_frequency_hz: Option<f64>,
+}
+
+/// `[top_drive.z_torque]`: each key replaces one value of the published tuning.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZTorqueSpec {
+    /// Proportional gain k_p [N m s/rad]; default 100 ζ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp_nm_s_per_rad: Option<f64>,
+    /// Integral gain k_i [N m/rad]; default 5 I_TD (in 1/s² times kg m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki_nm_per_rad: Option<f64>,
+    /// Impedance feedback gain Z [rad/s per N m]: the speed command is lowered by Z
+    /// times the band-passed string-torque estimate; default 1/ζ (impedance matching).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feedback_rad_per_nm_s: Option<f64>,
+    /// High-pass time constant t_hp of the band-pass \[s\]; default 10 (DrillPyze).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub highpass_s: Option<f64>,
+    /// Low-pass time constant t_lp of the band-pass \[s\], 0 for none; default 0.001
+    /// (DrillPyze).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lowpass_s: Option<f64>,
+}
+
+/// Whether the bit is on bottom.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BitStateSpec {
+    /// Off bottom: no torque at the bit (the paper's case).
+    #[default]
+    OffBottom,
+    /// On bottom: the bit-rock friction torque of `[bit]`.
+    OnBottom,
+}
+
+/// `[bit]`: off bottom (default) or on bottom with a velocity-weakening bit-rock
+/// friction, μ_b(ω) = μ_d + (μ_s − μ_d) exp(−|ω|/ω_v) (after Brett 1992), bit torque
+/// μ_b W r; a bit turning at 0 holds any torque up to μ_s W r (docs/controllers.md).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BitSpec {
+    /// `"off-bottom"` (default) or `"on-bottom"`.
+    #[serde(default)]
+    pub state: BitStateSpec,
+    /// Weight on bit W \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weight_on_bit_n: Option<f64>,
+    /// Bit radius r \[m\] (the torque arm of the bit friction).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Static bit friction coefficient μ_s [-].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_coefficient: Option<f64>,
+    /// Dynamic bit friction coefficient μ_d [-], at most μ_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dynamic_coefficient: Option<f64>,
+    /// Decay speed ω_v of the velocity weakening [rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decay_speed_rad_s: Option<f64>,
+}
+
+impl BitSpec {
+    /// Off bottom with no other key: left out when a case is written back.
+    pub fn is_off_bottom(&self) -> bool {
+        *self == BitSpec::default()
+    }
 }
 
 fn default_inertia() -> f64 {
@@ -197,6 +333,9 @@ impl Default for TopDriveSpec {
             setpoint_schedule: None,
             setpoint_filter_s: None,
             max_torque_nm: None,
+            controller: ControllerSpec::Pi,
+            soft_speed: None,
+            z_torque: None,
         }
     }
 }

@@ -10,9 +10,32 @@
 //! from before the sample; then I += T_s e. With a torque limit the command is
 //! clipped and the integral is frozen while the clip acts against the error
 //! (conditional integration, so the integrator does not wind up).
+//!
+//! Three controllers share this frame ([`Controller`], docs/controllers.md):
+//!
+//! * `pi`: the paper's stiff PI, gains from the case (default 38e3, 100e3);
+//! * `soft-speed`: the same PI tuned to absorb torsional waves at f_c,
+//!   k_p = 4 ζ, k_i = (2π f_c)² I_TD, so that C̄(j2πf_c) = k_p + k_i/(j2πf_c) +
+//!   I_TD j2πf_c = k_p and the reflection there is (k_p − ζ)/(k_p + ζ) = 0.6;
+//! * `z-torque`: a stiff PI (k_p = 100 ζ, k_i = 5 I_TD /s²) whose speed error is
+//!   lowered by Z times the band-passed string-torque estimate:
+//!
+//! ```text
+//! τ̂(0) = τ_m − I_TD Δω_TD/T_s                  string torque from motor torque and acceleration
+//! e = ω_SP − ω_TD − Z BP(τ̂(0)),   BP(s) = s t_hp / ((1 + s t_hp)(1 + s t_lp)),   Z = 1/ζ
+//! ```
+//!
+//! The acceleration is the change of the sampled speed over the last period, and
+//! τ_m the torque held over it, so τ̂(0) is exactly the mean string torque of that
+//! period. The band-pass is a first-order high-pass then low-pass, each by backward
+//! Euler at T_s. Gains and filters default to the published tuning (Aarsnes, di
+//! Meglio & Shor, IFAC-PapersOnLine 51(8), 2018, eqs. 8-15; t_hp, t_lp as in DrillPyze),
+//! computed from the string: ζ = J √(G ρ) of the top section and f_c its first
+//! torsional resonance ([`crate::frequency::Response::first_resonance_hz`]).
 
 use crate::error::{ModelError, finite, non_negative, positive};
-use crate::spec::TopDriveSpec;
+use crate::spec::{ControllerSpec, TopDriveSpec};
+use std::f64::consts::TAU;
 
 /// Revolutions per minute to rad/s.
 pub const RPM: f64 = std::f64::consts::TAU / 60.0;
@@ -69,6 +92,53 @@ pub enum Drive {
     PrescribedSpeed(Setpoint),
 }
 
+/// The string figures the published tunings are computed from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tuning {
+    /// Characteristic impedance ζ = J √(G ρ) of the top section [N m s/rad].
+    pub impedance_nm_s_per_rad: f64,
+    /// The string's first torsional resonance f_c \[Hz\], if it has one.
+    pub first_resonance_hz: Option<f64>,
+}
+
+/// The impedance feedback of Z-Torque.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpedanceFeedback {
+    /// Z [rad/s per N m].
+    pub gain_rad_per_nm_s: f64,
+    /// High-pass time constant t_hp \[s\], > 0.
+    pub highpass_s: f64,
+    /// Low-pass time constant t_lp \[s\], ≥ 0 (0: none).
+    pub lowpass_s: f64,
+}
+
+/// Which controller, with what only it needs; the PI gains of every controller are
+/// in [`TopDrive::kp_nm_s_per_rad`] and [`TopDrive::ki_nm_per_rad`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Controller {
+    /// The paper's PI.
+    #[default]
+    Pi,
+    /// The tuned PI; the frequency it absorbs \[Hz\].
+    SoftSpeed {
+        /// f_c \[Hz\].
+        absorb_frequency_hz: f64,
+    },
+    /// The PI with impedance feedback.
+    ZTorque(ImpedanceFeedback),
+}
+
+impl Controller {
+    /// The name in a case file.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Controller::Pi => "pi",
+            Controller::SoftSpeed { .. } => "soft-speed",
+            Controller::ZTorque(_) => "z-torque",
+        }
+    }
+}
+
 /// Validated top drive and controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopDrive {
@@ -88,6 +158,8 @@ pub struct TopDrive {
     pub setpoint_filter_s: Option<f64>,
     /// Symmetric motor torque limit [N m], if any.
     pub max_torque_nm: Option<f64>,
+    /// Which controller.
+    pub controller: Controller,
 }
 
 /// The controller's memory: filtered setpoint, integral of the error, held command.
@@ -99,11 +171,20 @@ pub struct ControllerState {
     pub integral_rad: f64,
     /// Motor torque commanded at the last sample, held until the next [N m].
     pub motor_torque_nm: f64,
+    /// Z-Torque: the top-drive speed at the last sample [rad/s].
+    pub last_speed_rad_s: f64,
+    /// Z-Torque: the string-torque estimate τ̂(0) at the last sample [N m].
+    pub torque_estimate_nm: f64,
+    /// Z-Torque: the high-passed estimate [N m].
+    pub highpassed_nm: f64,
+    /// Z-Torque: the band-passed estimate BP(τ̂(0)) [N m].
+    pub bandpassed_nm: f64,
 }
 
 impl TopDrive {
-    /// Validate the top-drive part of a case.
-    pub fn new(spec: &TopDriveSpec) -> Result<Self, ModelError> {
+    /// Validate the top-drive part of a case; `tuning` gives the string figures the
+    /// controllers' default gains are computed from.
+    pub fn new(spec: &TopDriveSpec, tuning: Tuning) -> Result<Self, ModelError> {
         let setpoint = match (&spec.setpoint_rpm, &spec.setpoint_schedule) {
             (Some(rpm), None) => Setpoint::Constant(finite("top_drive.setpoint_rpm", *rpm)? * RPM),
             (None, Some(rows)) => {
@@ -145,11 +226,15 @@ impl TopDrive {
                 });
             }
         };
+        let inertia_kg_m2 = positive("top_drive.inertia_kg_m2", spec.inertia_kg_m2)?;
+        let (kp_nm_s_per_rad, ki_nm_per_rad, controller) =
+            resolve_controller(spec, tuning, inertia_kg_m2)?;
         Ok(Self {
             drive: Drive::Controller,
-            inertia_kg_m2: positive("top_drive.inertia_kg_m2", spec.inertia_kg_m2)?,
-            kp_nm_s_per_rad: non_negative("top_drive.kp_nm_s_per_rad", spec.kp_nm_s_per_rad)?,
-            ki_nm_per_rad: non_negative("top_drive.ki_nm_per_rad", spec.ki_nm_per_rad)?,
+            inertia_kg_m2,
+            kp_nm_s_per_rad,
+            ki_nm_per_rad,
+            controller,
             controller_period_s: positive(
                 "top_drive.controller_period_s",
                 spec.controller_period_s,
@@ -177,6 +262,10 @@ impl TopDrive {
                 0.0
             },
             motor_torque_nm: tau0_nm,
+            last_speed_rad_s: 0.0,
+            torque_estimate_nm: tau0_nm,
+            highpassed_nm: 0.0,
+            bandpassed_nm: 0.0,
         }
     }
 
@@ -191,7 +280,10 @@ impl TopDrive {
             }
             None => target,
         };
-        let e = state.setpoint_rad_s - omega_td;
+        let mut e = state.setpoint_rad_s - omega_td;
+        if let Controller::ZTorque(z) = &self.controller {
+            e -= z.gain_rad_per_nm_s * self.impedance_feedback(z, state, omega_td);
+        }
         let raw = self.kp_nm_s_per_rad * e + self.ki_nm_per_rad * state.integral_rad;
         let torque = match self.max_torque_nm {
             Some(m) => raw.clamp(-m, m),
@@ -203,5 +295,113 @@ impl TopDrive {
         }
         state.motor_torque_nm = torque;
         torque
+    }
+}
+
+impl TopDrive {
+    /// Z-Torque's band-passed string-torque estimate at this sample, with the filter
+    /// states moved on: τ̂(0) from the torque held over the last period and the
+    /// speed change over it, then high-pass and low-pass by backward Euler.
+    fn impedance_feedback(
+        &self,
+        z: &ImpedanceFeedback,
+        state: &mut ControllerState,
+        omega_td: f64,
+    ) -> f64 {
+        let ts = self.controller_period_s;
+        let accel = (omega_td - state.last_speed_rad_s) / ts;
+        let estimate = state.motor_torque_nm - self.inertia_kg_m2 * accel;
+        let a = z.highpass_s / (z.highpass_s + ts);
+        state.highpassed_nm = a * (state.highpassed_nm + estimate - state.torque_estimate_nm);
+        let b = ts / (z.lowpass_s + ts);
+        state.bandpassed_nm += b * (state.highpassed_nm - state.bandpassed_nm);
+        state.torque_estimate_nm = estimate;
+        state.last_speed_rad_s = omega_td;
+        state.bandpassed_nm
+    }
+}
+
+/// The PI gains and the controller of a case: the published tuning from `tuning`
+/// and I_TD, each value replaced by its key where given.
+fn resolve_controller(
+    spec: &TopDriveSpec,
+    tuning: Tuning,
+    inertia_kg_m2: f64,
+) -> Result<(f64, f64, Controller), ModelError> {
+    let zeta = tuning.impedance_nm_s_per_rad;
+    let misplaced = |table: &str, wants: &str| ModelError::ControllerTable {
+        key: format!("top_drive.{table}"),
+        controller: spec.controller.as_str(),
+        wants: wants.into(),
+    };
+    if spec.soft_speed.is_some() && spec.controller != ControllerSpec::SoftSpeed {
+        return Err(misplaced("soft_speed", "soft-speed"));
+    }
+    if spec.z_torque.is_some() && spec.controller != ControllerSpec::ZTorque {
+        return Err(misplaced("z_torque", "z-torque"));
+    }
+    let or = |key: &str, v: Option<f64>, default: f64| match v {
+        Some(v) => non_negative(key, v),
+        None => Ok(default),
+    };
+    match spec.controller {
+        ControllerSpec::Pi => Ok((
+            non_negative("top_drive.kp_nm_s_per_rad", spec.kp_nm_s_per_rad)?,
+            non_negative("top_drive.ki_nm_per_rad", spec.ki_nm_per_rad)?,
+            Controller::Pi,
+        )),
+        ControllerSpec::SoftSpeed => {
+            let o = spec.soft_speed.clone().unwrap_or_default();
+            let key = "top_drive.soft_speed.absorb_frequency_hz";
+            let f = match (o.absorb_frequency_hz, tuning.first_resonance_hz) {
+                (Some(f), _) => positive(key, f)?,
+                (None, Some(f)) => f,
+                (None, None) => return Err(ModelError::NoResonance { key: key.into() }),
+            };
+            let w = TAU * f;
+            Ok((
+                or(
+                    "top_drive.soft_speed.kp_nm_s_per_rad",
+                    o.kp_nm_s_per_rad,
+                    4.0 * zeta,
+                )?,
+                or(
+                    "top_drive.soft_speed.ki_nm_per_rad",
+                    o.ki_nm_per_rad,
+                    w * w * inertia_kg_m2,
+                )?,
+                Controller::SoftSpeed {
+                    absorb_frequency_hz: f,
+                },
+            ))
+        }
+        ControllerSpec::ZTorque => {
+            let o = spec.z_torque.clone().unwrap_or_default();
+            let highpass_s = match o.highpass_s {
+                Some(t) => positive("top_drive.z_torque.highpass_s", t)?,
+                None => 10.0,
+            };
+            Ok((
+                or(
+                    "top_drive.z_torque.kp_nm_s_per_rad",
+                    o.kp_nm_s_per_rad,
+                    100.0 * zeta,
+                )?,
+                or(
+                    "top_drive.z_torque.ki_nm_per_rad",
+                    o.ki_nm_per_rad,
+                    5.0 * inertia_kg_m2,
+                )?,
+                Controller::ZTorque(ImpedanceFeedback {
+                    gain_rad_per_nm_s: or(
+                        "top_drive.z_torque.feedback_rad_per_nm_s",
+                        o.feedback_rad_per_nm_s,
+                        1.0 / zeta,
+                    )?,
+                    highpass_s,
+                    lowpass_s: or("top_drive.z_torque.lowpass_s", o.lowpass_s, 0.001)?,
+                }),
+            ))
+        }
     }
 }
