@@ -25,6 +25,12 @@ pub struct State {
     pub omega_td_rad_s: f64,
     /// Controller memory (includes the motor torque held now).
     pub controller: ControllerState,
+    /// Bit torque τ_b at the bit boundary in the last step [N m] (0 off bottom).
+    pub bit_torque_nm: f64,
+    /// Speed ω_b at the bit boundary in the last step [rad/s]: exactly 0 while an
+    /// on-bottom bit sticks (the lowest cell's speed, [`Simulator::bit_speed`], is
+    /// half a cell above it).
+    pub bit_boundary_speed_rad_s: f64,
     /// α per section with one ghost at each end (see [`Simulator`]).
     alpha: Vec<f64>,
     /// β, same layout.
@@ -107,6 +113,8 @@ impl<'m> Simulator<'m> {
             steps: 0,
             omega_td_rad_s: 0.0,
             controller: ControllerState::default(),
+            bit_torque_nm: 0.0,
+            bit_boundary_speed_rad_s: 0.0,
             alpha: vec![0.0; total],
             beta: vec![0.0; total],
         };
@@ -301,6 +309,8 @@ impl<'m> Simulator<'m> {
         let z_bit = self.grid.sections[n_sec - 1].impedance;
         let (beta_in, bit_torque, bit_speed) = self.model.bit.boundary(st.alpha[last], z_bit);
         st.beta[last + 1] = beta_in;
+        st.bit_torque_nm = bit_torque;
+        st.bit_boundary_speed_rad_s = bit_speed;
         if let Some(ledger) = self.ledger.as_mut() {
             ledger.bit_j += bit_torque * bit_speed * self.grid.dt_s;
         }
