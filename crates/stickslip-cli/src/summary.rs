@@ -55,6 +55,11 @@ pub struct Resolved {
     /// Static loads, bit off bottom: hook load, largest normal force and dogleg
     /// severity, rotating friction torque (MODEL.md §3).
     pub loads: LoadFigures,
+    /// The top-drive controller with its resolved gains and filters.
+    pub controller: ControllerInfo,
+    /// The bit on bottom, if it is: its static and dynamic torque.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bit: Option<BitInfo>,
     /// The computational grid.
     pub grid: GridInfo,
     /// Times of the saved depth profiles \[s\].
@@ -107,6 +112,79 @@ pub struct SectionInfo {
     pub dx_m: f64,
     /// Courant number c dt / dx.
     pub courant: f64,
+}
+
+/// The controller as resolved (docs/controllers.md).
+#[derive(Debug, Clone, Serialize)]
+pub struct ControllerInfo {
+    /// `pi`, `soft-speed` or `z-torque`.
+    pub name: &'static str,
+    /// Impedance ζ of the top section [N m s/rad], what the tunings scale with.
+    pub top_impedance_nm_s_per_rad: f64,
+    /// The string's first torsional resonance \[Hz\] (`null`: none found).
+    pub first_resonance_hz: Option<f64>,
+    /// Proportional gain k_p [N m s/rad].
+    pub kp_nm_s_per_rad: f64,
+    /// Integral gain k_i [N m/rad].
+    pub ki_nm_per_rad: f64,
+    /// Soft-speed: the frequency absorbed \[Hz\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub absorb_frequency_hz: Option<f64>,
+    /// Z-Torque: impedance feedback gain Z [rad/s per N m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub feedback_rad_per_nm_s: Option<f64>,
+    /// Z-Torque: high-pass time constant \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub highpass_s: Option<f64>,
+    /// Z-Torque: low-pass time constant \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lowpass_s: Option<f64>,
+    /// Reflection coefficient |R| at the first resonance.
+    pub reflection_at_first_resonance: Option<f64>,
+}
+
+/// The bit on bottom as resolved.
+#[derive(Debug, Clone, Serialize)]
+pub struct BitInfo {
+    /// Largest torque the bit holds at rest, μ_s W r [N m].
+    pub static_torque_nm: f64,
+    /// Torque of a fast-sliding bit, μ_d W r [N m].
+    pub dynamic_torque_nm: f64,
+    /// Steepest weakening (μ_s − μ_d) W r / ω_v [N m s/rad], below ζ of the lowest
+    /// section.
+    pub weakening_slope_nm_s_per_rad: f64,
+    /// ζ of the lowest section [N m s/rad].
+    pub bottom_impedance_nm_s_per_rad: f64,
+}
+
+impl ControllerInfo {
+    /// The controller of `case`.
+    pub fn of(case: &Case) -> Self {
+        use stickslip::top_drive::Controller;
+        let model = &case.model;
+        let td = &model.top_drive;
+        let response = stickslip::Response::new(model);
+        let f1 = response.first_resonance_hz();
+        let (absorb, z) = match td.controller {
+            Controller::Pi => (None, None),
+            Controller::SoftSpeed {
+                absorb_frequency_hz,
+            } => (Some(absorb_frequency_hz), None),
+            Controller::ZTorque(z) => (None, Some(z)),
+        };
+        Self {
+            name: td.controller.name(),
+            top_impedance_nm_s_per_rad: model.string.sections()[0].impedance(),
+            first_resonance_hz: f1,
+            kp_nm_s_per_rad: td.kp_nm_s_per_rad,
+            ki_nm_per_rad: td.ki_nm_per_rad,
+            absorb_frequency_hz: absorb,
+            feedback_rad_per_nm_s: z.map(|z| z.gain_rad_per_nm_s),
+            highpass_s: z.map(|z| z.highpass_s),
+            lowpass_s: z.map(|z| z.lowpass_s),
+            reflection_at_first_resonance: f1.map(|f| response.reflection(f)),
+        }
+    }
 }
 
 /// Grid figures.
@@ -215,6 +293,15 @@ impl Resolved {
                 .sum(),
             break_off_torque_nm: profile.integral(0.0, length),
             loads: profile.figures(),
+            controller: ControllerInfo::of(case),
+            bit: model.bit.friction().map(|f| BitInfo {
+                static_torque_nm: f.static_torque_nm(),
+                dynamic_torque_nm: f.dynamic_coefficient * f.weight_on_bit_n * f.radius_m,
+                weakening_slope_nm_s_per_rad: f.weakening_slope_nm_s(),
+                bottom_impedance_nm_s_per_rad: model.string.sections()
+                    [model.string.sections().len() - 1]
+                    .impedance(),
+            }),
             grid: GridInfo {
                 cells: grid.cells(),
                 dt_s: grid.dt_s,

@@ -69,6 +69,38 @@ fn bode_writes_fig_8_for_well_a() {
     assert_eq!(v["resonances"].as_array().unwrap().len(), 4);
     assert_eq!(v["anti_resonances"].as_array().unwrap().len(), 3);
     assert!(dir.join("bode.png").is_file());
+    assert!(csv.lines().next().unwrap().ends_with(",reflection"));
+    assert_eq!(v["controller"], "pi");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bode_gives_the_soft_speed_reflection_minimum_at_the_first_resonance() {
+    let dir = scratch("bode-soft-speed");
+    ok(&[
+        "bode",
+        &example("well-a.toml"),
+        "--set",
+        "top_drive.controller=soft-speed",
+        "--out",
+        dir.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    let v = json(&dir.join("bode.json"));
+    let f1 = v["fundamental_frequency_hz"].as_f64().unwrap();
+    let least = &v["least_reflection"];
+    let (f, r) = (
+        least["frequency_hz"].as_f64().unwrap(),
+        least["reflection"].as_f64().unwrap(),
+    );
+    // k_p = 4 zeta: (4 - 1) / (4 + 1).
+    assert!(
+        (f / f1 - 1.0).abs() < 1e-4 && (r - 0.6).abs() < 1e-6,
+        "{f} {r}"
+    );
+    let csv = std::fs::read_to_string(dir.join("bode.csv")).unwrap();
+    let last: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(last.len(), 8);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

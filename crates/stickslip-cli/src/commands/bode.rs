@@ -13,7 +13,7 @@ use stickslip_case::output::OutputDir;
 
 /// Header of `bode.csv`.
 pub const BODE_HEADER: &str = "frequency_hz,magnitude_db,phase_deg,bit_to_top_db,\
-bit_to_top_phase_deg,closed_loop_db,closed_loop_phase_deg";
+bit_to_top_phase_deg,closed_loop_db,closed_loop_phase_deg,reflection";
 
 /// Frequency response of the string without Coulomb friction (paper Fig. 8).
 ///
@@ -22,11 +22,15 @@ bit_to_top_phase_deg,closed_loop_db,closed_loop_phase_deg";
 /// string clamped at the top and free at the bit, the first one giving the
 /// fundamental period t_fp; its dips (anti-resonances) are the free-free modes. Also
 /// the bit-to-top speed ratio ω(L)/ω(0) and the closed loop with the top drive and its
-/// PI controller, ω(0)/ω_SP = C/(I_TD s + C + Z_in), C = k_p + k_i/s.
+/// PI controller, ω(0)/ω_SP = C/(I_TD s + C + Z_in), C = k_p + k_i/s, and the
+/// reflection coefficient |R| of a torsional wave arriving at the top drive under the
+/// case's controller (`top_drive.controller`; docs/controllers.md): 1 reflects the
+/// whole wave, 0 absorbs it.
 ///
 /// Writes into DIR: bode.csv (one row per frequency; the refined peaks and dips are
-/// among the rows), bode.json (resonances and anti-resonances) and bode.png / .svg
-/// (magnitude and phase, laid out like Fig. 8).
+/// among the rows), bode.json (resonances, anti-resonances and the least reflection)
+/// and bode.png / .svg (magnitude and phase, laid out like Fig. 8, and the reflection
+/// coefficient).
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip bode examples/well-a.toml --out out/bode-a\n  \
@@ -74,6 +78,19 @@ struct BodeSummary<'a> {
     resonances: &'a [Extremum],
     /// Dips of |Z_in|: free-free modes.
     anti_resonances: &'a [Extremum],
+    /// The top-drive controller (`pi`, `soft-speed`, `z-torque`).
+    controller: &'static str,
+    /// Reflection coefficient |R| at the first resonance.
+    reflection_at_fundamental: Option<f64>,
+    /// The least reflection in (0, max_frequency_hz]: where and how much.
+    least_reflection: LeastReflection,
+}
+
+/// Where the controller absorbs most.
+#[derive(Debug, Serialize)]
+struct LeastReflection {
+    frequency_hz: f64,
+    reflection: f64,
 }
 
 /// Run the command.
@@ -89,6 +106,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let response = Response::new(&case.model);
     let sweep = response.sweep(args.max_frequency_hz, args.points);
     let first = sweep.resonances.first().map(|e| e.frequency_hz);
+    let (least_hz, least) = response.least_reflection(args.max_frequency_hz, 2000);
     let summary = BodeSummary {
         title: &case.title,
         case_file: loaded.path.display().to_string(),
@@ -100,6 +118,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         fundamental_period_s: first.map(|f| 1.0 / f),
         resonances: &sweep.resonances,
         anti_resonances: &sweep.anti_resonances,
+        controller: case.model.top_drive.controller.name(),
+        reflection_at_fundamental: first.map(|f| response.reflection(f)),
+        least_reflection: LeastReflection {
+            frequency_hz: least_hz,
+            reflection: least,
+        },
     };
     let out = OutputDir::create(&args.out)?;
     out.write("bode.csv", |w| write_bode_csv(w, &sweep))?;
@@ -112,6 +136,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             title: &case.title,
             sweep: &sweep,
             max_frequency_hz: args.max_frequency_hz,
+            controller: summary.controller,
+            least_reflection: (least_hz, least),
         };
         plots::write_bode(&plot, &out.path_of("bode.png"), &out.path_of("bode.svg"))
             .context("drawing bode.png")?;
@@ -138,6 +164,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if let Some(f) = first {
             println!("  fundamental period t_fp = 1/{f:.4} Hz = {:.3} s", 1.0 / f);
         }
+        println!(
+            "  reflection at the top drive ({}): |R| = {} at the first resonance, least {least:.3} \
+             at {least_hz:.4} Hz",
+            summary.controller,
+            summary
+                .reflection_at_fundamental
+                .map_or("-".to_string(), |r| format!("{r:.3}"))
+        );
         let files = if args.no_plots {
             "bode.csv, bode.json"
         } else {
@@ -154,14 +188,15 @@ fn write_bode_csv(mut w: impl Write, sweep: &Sweep) -> std::io::Result<()> {
     for p in &sweep.points {
         writeln!(
             w,
-            "{:.9},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+            "{:.9},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
             p.frequency_hz,
             p.impedance.db(),
             p.impedance.phase_deg(),
             p.bit_to_top.db(),
             p.bit_to_top.phase_deg(),
             p.closed_loop.db(),
-            p.closed_loop.phase_deg()
+            p.closed_loop.phase_deg(),
+            p.reflection
         )?;
     }
     Ok(())

@@ -152,10 +152,12 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
                 .join(", ")
         ),
     };
+    let c = &r.controller;
     let _ = writeln!(
         s,
-        "Top drive: I = {} kg m^2, kp = {} N m s/rad, ki = {} N m/rad, controller period {} s\n  setpoint {setpoint}{}{}",
+        "Top drive: I = {} kg m^2, controller {}: kp = {} N m s/rad, ki = {} N m/rad, period {} s\n  setpoint {setpoint}{}{}",
         num(td.inertia_kg_m2),
+        c.name,
         num(td.kp_nm_s_per_rad),
         num(td.ki_nm_per_rad),
         num(td.controller_period_s),
@@ -164,6 +166,58 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         td.max_torque_nm
             .map_or(String::new(), |t| format!(", torque limit {t} N m")),
     );
+    let zeta = c.top_impedance_nm_s_per_rad;
+    let f1 = c
+        .first_resonance_hz
+        .map_or("none found".to_string(), |f| format!("{f:.4} Hz"));
+    let tuning = match c.name {
+        "soft-speed" => format!(
+            "  tuned: kp = {:.2} zeta, ki = (2 pi {} Hz)^2 I = {:.4} (2 pi f_c)^2 I (published: 4 zeta, \
+             f_c = first resonance)\n",
+            td.kp_nm_s_per_rad / zeta,
+            c.absorb_frequency_hz.map_or(String::new(), num),
+            c.first_resonance_hz.map_or(f64::NAN, |f| td.ki_nm_per_rad
+                / ((std::f64::consts::TAU * f).powi(2) * td.inertia_kg_m2)),
+        ),
+        "z-torque" => format!(
+            "  tuned: kp = {:.2} zeta, ki = {:.3} I per s^2 (published: 100 zeta, 5 I); impedance \
+             feedback Z = {} rad/s per N m = {:.3}/zeta, band-pass t_hp = {} s, t_lp = {} s\n",
+            td.kp_nm_s_per_rad / zeta,
+            td.ki_nm_per_rad / td.inertia_kg_m2,
+            c.feedback_rad_per_nm_s
+                .map_or(String::new(), |z| format!("{z:.4e}")),
+            c.feedback_rad_per_nm_s.map_or(f64::NAN, |z| z * zeta),
+            c.highpass_s.map_or(String::new(), num),
+            c.lowpass_s.map_or(String::new(), num),
+        ),
+        _ => String::new(),
+    };
+    let _ = write!(
+        s,
+        "{tuning}  top section zeta = {} N m s/rad, first torsional resonance f_c {f1}; reflection \
+         at f_c |R| = {}\n",
+        num(zeta),
+        c.reflection_at_first_resonance
+            .map_or("-".to_string(), |r| format!("{r:.3}")),
+    );
+    if let Some(b) = &r.bit {
+        let f = m.bit.friction().expect("on bottom");
+        let _ = writeln!(
+            s,
+            "Bit on bottom: W = {} N, r = {} m, mu_s = {}, mu_d = {}, omega_v = {} rad/s\n  holds up \
+             to mu_s W r = {:.0} N m at rest, slides at down to mu_d W r = {:.0} N m; weakening \
+             slope {:.0} N m s/rad (below the lowest section's zeta = {:.0})",
+            num(f.weight_on_bit_n),
+            num(f.radius_m),
+            num(f.static_coefficient),
+            num(f.dynamic_coefficient),
+            num(f.decay_speed_rad_s),
+            b.static_torque_nm,
+            b.dynamic_torque_nm,
+            b.weakening_slope_nm_s_per_rad,
+            b.bottom_impedance_nm_s_per_rad
+        );
+    }
     let _ = writeln!(s);
     let g = &r.grid;
     let scheme = match case.numerics.scheme {

@@ -1,6 +1,7 @@
 //! `bode.png`, laid out like the paper's Fig. 8: the magnitude of the driving-point
 //! impedance Z_in in dB re 1 N m s/rad above its phase in degrees, against frequency
-//! in Hz, with the first resonance marked.
+//! in Hz, with the first resonance marked; below them the reflection coefficient |R|
+//! of a wave arriving at the top drive under the case's controller.
 
 use super::{Axes, DrawResult, Figure, Stroke, legend_row, padded_range, panel, series};
 use plotters::coord::Shift;
@@ -9,6 +10,7 @@ use stickslip::frequency::Sweep;
 
 const IMPEDANCE: RGBColor = RGBColor(31, 119, 180);
 const RESONANCE: RGBColor = RGBColor(214, 39, 40);
+const REFLECTION: RGBColor = RGBColor(44, 160, 44);
 
 /// What `bode.png` shows.
 pub struct BodePlot<'a> {
@@ -18,6 +20,10 @@ pub struct BodePlot<'a> {
     pub sweep: &'a Sweep,
     /// Right end of the frequency axis \[Hz\].
     pub max_frequency_hz: f64,
+    /// The controller's name.
+    pub controller: &'a str,
+    /// The least reflection (frequency Hz, |R|).
+    pub least_reflection: (f64, f64),
 }
 
 impl Figure for BodePlot<'_> {
@@ -30,7 +36,9 @@ impl Figure for BodePlot<'_> {
             ),
             super::text(26),
         )?;
-        let (upper, lower) = root.split_vertically(super::SIZE.1 as i32 / 2 - 20);
+        let h = super::SIZE.1 as i32;
+        let (upper, rest) = root.split_vertically(h / 3 - 10);
+        let (lower, bottom) = rest.split_vertically(h / 3 - 10);
         let finite = |v: f64| v.is_finite();
         let magnitude: Vec<(f64, f64)> = self
             .sweep
@@ -98,6 +106,45 @@ impl Figure for BodePlot<'_> {
                     label.as_str(),
                 )?;
             }
+        }
+        let reflection: Vec<(f64, f64)> = self
+            .sweep
+            .points
+            .iter()
+            .map(|p| (p.frequency_hz, p.reflection))
+            .filter(|p| finite(p.1))
+            .collect();
+        let (f_min, r_min) = self.least_reflection;
+        let caption = format!(
+            "Reflection |R| at the top drive, controller {}: least {r_min:.3} at {f_min:.3} Hz",
+            self.controller
+        );
+        let mut chart = panel(
+            &bottom,
+            Axes {
+                caption: &caption,
+                x: x.clone(),
+                y: 0.0..1.05,
+                x_desc: "frequency (Hz)",
+                y_desc: "|R| (1: reflects all)",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            reflection.iter().copied(),
+            REFLECTION,
+            Stroke::Solid,
+            "|R|",
+        )?;
+        if let Some(e) = first {
+            series(
+                &mut chart,
+                [(e.frequency_hz, 0.0), (e.frequency_hz, 1.05)],
+                RESONANCE,
+                Stroke::Dashed,
+                "first resonance",
+            )?;
         }
         let mut entries = vec![("Z_in", IMPEDANCE, Stroke::Solid)];
         if let Some(label) = &marker {
