@@ -28,13 +28,17 @@ use stickslip_case::{CaseError, KeyPath, Override};
 /// finishes. Run the same command again and the runs already in sweep.csv are
 /// skipped: an interrupted sweep resumes. With one varied key DIR/sweep.png plots the
 /// metrics against it; with two, a map coloured by stick-slip severity with the
-/// stick-slip boundary drawn. With --shard I/N only every N-th run from the I-th is
+/// stick-slip boundary drawn. A key of words (e.g. top_drive.controller=pi,soft-speed,
+/// z-torque) gives a row of the map per value, or with two numeric keys a map per
+/// value. With --shard I/N only every N-th run from the I-th is
 /// done, into DIR/sweep-shard-I-of-N.csv; `stickslip merge` joins the shards.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
     stickslip sweep examples/well-a.toml --vary friction.dynamic_ratio=0.5:1.0:6 --out out/fig10\n  \
     stickslip sweep examples/well-a.toml --vary top_drive.setpoint_rpm=20:120:11 \\\n    \
     --vary well.bit_depth_m=1500:2500:6 --out out/map --set simulation.cells=300\n  \
+    stickslip sweep examples/bit-on-bottom.toml --vary top_drive.controller=pi,soft-speed,z-torque \\\n    \
+    --vary top_drive.setpoint_rpm=20:200:10 --out out/controllers\n  \
     stickslip sweep case.toml --vary friction.dynamic_ratio=0.5,0.7,0.9 --shard 2/4 --out out/s")]
 pub struct Args {
     #[command(flatten)]
@@ -717,8 +721,9 @@ fn resume(
     Ok(done)
 }
 
-/// Draw `sweep.png` (and `.svg`) for one or two numeric varied keys; `None` when the
-/// table has more keys or a key that is not numeric.
+/// Draw `sweep.png` (and `.svg`) for one or two numeric varied keys, and at most one
+/// key of words (a category: a row or a map per value, e.g. per controller); `None`
+/// otherwise.
 pub fn write_plots(table: &Table, dir: &Path, title: String) -> anyhow::Result<Option<PathBuf>> {
     let Some(plot) = SweepPlot::of(table, title) else {
         return Ok(None);

@@ -2,6 +2,10 @@
 //! against it (severity, period, torque), observed and predicted; with two, a map of
 //! the stick-slip severity over the grid with the stick-slip boundary drawn between
 //! the cells that are in stick-slip and those that are not (a stability map).
+//!
+//! A key whose values are words (e.g. `top_drive.controller=pi,soft-speed,z-torque`)
+//! is a category: with one numeric key, the map has a row per category; with two,
+//! there is one map per category, side by side, on a common colour scale.
 
 use super::{
     Axes, DrawResult, Figure, GRID, Stroke, legend_row, padded_range, panel, series, snapshot_color,
@@ -22,6 +26,8 @@ const NO_DATA: RGBColor = RGBColor(200, 200, 200);
 struct Point {
     x: f64,
     y: f64,
+    /// Index into the categories, if a key holds words.
+    category: Option<usize>,
     stick_slip: Option<bool>,
     severity: Option<f64>,
     period_s: Option<f64>,
@@ -35,28 +41,61 @@ struct Point {
 /// What `sweep.png` shows.
 pub struct SweepPlot {
     title: String,
+    /// The numeric keys, in order.
     keys: Vec<String>,
     points: Vec<Point>,
+    /// The category key and its values in run order, if one key holds words; each
+    /// point's `category` indexes them.
+    category: Option<(String, Vec<String>)>,
+}
+
+/// Whether every row's value of `key` is a number.
+fn numeric(table: &Table, key: &str) -> bool {
+    table
+        .rows
+        .iter()
+        .all(|(_, r)| table.number(r, key).is_some())
 }
 
 impl SweepPlot {
-    /// The plot of a table with one or two varied keys whose values are numbers;
-    /// `None` otherwise.
+    /// The plot of a table with one or two varied keys whose values are numbers,
+    /// plus at most one whose values are words (a category) when there is a numeric
+    /// one; `None` otherwise.
     pub fn of(table: &Table, title: String) -> Option<Self> {
-        if table.keys.is_empty() || table.keys.len() > 2 {
+        let (numbers, words): (Vec<&String>, Vec<&String>) =
+            table.keys.iter().partition(|k| numeric(table, k));
+        if numbers.is_empty() || numbers.len() > 2 || words.len() > 1 {
             return None;
         }
+        let keys: Vec<String> = numbers.iter().map(|k| k.to_string()).collect();
+        let category = words.first().map(|k| {
+            let mut rows: Vec<&(usize, Vec<String>)> = table.rows.iter().collect();
+            rows.sort_by_key(|r| r.0);
+            let mut names: Vec<String> = vec![];
+            for (_, r) in rows {
+                let v = table.cell(r, k).unwrap_or("").to_string();
+                if !names.contains(&v) {
+                    names.push(v);
+                }
+            }
+            (k.to_string(), names)
+        });
         let mut points = Vec::with_capacity(table.rows.len());
         for (_, row) in &table.rows {
-            let x = table.number(row, &table.keys[0])?;
-            let y = match table.keys.get(1) {
+            let x = table.number(row, &keys[0])?;
+            let y = match keys.get(1) {
                 Some(k) => table.number(row, k)?,
                 None => 0.0,
             };
+            let category_index = category.as_ref().and_then(|(k, names)| {
+                let v = table.cell(row, k).unwrap_or("");
+                names.iter().position(|n| n == v)
+            });
             let n = |c: &str| table.number(row, c);
             points.push(Point {
                 x,
                 y,
+                category: category_index,
                 stick_slip: table.cell(row, "stick_slip").map(|c| c == "true"),
                 severity: n("severity"),
                 period_s: n("period_s"),
@@ -70,8 +109,9 @@ impl SweepPlot {
         points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
         Some(Self {
             title,
-            keys: table.keys.clone(),
+            keys,
             points,
+            category,
         })
     }
 }
@@ -85,10 +125,40 @@ impl Figure for SweepPlot {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
         root.fill(&WHITE)?;
         let root = root.titled(&format!("Sweep of {}", self.title), super::text(26))?;
-        if self.keys.len() == 2 {
-            self.draw_map(&root)
-        } else {
-            self.draw_lines(&root)
+        match (&self.category, self.keys.len()) {
+            (Some((key, names)), 1) => {
+                // A row per category: y is the category's index.
+                let points: Vec<Point> = self
+                    .points
+                    .iter()
+                    .map(|p| Point {
+                        y: p.category.unwrap_or(0) as f64,
+                        ..p.clone()
+                    })
+                    .collect();
+                let keys = [self.keys[0].clone(), key.clone()];
+                self.draw_map(&root, &[(&points, String::new())], &keys, Some(names))
+            }
+            (Some((key, names)), _) => {
+                let facets: Vec<(Vec<Point>, String)> = names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| {
+                        let p = self
+                            .points
+                            .iter()
+                            .filter(|p| p.category == Some(i))
+                            .cloned()
+                            .collect();
+                        (p, format!("{key} = {n}"))
+                    })
+                    .collect();
+                let facets: Vec<(&[Point], String)> =
+                    facets.iter().map(|(p, c)| (&p[..], c.clone())).collect();
+                self.draw_map(&root, &facets, &self.keys, None)
+            }
+            (None, 2) => self.draw_map(&root, &[(&self.points, String::new())], &self.keys, None),
+            (None, _) => self.draw_lines(&root),
         }
     }
 }
@@ -235,48 +305,90 @@ impl Cells<'_> {
 }
 
 impl SweepPlot {
+    /// Severity maps side by side, one per `(points, caption)` facet, on one colour
+    /// scale; `row_names` labels the rows of a categorical y axis (y = index).
     fn draw_map<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
+        facets: &[(&[Point], String)],
+        keys: &[String],
+        row_names: Option<&Vec<String>>,
     ) -> DrawResult<DB::ErrorType> {
         let (strip, body) = root.split_vertically(40);
-        let (map_area, bar_area) = body.split_horizontally(super::SIZE.0 as i32 - 150);
-        let xs = distinct(self.points.iter().map(|p| p.x));
-        let ys = distinct(self.points.iter().map(|p| p.y));
-        let mut values = vec![vec![None; ys.len()]; xs.len()];
-        let mut flags = vec![vec![None; ys.len()]; xs.len()];
-        for p in &self.points {
-            let (i, j) = (index_of(&xs, p.x), index_of(&ys, p.y));
-            values[i][j] = p.severity;
-            flags[i][j] = p.stick_slip;
-        }
+        let (maps_area, bar_area) = body.split_horizontally(super::SIZE.0 as i32 - 150);
+        let areas = maps_area.split_evenly((1, facets.len().max(1)));
         let hi = self
             .points
             .iter()
             .filter_map(|p| p.severity)
             .fold(0.0f64, f64::max)
             .max(1e-9);
-        let cells = Cells {
-            xs: &xs,
-            ys: &ys,
-            values: &values,
-            lo: 0.0,
-            hi,
-        };
-        let (x, y) = cells.ranges();
-        let mut chart = panel(
-            &map_area,
-            Axes {
-                caption: "Stick-slip severity (max - min bit speed) / (2 mean)",
-                x,
-                y,
-                x_desc: &self.keys[0],
-                y_desc: &self.keys[1],
-                y_is_depth: false,
-            },
-        )?;
-        cells.draw(&mut chart, Some(&flags))?;
-        cells.bar(&bar_area, "severity")?;
+        let mut bar = None;
+        for ((points, caption), area) in facets.iter().zip(&areas) {
+            let xs = distinct(points.iter().map(|p| p.x));
+            let ys = distinct(points.iter().map(|p| p.y));
+            if xs.is_empty() || ys.is_empty() {
+                continue;
+            }
+            let mut values = vec![vec![None; ys.len()]; xs.len()];
+            let mut flags = vec![vec![None; ys.len()]; xs.len()];
+            for p in points.iter() {
+                let (i, j) = (index_of(&xs, p.x), index_of(&ys, p.y));
+                values[i][j] = p.severity;
+                flags[i][j] = p.stick_slip;
+            }
+            let cells = Cells {
+                xs: &xs,
+                ys: &ys,
+                values: &values,
+                lo: 0.0,
+                hi,
+            };
+            let (x, y) = cells.ranges();
+            let caption = if caption.is_empty() {
+                "Stick-slip severity (max - min bit speed) / (2 mean)".to_string()
+            } else {
+                format!("Severity, {caption}")
+            };
+            let y_desc = match row_names {
+                Some(_) => format!("{} (rows)", keys[1]),
+                None => keys[1].clone(),
+            };
+            let mut chart = panel(
+                area,
+                Axes {
+                    caption: &caption,
+                    x: x.clone(),
+                    y,
+                    x_desc: &keys[0],
+                    y_desc: &y_desc,
+                    y_is_depth: false,
+                },
+            )?;
+            cells.draw(&mut chart, Some(&flags))?;
+            if let Some(names) = row_names {
+                let style = super::text(20).pos(Pos::new(HPos::Left, VPos::Center));
+                for (j, name) in names.iter().enumerate() {
+                    let at = (x.start + 0.01 * (x.end - x.start), j as f64 + 0.3);
+                    chart.draw_series(std::iter::once(Text::new(
+                        name.clone(),
+                        at,
+                        style.clone(),
+                    )))?;
+                }
+            }
+            bar = Some((xs.clone(), ys.clone(), values.clone()));
+        }
+        if let Some((xs, ys, values)) = &bar {
+            let cells = Cells {
+                xs,
+                ys,
+                values,
+                lo: 0.0,
+                hi,
+            };
+            cells.bar(&bar_area, "severity")?;
+        }
         strip.draw_text(
             "dots: in stick-slip; black line: stick-slip boundary; grey: no result",
             &super::text(17).pos(Pos::new(HPos::Left, VPos::Center)),
