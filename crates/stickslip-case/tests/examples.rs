@@ -136,3 +136,13 @@ fn cases_in_the_readme_and_the_format_doc_are_valid() {
         }
     }
 }
+
+#[test]
+fn bit_on_bottom_example_drills_with_the_stiff_pi() {
+    let loaded = load(&example("bit-on-bottom.toml"), &[]).unwrap();
+    let m = &loaded.case.model;
+    let bit = m.bit.friction().expect("on bottom");
+    assert!((bit.static_torque_nm() - 6480.0).abs() < 1e-9);
+    assert_eq!(m.top_drive.controller, stickslip::top_drive::Controller::Pi);
+    assert_eq!(m.friction.dynamic_ratio, 1.0);
+}

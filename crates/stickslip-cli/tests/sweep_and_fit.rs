@@ -400,3 +400,47 @@ fn fit_writes_estimates_and_plots_and_names_bad_records() {
         "{err}"
     );
 }
+
+/// The controllers as a varied key of words: the bit-on-bottom example stick-slips
+/// under the stiff PI at 60 rpm, and with soft-speed the bit never stops at 140 rpm;
+/// sweep.png is the map with a row per controller.
+#[test]
+fn sweep_varies_the_controller_and_maps_it() {
+    let dir = scratch("controllers");
+    let out = dir.join("controllers");
+    ok(&[
+        "sweep",
+        &example("bit-on-bottom.toml"),
+        "--vary",
+        "top_drive.controller=pi,soft-speed",
+        "--vary",
+        "top_drive.setpoint_rpm=60,140",
+        "--set",
+        "simulation.cells=500",
+        "--set",
+        "simulation.duration_s=60",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let mut table = rows(&out.join("sweep.csv"));
+    table.sort_by_key(|r| r["run"].parse::<usize>().unwrap());
+    let got: Vec<(&str, &str, &str, &str)> = table
+        .iter()
+        .map(|r| {
+            (
+                r["top_drive.controller"].as_str(),
+                r["top_drive.setpoint_rpm"].as_str(),
+                r["stick_slip"].as_str(),
+                r["stuck_fraction"].as_str(),
+            )
+        })
+        .collect();
+    println!("{got:?}");
+    assert_eq!(got[0].0, "pi");
+    assert_eq!(got[0].2, "true");
+    assert_eq!(got[3].0, "soft-speed");
+    assert_eq!(got[3].3.parse::<f64>().unwrap(), 0.0);
+    assert!(out.join("sweep.png").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
