@@ -178,6 +178,45 @@ fn panel<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
+/// A panel whose y axis holds categories at 0, 1, 2, ...: each labelled with its name
+/// (`names[i]` at y = i), no other y ticks.
+fn category_panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    axes: Axes<'_>,
+    names: &[String],
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let width = names.iter().map(|n| n.chars().count()).max().unwrap_or(4) as u32;
+    let mut chart = ChartBuilder::on(area)
+        .caption(axes.caption, text(22))
+        .margin(12)
+        .margin_right(28)
+        .x_label_area_size(52)
+        .y_label_area_size(40 + 10 * width)
+        .build_cartesian_2d(axes.x, axes.y)?;
+    let label = |v: &f64| {
+        let i = v.round();
+        if (v - i).abs() < 1e-6 && i >= 0.0 {
+            names.get(i as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_desc)
+        .y_desc(axes.y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&label)
+        .y_labels(4 * names.len() + 1)
+        .label_style(text(17))
+        .axis_desc_style(text(19))
+        .light_line_style(GRID.mix(0.5))
+        .bold_line_style(GRID)
+        .max_light_lines(2)
+        .draw()?;
+    Ok(chart)
+}
+
 fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,

@@ -350,33 +350,19 @@ impl SweepPlot {
             } else {
                 format!("Severity, {caption}")
             };
-            let y_desc = match row_names {
-                Some(_) => format!("{} (rows)", keys[1]),
-                None => keys[1].clone(),
+            let axes = Axes {
+                caption: &caption,
+                x,
+                y,
+                x_desc: &keys[0],
+                y_desc: &keys[1],
+                y_is_depth: false,
             };
-            let mut chart = panel(
-                area,
-                Axes {
-                    caption: &caption,
-                    x: x.clone(),
-                    y,
-                    x_desc: &keys[0],
-                    y_desc: &y_desc,
-                    y_is_depth: false,
-                },
-            )?;
+            let mut chart = match row_names {
+                Some(names) => super::category_panel(area, axes, names)?,
+                None => panel(area, axes)?,
+            };
             cells.draw(&mut chart, Some(&flags))?;
-            if let Some(names) = row_names {
-                let style = super::text(20).pos(Pos::new(HPos::Left, VPos::Center));
-                for (j, name) in names.iter().enumerate() {
-                    let at = (x.start + 0.01 * (x.end - x.start), j as f64 + 0.3);
-                    chart.draw_series(std::iter::once(Text::new(
-                        name.clone(),
-                        at,
-                        style.clone(),
-                    )))?;
-                }
-            }
             bar = Some((xs.clone(), ys.clone(), values.clone()));
         }
         if let Some((xs, ys, values)) = &bar {
