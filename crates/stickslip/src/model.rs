@@ -57,7 +57,7 @@ impl BitFriction {
 ///
 /// The bit is a massless end: with α(L) arriving from above, speed and torque there
 /// satisfy ω_b = α − τ_b/ζ, and the invariant sent back up is β(L) = α − 2 τ_b/ζ
-/// (MODEL.md §2).
+/// (docs/model.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Bit {
     /// Off bottom: τ(L) = 0.
