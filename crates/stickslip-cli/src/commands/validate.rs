@@ -192,10 +192,10 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         ),
         _ => String::new(),
     };
-    let _ = write!(
+    let _ = writeln!(
         s,
         "{tuning}  top section zeta = {} N m s/rad, first torsional resonance f_c {f1}; reflection \
-         at f_c |R| = {}\n",
+         at f_c |R| = {}",
         num(zeta),
         c.reflection_at_first_resonance
             .map_or("-".to_string(), |r| format!("{r:.3}")),
