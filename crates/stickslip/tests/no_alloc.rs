@@ -1,5 +1,6 @@
 //! The time loop allocates nothing: a counting global allocator watches
-//! `Simulator::step` and `advance_sample` over many steps.
+//! `Simulator::step` and `advance_sample` over many steps, with each controller and the
+//! bit on or off bottom.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -46,6 +47,41 @@ fn time_loop_does_not_allocate() {
         assert_eq!(
             during, 0,
             "{scheme:?}: {during} allocations in 1000 samples"
+        );
+    }
+    // In the same test: the counter is global, and tests run on parallel threads.
+    with_any_controller_and_the_bit_on_bottom();
+}
+
+/// The other controllers, with the torque limit, the bit on bottom and the energy
+/// ledger.
+fn with_any_controller_and_the_bit_on_bottom() {
+    use stickslip::spec::{BitSpec, BitStateSpec, ControllerSpec};
+    for controller in [ControllerSpec::SoftSpeed, ControllerSpec::ZTorque] {
+        let mut spec = samples::well_b_reference();
+        spec.top_drive.controller = controller;
+        spec.top_drive.max_torque_nm = Some(30e3);
+        spec.bit = BitSpec {
+            state: BitStateSpec::OnBottom,
+            weight_on_bit_n: Some(100e3),
+            radius_m: Some(0.108),
+            static_coefficient: Some(0.6),
+            dynamic_coefficient: Some(0.4),
+            decay_speed_rad_s: Some(2.0),
+        };
+        spec.simulation.cells = 200;
+        let case = Case::new(&spec).unwrap();
+        let mut sim = Simulator::new(&case.model, &case.numerics);
+        sim.track_energy();
+        sim.advance_sample().unwrap();
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        for _ in 0..1000 {
+            sim.advance_sample().unwrap();
+        }
+        let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        assert_eq!(
+            during, 0,
+            "{controller:?}: {during} allocations in 1000 samples"
         );
     }
 }
