@@ -34,6 +34,12 @@
 //! which is the paper's form with the friction-weighted ratio f_rat = τ̄_d(0)/τ̄_m in
 //! the torques; with one f_rat for the whole string both are exactly the paper's.
 //!
+//! With the bit on bottom (an extension of the paper's off-bottom analysis) the bit's
+//! static torque μ_s W r is one more load below the whole string and its dynamic
+//! torque μ_d W r the sliding one: τ̄(x) = ∫_x^L F_c dξ + μ_s W r, τ̄_d(x) likewise with
+//! f_rat F_c and μ_d W r, and the twists include the bit torque over the whole
+//! compliance C(L). Off bottom both bit torques are 0 and everything is the paper's.
+//!
 //! f₁ is the first resonance of the string clamped at the top and free at the bit, the
 //! first peak of |Z_in| in [`crate::frequency`], with the model's damping k_t.
 //! ω_SP is the largest setpoint of the case. With f_rat = 1 the analysis predicts no
@@ -127,7 +133,8 @@ pub struct BreakOffProfile {
 /// The paper's predictions for one model.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Analysis {
-    /// Break-off torque τ̄_m = ∫_0^L F_c \[N m\] (eq. 27).
+    /// Break-off torque τ̄_m = ∫_0^L F_c \[N m\] (eq. 27), plus μ_s W r with the bit
+    /// on bottom.
     pub break_off_torque_nm: f64,
     /// Break-off twist of the top relative to the bit, φ̄ \[rad\] (eq. 29 over the string).
     pub break_off_twist_rad: f64,
@@ -165,19 +172,26 @@ impl Analysis {
     pub fn new(model: &Model) -> Self {
         let profile = model.friction_profile();
         let length = model.string.length_m();
-        let break_off_torque_nm = profile.integral(0.0, length);
-        let break_off_twist_rad = break_off_twist_rad(model);
+        let (bit_static_nm, bit_dynamic_nm) = bit_torques_nm(model);
+        let string_compliance = compliance_to(model, length);
+        let string_break_off_nm = profile.integral(0.0, length);
+        let string_twist_rad = break_off_twist_rad(model);
         // One f_rat for the whole string: the paper's forms, exactly.
         let uniform = model.friction.intervals.is_empty();
         let f_case = model.friction.dynamic_ratio;
-        let (sliding_torque_nm, sliding_twist_rad) = if uniform {
-            (f_case * break_off_torque_nm, f_case * break_off_twist_rad)
+        let (string_sliding_nm, string_sliding_twist_rad) = if uniform {
+            (f_case * string_break_off_nm, f_case * string_twist_rad)
         } else {
             (
                 profile.dynamic_integral(0.0, length),
                 twist_rad(model, |x| profile.dynamic_torque_per_m(x)),
             )
         };
+        let uniform = uniform && model.bit.friction().is_none();
+        let break_off_torque_nm = string_break_off_nm + bit_static_nm;
+        let break_off_twist_rad = string_twist_rad + bit_static_nm * string_compliance;
+        let sliding_torque_nm = string_sliding_nm + bit_dynamic_nm;
+        let sliding_twist_rad = string_sliding_twist_rad + bit_dynamic_nm * string_compliance;
         let f_rat = if uniform || break_off_torque_nm <= 0.0 {
             f_case
         } else {
@@ -232,11 +246,22 @@ impl Analysis {
     }
 }
 
-/// τ̄(x) = ∫_x^L F_c dξ \[N m\] at measured depth `md_m` (eq. 26).
+/// The bit's static and dynamic torque, μ_s W r and μ_d W r \[N m\] (0 off bottom).
+pub fn bit_torques_nm(model: &Model) -> (f64, f64) {
+    model.bit.friction().map_or((0.0, 0.0), |f| {
+        (
+            f.static_torque_nm(),
+            f.dynamic_coefficient * f.weight_on_bit_n * f.radius_m,
+        )
+    })
+}
+
+/// τ̄(x) = ∫_x^L F_c dξ (+ μ_s W r on bottom) \[N m\] at measured depth `md_m` (eq. 26).
 pub fn break_off_torque_nm(model: &Model, md_m: f64) -> f64 {
     model
         .friction_profile()
         .integral(md_m, model.string.length_m())
+        + bit_torques_nm(model).0
 }
 
 /// τ̄ on the friction profile's breakpoints merged with `intervals` even intervals of
@@ -254,12 +279,13 @@ pub fn break_off_profile(model: &Model, intervals: usize) -> BreakOffProfile {
     BreakOffProfile { md_m, torque_nm }
 }
 
-/// τ̄(x) \[N m\] at the increasing depths `md_m`, summed upwards from the bit one
-/// interval at a time (each interval an exact quadrature).
+/// τ̄(x) \[N m\] at the increasing depths `md_m`, summed upwards from the bit (starting
+/// from the bit's static torque μ_s W r on bottom, 0 off bottom) one interval at a time
+/// (each interval an exact quadrature).
 pub fn break_off_torques_nm(model: &Model, md_m: &[f64]) -> Vec<f64> {
     let profile = model.friction_profile();
     let mut below = model.string.length_m();
-    let mut acc = 0.0;
+    let mut acc = bit_torques_nm(model).0;
     let mut out = vec![0.0; md_m.len()];
     for (j, &x) in md_m.iter().enumerate().rev() {
         acc += profile.integral(x, below);

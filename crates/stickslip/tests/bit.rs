@@ -172,3 +172,48 @@ fn bit_keys_are_checked_with_their_names() {
     let e = Case::new(&spec).unwrap_err().to_string();
     assert!(e.starts_with("bit.decay_speed_rad_s = 0.01 rad/s"), "{e}");
 }
+
+/// Surface torque when a bit on bottom, wound up slowly at 5 rpm (below the threshold
+/// speed: the string stays in the static regime), first moves, on `cells` cells.
+fn surface_torque_when_the_bit_moves(cells: usize) -> f64 {
+    let mut spec = samples::well_b_reference();
+    spec.bit = on_bottom();
+    spec.top_drive.setpoint_rpm = Some(5.0);
+    spec.simulation.cells = cells;
+    let case = Case::new(&spec).unwrap();
+    let mut sim = Simulator::new(&case.model, &case.numerics);
+    let mut max_before = 0.0f64;
+    while sim.state().bit_boundary_speed_rad_s == 0.0 {
+        max_before = max_before.max(sim.surface_torque_nm());
+        sim.advance_sample().unwrap();
+        assert!(sim.time_s() < 120.0, "the bit never broke free");
+    }
+    max_before
+}
+
+/// Physically the torque reaches the bit only once the whole string has been wound
+/// free, so the bit moves at the string's break-off torque plus μ_s W r, the analysis'
+/// break-off torque on bottom. The scheme lets torque diffuse into the stuck string
+/// below the winding front (docs/numerics.md, torque relaxation in stuck regions), so
+/// on a grid the bit moves earlier, and converges to that value at first order.
+#[test]
+fn slow_wind_up_frees_the_bit_towards_the_break_off_torque_plus_mu_s_w_r() {
+    let mut spec = samples::well_b_reference();
+    spec.bit = on_bottom();
+    let case = Case::new(&spec).unwrap();
+    let predicted = stickslip::Analysis::new(&case.model).break_off_torque_nm;
+    let string = case.model.friction_profile().integral(0.0, 2500.0);
+    assert!((predicted - string - 6480.0).abs() < 1e-6);
+    let ratios: Vec<f64> = [2000, 4000]
+        .iter()
+        .map(|&n| surface_torque_when_the_bit_moves(n) / predicted)
+        .collect();
+    println!(
+        "5 rpm on bottom: the bit moves at {:.4} (2000 cells), {:.4} (4000 cells) of the \
+         break-off torque {predicted:.0} N m (string {string:.0} + bit 6480)",
+        ratios[0], ratios[1]
+    );
+    assert!(ratios.iter().all(|r| *r < 1.0));
+    assert!(1.0 - ratios[1] < 0.6 * (1.0 - ratios[0]));
+    assert!(ratios[1] > 0.8);
+}
