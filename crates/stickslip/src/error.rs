@@ -182,9 +182,9 @@ pub enum ModelError {
     /// A bit friction law that weakens faster than the string can carry away.
     #[error(
         "bit.decay_speed_rad_s = {value} rad/s: the bit friction would weaken with speed \
-         at (mu_s - mu_d) W r / omega_v = {slope_nm_s} N m s/rad, more than the impedance \
-         of the lowest section ({impedance_nm_s} N m s/rad), which makes the bit boundary \
-         ill-posed; it must be greater than {min} rad/s"
+         at (mu_s - mu_d) W r / omega_v = {slope_nm_s:.1} N m s/rad, not less than the \
+         impedance of the lowest section ({impedance_nm_s:.1} N m s/rad), which makes the \
+         bit boundary ill-posed; it must be greater than {min:.4} rad/s"
     )]
     BitWeakensTooFast {
         value: f64,
