@@ -241,3 +241,35 @@ fn missing_case_file_is_named() {
         "{e}"
     );
 }
+
+#[test]
+fn controller_and_bit_errors_name_their_key_and_line() {
+    let text = edited(
+        "setpoint_filter_s = 1.0",
+        "setpoint_filter_s = 1.0\ncontroller = \"stiff\"",
+    );
+    let e = error_of(&text, &[]);
+    let line = line_of(&text, "controller =");
+    assert!(e.starts_with(&format!("case.toml, line {line}")), "{e}");
+    assert!(
+        e.contains("expected one of `pi`, `soft-speed`, `z-torque`"),
+        "{e}"
+    );
+    let text = edited(
+        "setpoint_filter_s = 1.0",
+        "setpoint_filter_s = 1.0\ncontroller = \"z-torque\"\n[top_drive.z_torque]\nlowpass_s = -1.0",
+    );
+    let e = error_of(&text, &[]);
+    assert!(
+        e.contains("top_drive.z_torque.lowpass_s = -1: must be 0 or more"),
+        "{e}"
+    );
+    let e = error_of(
+        &well_a(),
+        &["bit.state=on-bottom", "bit.weight_on_bit_n=1e5"],
+    );
+    assert!(
+        e.contains("bit.radius_m is required with bit.state = \"on-bottom\""),
+        "{e}"
+    );
+}
