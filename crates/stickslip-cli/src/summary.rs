@@ -50,7 +50,8 @@ pub struct Resolved {
     /// One-way travel time of a torsional wave from top drive to bit \[s\].
     pub travel_time_s: f64,
     /// Break-off torque τ̄(0) = ∫₀ᴸ F_c dx [N m] (paper eq. 27): the surface torque
-    /// that frees the whole string from rest, bit off bottom.
+    /// that frees the whole string from rest, bit off bottom; on bottom plus the bit's
+    /// μ_s W r.
     pub break_off_torque_nm: f64,
     /// Static loads, bit off bottom: hook load, largest normal force and dogleg
     /// severity, rotating friction torque (MODEL.md §3).
@@ -291,7 +292,7 @@ impl Resolved {
                 .iter()
                 .map(|s| s.travel_time_s())
                 .sum(),
-            break_off_torque_nm: profile.integral(0.0, length),
+            break_off_torque_nm: stickslip::analysis::break_off_torque_nm(model, 0.0),
             loads: profile.figures(),
             controller: ControllerInfo::of(case),
             bit: model.bit.friction().map(|f| BitInfo {

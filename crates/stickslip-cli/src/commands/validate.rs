@@ -120,7 +120,12 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     }
     let _ = writeln!(
         s,
-        "  break-off torque (paper eq. 27): {:.0} N m = {:.2} kN m",
+        "  break-off torque (paper eq. 27{}): {:.0} N m = {:.2} kN m",
+        if r.bit.is_some() {
+            ", with the bit's mu_s W r"
+        } else {
+            ""
+        },
         r.break_off_torque_nm,
         r.break_off_torque_nm / 1e3
     );
