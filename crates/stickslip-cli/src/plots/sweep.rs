@@ -502,3 +502,56 @@ impl SweepPlot {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::commands::sweep::COLUMNS;
+
+    /// A table of `keys` with rows of (run, values of the keys, severity).
+    fn table(keys: &[&str], rows: &[(usize, &[&str], &str)]) -> Table {
+        let sev = COLUMNS.iter().position(|c| *c == "severity").unwrap();
+        Table {
+            keys: keys.iter().map(|k| k.to_string()).collect(),
+            rows: rows
+                .iter()
+                .map(|(run, values, severity)| {
+                    let mut cells: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+                    let mut rest = vec![String::new(); COLUMNS.len()];
+                    rest[0] = "ok".into();
+                    rest[sev] = severity.to_string();
+                    cells.extend(rest);
+                    (*run, cells)
+                })
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn a_key_of_words_is_a_category_in_run_order() {
+        let t = table(
+            &["top_drive.controller", "top_drive.setpoint_rpm"],
+            &[
+                (3, &["soft-speed", "120"], "0.1"),
+                (0, &["pi", "60"], "1.2"),
+                (2, &["soft-speed", "60"], "0.9"),
+                (1, &["pi", "120"], "1.0"),
+            ],
+        );
+        let plot = SweepPlot::of(&t, "t".into()).expect("a plot");
+        assert_eq!(plot.keys, ["top_drive.setpoint_rpm"]);
+        let (key, names) = plot.category.as_ref().unwrap();
+        assert_eq!(key, "top_drive.controller");
+        assert_eq!(names, &["pi", "soft-speed"]);
+        let p = plot
+            .points
+            .iter()
+            .find(|p| p.x == 120.0 && p.category == Some(1));
+        assert_eq!(p.and_then(|p| p.severity), Some(0.1));
+        // Only words, or two keys of words: no plot.
+        let words = table(&["a"], &[(0, &["x"], "1")]);
+        assert!(SweepPlot::of(&words, "t".into()).is_none());
+        let two = table(&["a", "b", "c"], &[(0, &["x", "y", "1"], "1")]);
+        assert!(SweepPlot::of(&two, "t".into()).is_none());
+    }
+}
