@@ -186,7 +186,8 @@ fn every_controller_keeps_its_torque_within_the_limit_and_balances_energy() {
     ] {
         let mut spec = samples::well_a();
         spec.top_drive.controller = controller;
-        spec.top_drive.max_torque_nm = Some(40_000.0);
+        // Below the torques each controller asks for here (break-off 17.1 kN m).
+        spec.top_drive.max_torque_nm = Some(18_000.0);
         spec.simulation.cells = 500;
         spec.simulation.duration_s = 60.0;
         let case = Case::new(&spec).unwrap();
@@ -197,7 +198,8 @@ fn every_controller_keeps_its_torque_within_the_limit_and_balances_energy() {
             .iter()
             .fold(0.0f64, |m, t| m.max(t.abs()));
         println!("{}: largest motor torque {max:.1} N m", controller.as_str());
-        assert!(max <= 40_000.0, "{}: {max}", controller.as_str());
+        // Reached, and never exceeded.
+        assert_eq!(max, 18_000.0, "{}", controller.as_str());
 
         let mut sim = Simulator::new(&case.model, &case.numerics);
         sim.track_energy();
