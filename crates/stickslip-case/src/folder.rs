@@ -49,11 +49,16 @@ fn unregister(path: &Path) {
 /// Remove every partial folder and file this process has open (for a signal
 /// handler: the process exits right after). Retries while a writer races it.
 pub fn remove_partials() {
+    remove_registered(|_| true);
+}
+
+/// Remove the registered partials that `which` selects.
+fn remove_registered(which: impl Fn(&Path) -> bool) {
     let paths: Vec<PathBuf> = match PARTIALS.lock() {
         Ok(p) => p.clone(),
         Err(p) => p.into_inner().clone(),
     };
-    for path in paths {
+    for path in paths.into_iter().filter(|p| which(p)) {
         for _ in 0..20 {
             let gone = if path.is_dir() {
                 fs::remove_dir_all(&path).is_ok()

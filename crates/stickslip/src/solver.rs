@@ -11,7 +11,7 @@
 
 use crate::error::ModelError;
 use crate::grid::Grid;
-use crate::kernel::{SectionStep, advance_section, bit_inflow, interface, top_inflow};
+use crate::kernel::{SectionStep, advance_section, interface, top_inflow};
 use crate::model::{Model, Numerics};
 use crate::top_drive::{ControllerState, Drive};
 
@@ -25,6 +25,12 @@ pub struct State {
     pub omega_td_rad_s: f64,
     /// Controller memory (includes the motor torque held now).
     pub controller: ControllerState,
+    /// Bit torque τ_b at the bit boundary in the last step [N m] (0 off bottom).
+    pub bit_torque_nm: f64,
+    /// Speed ω_b at the bit boundary in the last step [rad/s]: exactly 0 while an
+    /// on-bottom bit sticks (the lowest cell's speed, [`Simulator::bit_speed`], is
+    /// half a cell above it).
+    pub bit_boundary_speed_rad_s: f64,
     /// α per section with one ghost at each end (see [`Simulator`]).
     alpha: Vec<f64>,
     /// β, same layout.
@@ -40,6 +46,8 @@ pub struct EnergyLedger {
     pub coulomb_j: f64,
     /// Viscous dissipation ∫∫ k_t J ρ ω² dx dt.
     pub viscous_j: f64,
+    /// Work of the bit against the rock ∫ τ_b ω_b dt (0 off bottom).
+    pub bit_j: f64,
     /// Largest |F| − F_c per unit J ρ [rad/s²] over every cell and step since the
     /// ledger was started (see [`crate::kernel::SourceWork::max_friction_excess`]): at
     /// most 0, the bound of the Coulomb inclusion; −∞ before the first step.
@@ -52,6 +60,7 @@ impl Default for EnergyLedger {
             motor_work_j: 0.0,
             coulomb_j: 0.0,
             viscous_j: 0.0,
+            bit_j: 0.0,
             max_friction_excess: f64::NEG_INFINITY,
         }
     }
@@ -120,6 +129,8 @@ impl<'m> Simulator<'m> {
             steps: 0,
             omega_td_rad_s: 0.0,
             controller: ControllerState::default(),
+            bit_torque_nm: 0.0,
+            bit_boundary_speed_rad_s: 0.0,
             alpha: vec![0.0; total],
             beta: vec![0.0; total],
         };
@@ -311,13 +322,14 @@ impl<'m> Simulator<'m> {
             st.beta[last_above + 1] = b_in;
         }
         let last = st.alpha.len() - 2;
-        let t = st.steps as f64 * self.grid.dt_s;
-        let bit_torque = self
-            .model
-            .bit
-            .torque_nm(0.5 * (st.alpha[last] + st.beta[last]), t);
         let z_bit = self.grid.sections[n_sec - 1].impedance;
-        st.beta[last + 1] = bit_inflow(st.alpha[last], bit_torque, z_bit);
+        let (beta_in, bit_torque, bit_speed) = self.model.bit.boundary(st.alpha[last], z_bit);
+        st.beta[last + 1] = beta_in;
+        st.bit_torque_nm = bit_torque;
+        st.bit_boundary_speed_rad_s = bit_speed;
+        if let Some(ledger) = self.ledger.as_mut() {
+            ledger.bit_j += bit_torque * bit_speed * self.grid.dt_s;
+        }
 
         // Transport and source, section by section.
         for (s, sec) in self.grid.sections.iter().enumerate() {
