@@ -73,6 +73,20 @@ pub fn load_str(
     text: String,
     overrides: &[Override],
 ) -> Result<LoadedCase, CaseError> {
+    load_str_with(path, text, overrides, &|file| std::fs::read_to_string(file))
+}
+
+/// As [`load_str`], with the files the case names (a `well.survey_file`) read by
+/// `read_file` instead of from the file system: for callers without one, such as the
+/// web page (`crates/stickslip-web`), which holds the shipped examples in memory. The
+/// file's path is the case file's folder joined with the name in the case; an error
+/// from `read_file` is reported as a file that cannot be read.
+pub fn load_str_with(
+    path: &Path,
+    text: String,
+    overrides: &[Override],
+    read_file: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<LoadedCase, CaseError> {
     let source = SourceText::new(path, text);
     let (mut spec, spans) = read_spec(&source, overrides)?;
     let mut survey_lines = None;
@@ -89,7 +103,7 @@ pub fn load_str(
             });
         }
         let file = path.parent().unwrap_or(Path::new("")).join(&name);
-        let text = std::fs::read_to_string(&file).map_err(|source| CaseError::Read {
+        let text = read_file(&file).map_err(|source| CaseError::Read {
             path: file.clone(),
             what: "the survey file (well.survey_file, relative to the case file's folder)",
             source,
