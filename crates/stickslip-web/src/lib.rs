@@ -83,6 +83,21 @@ pub fn check(
     load(name, text, &sets, &file_names, &file_texts).err()
 }
 
+/// The case as resolved (overrides applied, a survey file read in), as the JSON of
+/// [`stickslip::CaseSpec`]; the error is the command line's message. The page reads
+/// the sliders' starting values from it.
+#[wasm_bindgen]
+pub fn resolve(
+    name: &str,
+    text: &str,
+    sets: Vec<String>,
+    file_names: Vec<String>,
+    file_texts: Vec<String>,
+) -> Result<String, String> {
+    let loaded = load(name, text, &sets, &file_names, &file_texts)?;
+    serde_json::to_string(&loaded.spec).map_err(|e| e.to_string())
+}
+
 /// The values the case format allows for the text key `key` (e.g.
 /// `simulation.scheme`, or `top_drive.controller` where the loader knows it), read from
 /// the loader's own message for a value it does not know; empty if the format has no
@@ -404,7 +419,10 @@ mod tests {
         assert!(missing.unwrap().contains("cannot read the survey file"));
         let csv = example("well-3d-survey.csv");
         let names = vec!["well-3d-survey.csv".to_string()];
-        assert_eq!(check("examples/well-3d.toml", &text, sets, names, vec![csv]), None);
+        let spec = resolve("examples/well-3d.toml", &text, sets, names, vec![csv]).unwrap();
+        let spec: serde_json::Value = serde_json::from_str(&spec).unwrap();
+        assert!(spec["well"]["survey"].as_array().unwrap().len() > 3);
+        assert!(spec["well"].get("survey_file").is_none());
     }
 
     #[test]

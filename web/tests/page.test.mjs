@@ -1,0 +1,231 @@
+// Browser tests of the web page: headless Chromium (Debian's /usr/bin/chromium)
+// driven by playwright-core, against the built folder (scripts/build-web.sh) served
+// on a localhost port by a small static server started here. The figures the page
+// shows are compared with those of the command line, run by the test itself.
+//
+//   scripts/build-web.sh && (cd web && npm ci && node --test tests/)
+//
+// Environment: STICKSLIP_WEB_DIR (default target/web), STICKSLIP_BIN (default: the
+// release build, target/release/stickslip, built with cargo if missing), CHROMIUM
+// (default /usr/bin/chromium). Screenshots go to target/web-test/.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { spawnSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const site = path.resolve(root, process.env.STICKSLIP_WEB_DIR || 'target/web');
+const artefacts = path.join(root, 'target/web-test');
+const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'stickslip-web-test-'));
+const BUDGET_MS = 500; // a 60 s Well A run at 1000 cells (issue #14)
+
+// ------------------------------------------------------------------ the CLI
+function stickslipBinary() {
+  const bin = process.env.STICKSLIP_BIN || path.join(root, 'target/release/stickslip');
+  if (!fs.existsSync(bin)) {
+    const r = spawnSync('cargo', ['build', '--release', '--quiet', '-p', 'stickslip-cli'], { cwd: root, stdio: 'inherit' });
+    assert.equal(r.status, 0, 'cargo build of the CLI failed');
+  }
+  return bin;
+}
+/** `stickslip simulate CASE --out DIR [--set ...]`: summary.json and trend.csv. */
+function cliSimulate(casePath, sets = []) {
+  const out = fs.mkdtempSync(path.join(scratch, 'run-'));
+  fs.rmSync(out, { recursive: true });
+  const args = ['simulate', casePath, '--out', out, '--no-plots', '--quiet', ...sets.flatMap((s) => ['--set', s])];
+  const r = spawnSync(stickslipBinary(), args, { cwd: root, encoding: 'utf8' });
+  assert.equal(r.status, 0, `stickslip ${args.join(' ')} failed: ${r.stderr}`);
+  return {
+    summary: JSON.parse(fs.readFileSync(path.join(out, 'summary.json'), 'utf8')),
+    trendCsv: fs.readFileSync(path.join(out, 'trend.csv'), 'utf8'),
+  };
+}
+/** The first line of what `stickslip validate NAME` prints for `text`, in a folder of its own. */
+function cliError(name, text) {
+  const dir = fs.mkdtempSync(path.join(scratch, 'case-'));
+  fs.writeFileSync(path.join(dir, name), text);
+  const r = spawnSync(stickslipBinary(), ['validate', name], { cwd: dir, encoding: 'utf8' });
+  assert.equal(r.status, 2, `expected exit code 2 (bad input), got ${r.status}: ${r.stderr}`);
+  return r.stderr.trimEnd();
+}
+// The page's rounding (app.js, fmt): seconds and kN m to two decimals.
+const seconds = (v) => (v == null ? '–' : `${v.toFixed(2)} s`);
+const kNm = (v) => `${(v / 1e3).toFixed(2)} kN m`;
+
+// ------------------------------------------------------------------ server, browser
+const TYPES = {
+  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.css': 'text/css',
+  '.wasm': 'application/wasm', '.json': 'application/json', '.toml': 'text/plain; charset=utf-8',
+  '.csv': 'text/csv; charset=utf-8', '.png': 'image/png',
+};
+let server;
+let base;
+let browser;
+const consoleErrors = [];
+
+before(async () => {
+  assert.ok(fs.existsSync(path.join(site, 'index.html')), `${site}/index.html missing: run scripts/build-web.sh`);
+  fs.mkdirSync(artefacts, { recursive: true });
+  server = http.createServer((req, res) => {
+    const url = new URL(req.url, 'http://localhost');
+    const file = path.join(site, path.normalize(decodeURIComponent(url.pathname)).replace(/^(\.\.[/\\])+/, ''));
+    const target = file.endsWith(path.sep) ? path.join(file, 'index.html') : file;
+    fs.readFile(target, (err, data) => {
+      if (err) {
+        res.writeHead(404);
+        res.end('not found');
+        return;
+      }
+      res.writeHead(200, { 'content-type': TYPES[path.extname(target)] || 'application/octet-stream' });
+      res.end(data);
+    });
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  base = `http://127.0.0.1:${server.address().port}/`;
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  await new Promise((resolve) => (server ? server.close(resolve) : resolve()));
+  fs.rmSync(scratch, { recursive: true, force: true });
+});
+
+async function openPage(hash = '') {
+  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 }, acceptDownloads: true });
+  page.on('console', (m) => m.type() === 'error' && consoleErrors.push(m.text()));
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.goto(base + hash);
+  return page;
+}
+/** Wait until the page has finished `n` runs in all. */
+async function runs(page, n) {
+  await page.waitForFunction((k) => Number(document.body.dataset.runs || 0) >= k, n, { timeout: 60_000 });
+}
+const text = (page, id) => page.locator(`#${id}`).textContent();
+
+/** The figures the page shows equal the CLI's summary.json, to the page's rounding. */
+async function assertSameFigures(page, summary) {
+  const m = summary.metrics;
+  assert.ok(m, 'the CLI run has metrics');
+  assert.equal(await text(page, 'm-period'), seconds(m.period_s), 'period');
+  assert.equal(await text(page, 'm-torque-max'), kNm(m.motor_torque_max_nm), 'motor torque max');
+  assert.equal(await text(page, 'm-torque-min'), kNm(m.motor_torque_min_nm), 'motor torque min');
+  assert.equal(await text(page, 'm-amplitude'), kNm(m.motor_torque_amplitude_nm), 'amplitude');
+  assert.equal(await text(page, 'm-severity'), m.severity == null ? '–' : m.severity.toFixed(2), 'severity');
+  assert.equal(await text(page, 'm-stick-slip'), m.stick_slip ? 'yes' : 'no');
+  assert.equal(await text(page, 'a-period'), seconds(summary.analysis.predicted_period_s), 'predicted period');
+  assert.equal(await text(page, 'a-regime'), summary.analysis.regime);
+  assert.equal(await text(page, 'a-break-off'), kNm(summary.analysis.break_off_torque_nm));
+}
+
+// ------------------------------------------------------------------ tests
+test('the page loads, runs Well A and shows the figures of `stickslip simulate examples/well-a.toml`', async (t) => {
+  const cli = cliSimulate('examples/well-a.toml');
+  const page = await openPage();
+  await runs(page, 1);
+  assert.equal(await page.locator('#example').inputValue(), 'well-a.toml');
+  assert.equal(await page.locator('#error').isHidden(), true);
+  await assertSameFigures(page, cli.summary);
+  assert.equal(await text(page, 'title'), cli.summary.title);
+  t.diagnostic(`period ${await text(page, 'm-period')}, motor torque ${await text(page, 'm-torque-min')} to ${await text(page, 'm-torque-max')}`);
+  await page.screenshot({ path: path.join(artefacts, 'well-a.png'), fullPage: true });
+  await page.close();
+});
+
+test('a 60 s Well A run at 1000 cells takes under 0.5 s in the browser (timed in the worker)', async (t) => {
+  const page = await openPage('#example=well-a.toml');
+  await runs(page, 1);
+  const times = [];
+  const first = await page.evaluate(() => window.stickslipLastRun);
+  assert.equal(first.summary.run.cells, 1000);
+  assert.equal(first.summary.run.simulated_s, 60);
+  times.push(first.runMs);
+  // Two more runs of the same case (the reset button reruns it).
+  for (let k = 2; k <= 3; k++) {
+    await page.click('#reset');
+    await runs(page, k);
+    times.push(await page.evaluate(() => window.stickslipLastRun.runMs));
+  }
+  const sorted = [...times].sort((a, b) => a - b);
+  t.diagnostic(`Well A in Chromium: ${times.map((v) => v.toFixed(0)).join(', ')} ms (median ${sorted[1].toFixed(0)} ms)`);
+  assert.ok(sorted[1] < BUDGET_MS, `median run ${sorted[1]} ms, budget ${BUDGET_MS} ms`);
+  assert.ok(times[0] < BUDGET_MS, `first run ${times[0]} ms, budget ${BUDGET_MS} ms`);
+  await page.close();
+});
+
+test('a slider change reruns as `--set` does, the downloads are the CLI\'s files, and the URL reopens the view', async () => {
+  const set = 'friction.static_coefficient=0.4';
+  const cli = cliSimulate('examples/well-a.toml', [set]);
+  const page = await openPage('#example=well-a.toml');
+  await runs(page, 1);
+  const before = await text(page, 'm-torque-max');
+  await page.locator('#s-friction-static-coefficient').fill('0.4');
+  await runs(page, 2);
+  assert.notEqual(await text(page, 'm-torque-max'), before, 'the figures changed');
+  await assertSameFigures(page, cli.summary);
+  assert.match(await text(page, 'cli'), /--set friction\.static_coefficient=0\.4\b/);
+  const url = page.url();
+  assert.match(url, /set=friction\.static_coefficient%3D0\.4/);
+
+  // The trend CSV is the CLI's trend.csv of the same run.
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#dl-csv')]);
+  const csvText = fs.readFileSync(await csv.path(), 'utf8');
+  assert.equal(csvText.split('\n')[0], cli.trendCsv.split('\n')[0], 'trend.csv header');
+  assert.equal(csvText, cli.trendCsv, 'trend.csv identical to the CLI\'s');
+
+  // The case with the current values runs on the command line to the same figures.
+  const [toml] = await Promise.all([page.waitForEvent('download'), page.click('#dl-case')]);
+  const casePath = path.join(scratch, toml.suggestedFilename());
+  fs.copyFileSync(await toml.path(), casePath);
+  assert.match(fs.readFileSync(casePath, 'utf8'), /static_coefficient = 0\.4\b/);
+  const again = cliSimulate(casePath);
+  assert.deepEqual(again.summary.metrics, cli.summary.metrics);
+  await page.close();
+
+  // The link opens the same view.
+  const shared = await openPage(url.slice(url.indexOf('#')));
+  await runs(shared, 1);
+  assert.equal(await shared.locator('#s-friction-static-coefficient').inputValue(), '0.4');
+  await assertSameFigures(shared, cli.summary);
+  await shared.close();
+});
+
+test('a bad case shows the CLI\'s error message, with line and key', async () => {
+  const good = fs.readFileSync(path.join(root, 'examples/well-a.toml'), 'utf8');
+  const bad = good.replace('id_m = 0.123024', 'id_m = 0.2');
+  assert.notEqual(bad, good);
+  const expected = cliError('case.toml', bad);
+  assert.match(expected, /^error: case\.toml, line \d+: string\[0\] \(drill pipe\): id_m = 0\.2/);
+
+  const page = await openPage();
+  await runs(page, 1);
+  await page.click('#case-editor summary');
+  await page.locator('#case-text').fill(bad);
+  await page.click('#run-text');
+  await page.locator('#error').waitFor({ state: 'visible' });
+  assert.equal((await text(page, 'error')).trimEnd(), expected);
+  await page.screenshot({ path: path.join(artefacts, 'bad-case.png'), fullPage: true });
+
+  // A TOML syntax error and an unknown key, likewise.
+  for (const broken of [good.replace('[friction]', '[friction'), good.replace('dynamic_ratio', 'dynamic_ration')]) {
+    await page.locator('#case-text').fill(broken);
+    await page.click('#run-text');
+    await page.waitForFunction((e) => document.getElementById('error').textContent.trimEnd() === e, cliError('case.toml', broken));
+  }
+  await page.close();
+});
+
+test('the page raised no errors in its console', () => {
+  assert.deepEqual(consoleErrors, []);
+});
