@@ -198,7 +198,7 @@ function buildControls() {
     const div = document.createElement('div');
     div.className = 'slider';
     div.dataset.key = s.key;
-    const id = `s-${s.key.replace(/\W/g, '-')}`;
+    const id = `s-${s.key.replace(/[^a-z0-9]/gi, '-')}`;
     div.innerHTML = `<div class="head"><label for="${id}">${s.label}${s.unit ? ` (${s.unit})` : ''}</label>
       <span class="value"></span></div>
       <input id="${id}" type="range" min="${min}" max="${max}" step="${s.step}">
@@ -338,7 +338,7 @@ function drawAll(result) {
     series: [{ x: trend.time_s, y: kN(trend.motor_torque_nm), label: 'motor torque', color: COLORS.torque }],
     hlines: [{ y: summary.break_off_torque_nm / 1e3, label: 'break-off torque τ̄(0)', color: COLORS.breakOff, dash: [6, 4] }],
   });
-  const snap = profiles.map((p, i) => ({ p, color: RAMP[i % RAMP.length], label: `t = ${p.time_s.toFixed(1)} s` }));
+  const snap = profiles.map((p, i) => ({ p, color: RAMP[i % RAMP.length], label: `t = ${+p.time_s.toFixed(1)} s` }));
   const length = breakOff.md_m[breakOff.md_m.length - 1];
   drawChart($('profile-torque'), {
     title: 'Torque along the string',

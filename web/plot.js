@@ -91,8 +91,27 @@ export function drawChart(canvas, spec) {
   const xt = ticks(x0, x1, Math.max(3, Math.floor(cssW / 90)));
   const yLabelWidth = Math.max(...yt.values.map((v) => ctx.measureText(format(v, yt.step)).width));
   const left = 24 + yLabelWidth + 8;
-  const right = 12;
-  const top = 26;
+  const lastX = format(xt.values[xt.values.length - 1], xt.step);
+  const right = Math.max(12, ctx.measureText(lastX).width / 2 + 4);
+  // The legend: a row (wrapping) of entries between the title and the frame, so that
+  // it never hides the data.
+  const entries = [...spec.series, ...(spec.hlines || [])].filter((e) => e.label);
+  const lineW = 22;
+  const gap = 14;
+  const legend = [];
+  let lx = left;
+  let row = 0;
+  for (const e of entries) {
+    const width = lineW + 6 + ctx.measureText(e.label).width;
+    if (lx > left && lx + width > cssW - right) {
+      row++;
+      lx = left;
+    }
+    legend.push({ e, x: lx, row });
+    lx += width + gap;
+  }
+  const rows = entries.length ? row + 1 : 0;
+  const top = 26 + rows * 16;
   const bottom = 40;
   const w = cssW - left - right;
   const h = cssH - top - bottom;
@@ -193,35 +212,20 @@ export function drawChart(canvas, spec) {
   ctx.restore();
   ctx.setLineDash([]);
 
-  // Legend, top right inside the frame, on a white box.
-  const entries = [...spec.series, ...(spec.hlines || [])].filter((s) => s.label);
-  if (entries.length) {
-    const lineW = 24;
-    const rowH = 16;
-    const textW = Math.max(...entries.map((e) => ctx.measureText(e.label).width));
-    const boxW = lineW + 14 + textW;
-    const boxH = entries.length * rowH + 8;
-    const bx = left + w - boxW - 8;
-    const by = top + 8;
-    ctx.fillStyle = 'rgba(255,255,255,0.88)';
-    ctx.fillRect(bx, by, boxW, boxH);
-    ctx.strokeStyle = '#ccc';
-    ctx.lineWidth = 1;
-    ctx.strokeRect(bx + 0.5, by + 0.5, boxW, boxH);
-    ctx.textAlign = 'left';
-    ctx.textBaseline = 'middle';
-    entries.forEach((e, i) => {
-      const y = by + 4 + rowH * i + rowH / 2;
-      ctx.strokeStyle = e.color;
-      ctx.lineWidth = e.width || 1.5;
-      ctx.setLineDash(e.dash || (e.y !== undefined && !e.x ? [6, 4] : []));
-      ctx.beginPath();
-      ctx.moveTo(bx + 5, y);
-      ctx.lineTo(bx + 5 + lineW, y);
-      ctx.stroke();
-      ctx.setLineDash([]);
-      ctx.fillStyle = '#222';
-      ctx.fillText(e.label, bx + lineW + 10, y);
-    });
+  // Legend.
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'middle';
+  for (const { e, x, row: r } of legend) {
+    const y = 26 + r * 16 + 4;
+    ctx.strokeStyle = e.color;
+    ctx.lineWidth = e.width || 1.5;
+    ctx.setLineDash(e.dash || (e.x === undefined ? [6, 4] : []));
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(x + lineW, y);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.fillStyle = '#222';
+    ctx.fillText(e.label, x + lineW + 6, y);
   }
 }
