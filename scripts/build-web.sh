@@ -24,11 +24,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$version" ];
     || cargo install wasm-bindgen-cli --version "$version" --quiet
 fi
 
-# The wasm target's own flags: simd128 lets LLVM vectorise the kernel's f64 loops two
-# lanes wide (README, "In the browser", for the measured effect). Set here rather than
-# in .cargo/config.toml so that a plain `cargo build --target wasm32-unknown-unknown`
-# is unchanged; RUSTFLAGS given by the caller win.
-export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS=${CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS-"-C target-feature=+simd128"}
+# No target features: with `-C target-feature=+simd128` the Well A run took the same
+# CPU time in V8 (282 ms either way; README, "In the browser"), so the portable
+# build is kept, which runs in any browser with WebAssembly.
 cargo build --release --target wasm32-unknown-unknown -p stickslip-web --quiet
 
 rm -rf "$out"

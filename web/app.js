@@ -316,7 +316,7 @@ function hideError() {
 
 // ---------------------------------------------------------------- drawing
 const COLORS = { td: '#1f5fa8', bit: '#d9480f', setpoint: '#777', torque: '#1f5fa8', breakOff: '#222' };
-const RAMP = ['#4c78a8', '#72b7b2', '#54a24b', '#eeca3b', '#f58518', '#e45756', '#b279a2', '#9d755d'];
+const RAMP = ['#4c78a8', '#72b7b2', '#54a24b', '#b79f00', '#f58518', '#e45756', '#b279a2', '#9d755d'];
 const kN = (a) => a.map((v) => v / 1e3);
 
 function drawAll(result) {

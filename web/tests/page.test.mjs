@@ -204,6 +204,41 @@ test('a slider change reruns as `--set` does, the downloads are the CLI\'s files
   await shared.close();
 });
 
+test('every shipped example runs in the page to the CLI\'s figures', async (t) => {
+  const page = await openPage();
+  await runs(page, 1);
+  const files = await page.locator('#example option').evaluateAll((os) => os.map((o) => o.value).filter(Boolean));
+  const shipped = fs.readdirSync(path.join(root, 'examples')).filter((f) => f.endsWith('.toml')).sort();
+  assert.deepEqual([...files].sort(), shipped);
+  let n = 1;
+  for (const file of files.filter((f) => f !== 'well-a.toml')) {
+    await page.selectOption('#example', file);
+    await runs(page, ++n);
+    assert.equal(await page.locator('#error').isHidden(), true, `${file}: ${await text(page, 'error')}`);
+    await assertSameFigures(page, cliSimulate(`examples/${file}`).summary);
+    t.diagnostic(`${file}: period ${await text(page, 'm-period')}, ${await page.evaluate(() => window.stickslipLastRun.runMs.toFixed(0))} ms`);
+  }
+  await page.close();
+});
+
+test('choice controls follow the case format: the scheme as --set, the controller once the loader knows the key', async () => {
+  const page = await openPage('#example=well-a.toml');
+  await runs(page, 1);
+  // The loader's answer to an unknown value of top_drive.controller tells whether the
+  // key exists in this build (the top-drive controllers are added elsewhere).
+  const probe = spawnSync(stickslipBinary(), ['validate', 'examples/well-a.toml', '--set', 'top_drive.controller=zz-not-a-value'], { cwd: root, encoding: 'utf8' });
+  const controllerKnown = /unknown value/.test(probe.stderr);
+  assert.ok(controllerKnown || /unknown key/.test(probe.stderr), probe.stderr);
+  assert.equal(await page.locator('#choices select[data-key="top_drive.controller"]').count(), controllerKnown ? 1 : 0);
+
+  const scheme = page.locator('#choices select[data-key="simulation.scheme"]');
+  assert.deepEqual(await scheme.locator('option').allTextContents(), ['upwind', 'characteristic']);
+  await scheme.selectOption('characteristic');
+  await runs(page, 2);
+  await assertSameFigures(page, cliSimulate('examples/well-a.toml', ['simulation.scheme=characteristic']).summary);
+  await page.close();
+});
+
 test('a bad case shows the CLI\'s error message, with line and key', async () => {
   const good = fs.readFileSync(path.join(root, 'examples/well-a.toml'), 'utf8');
   const bad = good.replace('id_m = 0.123024', 'id_m = 0.2');
