@@ -171,6 +171,7 @@ async function setCase(c, values = {}) {
     state.values = {};
     buildControls();
     showError(resolved.error);
+    updateCli();
     await writeUrl();
     return;
   }
@@ -280,8 +281,8 @@ async function pump() {
     busy = false;
     if (generation !== state.generation) continue;
     if (!result.ok) {
-      showError(result.error);
       setStatus('');
+      showError(result.error);
       continue;
     }
     lastResult = result;
@@ -308,10 +309,15 @@ function showError(message) {
   e.textContent = `error: ${message}`;
   e.hidden = false;
   document.body.dataset.state = 'error';
+  // What is still shown is of the last run that worked: dimmed, and said so.
+  const stale = lastResult !== null;
+  for (const id of ['plots', 'summary', 'title']) $(id).classList.toggle('stale', stale);
+  if (stale) setStatus(`below: the last run that worked (${lastResult.summary.case_file})`);
 }
 function hideError() {
   $('error').hidden = true;
   document.body.dataset.state = 'ok';
+  for (const id of ['plots', 'summary', 'title']) $(id).classList.remove('stale');
 }
 
 // ---------------------------------------------------------------- drawing

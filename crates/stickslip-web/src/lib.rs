@@ -37,7 +37,10 @@ fn file_map(case_name: &str, names: &[String], texts: &[String]) -> HashMap<Path
             // Found under its own name and in the case file's folder.
             [
                 (PathBuf::from(n), t.clone()),
-                (folder.join(Path::new(n).file_name().unwrap_or_default()), t.clone()),
+                (
+                    folder.join(Path::new(n).file_name().unwrap_or_default()),
+                    t.clone(),
+                ),
             ]
         })
         .collect()
@@ -350,7 +353,9 @@ mod tests {
     use super::*;
 
     fn example(name: &str) -> String {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples")
+            .join(name);
         std::fs::read_to_string(path).unwrap()
     }
 
