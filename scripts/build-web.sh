@@ -19,9 +19,12 @@ rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown \
 version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
 if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$version" ]; then
   echo "installing wasm-bindgen-cli $version"
-  # --locked first; if the registry no longer has a locked dependency, resolve anew.
-  cargo install wasm-bindgen-cli --version "$version" --locked --quiet \
-    || cargo install wasm-bindgen-cli --version "$version" --quiet
+  # No default features: those are TLS for the test runner's downloads, not needed
+  # to generate the glue (and rustls' ring is the slowest part to compile).
+  # --locked first; if the registry lacks a locked dependency, resolve anew.
+  flags=(wasm-bindgen-cli --version "$version" --no-default-features --quiet)
+  cargo install "${flags[@]}" --locked \
+    || { echo "(the locked dependencies are not all in the registry: resolving anew)"; cargo install "${flags[@]}"; }
 fi
 
 # No target features: with `-C target-feature=+simd128` the Well A run took the same

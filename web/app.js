@@ -287,7 +287,9 @@ async function pump() {
     }
     lastResult = result;
     hideError();
+    const drawStart = performance.now();
     show(result);
+    window.stickslipLastRun.showMs = performance.now() - drawStart;
     const r = result.summary.run;
     setStatus(`${r.simulated_s.toFixed(0)} s simulated on ${r.cells} cells in ${result.runMs.toFixed(0)} ms (WebAssembly, in a Web Worker)`);
     document.body.dataset.runs = String(Number(document.body.dataset.runs || 0) + 1);

@@ -239,6 +239,76 @@ test('choice controls follow the case format: the scheme as --set, the controlle
   await page.close();
 });
 
+test('a pasted case runs as its file does, and its link carries it', async () => {
+  const caseText = fs.readFileSync(path.join(root, 'examples/well-a.toml'), 'utf8')
+    .replace(/^title = .*$/m, 'title = "Well A, pasted, f_rat 0.6"')
+    .replace('dynamic_ratio = 0.7', 'dynamic_ratio = 0.6');
+  const casePath = path.join(scratch, 'pasted.toml');
+  fs.writeFileSync(casePath, caseText);
+  const cli = cliSimulate(casePath);
+  const page = await openPage();
+  await runs(page, 1);
+  await page.click('#case-editor summary');
+  await page.locator('#case-text').fill(caseText);
+  await page.click('#run-text');
+  await runs(page, 2);
+  assert.equal(await text(page, 'title'), 'Well A, pasted, f_rat 0.6');
+  await assertSameFigures(page, cli.summary);
+  const url = page.url();
+  assert.match(url, /[#&]case=/);
+  await page.close();
+  const shared = await openPage(url.slice(url.indexOf('#')));
+  await runs(shared, 1);
+  assert.equal(await text(shared, 'title'), 'Well A, pasted, f_rat 0.6');
+  assert.equal(await shared.locator('#case-text').inputValue(), caseText);
+  await assertSameFigures(shared, cli.summary);
+  await shared.close();
+});
+
+test('an uploaded case finds its uploaded survey file', async () => {
+  const page = await openPage();
+  await runs(page, 1);
+  await page.click('#case-editor summary');
+  await page.setInputFiles('#upload', [path.join(root, 'examples/well-3d.toml'), path.join(root, 'examples/well-3d-survey.csv')]);
+  await runs(page, 2);
+  assert.equal(await page.locator('#error').isHidden(), true, await text(page, 'error'));
+  await assertSameFigures(page, cliSimulate('examples/well-3d.toml').summary);
+  // Without the survey file, the CLI's message for a missing file, with its name.
+  await page.setInputFiles('#upload', [path.join(root, 'examples/well-3d.toml')]);
+  await page.locator('#error').waitFor({ state: 'visible' });
+  assert.match(await text(page, 'error'), /^error: well-3d-survey\.csv: cannot read the survey file/);
+  await page.close();
+});
+
+test('the page stays responsive while the model runs (a Web Worker)', async (t) => {
+  const page = await openPage('#example=well-a.toml');
+  await runs(page, 1);
+  // Start a run, then watch 10 ms timers on the page's thread: were the model run
+  // there, it would block them for the whole run (a single late tick).
+  const seen = await page.evaluate(async () => {
+    document.getElementById('reset').click();
+    let late = 0;
+    let ticks = 0;
+    let last = performance.now();
+    const busy = () => document.getElementById('status').classList.contains('busy');
+    while (busy()) {
+      await new Promise((r) => setTimeout(r, 10));
+      const now = performance.now();
+      late = Math.max(late, now - last - 10);
+      last = now;
+      ticks++;
+    }
+    return { late, ticks };
+  });
+  await runs(page, 2);
+  const { runMs, showMs } = await page.evaluate(() => window.stickslipLastRun);
+  t.diagnostic(`during a ${runMs.toFixed(0)} ms run: ${seen.ticks} timer ticks, the latest ${seen.late.toFixed(0)} ms late; drawing the result took ${showMs.toFixed(0)} ms`);
+  assert.ok(seen.ticks >= 5, `${seen.ticks} ticks`);
+  assert.ok(seen.late < runMs / 2, `the page's thread was blocked for ${seen.late} ms of a ${runMs} ms run`);
+  assert.ok(showMs < 100, `drawing took ${showMs} ms`);
+  await page.close();
+});
+
 test('a bad case shows the CLI\'s error message, with line and key', async () => {
   const good = fs.readFileSync(path.join(root, 'examples/well-a.toml'), 'utf8');
   const bad = good.replace('id_m = 0.123024', 'id_m = 0.2');
