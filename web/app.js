@@ -315,6 +315,16 @@ function showError(message) {
   const stale = lastResult !== null;
   for (const id of ['plots', 'summary', 'title']) $(id).classList.toggle('stale', stale);
   if (stale) setStatus(`below: the last run that worked (${lastResult.summary.case_file})`);
+  // Point at the line in the case text, when the message names one of the case file.
+  const at = message.match(/^([^,\n]+), line (\d+)/);
+  const area = $('case-text');
+  if (at && at[1] === state.name && area.value === state.text) {
+    const lines = area.value.split('\n');
+    const line = Math.min(Number(at[2]), lines.length) - 1;
+    const start = lines.slice(0, line).reduce((n, l) => n + l.length + 1, 0);
+    area.setSelectionRange(start, start + lines[line].length);
+    area.scrollTop = Math.max(0, (line - 3) * (parseFloat(getComputedStyle(area).lineHeight) || 16));
+  }
 }
 function hideError() {
   $('error').hidden = true;

@@ -324,6 +324,9 @@ test('a bad case shows the CLI\'s error message, with line and key', async () =>
   await page.click('#run-text');
   await page.locator('#error').waitFor({ state: 'visible' });
   assert.equal((await text(page, 'error')).trimEnd(), expected);
+  // The line the message names is selected in the case text.
+  const selected = await page.locator('#case-text').evaluate((a) => a.value.slice(a.selectionStart, a.selectionEnd));
+  assert.equal(selected, 'id_m = 0.2');
   await page.screenshot({ path: path.join(artefacts, 'bad-case.png'), fullPage: true });
 
   // A TOML syntax error and an unknown key, likewise.
