@@ -20,9 +20,11 @@ version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); pr
 if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$version" ]; then
   echo "installing wasm-bindgen-cli $version"
   # No default features: those are TLS for the test runner's downloads, not needed
-  # to generate the glue (and rustls' ring is the slowest part to compile).
+  # to generate the glue (and rustls' ring is slow to compile). A debug build: it
+  # compiles in half the CPU time (1m45 against 3m52 here) and writes the same glue,
+  # byte for byte, in 0.7 s instead of 0.2 s.
   # --locked first; if the registry lacks a locked dependency, resolve anew.
-  flags=(wasm-bindgen-cli --version "$version" --no-default-features --quiet)
+  flags=(wasm-bindgen-cli --version "$version" --no-default-features --debug --quiet)
   cargo install "${flags[@]}" --locked \
     || { echo "(the locked dependencies are not all in the registry: resolving anew)"; cargo install "${flags[@]}"; }
 fi
