@@ -502,6 +502,10 @@ async function start() {
     resizeTimer = setTimeout(() => lastResult && drawAll(lastResult), 100);
   });
 
+  // A link pasted into this tab changes only the hash: open its view. (The page's own
+  // updates use history.replaceState, which fires no hashchange.)
+  window.addEventListener('hashchange', () => location.reload());
+
   // The view in the URL: #example=FILE or #name=NAME&case=PACKED, then set=KEY=VALUE...
   const p = new URLSearchParams(location.hash.slice(1));
   const values = {};
