@@ -340,12 +340,34 @@ impl Problem {
             )),
             DriveMode::Controller => None,
         };
-        let target_nm = moving_average(&record.time_s, &record.motor_torque_nm, s.smoothing_s);
+        let mut target_nm = moving_average(&record.time_s, &record.motor_torque_nm, s.smoothing_s);
         let windows = Windows::find(record, settings);
         check_start_up(record, &target_nm, &windows)?;
+        // Only the rows up to the end of the compared windows matter, with room for
+        // the smoothing and the alignment's shift of half a period: a long record is
+        // simulated only that far (every trial, so this is where a fit's time goes).
+        let compared_end = windows.subsequent.end.max(windows.initial.end);
+        let mut record = record.clone();
+        let mut speed = speed;
+        let mut duration_s = duration_s;
+        if compared_end < record.len() {
+            let margin_s =
+                s.smoothing_s + s.speed_smoothing_s + windows.period_s.unwrap_or(0.0) + 1.0;
+            let keep_until = record.time_s[compared_end - 1] + margin_s;
+            let keep = record.time_s.partition_point(|&t| t <= keep_until);
+            if keep < record.len() {
+                truncate_trend(&mut record, keep);
+                target_nm.truncate(keep);
+                if let Some(Setpoint::Schedule(rows)) = &mut speed {
+                    rows.truncate(keep);
+                }
+                let span = record.time_s[keep - 1] - t0;
+                duration_s = (span / ts).ceil().max(1.0) * ts;
+            }
+        }
         Ok(Self {
             base: base.clone(),
-            record: record.clone(),
+            record,
             parameters: parameters.to_vec(),
             settings: settings.clone(),
             speed,
@@ -353,6 +375,12 @@ impl Problem {
             windows,
             duration_s,
         })
+    }
+
+    /// Simulated time of each trial \[s\]: the record up to the end of its compared
+    /// windows.
+    pub fn duration_s(&self) -> f64 {
+        self.duration_s
     }
 
     /// The parameters being fitted, with their bounds.
@@ -554,6 +582,19 @@ impl Problem {
     /// The value of `parameter` in the base case.
     pub fn base_value(&self, parameter: Parameter) -> f64 {
         parameter.get(&self.base)
+    }
+}
+
+/// Keep the first `rows` rows of every column of `t` that has rows.
+fn truncate_trend(t: &mut Trend, rows: usize) {
+    for c in [
+        &mut t.time_s,
+        &mut t.top_drive_speed_rad_s,
+        &mut t.motor_torque_nm,
+        &mut t.surface_torque_nm,
+        &mut t.bit_speed_rad_s,
+    ] {
+        c.truncate(rows);
     }
 }
 

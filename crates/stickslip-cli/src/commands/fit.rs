@@ -264,6 +264,10 @@ struct FitJson<'a> {
     scheme: String,
 }
 
+/// Trials a fit is planned for, when checking its cost before it starts (the default
+/// search takes 520-730, a map at most a few hundred points).
+const PLANNED_TRIALS: usize = 1000;
+
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
@@ -325,6 +329,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     inputs.push(&args.data);
     let out = OutputDir::create(&args.out, "fit", &inputs)?;
     let (pool, threads) = thread_pool(args.jobs)?;
+    // What the fit will cost: each trial simulates the record up to the end of its
+    // compared windows; a search takes a few hundred trials (at most about
+    // PLANNED_TRIALS), a map one per point.
+    let mut trial = loaded.clone();
+    trial.case.run.duration_s = problem.duration_s();
+    args.case.check(&trial, PLANNED_TRIALS, threads)?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },
         args.quiet,
@@ -471,9 +481,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         serde_json::to_writer_pretty(&mut *w, &json)?;
         writeln!(w)
     })?;
+    // The record as compared: up to the end of the error windows (a long record is
+    // cut there, so the plot shows what was fitted).
+    let recorded = problem.record();
     let marks: Vec<f64> = [w.initial_s.1, w.subsequent_s.1]
         .into_iter()
-        .filter(|&t| t < rec.trend.time_s[rec.trend.len() - 1])
+        .filter(|&t| t < recorded.time_s[recorded.len() - 1])
         .collect();
     let mut title = String::from("Fitted");
     for (b, v) in parameters.iter().zip(&best.values) {
@@ -488,25 +501,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     title.pop();
     // The torque as compared: the fitted run smoothed as the record is.
     let mut shown = fitted.clone();
-    shown.time_s.clone_from(&rec.trend.time_s);
+    shown.time_s.clone_from(&recorded.time_s);
     shown.motor_torque_nm = problem.compared_torque(&fitted.time_s, &fitted.motor_torque_nm);
-    shown.top_drive_speed_rad_s = rec
-        .trend
+    shown.top_drive_speed_rad_s = recorded
         .time_s
         .iter()
         .map(|&t| {
             stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.top_drive_speed_rad_s, t)
         })
         .collect();
-    shown.bit_speed_rad_s = rec
-        .trend
+    shown.bit_speed_rad_s = recorded
         .time_s
         .iter()
         .map(|&t| stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.bit_speed_rad_s, t))
         .collect();
     let plot = FitPlot {
         title: &title,
-        record: &rec.trend,
+        record: recorded,
         fitted: &shown,
         window_marks_s: &marks,
     };
