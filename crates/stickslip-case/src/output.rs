@@ -9,7 +9,7 @@
 //!   one row per depth, header [`WELL_HEADER`]: position (north, east, TVD),
 //!   inclination and azimuth in degrees, dogleg severity in deg/30 m, effective
 //!   tension, normal force per metre and the static and dynamic friction torque per
-//!   metre of the case's normal-force model (MODEL.md §3).
+//!   metre of the case's normal-force model (docs/model.md §3).
 //!
 //! [`OutputDir`] (from [`crate::folder`]) writes the folder whole or not at all and
 //! never replaces anything stickslip did not write.

@@ -31,7 +31,7 @@ pub struct Summary {
     pub run: RunStatistics,
     /// Extremes of the trend.
     pub trend: TrendFigures,
-    /// The paper's predictions of the limit cycle (MODEL.md §6), from the case alone.
+    /// The paper's predictions of the limit cycle (docs/model.md §6), from the case alone.
     pub analysis: Analysis,
     /// Stick-slip metrics observed in the trend (its second half); `null` when the
     /// trend is too short to hold any.
@@ -54,7 +54,7 @@ pub struct Resolved {
     /// μ_s W r.
     pub break_off_torque_nm: f64,
     /// Static loads, bit off bottom: hook load, largest normal force and dogleg
-    /// severity, rotating friction torque (MODEL.md §3).
+    /// severity, rotating friction torque (docs/model.md §3).
     pub loads: LoadFigures,
     /// The top-drive controller with its resolved gains and filters.
     pub controller: ControllerInfo,

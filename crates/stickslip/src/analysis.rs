@@ -1,4 +1,4 @@
-//! The paper's analysis of the stick-slip limit cycle (MODEL.md §6, paper section 4):
+//! The paper's analysis of the stick-slip limit cycle (docs/model.md §6, paper section 4):
 //! what the string and the survey alone predict, without a simulation.
 //!
 //! All integrals run over the exact friction profile F_c(x) of

@@ -1,4 +1,4 @@
-//! The linear frequency response of the string without Coulomb friction (MODEL.md §7,
+//! The linear frequency response of the string without Coulomb friction (docs/model.md §7,
 //! paper section 4 and Fig. 8).
 //!
 //! Dropping F from paper eqs. 1-3 and taking Laplace transforms in time, one section of

@@ -1,6 +1,6 @@
 //! Borehole friction: the Coulomb inclusion's bound F_c(x) and the viscous rate k_t.
 //!
-//! The Coulomb friction torque per metre is set-valued (paper eqs. 4-5, MODEL.md §3):
+//! The Coulomb friction torque per metre is set-valued (paper eqs. 4-5, docs/model.md §3):
 //!
 //! * |ω| ≥ ω_c: F = sign(ω) f_rat F_c (sliding);
 //! * |ω| < ω_c: F ∈ [−F_c, F_c], the value that holds the element at rest, or ±F_c.
@@ -14,7 +14,7 @@
 //! mass per metre m' = ρ A unless the case gives it; no buoyancy, tension or dogleg.
 //!
 //! **Soft-string** ([`NormalForce::SoftString`], Johancsik, Friesen & Dawson 1984,
-//! MODEL.md §3). A string in tension lying on the low or high side of the hole,
+//! docs/model.md §3). A string in tension lying on the low or high side of the hole,
 //! without bending stiffness, rotating with the bit off bottom (no axial motion, so
 //! no axial friction). With x the measured depth (down), t the unit tangent
 //! (north, east, down), e_z = (0, 0, 1) and W_b the buoyed weight per metre,
@@ -33,7 +33,7 @@
 //! the hole is vertical and the azimuth is not. Resolved on the high-side direction
 //! e_inc = ∂t/∂inc and the right-hand direction e_azi = ∂t/∂azi / sin(inc) (where
 //! sin(inc) ≠ 0), dt/dx = inc' e_inc + sin(inc) azi' e_azi and e_z − cos(inc) t =
-//! −sin(inc) e_inc, which is MODEL.md's form
+//! −sin(inc) e_inc, which is docs/model.md §3's form
 //!
 //! ```text
 //! F_N = √( (W_b sin(inc) − σ_e inc')² + (σ_e sin(inc) azi')² )

@@ -2,7 +2,7 @@
 //! and the friction bound sampled per cell: F_c / (J ρ) and f_rat F_c / (J ρ) at the
 //! cell centre, with μ and f_rat of the friction interval holding it.
 //!
-//! **Upwind** (paper §3, MODEL.md §5): the requested cells are shared among sections
+//! **Upwind** (paper §3, docs/model.md §5): the requested cells are shared among sections
 //! in proportion to length (each gets at least one), dx_i = L_i / n_i, and the time
 //! step is the largest that divides the controller period T_s and keeps the Courant
 //! number c_i dt / dx_i ≤ ν in every section: dt = T_s / ⌈T_s / (ν min_i dx_i/c_i)⌉,

@@ -1,8 +1,8 @@
 //! The numerical kernel: pure functions of the Riemann invariants.
 //!
-//! Invariants (MODEL.md §2): α = ω + τ/ζ travels down at +c, β = ω − τ/ζ travels up,
+//! Invariants (docs/model.md §2): α = ω + τ/ζ travels down at +c, β = ω − τ/ζ travels up,
 //! both with the source s = −k_t ω − F/(J ρ). One step of the paper's scheme
-//! (MODEL.md §5, paper eqs. 20-24) on cell j, Courant number ν = c dt/dx:
+//! (docs/model.md §5, paper eqs. 20-24) on cell j, Courant number ν = c dt/dx:
 //!
 //! ```text
 //! α* = α_j − ν (α_j − α_{j−1})              upwind from above
@@ -129,7 +129,7 @@ pub fn bit_inflow(alpha_bottom: f64, bit_torque_nm: f64, impedance: f64) -> f64 
 /// Interface between a section above (impedance ζ_a) and below (ζ_b), with
 /// Z̄ = ζ_b/ζ_a: from α arriving from above and β arriving from below, the outgoing
 /// `(α into the lower section, β into the upper section)`, so that ω and τ are
-/// continuous (MODEL.md §2).
+/// continuous (docs/model.md §2).
 #[inline]
 pub fn interface(alpha_above: f64, beta_below: f64, z_ratio: f64) -> (f64, f64) {
     let inv = 1.0 / (1.0 + z_ratio);

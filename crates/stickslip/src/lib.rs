@@ -1,8 +1,8 @@
 //! # stickslip: torsional drill-string dynamics with distributed Coulomb friction
 //!
 //! The model of Aarsnes & Shor, *Torsional vibrations with bit off bottom*, J. Petroleum
-//! Sci. Eng. 163 (2018), in the corrected form of `MODEL.md` (shipped with the
-//! project's shared material). Position x is measured depth, 0 at the top drive, L
+//! Sci. Eng. 163 (2018), in the corrected form written out in the repository's
+//! `docs/model.md`. Position x is measured depth, 0 at the top drive, L
 //! at the bit; ω(t, x) is angular speed, τ(t, x) torque. Per section (J, G, ρ):
 //!
 //! ```text
@@ -10,7 +10,7 @@
 //! J ρ ∂ω/∂t + ∂τ/∂x = −k_t ρ J ω − F(ω, x)                 (paper eqs. 2-3)
 //! F ∈ [−F_c, F_c] if |ω| < ω_c,  F = sign(ω) f_rat F_c otherwise   (eq. 4)
 //! F_c = μ sin(inc) ρ g A r_o                               (eq. 6, gravity)
-//! F_c = μ r_o |σ_e dt/dx + W_b (e_z − cos(inc) t)|          (soft-string, MODEL.md §3)
+//! F_c = μ r_o |σ_e dt/dx + W_b (e_z − cos(inc) t)|          (soft-string, docs/model.md §3)
 //! I_TD dω_TD/dt = τ_m − τ(0),  τ_m = k_p e + k_i ∫e dt     (eqs. 7-10)
 //! ```
 //!

@@ -218,7 +218,7 @@ impl Model {
 /// Which transport scheme, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Scheme {
-    /// First-order upwind at Courant number ≤ `courant` (the paper's, MODEL.md §5).
+    /// First-order upwind at Courant number ≤ `courant` (the paper's, docs/model.md §5).
     Upwind {
         /// Largest Courant number c dt / dx over the sections, in (0, 1].
         courant: f64,

@@ -1,7 +1,7 @@
 //! Reference problems shipped with the library, shared by tests, benchmarks and docs.
 //!
 //! * [`well_b_reference`]: the authors' reference run (Well B, bit at 2500 m,
-//!   40 rpm start-up), written as the physically equivalent case of MODEL.md §8;
+//!   40 rpm start-up), written as the physically equivalent case of docs/model.md §8;
 //!   identical to `examples/well-b-reference.toml`.
 //! * [`well_a`]: the paper's synthetic Well A (Fig. 4): vertical to 1500 m, build
 //!   3°/30 m to 60°, hold to 2500 m; μ = 0.5, f_rat = 0.7, 60 rpm; the BHA of the
@@ -59,7 +59,7 @@ fn pipe(name: &str, length_m: Option<f64>) -> SectionSpec {
 
 /// A BHA given as components (length, OD, ID), written as the reference code's one
 /// length-averaged section, with the collar modulus G_c folded into an equivalent
-/// section at the pipe modulus G_p (MODEL.md §8.1): J' = J G_c/G_p, A' = A G_c/G_p.
+/// section at the pipe modulus G_p (docs/model.md §8.1): J' = J G_c/G_p, A' = A G_c/G_p.
 pub fn averaged_bha(name: &str, parts: &[(f64, f64, f64)], g_collar_pa: f64) -> SectionSpec {
     let g_pipe = 61e9;
     let length: f64 = parts.iter().map(|p| p.0).sum();
@@ -129,7 +129,7 @@ pub fn well_b_reference() -> CaseSpec {
 }
 
 /// The synthetic Well A of the paper (Fig. 4), with the reference code's synthetic BHA
-/// (six components, 230 m; MODEL.md §8) and physical damping k_t = 0.1 1/s.
+/// (six components, 230 m; docs/model.md §8) and physical damping k_t = 0.1 1/s.
 pub fn well_a() -> CaseSpec {
     let bha = averaged_bha(
         "BHA (length-averaged)",
@@ -205,7 +205,7 @@ pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
     }
 }
 
-/// A 3-D well for the soft-string normal force (MODEL.md §3): vertical to 600 m,
+/// A 3-D well for the soft-string normal force (docs/model.md §3): vertical to 600 m,
 /// kick-off and build to 40° at 30° azimuth by 1100 m (2.4°/30 m), hold to 1700 m,
 /// build and turn to 65° at 90° azimuth by 2300 m (about 3.2°/30 m), hold to the bit at
 /// 3000 m. Mud 1200 kg/m³; 9⅝" casing shoe at 1500 m, with μ = 0.20 and f_rat = 0.75

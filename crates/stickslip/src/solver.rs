@@ -2,7 +2,7 @@
 //! at a time. Everything else (running to a time, sampling a trend, stopping on an
 //! event) is a loop around [`Simulator::step`].
 //!
-//! One step (MODEL.md §5): fill the ghost values from the top-drive boundary, the
+//! One step (docs/model.md §5): fill the ghost values from the top-drive boundary, the
 //! section interfaces and the bit boundary; advance every section with the kernel;
 //! take τ(0) = ζ (α₁ − β₁)/2 of the first cell after the update; advance the top drive
 //! by explicit Euler, I_TD dω_TD/dt = τ_m − τ(0). When the step ends on a controller

@@ -48,7 +48,7 @@ pub struct WellSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub survey_file: Option<String>,
     /// Density of the drilling fluid in the hole [kg/m³], for the buoyed weight
-    /// W_b = g A (ρ − ρ_mud) of the soft-string normal force (MODEL.md §3). Required
+    /// W_b = g A (ρ − ρ_mud) of the soft-string normal force (docs/model.md §3). Required
     /// with `friction.normal_force = "soft-string"` (0 for an empty or air-filled
     /// hole); the gravity model (paper eq. 6) has no buoyancy and uses it only for
     /// the reported hook load and tension.
@@ -88,7 +88,7 @@ pub struct SectionSpec {
     /// Mass per metre m' [kg/m] for the weight, where it differs from ρ A (drill pipe
     /// with tool joints, a BHA with stabilisers); replaces ρ A in the weight and the
     /// normal force, not in the torsional inertia J ρ. The buoyed weight is then
-    /// g m' (1 − ρ_mud/ρ) (MODEL.md §3): the extra mass is steel of density ρ.
+    /// g m' (1 − ρ_mud/ρ) (docs/model.md §3): the extra mass is steel of density ρ.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub linear_mass_kg_per_m: Option<f64>,
 }
@@ -100,7 +100,7 @@ pub enum NormalForceSpec {
     /// Paper eq. 6: F_c = μ sin(inc) ρ g A r_o (gravity only, no buoyancy or tension).
     #[default]
     Gravity,
-    /// Soft-string (Johancsik et al. 1984, MODEL.md §3): buoyed weight, the effective
+    /// Soft-string (Johancsik et al. 1984, docs/model.md §3): buoyed weight, the effective
     /// tension of the string hanging with the bit off bottom, and the dogleg of the
     /// minimum-curvature survey; F_c = μ r_o F_N. Needs `well.mud_density_kg_m3`.
     SoftString,

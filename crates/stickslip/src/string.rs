@@ -2,7 +2,7 @@
 //!
 //! Each section carries its own polar moment J, steel area A, contact radius r_o,
 //! shear modulus G and density ρ, and so its own wave speed c = √(G/ρ) and
-//! characteristic impedance ζ = J G / c = J √(G ρ) (MODEL.md section 1). The weight
+//! characteristic impedance ζ = J G / c = J √(G ρ) (docs/model.md §1). The weight
 //! uses a mass per metre m' that defaults to ρ A and may be given apart (tool joints);
 //! the torsional inertia stays J ρ.
 
@@ -62,7 +62,7 @@ impl Section {
         self.linear_mass_kg_per_m
     }
     /// Buoyed weight per metre in fluid of density `mud_density_kg_m3`,
-    /// W_b = g m' (1 − ρ_mud/ρ) [N/m]: g A (ρ − ρ_mud) for m' = ρ A (MODEL.md §3).
+    /// W_b = g m' (1 − ρ_mud/ρ) [N/m]: g A (ρ − ρ_mud) for m' = ρ A (docs/model.md §3).
     pub fn buoyed_weight_per_m(&self, mud_density_kg_m3: f64) -> f64 {
         crate::friction::GRAVITY_M_S2
             * self.linear_mass_kg_per_m

@@ -1,4 +1,4 @@
-//! The top drive and its digital PI speed controller (paper eqs. 7-10, MODEL.md §4).
+//! The top drive and its digital PI speed controller (paper eqs. 7-10, docs/model.md §4).
 //!
 //! ```text
 //! I_TD dω_TD/dt = τ_m − τ(0),   e = ω_SP − ω_TD,   τ_m = k_p e + k_i ∫ e dt

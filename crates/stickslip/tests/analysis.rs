@@ -1,4 +1,4 @@
-//! The paper's analysis (MODEL.md §6): closed forms on straight strings, the
+//! The paper's analysis (docs/model.md §6): closed forms on straight strings, the
 //! quadrature against a nested form on a curved well, and the predictions against
 //! what the simulator does where the measured agreement is known.
 

@@ -1,4 +1,4 @@
-//! The linear frequency response (MODEL.md §7): closed forms for a uniform string,
+//! The linear frequency response (docs/model.md §7): closed forms for a uniform string,
 //! the paper's Fig. 8 for the synthetic Well A.
 
 use std::f64::consts::TAU;

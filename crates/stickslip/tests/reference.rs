@@ -45,7 +45,7 @@ fn reference_run_matches_motor_torque_and_period() {
 /// under GNU Octave 7.3, 1000 cells, 60 s; the same script reproduces the shared
 /// reference run bit for bit), with other depths, friction, threshold and speed. The
 /// case is the shared one with those keys changed; the damping is the reference
-/// code's k_t = 50 as the physical rate 2 · 50 · dt of its sub-step (MODEL.md §8.3),
+/// code's k_t = 50 as the physical rate 2 · 50 · dt of its sub-step (docs/model.md §8.3),
 /// dt = 0.01 s / 15 at 2000 m and 0.01 s / 10 at 3000 m. Limits as for the shared run.
 #[test]
 fn other_runs_of_the_reference_code_match_to_their_own_tolerances() {

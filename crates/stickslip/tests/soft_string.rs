@@ -1,4 +1,4 @@
-//! The soft-string normal force (issue #6, MODEL.md §3; Johancsik et al. 1984):
+//! The soft-string normal force (issue #6, docs/model.md §3; Johancsik et al. 1984):
 //! buoyancy, effective tension and the dogleg of the minimum-curvature survey;
 //! friction coefficients by depth interval; minimum-curvature positions against a
 //! published test well; the off-bottom rotating torque at steady rotation.
@@ -206,7 +206,7 @@ fn build_and_drop_of_same_curvature_move_the_normal_force_oppositely() {
 /// F_N = |σ_e dt/ds + W_b (e_z − cos 30° t₁)| = 359.53505 N/m
 /// ```
 ///
-/// against 162.31 N/m for the straight hole at 30°. MODEL.md's form with the build
+/// against 162.31 N/m for the straight hole at 30°. docs/model.md §3's form with the build
 /// and turn rates of the arc, F_N² = (W_b sin i − σ_e i')² + (σ_e sin i a')², is
 /// checked along the arc with i' and a' from central differences of the path.
 #[test]
@@ -246,7 +246,7 @@ fn hand_checked_3d_build_and_turn() {
         let got = profile.normal_force_per_m(md);
         assert!(
             rel(got, model_md) < 1e-6,
-            "{md} m: {got} vs MODEL.md {model_md}"
+            "{md} m: {got} vs docs/model.md {model_md}"
         );
         // Tension is the integral of W_b cos(inc), here by the trapezoid rule.
         let n = 4000;

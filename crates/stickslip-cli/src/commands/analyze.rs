@@ -1,5 +1,5 @@
 //! `stickslip analyze CASE [--json]`: the paper's predictions of the stick-slip limit
-//! cycle from the string and the survey alone (MODEL.md §6, paper section 4).
+//! cycle from the string and the survey alone (docs/model.md §6, paper section 4).
 
 use super::CaseArgs;
 use serde::Serialize;
@@ -30,7 +30,7 @@ pub struct Args {
     pub json: bool,
 }
 
-/// What `analyze --json` prints: the analysis, then the static loads (MODEL.md §3).
+/// What `analyze --json` prints: the analysis, then the static loads (docs/model.md §3).
 #[derive(Serialize)]
 struct Json<'a> {
     #[serde(flatten)]
@@ -72,7 +72,7 @@ pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\nStatic loads, bit off bottom: {} normal force, mud {} kg/m^3 (MODEL.md section 3)",
+        "\nStatic loads, bit off bottom: {} normal force, mud {} kg/m^3 (docs/model.md §3)",
         f.normal_force, f.mud_density_kg_m3
     );
     let rows_of_figures = [

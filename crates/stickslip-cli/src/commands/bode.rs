@@ -1,5 +1,5 @@
 //! `stickslip bode CASE --out DIR`: the linear frequency response of the string
-//! (MODEL.md §7, paper Fig. 8).
+//! (docs/model.md §7, paper Fig. 8).
 
 use super::CaseArgs;
 use crate::plots::{self, BodePlot};

@@ -1,4 +1,4 @@
-//! `stickslip validation CASE... --out DIR`: the paper's estimates (MODEL.md §6)
+//! `stickslip validation CASE... --out DIR`: the paper's estimates (docs/model.md §6)
 //! against what the simulator does, over a sweep of setpoint and dynamic ratio;
 //! writes the validation page (docs/validation.md is made by this command, see
 //! scripts/validation.sh).
@@ -384,11 +384,11 @@ fn page(cases: &[SweepCase], runs: &[Run], command: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "**Predicted** is `stickslip analyze` (MODEL.md section 6, paper section 4): the \
+        "**Predicted** is `stickslip analyze` (docs/model.md §6, paper section 4): the \
          break-off torque τ̄_m (eq. 27), the torque amplitude Δτ_m = 2 (1 − f_rat) τ̄_m \
          (eq. 39), the period t_p = t_bu + t_fp (eq. 35) with the build-up time t_bu \
          (eqs. 33-34) and the fundamental period t_fp of the string clamped at the top \
-         and free at the bit (MODEL.md section 7), and the regime (eqs. 36-37).\n\n\
+         and free at the bit (docs/model.md §7), and the regime (eqs. 36-37).\n\n\
          **Simulated** is `stickslip simulate` on the same case with the setpoint and the \
          dynamic ratio f_rat of the sweep, run long enough for eight predicted periods \
          in its second half, where the metrics are taken (`stickslip::metrics`): the \
