@@ -44,7 +44,7 @@ pub struct Args {
     pub out: PathBuf,
 
     /// Highest frequency of the sweep, in Hz.
-    #[arg(long, default_value_t = 2.0, value_name = "HZ", value_parser = super::positive_number)]
+    #[arg(long, default_value_t = 2.0, value_name = "HZ", value_parser = super::positive_number, allow_hyphen_values = true)]
     pub max_frequency_hz: f64,
 
     /// Frequencies in the sweep, evenly spaced from 0 (default: a step of a tenth of

@@ -45,13 +45,13 @@ pub struct LimitArgs {
     /// Largest memory a run (or the runs at once) may need, e.g. 4G, 512M, 2.5GB or
     /// a number of bytes (default: half of this machine's memory). A case that needs
     /// more is refused before anything is allocated.
-    #[arg(long, value_name = "SIZE", value_parser = parse_size, global = true)]
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     pub max_memory: Option<f64>,
 
     /// Longest estimated computing time, in hours (default 24): a run (or sweep) that
     /// would take longer is refused with the figures. The estimate assumes 3e8
     /// cell-updates per second per core.
-    #[arg(long, value_name = "H", default_value_t = 24.0, value_parser = positive_number, global = true)]
+    #[arg(long, value_name = "H", default_value_t = 24.0, value_parser = positive_number)]
     pub max_hours: f64,
 }
 
