@@ -209,13 +209,17 @@ fn check_place(target: &Path, inputs: &[&Path]) -> Result<PathBuf, CaseError> {
 }
 
 /// Every file under `dir` (relative paths with `/`), folders listed as `name/` when
-/// empty; the manifest left out.
-fn contents(dir: &Path) -> io::Result<Vec<String>> {
-    fn walk(base: &Path, dir: &Path, out: &mut Vec<String>) -> io::Result<()> {
+/// empty; the manifest left out. Stops after `limit` names (a folder that is not an
+/// output of ours may be huge; a few names are enough to refuse it).
+fn contents(dir: &Path, limit: usize) -> io::Result<Vec<String>> {
+    fn walk(base: &Path, dir: &Path, out: &mut Vec<String>, limit: usize) -> io::Result<()> {
         let mut entries: Vec<_> = fs::read_dir(dir)?.collect::<Result<_, _>>()?;
         entries.sort_by_key(|e| e.file_name());
         let before = out.len();
         for e in entries {
+            if out.len() >= limit {
+                return Ok(());
+            }
             let path = e.path();
             let rel = path
                 .strip_prefix(base)
@@ -227,7 +231,7 @@ fn contents(dir: &Path) -> io::Result<Vec<String>> {
             }
             let kind = e.file_type()?;
             if kind.is_dir() {
-                walk(base, &path, out)?;
+                walk(base, &path, out, limit)?;
             } else {
                 out.push(rel);
             }
@@ -239,7 +243,7 @@ fn contents(dir: &Path) -> io::Result<Vec<String>> {
         Ok(())
     }
     let mut out = Vec::new();
-    walk(dir, dir, &mut out)?;
+    walk(dir, dir, &mut out, limit)?;
     Ok(out)
 }
 
@@ -253,12 +257,14 @@ fn check_replaceable(target: &Path, family: &str) -> Result<Manifest, CaseError>
             ..Manifest::default()
         });
     }
-    let listed = contents(target).map_err(|source| CaseError::Output {
+    let manifest = Manifest::read(target);
+    // Enough names to tell a previous output (all listed) from anything else.
+    let limit = manifest.as_ref().map_or(0, |m| m.files.len()) + 6;
+    let listed = contents(target, limit).map_err(|source| CaseError::Output {
         path: target.to_path_buf(),
         action: "look into the output folder".into(),
         source,
     })?;
-    let manifest = Manifest::read(target);
     if listed.is_empty() && manifest.is_none() {
         return Ok(Manifest {
             command: family.to_string(),
@@ -268,7 +274,7 @@ fn check_replaceable(target: &Path, family: &str) -> Result<Manifest, CaseError>
     let show = |names: &[&String]| {
         let mut s: Vec<String> = names.iter().take(5).map(|n| n.to_string()).collect();
         if names.len() > 5 {
-            s.push(format!("and {} more", names.len() - 5));
+            s.push("and more".to_string());
         }
         s.join(", ")
     };
@@ -446,7 +452,7 @@ impl OutputDir {
         };
         let manifest = Manifest {
             command: self.command.clone(),
-            files: contents(&self.temp)
+            files: contents(&self.temp, usize::MAX)
                 .map_err(|e| fail("list the output", e))?
                 .into_iter()
                 .collect(),
@@ -588,6 +594,14 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CaseError> {
 mod tests {
     use super::*;
 
+    /// The registry of partial folders is one per process: the tests that create
+    /// output folders take turns.
+    static SERIAL: Mutex<()> = Mutex::new(());
+
+    fn serial() -> std::sync::MutexGuard<'static, ()> {
+        SERIAL.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
     fn scratch(name: &str) -> PathBuf {
         let dir =
             std::env::temp_dir().join(format!("stickslip-folder-{name}-{}", std::process::id()));
@@ -602,6 +616,7 @@ mod tests {
 
     #[test]
     fn folder_appears_whole_or_not_at_all_and_replaces_only_its_own() {
+        let _serial = serial();
         let base = scratch("outdir");
         let target = base.join("a/b/run");
         {
@@ -645,6 +660,7 @@ mod tests {
 
     #[test]
     fn never_replaces_a_folder_of_the_users() {
+        let _serial = serial();
         let base = scratch("users");
         let dir = base.join("mine");
         fs::create_dir_all(dir.join("sub")).unwrap();
@@ -683,6 +699,7 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn refuses_a_symlink_and_the_working_folder() {
+        let _serial = serial();
         let base = scratch("link");
         fs::create_dir(base.join("real")).unwrap();
         std::os::unix::fs::symlink(base.join("real"), base.join("link")).unwrap();
@@ -705,6 +722,7 @@ mod tests {
 
     #[test]
     fn refuses_a_folder_under_a_file() {
+        let _serial = serial();
         let base = scratch("underfile");
         fs::write(base.join("file"), "x").unwrap();
         let err = message(OutputDir::create(&base.join("file"), "simulate", &[]));
@@ -716,6 +734,7 @@ mod tests {
 
     #[test]
     fn leftovers_of_dead_processes_are_removed_and_signals_clean_up() {
+        let _serial = serial();
         let base = scratch("stale");
         // No process has a pid this large (Linux caps pids at 2^22).
         let stale = base.join(".run.partial-999999999");
@@ -738,6 +757,7 @@ mod tests {
 
     #[test]
     fn work_folders_keep_their_manifest() {
+        let _serial = serial();
         let base = scratch("work");
         let dir = base.join("sweep");
         let f = WorkFolder::open(&dir, "sweep", &[]).unwrap();

@@ -57,7 +57,10 @@ fn main() -> ExitCode {
     // that an interrupted run leaves nothing behind (a sweep's table stays resumable).
     let _ = ctrlc::set_handler(|| {
         stickslip_case::folder::remove_partials();
-        eprintln!("stickslip: interrupted; partial output removed");
+        eprintln!(
+            "stickslip: interrupted; partial output removed (a sweep keeps the rows of its \
+             finished runs, so that it resumes)"
+        );
         std::process::exit(EXIT_INTERRUPTED);
     });
     let cli = Cli::parse();

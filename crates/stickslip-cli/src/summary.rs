@@ -328,7 +328,9 @@ impl Summary {
         wall: Duration,
     ) -> Self {
         let t = &output.trend;
-        let simulated_s = t.time_s.last().copied().unwrap_or(0.0);
+        // From the steps taken: the trend's last row is the last whole output period,
+        // which may fall short of the end of the run.
+        let simulated_s = output.stats.steps as f64 * output.stats.dt_s;
         let wall_s = wall.as_secs_f64().max(1e-9);
         let stats = &output.stats;
         // Extremes over the whole run, also when only its end is held in memory.

@@ -359,28 +359,30 @@ fn sweep_and_merge_lose_no_run() {
     assert!(sweep(&b, Some("2/2")).status.success());
     let shard_a = a.join("sweep-shard-1-of-2.csv");
     let shard_b = b.join("sweep-shard-2-of-2.csv");
-    let merged = dir.join("m");
-    let merge = |extra: &[&str]| {
+    let merge_into = |out: &Path, extra: &[&str]| {
         let mut args = vec![
             "merge",
             shard_a.to_str().unwrap(),
             shard_b.to_str().unwrap(),
             "--out",
-            merged.to_str().unwrap(),
+            out.to_str().unwrap(),
             "--no-plots",
         ];
         args.extend(extra);
         stickslip(&args)
     };
-    let o = merge(&[]);
+    let merged = dir.join("m");
+    let o = merge_into(&merged, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        fs::read_to_string(merged.join("sweep.csv"))
+    let lines = |p: &Path| {
+        fs::read_to_string(p.join("sweep.csv"))
             .unwrap()
             .lines()
-            .count(),
-        5
-    );
+            .count()
+    };
+    assert_eq!(lines(&merged), 5);
+    let fresh = dir.join("m2");
+    let merge = |extra: &[&str]| merge_into(&fresh, extra);
     // One shard alone: every run of the other is listed as missing; refused.
     let o = stickslip(&[
         "merge",
@@ -398,6 +400,29 @@ fn sweep_and_merge_lose_no_run() {
     let o = merge(&["--allow-missing"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("1 of 4 runs missing"), "{}", stderr(&o));
+    // Merged again into the complete table: its run 3 is kept, not lost.
+    let o = merge_into(&merged, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(lines(&merged), 5);
+    // A table of another sweep in --out is refused, not replaced.
+    let other = dir.join("other");
+    let mut args = vec![
+        "sweep".to_string(),
+        example("well-a.toml"),
+        "--vary".into(),
+        "friction.dynamic_ratio=0.5,0.6".into(),
+        "--out".into(),
+        other.display().to_string(),
+        "--no-plots".into(),
+        "--quiet".into(),
+    ];
+    args.extend(SHORT.iter().map(|s| s.to_string()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    assert!(stickslip(&args).status.success());
+    let before = fs::read_to_string(other.join("sweep.csv")).unwrap();
+    let o = merge_into(&other, &["--allow-missing"]);
+    refused(&o, &["another sweep"]);
+    assert_eq!(fs::read_to_string(other.join("sweep.csv")).unwrap(), before);
     // A corrupted middle row is refused by merge, and run again on resume.
     let text = fs::read_to_string(&shard_a).unwrap();
     let lines: Vec<&str> = text.lines().collect();

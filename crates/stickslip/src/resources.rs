@@ -75,6 +75,29 @@ impl Estimate {
         }
     }
 
+    /// One estimate standing for all of `estimates` (runs of a sweep): the largest
+    /// memory, cells and trend of any, the mean steps, cell-updates and time, so that
+    /// [`Estimate::check`] with `runs = estimates.len()` checks the largest run on
+    /// every thread and the total time. `None` for no runs.
+    pub fn combine(estimates: &[Estimate]) -> Option<Estimate> {
+        let n = estimates.len() as f64;
+        let first = *estimates.first()?;
+        let mean = |f: fn(&Estimate) -> f64| estimates.iter().map(f).sum::<f64>() / n;
+        let max = |f: fn(&Estimate) -> f64| estimates.iter().map(f).fold(f64::MIN, f64::max);
+        Some(Estimate {
+            cells: estimates
+                .iter()
+                .map(|e| e.cells)
+                .max()
+                .unwrap_or(first.cells),
+            steps: mean(|e| e.steps),
+            cell_updates: mean(|e| e.cell_updates),
+            trend_rows: max(|e| e.trend_rows),
+            memory_bytes: max(|e| e.memory_bytes),
+            time_s: mean(|e| e.time_s),
+        })
+    }
+
     /// Check the estimate of `runs` such runs, `parallel` at a time, against
     /// `limits`.
     pub fn check(&self, runs: usize, parallel: usize, limits: &Limits) -> Result<(), ModelError> {
@@ -157,6 +180,7 @@ pub fn bytes_text(bytes: f64) -> String {
 /// `seconds` as `3.2 s`, `4.5 min`, `7.0 h`, `12 days`.
 pub fn duration_text(seconds: f64) -> String {
     match seconds {
+        s if s >= 365.25 * 86400.0 * 1e4 => format!("{:.1e} years", s / (365.25 * 86400.0)),
         s if s >= 2.0 * 86400.0 => format!("{:.0} days", s / 86400.0),
         s if s >= 3600.0 => format!("{:.1} h", s / 3600.0),
         s if s >= 120.0 => format!("{:.1} min", s / 60.0),
@@ -224,6 +248,26 @@ mod tests {
         };
         assert!(e.check(2, 2, &limits).is_err());
         assert!(e.check(2, 1, &limits).is_ok());
+    }
+
+    #[test]
+    fn a_sweep_is_as_large_as_its_largest_run_and_as_long_as_all() {
+        let case = crate::Case::new(&samples::well_b_reference()).unwrap();
+        let small = Estimate::of(&case.model, &case.numerics, &case.run);
+        let mut numerics = case.numerics;
+        numerics.cells = 500_000_000;
+        let big = Estimate::of(&case.model, &numerics, &case.run);
+        let both = Estimate::combine(&[small, big]).unwrap();
+        assert_eq!(both.memory_bytes, big.memory_bytes);
+        assert_eq!(both.cells, big.cells);
+        assert!((both.time_s * 2.0 - (small.time_s + big.time_s)).abs() < 1e-6 * big.time_s);
+        let limits = Limits {
+            max_memory_bytes: 12e9,
+            memory_source: "test".into(),
+            max_time_s: 86400.0,
+        };
+        assert!(both.check(2, 2, &limits).is_err(), "the big run is caught");
+        assert!(Estimate::combine(&[]).is_none());
     }
 
     #[test]

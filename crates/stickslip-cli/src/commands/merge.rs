@@ -176,6 +176,49 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     let mut table = merged.unwrap_or_default();
+    // A sweep.csv already in --out (not given as an input) is kept: its runs join the
+    // merge when it is of the same sweep, and a table of another sweep is refused,
+    // never replaced.
+    let existing = args.out.join("sweep.csv");
+    if existing.is_file() && !files.iter().any(|f| same_file(f, &existing)) {
+        let theirs = read_fingerprint(&existing)?.map(|f| f.print);
+        let ours = fingerprint.as_ref().map(|(f, _)| f.print.clone());
+        let text = fs::read_to_string(&existing).map_err(|source| CaseError::Read {
+            path: existing.clone(),
+            what: "the sweep table in --out",
+            source,
+        })?;
+        let old = Table::parse(&existing, &text)?;
+        if !old.rows.is_empty() || !old.defects.is_empty() {
+            if theirs != ours || old.keys != table.keys {
+                return Err(CaseError::Record {
+                    at: Box::new(stickslip_case::Location::file(&existing)),
+                    message: "--out already holds the table of another sweep (another \
+                              fingerprint or other varied keys); it is not replaced: give \
+                              another --out"
+                        .into(),
+                }
+                .into());
+            }
+            if let Some(d) = old.defects.first() {
+                return Err(CaseError::Record {
+                    at: Box::new(stickslip_case::Location::File {
+                        path: existing.clone(),
+                        line: Some(d.line),
+                        column: None,
+                        text: None,
+                    }),
+                    message: format!("{}; not a finished run: not merged over", d.why),
+                }
+                .into());
+            }
+            for row in old.rows {
+                if !table.rows.iter().any(|r| r.0 == row.0) {
+                    table.rows.push(row);
+                }
+            }
+        }
+    }
     table.rows.sort_by_key(|r| r.0);
     let total = fingerprint.as_ref().and_then(|(f, _)| f.runs);
     let Some(total) = total else {
@@ -247,6 +290,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// Do `a` and `b` name the same file?
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (fs::canonicalize(a), fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
 }
 
 /// Run numbers as ranges: `0-3, 7, 9-10`.

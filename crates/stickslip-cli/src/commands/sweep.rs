@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::sync::Mutex;
 use std::time::Instant;
+use stickslip::resources::Estimate;
 use stickslip::{Analysis, Metrics, RPM};
 use stickslip_case::folder::{WorkFolder, write_atomic};
 use stickslip_case::{CaseError, KeyPath, Override};
@@ -574,17 +575,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(|&i| run_overrides(&args.case.overrides, vary, &run_values(vary, i)))
         .collect::<Result<_, _>>()?;
     let (pool, threads) = thread_pool(args.jobs)?;
-    // What the sweep will cost, from its first run: refused before any is done when
-    // the runs at once would not fit in memory or the whole would take days.
-    let run0 = run_overrides(&args.case.overrides, vary, &run_values(vary, 0))?;
-    let run0 = stickslip_case::load_str(path, text.clone(), &run0)?;
-    args.case.check(&run0, mine.len(), threads)?;
-    pool.install(|| {
+    // Every run's case is validated, and what the sweep will cost estimated from all
+    // of them (the largest run's memory on every thread, the sum of their times), on
+    // the pool, before any run is done: a bad value or an absurd run fails now.
+    let estimates = pool.install(|| {
         overrides
             .par_iter()
-            .map(|o| stickslip_case::load_str(path, text.clone(), o).map(|_| ()))
-            .collect::<Result<Vec<()>, CaseError>>()
+            .map(|o| {
+                let c = stickslip_case::load_str(path, text.clone(), o)?.case;
+                Ok(Estimate::of(&c.model, &c.numerics, &c.run))
+            })
+            .collect::<Result<Vec<Estimate>, CaseError>>()
     })?;
+    if let Some(worst) = Estimate::combine(&estimates) {
+        worst
+            .check(estimates.len(), threads, &args.case.limits.limits())
+            .map_err(|source| CaseError::Model {
+                at: Box::new(stickslip_case::Location::file(path)),
+                source,
+            })?;
+    }
 
     let folder = WorkFolder::open(&args.out, "sweep", &[path.as_path()])?;
     let keys: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
@@ -874,18 +884,9 @@ fn resume(
             keys.join(", ")
         )));
     }
-    let total: usize = vary.iter().map(|v| v.values.len()).product();
-    let mut done = Vec::with_capacity(table.rows.len());
-    for (run, cells) in &table.rows {
-        if *run >= total || cells[..keys.len()] != run_values(vary, *run) {
-            return Err(other(format!(
-                "its run {run} has the values {}",
-                cells[..keys.len()].join(", ")
-            )));
-        }
-        done.push(*run);
-    }
-    if !done.is_empty() {
+    // A table with finished runs is resumed only by the sweep that made it: checked
+    // before any row is dropped, so that another sweep's runs are never rewritten.
+    if !table.rows.is_empty() {
         let stored = read_fingerprint(path)?.map(|f| f.print);
         if stored.as_deref() != Some(fingerprint) {
             let dir = path.parent().unwrap_or(Path::new("."));
@@ -919,17 +920,52 @@ fn resume(
             });
         }
     }
+    let total: usize = vary.iter().map(|v| v.values.len()).product();
+    let mut done = Vec::with_capacity(table.rows.len());
+    let mut table = table;
+    let mut foreign = Vec::new();
+    table.rows.retain(|(run, cells)| {
+        let ok = *run < total && cells[..keys.len()] == run_values(vary, *run);
+        if ok {
+            done.push(*run);
+        } else {
+            foreign.push(format!(
+                "run {run} has the values {}, not this sweep's{}",
+                cells[..keys.len()].join(", "),
+                if *run < total {
+                    format!(" {}", run_values(vary, *run).join(", "))
+                } else {
+                    format!(" (it has {total} runs)")
+                }
+            ));
+        }
+        ok
+    });
     for d in &table.defects {
+        let what = match d.run {
+            Some(r) if done.contains(&r) => "the first copy is kept",
+            _ => "the run is done again",
+        };
         eprintln!(
-            "warning: {}, line {}: {}{}; the run is done again",
+            "warning: {}, line {}: {}{}; {what}",
             path.display(),
             d.line,
             d.run.map_or(String::new(), |r| format!("run {r}: ")),
             d.why
         );
     }
+    for f in &foreign {
+        eprintln!("warning: {}: {f}; the run is done again", path.display());
+    }
     let complete = text.rfind('\n').map_or(0, |i| i + 1);
-    if complete < text.len() || !table.defects.is_empty() {
+    if complete < text.len() {
+        eprintln!(
+            "warning: {}: its last line is cut off (a run stopped while it was written); \
+             that run is done again",
+            path.display()
+        );
+    }
+    if complete < text.len() || !table.defects.is_empty() || !foreign.is_empty() {
         // Keep the finished runs only: a cut-off last line or a corrupt row is run again.
         write_atomic(path, table.to_csv().as_bytes())?;
     }
