@@ -23,10 +23,6 @@ use stickslip::{Analysis, CaseSpec, Metrics, RPM, RunOutput, RunStats};
 use stickslip_case::{LoadedCase, Override};
 use wasm_bindgen::prelude::wasm_bindgen;
 
-/// Snapshots taken when the case gives no `simulation.profile_times_s`: the same
-/// times as `stickslip simulate` (`crates/stickslip-cli/src/commands/simulate.rs`).
-const DEFAULT_SNAPSHOTS: usize = 6;
-
 /// The files a case may name, by path: the case file's folder joined with the name.
 fn file_map(case_name: &str, names: &[String], texts: &[String]) -> HashMap<PathBuf, String> {
     let folder = Path::new(case_name).parent().unwrap_or(Path::new(""));
@@ -193,12 +189,7 @@ impl Run {
     ) -> Result<Run, String> {
         let loaded = load(name, text, &sets, &file_names, &file_texts)?;
         let case = &loaded.case;
-        let mut settings = case.run.clone();
-        if settings.profile_times_s.is_empty() {
-            settings.profile_times_s = (1..=DEFAULT_SNAPSHOTS)
-                .map(|k| settings.duration_s * k as f64 / DEFAULT_SNAPSHOTS as f64)
-                .collect();
-        }
+        let settings = case.run.with_default_snapshots();
         let output = stickslip::run(&case.model, &case.numerics, &settings, |_| {})
             .map_err(|e| e.to_string())?;
         let metrics = Metrics::new(&output.trend).ok();
@@ -380,7 +371,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(run.time_s().len(), 2001);
-        assert_eq!(run.profile_count(), DEFAULT_SNAPSHOTS);
+        assert_eq!(run.profile_count(), stickslip::model::DEFAULT_SNAPSHOTS);
         assert_eq!(run.break_off_md_m().len(), run.break_off_nm().len());
         let summary: serde_json::Value = serde_json::from_str(&run.summary_json()).unwrap();
         assert_eq!(summary["case"]["friction"]["static_coefficient"], 0.4);

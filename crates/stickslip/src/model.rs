@@ -248,6 +248,24 @@ pub struct RunSettings {
     pub profile_times_s: Vec<f64>,
 }
 
+/// Depth-profile snapshots taken when a case gives no `simulation.profile_times_s`:
+/// six, evenly spaced to the end of the run.
+pub const DEFAULT_SNAPSHOTS: usize = 6;
+
+impl RunSettings {
+    /// These settings with the [`DEFAULT_SNAPSHOTS`] snapshot times when none are
+    /// given.
+    pub fn with_default_snapshots(&self) -> Self {
+        let mut s = self.clone();
+        if s.profile_times_s.is_empty() {
+            s.profile_times_s = (1..=DEFAULT_SNAPSHOTS)
+                .map(|k| s.duration_s * k as f64 / DEFAULT_SNAPSHOTS as f64)
+                .collect();
+        }
+        s
+    }
+}
+
 /// A whole validated case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {

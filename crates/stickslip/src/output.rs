@@ -153,28 +153,27 @@ impl Trend {
         self.bit_speed_rad_s.push(r.bit_speed_rad_s);
     }
 
-    /// Drop the first `n` rows.
-    fn drop_front(&mut self, n: usize) {
-        for c in [
+    /// The five columns, for changes that apply to each alike.
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 5] {
+        [
             &mut self.time_s,
             &mut self.top_drive_speed_rad_s,
             &mut self.motor_torque_nm,
             &mut self.surface_torque_nm,
             &mut self.bit_speed_rad_s,
-        ] {
+        ]
+    }
+
+    /// Drop the first `n` rows.
+    fn drop_front(&mut self, n: usize) {
+        for c in self.columns_mut() {
             c.drain(..n.min(c.len()));
         }
     }
 
     /// Keep every other row, from the first.
     fn thin(&mut self) {
-        for c in [
-            &mut self.time_s,
-            &mut self.top_drive_speed_rad_s,
-            &mut self.motor_torque_nm,
-            &mut self.surface_torque_nm,
-            &mut self.bit_speed_rad_s,
-        ] {
+        for c in self.columns_mut() {
             let mut i = 0;
             c.retain(|_| {
                 i += 1;

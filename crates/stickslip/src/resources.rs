@@ -61,7 +61,10 @@ impl Estimate {
         let steps = samples * substeps;
         let trend_rows = (samples / (settings.output_period_s / ts).round()).floor() + 1.0;
         let kept_rows = trend_rows.min(2.0 * MAX_TREND_ROWS as f64);
-        let snapshots = settings.profile_times_s.len().max(6) as f64;
+        let snapshots = settings
+            .profile_times_s
+            .len()
+            .max(crate::model::DEFAULT_SNAPSHOTS) as f64;
         let per_cell = F64_PER_CELL + F64_PER_CELL_LOADS + F64_PER_CELL_SNAPSHOT * snapshots;
         let memory_bytes = SLACK * 8.0 * (per_cell * cells as f64 + F64_PER_ROW * kept_rows);
         let cell_updates = cells as f64 * steps;

@@ -18,9 +18,6 @@ use stickslip_case::output::{self, OutputDir};
 /// Runs estimated longer than this \[s\] get a note before they start.
 const LONG_RUN_S: f64 = 60.0;
 
-/// Snapshots taken when the case gives no `simulation.profile_times_s`.
-const DEFAULT_SNAPSHOTS: usize = 6;
-
 /// Simulate a case: top-drive and bit speed, torques, depth profiles.
 ///
 /// Writes into DIR: trend.csv (time series: top-drive speed, motor torque, surface
@@ -58,12 +55,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
     let case = &loaded.case;
-    let mut settings = case.run.clone();
-    if settings.profile_times_s.is_empty() {
-        settings.profile_times_s = (1..=DEFAULT_SNAPSHOTS)
-            .map(|k| settings.duration_s * k as f64 / DEFAULT_SNAPSHOTS as f64)
-            .collect();
-    }
+    let settings = case.run.with_default_snapshots();
     let resolved = Resolved::of(case, &settings.profile_times_s);
     let out = OutputDir::create(&args.out, "simulate", &loaded.input_files())?;
 
