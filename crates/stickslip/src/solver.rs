@@ -54,6 +54,15 @@ pub struct EnergyLedger {
     pub max_friction_excess: f64,
 }
 
+impl EnergyLedger {
+    /// Work not accounted for \[J\]: the motor's work less the change `stored_j` of
+    /// the stored energy ([`Energy::total_j`]) and the Coulomb, viscous and bit
+    /// dissipation. Zero for an exact balance.
+    pub fn residual_j(&self, stored_j: f64) -> f64 {
+        self.motor_work_j - stored_j - self.coulomb_j - self.viscous_j - self.bit_j
+    }
+}
+
 impl Default for EnergyLedger {
     fn default() -> Self {
         Self {

@@ -126,7 +126,7 @@ fn energy_balance_closes_with_the_work_of_the_bit() {
     }
     let l = sim.ledger().unwrap();
     let stored = sim.energy().total_j() - e0;
-    let residual = l.motor_work_j - stored - l.coulomb_j - l.viscous_j - l.bit_j;
+    let residual = l.residual_j(stored);
     println!(
         "motor work {:.4e} J = stored {stored:.4e} + Coulomb {:.4e} + viscous {:.4e} + bit \
          {:.4e} + residual {residual:.3e} ({:.3} %)",

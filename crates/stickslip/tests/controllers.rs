@@ -208,8 +208,7 @@ fn every_controller_keeps_its_torque_within_the_limit_and_balances_energy() {
             sim.advance_sample().unwrap();
         }
         let l = sim.ledger().unwrap();
-        let residual =
-            l.motor_work_j - (sim.energy().total_j() - e0) - l.coulomb_j - l.viscous_j - l.bit_j;
+        let residual = l.residual_j(sim.energy().total_j() - e0);
         println!(
             "{}: motor work {:.4e} J, residual {:.3} %",
             controller.as_str(),

@@ -164,7 +164,9 @@ fn energy_balance(scheme: SchemeSpec) -> f64 {
     }
     let l = sim.ledger().unwrap();
     let stored = sim.energy().total_j() - e0;
-    let residual = l.motor_work_j - stored - l.coulomb_j - l.viscous_j;
+    // Off bottom the bit does no work (bit_j = 0): the same balance.
+    assert_eq!(l.bit_j, 0.0);
+    let residual = l.residual_j(stored);
     println!(
         "{scheme:?}: motor work {:.4e} J = stored {:.4e} + Coulomb {:.4e} + viscous {:.4e} + residual {:.3e} ({:.3} %)",
         l.motor_work_j,
