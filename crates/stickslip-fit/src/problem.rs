@@ -356,7 +356,7 @@ impl Problem {
             let keep_until = record.time_s[compared_end - 1] + margin_s;
             let keep = record.time_s.partition_point(|&t| t <= keep_until);
             if keep < record.len() {
-                truncate_trend(&mut record, keep);
+                record.truncate(keep);
                 target_nm.truncate(keep);
                 if let Some(Setpoint::Schedule(rows)) = &mut speed {
                     rows.truncate(keep);
@@ -582,19 +582,6 @@ impl Problem {
     /// The value of `parameter` in the base case.
     pub fn base_value(&self, parameter: Parameter) -> f64 {
         parameter.get(&self.base)
-    }
-}
-
-/// Keep the first `rows` rows of every column of `t` that has rows.
-fn truncate_trend(t: &mut Trend, rows: usize) {
-    for c in [
-        &mut t.time_s,
-        &mut t.top_drive_speed_rad_s,
-        &mut t.motor_torque_nm,
-        &mut t.surface_torque_nm,
-        &mut t.bit_speed_rad_s,
-    ] {
-        c.truncate(rows);
     }
 }
 

@@ -164,6 +164,14 @@ impl Trend {
         ]
     }
 
+    /// Keep the first `rows` rows of every column (a column shorter than that, such
+    /// as an empty one of a recording, is left as it is).
+    pub fn truncate(&mut self, rows: usize) {
+        for c in self.columns_mut() {
+            c.truncate(rows);
+        }
+    }
+
     /// Drop the first `n` rows.
     fn drop_front(&mut self, n: usize) {
         for c in self.columns_mut() {
