@@ -1,19 +1,32 @@
 //! The time loop allocates nothing: a counting global allocator watches
 //! `Simulator::step` and `advance_sample` over many steps, with each controller and the
 //! bit on or off bottom.
+//!
+//! The count is per thread: the test harness's own thread allocates while the test
+//! runs (its bookkeeping after spawning the test thread), and on a loaded machine that
+//! lands inside the measured window. Only the measuring thread's allocations count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 use stickslip::{Case, Simulator, samples};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // A const-initialised `Cell` needs no allocation and no destructor, so the
+    // allocator may touch it.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 // SAFETY: forwards every call unchanged to the system allocator; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: a thread being torn down has no slot left; it is not measured.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         // SAFETY: same layout contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -38,18 +51,17 @@ fn time_loop_does_not_allocate() {
         let case = Case::new(&spec).unwrap();
         let mut sim = Simulator::new(&case.model, &case.numerics);
         sim.advance_sample().unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for _ in 0..1000 {
             sim.advance_sample().unwrap();
         }
         sim.check_finite().unwrap();
-        let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let during = allocations() - before;
         assert_eq!(
             during, 0,
             "{scheme:?}: {during} allocations in 1000 samples"
         );
     }
-    // In the same test: the counter is global, and tests run on parallel threads.
     with_any_controller_and_the_bit_on_bottom();
 }
 
@@ -74,11 +86,11 @@ fn with_any_controller_and_the_bit_on_bottom() {
         let mut sim = Simulator::new(&case.model, &case.numerics);
         sim.track_energy();
         sim.advance_sample().unwrap();
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         for _ in 0..1000 {
             sim.advance_sample().unwrap();
         }
-        let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let during = allocations() - before;
         assert_eq!(
             during, 0,
             "{controller:?}: {during} allocations in 1000 samples"
