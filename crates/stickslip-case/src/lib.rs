@@ -67,6 +67,15 @@ impl LoadedCase {
     }
 }
 
+/// Total memory of this machine \[bytes\], from `/proc/meminfo`; `None` where that
+/// cannot be read. The default memory limit of a run is half of it.
+pub fn machine_memory_bytes() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
 /// Read, override, resolve and validate the case file at `path`.
 pub fn load(path: &Path, overrides: &[Override]) -> Result<LoadedCase, CaseError> {
     let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {

@@ -60,7 +60,7 @@ impl LimitArgs {
     pub fn limits(&self) -> Limits {
         let (max_memory_bytes, memory_source) = match self.max_memory {
             Some(b) => (b, "--max-memory".to_string()),
-            None => match machine_memory_bytes() {
+            None => match stickslip_case::machine_memory_bytes() {
                 Some(total) => (
                     0.5 * total,
                     format!("half of this machine's {}", bytes_text(total)),
@@ -74,14 +74,6 @@ impl LimitArgs {
             max_time_s: self.max_hours * 3600.0,
         }
     }
-}
-
-/// Total memory of this machine \[bytes\], from /proc/meminfo.
-fn machine_memory_bytes() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024.0)
 }
 
 /// `4G`, `512M`, `2.5GB`, `100k`, `1e10` → bytes (k, M, G, T are powers of 1000;

@@ -1,0 +1,475 @@
+//! # stickslip-py: the Python package's native module
+//!
+//! `stickslip._stickslip`, built by maturin into the `stickslip` Python package
+//! (`python/stickslip`). A thin layer between Python and the libraries: a case is
+//! read by [`stickslip_case`] with the same `KEY=VALUE` overrides as the command
+//! line's `--set`, run by the core's time loop, analysed by [`stickslip::Metrics`]
+//! and [`stickslip::Analysis`], swept and fitted by the study and fit crates. Arrays
+//! go out as numpy arrays; structured results as the JSON that `summary.json` and
+//! `fit.json` hold, which the Python side turns into dicts. There is no physics here.
+//!
+//! Every run releases the GIL (`Python::detach`), so Python threads (and Dask's
+//! threaded workers) run cases side by side. Errors become the Python exceptions of
+//! `stickslip.errors`, carrying the file, line and key path of the command line's
+//! message.
+#![warn(missing_docs)]
+
+use numpy::{IntoPyArray, PyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::{Path, PathBuf};
+use stickslip::frequency::Response;
+use stickslip::resources::{Estimate, Limits};
+use stickslip::{Analysis, Metrics, RPM, Trend};
+use stickslip_case::{CaseError, LoadedCase, Location, Override};
+
+/// Raise the exception class `name` of `stickslip.errors` with `message` and the
+/// attributes `attrs`.
+fn raise(py: Python<'_>, name: &str, message: String, attrs: &[(&str, Option<String>)]) -> PyErr {
+    let class = match py.import("stickslip.errors").and_then(|m| m.getattr(name)) {
+        Ok(c) => c,
+        Err(e) => return e,
+    };
+    match class.call1((message,)) {
+        Ok(err) => {
+            for (k, v) in attrs {
+                if let Err(e) = err.setattr(*k, v.clone()) {
+                    return e;
+                }
+            }
+            PyErr::from_value(err)
+        }
+        Err(e) => e,
+    }
+}
+
+/// The file, line and key of a case error.
+fn case_error_parts(e: &CaseError) -> (Option<String>, Option<String>, Option<String>) {
+    let place = |at: &Location| match at {
+        Location::File { path, line, .. } => (
+            Some(path.display().to_string()),
+            line.map(|l| l.to_string()),
+        ),
+        Location::Override { .. } => (None, None),
+    };
+    match e {
+        CaseError::Read { path, .. } | CaseError::Output { path, .. } => {
+            (Some(path.display().to_string()), None, None)
+        }
+        CaseError::Syntax { at, .. }
+        | CaseError::Survey { at, .. }
+        | CaseError::Record { at, .. } => {
+            let (f, l) = place(at);
+            (f, l, None)
+        }
+        CaseError::Schema { at, key, .. } => {
+            let (f, l) = place(at);
+            (f, l, Some(key.clone()))
+        }
+        CaseError::BadOverride { arg, .. } => (
+            None,
+            None,
+            arg.split_once('=').map(|(k, _)| k.trim().to_string()),
+        ),
+        CaseError::Model { at, source } => {
+            let (f, l) = place(at);
+            (
+                f,
+                l,
+                stickslip_case::model_error_key(source).map(|k| k.to_string()),
+            )
+        }
+    }
+}
+
+/// A [`CaseError`] as `stickslip.errors.CaseError` (or `ResourceError` for a run
+/// refused on its estimate).
+fn case_error(py: Python<'_>, e: &CaseError) -> PyErr {
+    let (file, line, key) = case_error_parts(e);
+    let class = match e {
+        CaseError::Model {
+            source: stickslip::ModelError::TooLarge { .. },
+            ..
+        } => "ResourceError",
+        CaseError::Read { .. } | CaseError::Output { .. } => "StickslipIOError",
+        _ => "CaseError",
+    };
+    raise(
+        py,
+        class,
+        python_words(&e.to_string()),
+        &[("file", file), ("line", line), ("key", key)],
+    )
+}
+
+/// The command line's option names in a message, as the Python keyword arguments.
+fn python_words(message: &str) -> String {
+    message
+        .replace("--max-memory", "max_memory=")
+        .replace("--max-hours", "max_hours=")
+}
+
+/// Overrides from `KEY=VALUE` texts (the Python side formats the values as TOML).
+fn overrides(py: Python<'_>, sets: &[String]) -> PyResult<Vec<Override>> {
+    sets.iter()
+        .map(|s| s.parse::<Override>().map_err(|e| case_error(py, &e)))
+        .collect()
+}
+
+/// A case read and validated: the native side of `stickslip.Case`.
+#[pyclass(module = "stickslip._stickslip", frozen, name = "NativeCase")]
+pub struct NativeCase {
+    loaded: LoadedCase,
+    sets: Vec<String>,
+}
+
+/// Rows of a depth profile (one per snapshot) as a 2-D array.
+fn rows_2d<'py>(py: Python<'py>, rows: Vec<Vec<f64>>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    if rows.is_empty() {
+        return Ok(PyArray2::zeros(py, [0, 0], false));
+    }
+    PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+fn rpm(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|w| w / RPM).collect()
+}
+
+/// The trend's columns, named and in the units of `trend.csv`.
+fn trend_dict<'py>(py: Python<'py>, t: &Trend) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time_s", t.time_s.clone().into_pyarray(py))?;
+    d.set_item(
+        "top_drive_speed_rpm",
+        rpm(&t.top_drive_speed_rad_s).into_pyarray(py),
+    )?;
+    d.set_item(
+        "motor_torque_nm",
+        t.motor_torque_nm.clone().into_pyarray(py),
+    )?;
+    d.set_item(
+        "surface_torque_nm",
+        t.surface_torque_nm.clone().into_pyarray(py),
+    )?;
+    d.set_item("bit_speed_rpm", rpm(&t.bit_speed_rad_s).into_pyarray(py))?;
+    Ok(d)
+}
+
+#[pymethods]
+impl NativeCase {
+    /// Read the case file at `path` with the `KEY=VALUE` overrides `sets`.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf, sets: Vec<String>) -> PyResult<Self> {
+        let ov = overrides(py, &sets)?;
+        let loaded = stickslip_case::load(&path, &ov).map_err(|e| case_error(py, &e))?;
+        Ok(Self { loaded, sets })
+    }
+
+    /// Read a case from its TOML text; `name` names it in messages, and a survey file
+    /// it names is looked for beside `name`.
+    #[staticmethod]
+    fn load_text(py: Python<'_>, name: &str, text: String, sets: Vec<String>) -> PyResult<Self> {
+        let ov = overrides(py, &sets)?;
+        let loaded =
+            stickslip_case::load_str(Path::new(name), text, &ov).map_err(|e| case_error(py, &e))?;
+        Ok(Self { loaded, sets })
+    }
+
+    /// The case's title.
+    #[getter]
+    fn title(&self) -> String {
+        self.loaded.spec.title.clone()
+    }
+
+    /// The case file's path.
+    #[getter]
+    fn path(&self) -> String {
+        self.loaded.path.display().to_string()
+    }
+
+    /// The overrides applied, as `KEY=VALUE` texts.
+    #[getter]
+    fn sets(&self) -> Vec<String> {
+        self.sets.clone()
+    }
+
+    /// The case as resolved (overrides applied, a survey file read in), as JSON.
+    fn spec_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.loaded.spec).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The estimate of one run: `(cells, steps, memory_bytes, time_s)`.
+    fn estimate(&self) -> (usize, f64, f64, f64) {
+        let c = &self.loaded.case;
+        let settings = c.run.with_default_snapshots();
+        let e = Estimate::of(&c.model, &c.numerics, &settings);
+        (e.cells, e.steps, e.memory_bytes, e.time_s)
+    }
+
+    /// Run the case, the GIL released. Refused with `ResourceError` (before anything
+    /// is allocated) when its estimate exceeds `max_memory_bytes` or `max_time_s`.
+    /// Returns a dict: `trend` (the columns of `trend.csv` as arrays), `overview`
+    /// (a thinned whole-run trend for a run longer than the trend buffers, else
+    /// `None`), `profiles` (`time_s`, `md_m`, `torque_nm`, `speed_rpm`, one row per
+    /// snapshot), `setpoint_rpm` at the trend times, `stats`, `metrics_json` (`None`
+    /// when the trend is too short for metrics), `break_off_nm` (at `md_m`).
+    #[pyo3(signature = (max_memory_bytes, memory_source, max_time_s, progress=None))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        max_memory_bytes: f64,
+        memory_source: String,
+        max_time_s: f64,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let c = &self.loaded.case;
+        let settings = c.run.with_default_snapshots();
+        let limits = Limits {
+            max_memory_bytes,
+            memory_source,
+            max_time_s,
+        };
+        Estimate::of(&c.model, &c.numerics, &settings)
+            .check(1, 1, &limits)
+            .map_err(|source| {
+                case_error(
+                    py,
+                    &CaseError::Model {
+                        at: Box::new(Location::file(&self.loaded.path)),
+                        source,
+                    },
+                )
+            })?;
+        let progress = progress.map(Bound::unbind);
+        let result = py.detach(|| {
+            stickslip::run(&c.model, &c.numerics, &settings, |f| {
+                if let Some(cb) = &progress {
+                    Python::attach(|py| {
+                        // A failing callback is reported, not fatal to the run.
+                        if let Err(e) = cb.call1(py, (f,)) {
+                            e.print(py);
+                        }
+                    });
+                }
+            })
+        });
+        let out = result.map_err(|source| {
+            case_error(
+                py,
+                &CaseError::Model {
+                    at: Box::new(Location::file(&self.loaded.path)),
+                    source,
+                },
+            )
+        })?;
+        let metrics = py.detach(|| Metrics::new(&out.trend).ok());
+
+        let d = PyDict::new(py);
+        d.set_item("trend", trend_dict(py, &out.trend)?)?;
+        match &out.overview {
+            Some(o) => d.set_item("overview", trend_dict(py, o)?)?,
+            None => d.set_item("overview", py.None())?,
+        }
+        let setpoint: Vec<f64> = out
+            .trend
+            .time_s
+            .iter()
+            .map(|&t| c.model.top_drive.setpoint.at(t) / RPM)
+            .collect();
+        d.set_item("setpoint_rpm", setpoint.into_pyarray(py))?;
+        let p = PyDict::new(py);
+        let md = out
+            .profiles
+            .first()
+            .map(|p| p.md_m.clone())
+            .unwrap_or_default();
+        let break_off = stickslip::analysis::break_off_torques_nm(&c.model, &md);
+        p.set_item(
+            "time_s",
+            out.profiles
+                .iter()
+                .map(|p| p.time_s)
+                .collect::<Vec<_>>()
+                .into_pyarray(py),
+        )?;
+        p.set_item("md_m", md.into_pyarray(py))?;
+        p.set_item(
+            "torque_nm",
+            rows_2d(
+                py,
+                out.profiles.iter().map(|p| p.torque_nm.clone()).collect(),
+            )?,
+        )?;
+        p.set_item(
+            "speed_rpm",
+            rows_2d(
+                py,
+                out.profiles.iter().map(|p| rpm(&p.speed_rad_s)).collect(),
+            )?,
+        )?;
+        p.set_item("break_off_nm", break_off.into_pyarray(py))?;
+        d.set_item("profiles", p)?;
+        let s = PyDict::new(py);
+        s.set_item("cells", out.stats.cells)?;
+        s.set_item("dt_s", out.stats.dt_s)?;
+        s.set_item("substeps", out.stats.substeps)?;
+        s.set_item("steps", out.stats.steps)?;
+        s.set_item("max_courant", out.stats.max_courant)?;
+        s.set_item("trend_rows", out.trend_rows)?;
+        s.set_item("output_period_s", settings.output_period_s)?;
+        d.set_item("stats", s)?;
+        match metrics {
+            Some(m) => d.set_item(
+                "metrics_json",
+                serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))?,
+            )?,
+            None => d.set_item("metrics_json", py.None())?,
+        }
+        Ok(d)
+    }
+
+    /// The paper's analysis of the limit cycle (break-off torque, predicted period and
+    /// amplitude, regime, warnings), as the JSON of `summary.json`'s `analysis`.
+    fn analyze_json(&self) -> PyResult<String> {
+        let a = Analysis::new(&self.loaded.case.model);
+        serde_json::to_string(&a).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The frequency response up to `max_frequency_hz` (`points` frequencies, or the
+    /// default that resolves every peak): a dict of arrays (frequency, driving-point
+    /// impedance, bit-to-top and closed-loop gains and phases, reflection) and the
+    /// resonances and anti-resonances as JSON.
+    #[pyo3(signature = (max_frequency_hz, points=None))]
+    fn bode<'py>(
+        &self,
+        py: Python<'py>,
+        max_frequency_hz: f64,
+        points: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(max_frequency_hz.is_finite() && max_frequency_hz > 0.0) {
+            return Err(raise(
+                py,
+                "OptionError",
+                format!("max_frequency_hz = {max_frequency_hz}: a frequency above 0 Hz"),
+                &[("key", Some("max_frequency_hz".into()))],
+            ));
+        }
+        let response = Response::new(&self.loaded.case.model);
+        let n = points.map_or_else(|| response.default_points(max_frequency_hz), |p| p as f64);
+        if !(3.0..=1e6).contains(&n) {
+            return Err(raise(
+                py,
+                "OptionError",
+                format!(
+                    "{n:.0} frequencies: from 3 to 1000000 (give a lower max_frequency_hz, or points)"
+                ),
+                &[("key", Some("points".into()))],
+            ));
+        }
+        let sweep = py.detach(|| response.sweep(max_frequency_hz, points));
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&stickslip::frequency::ResponsePoint) -> f64| {
+            sweep.points.iter().map(f).collect::<Vec<f64>>()
+        };
+        d.set_item("frequency_hz", col(&|p| p.frequency_hz).into_pyarray(py))?;
+        d.set_item("impedance_db", col(&|p| p.impedance.db()).into_pyarray(py))?;
+        d.set_item(
+            "impedance_phase_deg",
+            col(&|p| p.impedance.phase_deg()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "bit_to_top_db",
+            col(&|p| p.bit_to_top.db()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "bit_to_top_phase_deg",
+            col(&|p| p.bit_to_top.phase_deg()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "closed_loop_db",
+            col(&|p| p.closed_loop.db()).into_pyarray(py),
+        )?;
+        d.set_item(
+            "closed_loop_phase_deg",
+            col(&|p| p.closed_loop.phase_deg()).into_pyarray(py),
+        )?;
+        d.set_item("reflection", col(&|p| p.reflection).into_pyarray(py))?;
+        let extrema = |e: &[stickslip::frequency::Extremum]| {
+            serde_json::to_string(e).map_err(|e| PyValueError::new_err(e.to_string()))
+        };
+        d.set_item("resonances_json", extrema(&sweep.resonances)?)?;
+        d.set_item("anti_resonances_json", extrema(&sweep.anti_resonances)?)?;
+        d.set_item("travel_time_s", response.travel_time_s())?;
+        Ok(d)
+    }
+}
+
+/// The limit-cycle metrics of a trend given in the units of `trend.csv` (time \[s\],
+/// speeds \[rpm\], torques \[N m\]), as the JSON of `summary.json`'s `metrics`.
+#[pyfunction]
+fn metrics_json(
+    py: Python<'_>,
+    time_s: Vec<f64>,
+    top_drive_speed_rpm: Vec<f64>,
+    motor_torque_nm: Vec<f64>,
+    surface_torque_nm: Vec<f64>,
+    bit_speed_rpm: Vec<f64>,
+) -> PyResult<String> {
+    let n = time_s.len();
+    for (name, len) in [
+        ("top_drive_speed_rpm", top_drive_speed_rpm.len()),
+        ("motor_torque_nm", motor_torque_nm.len()),
+        ("surface_torque_nm", surface_torque_nm.len()),
+        ("bit_speed_rpm", bit_speed_rpm.len()),
+    ] {
+        if len != n {
+            return Err(raise(
+                py,
+                "OptionError",
+                format!(
+                    "{name}: {len} values, but time_s has {n}; the columns must have equal length"
+                ),
+                &[("key", Some(name.into()))],
+            ));
+        }
+    }
+    let trend = Trend {
+        time_s,
+        top_drive_speed_rad_s: top_drive_speed_rpm.iter().map(|v| v * RPM).collect(),
+        motor_torque_nm,
+        surface_torque_nm,
+        bit_speed_rad_s: bit_speed_rpm.iter().map(|v| v * RPM).collect(),
+    };
+    let m = Metrics::new(&trend).map_err(|e| {
+        raise(
+            py,
+            "OptionError",
+            format!("trend: {e}"),
+            &[("key", Some("trend".into()))],
+        )
+    })?;
+    serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// Total memory of this machine \[bytes\], if known (from /proc/meminfo).
+#[pyfunction]
+fn machine_memory_bytes() -> Option<f64> {
+    stickslip_case::machine_memory_bytes()
+}
+
+/// The library's version.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+/// The native module.
+#[pymodule]
+fn _stickslip(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeCase>()?;
+    m.add_function(wrap_pyfunction!(metrics_json, m)?)?;
+    m.add_function(wrap_pyfunction!(machine_memory_bytes, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    Ok(())
+}

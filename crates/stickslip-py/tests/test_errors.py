@@ -1,0 +1,111 @@
+"""Errors become typed exceptions carrying the file, line and key of the command
+line's message; nothing is run for a refused case."""
+
+import pytest
+
+import stickslip
+from stickslip import errors
+from conftest import EXAMPLES
+
+WELL_A = EXAMPLES / "well-a.toml"
+
+
+def write(tmp_path, text, name="case.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_a_value_out_of_range_in_the_file_names_file_line_and_key(tmp_path):
+    text = WELL_A.read_text()
+    assert "dynamic_ratio = " in text
+    lines = text.splitlines()
+    i = next(n for n, l in enumerate(lines) if l.strip().startswith("dynamic_ratio"))
+    lines[i] = "dynamic_ratio = 1.7"
+    path = write(tmp_path, "\n".join(lines) + "\n")
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(path)
+    err = e.value
+    assert isinstance(err, ValueError) and isinstance(err, stickslip.StickslipError)
+    assert err.file == str(path)
+    assert err.line == str(i + 1)
+    assert err.key == "friction.dynamic_ratio"
+    assert "1.7" in str(err) and "[0, 1]" in str(err)
+
+
+def test_an_unknown_key_is_named_with_its_line(tmp_path):
+    text = WELL_A.read_text().replace("[friction]", "[friction]\nstatic_coeficient = 0.3", 1)
+    path = write(tmp_path, text)
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(path)
+    assert e.value.key is not None and "static_coeficient" in e.value.key
+    assert e.value.line is not None
+    assert "unknown key" in str(e.value)
+
+
+def test_a_bad_override_names_the_key():
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(WELL_A, set={"friction.dynamic_ratio": float("nan")})
+    assert e.value.key == "friction.dynamic_ratio"
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(WELL_A, set={"friction.no_such_key": 1})
+    assert "no_such_key" in str(e.value)
+    with pytest.raises(stickslip.OptionError):
+        stickslip.Case.from_toml(WELL_A, set={"friction.dynamic_ratio": object()})
+    with pytest.raises(stickslip.OptionError):
+        stickslip.Case.from_toml(WELL_A, set=["friction.dynamic_ratio=0.5"])
+
+
+def test_an_impossible_string_is_a_case_error(tmp_path):
+    # An inner diameter larger than the outer one.
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(WELL_A, set={"string[0].id_m": 0.5})
+    assert e.value.key is not None and e.value.key.startswith("string[0]")
+
+
+def test_a_missing_file_is_an_os_error(tmp_path):
+    with pytest.raises(stickslip.StickslipIOError) as e:
+        stickslip.Case.from_toml(tmp_path / "nope.toml")
+    assert isinstance(e.value, OSError)
+    assert e.value.file == str(tmp_path / "nope.toml")
+
+
+def test_not_toml_is_a_case_error_with_its_line(tmp_path):
+    path = write(tmp_path, 'title = "x"\n[well\n')
+    with pytest.raises(stickslip.CaseError) as e:
+        stickslip.Case.from_toml(path)
+    assert e.value.line == "2"
+
+
+def test_an_absurd_run_is_refused_before_it_starts():
+    case = stickslip.Case.from_toml(
+        WELL_A, set={"simulation.cells": 200_000, "simulation.duration_s": 100_000.0}
+    )
+    with pytest.raises(stickslip.ResourceError) as e:
+        case.simulate()
+    msg = str(e.value)
+    assert "max_hours=" in msg and "--max-hours" not in msg
+    assert isinstance(e.value, MemoryError)
+    with pytest.raises(stickslip.ResourceError) as e:
+        stickslip.Case.from_toml(WELL_A).simulate(max_memory=1e4)
+    assert "max_memory=" in str(e.value)
+    with pytest.raises(stickslip.OptionError) as e:
+        stickslip.Case.from_toml(WELL_A).simulate(max_hours=-1)
+    assert e.value.key == "max_hours"
+
+
+def test_options_out_of_range():
+    case = stickslip.Case.from_toml(WELL_A)
+    with pytest.raises(stickslip.OptionError) as e:
+        case.bode(-1.0)
+    assert e.value.key == "max_frequency_hz"
+    with pytest.raises(stickslip.OptionError):
+        case.bode(2.0, points=2)
+    with pytest.raises(stickslip.OptionError) as e:
+        stickslip.metrics({"time_s": [0.0, 1.0]})
+    assert e.value.key == "top_drive_speed_rpm"
+
+
+def test_every_exception_is_exported():
+    for name in errors.__all__:
+        assert getattr(stickslip, name) is getattr(errors, name)
