@@ -61,17 +61,89 @@ pub fn write_trend_csv(mut w: impl Write, trend: &Trend, output_period_s: f64) -
     w.flush()
 }
 
+/// `value` with `decimals` digits after the point, exactly as `format!("{value:.decimals$}")`
+/// prints it, several times faster: the result files print hundreds of thousands of
+/// numbers, and the standard library's exact decimal rounding (Grisu with a bignum
+/// fallback) was the largest cost of a `simulate` outside the time loop.
+///
+/// The number is scaled by 10^decimals (exact in `f64` for decimals ≤ 22) and rounded
+/// to an integer, which gives the standard library's digits whenever the scaled value
+/// is not within a few rounding errors of a tie (…5 exactly); then, and for huge,
+/// non-finite or very precise values, it falls back to `format!`. The sign is printed
+/// as the standard library does: for every negative value and −0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fixed(pub f64, pub usize);
+
+impl std::fmt::Display for Fixed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const POW10: [f64; 10] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9];
+        const POW10_U64: [u64; 10] = [
+            1,
+            10,
+            100,
+            1_000,
+            10_000,
+            100_000,
+            1_000_000,
+            10_000_000,
+            100_000_000,
+            1_000_000_000,
+        ];
+        let Fixed(v, d) = *self;
+        if d < POW10.len() && v.is_finite() {
+            let scaled = v.abs() * POW10[d];
+            // Below 2^52 the integers and the halves are exact; the product's error
+            // is at most half an ulp of it, so a margin of 4 ulps decides the rounding.
+            if scaled < 4.0e15 {
+                let r = scaled.round();
+                let from_tie = 0.5 - (scaled - r).abs();
+                if from_tie > 4.0 * f64::EPSILON * scaled.max(1.0) {
+                    let n = r as u64;
+                    let mut buf = [0u8; 40];
+                    let mut i = buf.len();
+                    let mut push = |i: &mut usize, b: u8| {
+                        *i -= 1;
+                        buf[*i] = b;
+                    };
+                    let (mut int, mut frac) = (n / POW10_U64[d], n % POW10_U64[d]);
+                    for _ in 0..d {
+                        push(&mut i, b'0' + (frac % 10) as u8);
+                        frac /= 10;
+                    }
+                    if d > 0 {
+                        push(&mut i, b'.');
+                    }
+                    loop {
+                        push(&mut i, b'0' + (int % 10) as u8);
+                        int /= 10;
+                        if int == 0 {
+                            break;
+                        }
+                    }
+                    if v.is_sign_negative() {
+                        push(&mut i, b'-');
+                    }
+                    // Only ASCII digits, '.' and '-' were written.
+                    return f
+                        .write_str(std::str::from_utf8(&buf[i..]).map_err(|_| std::fmt::Error)?);
+                }
+            }
+        }
+        write!(f, "{v:.d$}")
+    }
+}
+
 /// Write one row of `trend.csv` (after [`TREND_HEADER`]) with `decimals` for the time
 /// (see [`time_decimals`]); for streaming a long run's rows as they come.
 pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::Result<()> {
     writeln!(
         w,
-        "{:.decimals$},{:.6},{:.3},{:.3},{:.6}",
-        r.time_s,
-        r.top_drive_speed_rad_s / RPM,
-        r.motor_torque_nm,
-        r.surface_torque_nm,
-        r.bit_speed_rad_s / RPM,
+        "{},{},{},{},{}",
+        Fixed(r.time_s, decimals),
+        Fixed(r.top_drive_speed_rad_s / RPM, 6),
+        Fixed(r.motor_torque_nm, 3),
+        Fixed(r.surface_torque_nm, 3),
+        Fixed(r.bit_speed_rad_s / RPM, 6),
     )
 }
 
@@ -87,12 +159,12 @@ pub fn write_profiles_csv(
         for j in 0..p.md_m.len() {
             writeln!(
                 w,
-                "{:.6},{:.3},{:.3},{:.6},{:.3}",
-                p.time_s,
-                p.md_m[j],
-                p.torque_nm[j],
-                p.speed_rad_s[j] / RPM,
-                break_off_nm.get(j).copied().unwrap_or(f64::NAN),
+                "{},{},{},{},{}",
+                Fixed(p.time_s, 6),
+                Fixed(p.md_m[j], 3),
+                Fixed(p.torque_nm[j], 3),
+                Fixed(p.speed_rad_s[j] / RPM, 6),
+                Fixed(break_off_nm.get(j).copied().unwrap_or(f64::NAN), 3),
             )?;
         }
     }
@@ -105,18 +177,18 @@ pub fn write_well_csv(mut w: impl Write, loads: &LoadProfile) -> io::Result<()> 
     for j in 0..loads.len() {
         writeln!(
             w,
-            "{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.1},{:.3},{:.4},{:.4}",
-            loads.md_m[j],
-            loads.north_m[j],
-            loads.east_m[j],
-            loads.tvd_m[j],
-            loads.inclination_deg[j],
-            loads.azimuth_deg[j],
-            loads.dogleg_severity_deg_per_30m[j],
-            loads.tension_n[j],
-            loads.normal_force_n_per_m[j],
-            loads.static_torque_nm_per_m[j],
-            loads.dynamic_torque_nm_per_m[j],
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            Fixed(loads.md_m[j], 3),
+            Fixed(loads.north_m[j], 4),
+            Fixed(loads.east_m[j], 4),
+            Fixed(loads.tvd_m[j], 4),
+            Fixed(loads.inclination_deg[j], 4),
+            Fixed(loads.azimuth_deg[j], 4),
+            Fixed(loads.dogleg_severity_deg_per_30m[j], 4),
+            Fixed(loads.tension_n[j], 1),
+            Fixed(loads.normal_force_n_per_m[j], 3),
+            Fixed(loads.static_torque_nm_per_m[j], 4),
+            Fixed(loads.dynamic_torque_nm_per_m[j], 4),
         )?;
     }
     w.flush()
@@ -134,5 +206,75 @@ mod tests {
         assert_eq!(time_decimals(0.1), 1);
         assert_eq!(time_decimals(1.0), 0);
         assert_eq!(time_decimals(0.005), 3);
+    }
+
+    fn std_fixed(v: f64, d: usize) -> String {
+        format!("{v:.d$}")
+    }
+
+    #[test]
+    fn fixed_prints_as_the_standard_library_at_ties_signs_and_edges() {
+        let cases = [
+            0.0,
+            -0.0,
+            0.5,
+            1.5,
+            2.5,
+            -2.5,
+            0.125,
+            0.375,
+            1.0005,
+            1.0015,
+            2.675,
+            0.045,
+            -0.0004,
+            -0.0005,
+            1e-7,
+            -1e-7,
+            999.9995,
+            999.9994999,
+            123456.7895,
+            4.0e15,
+            3.9e15,
+            1e16,
+            1e300,
+            -1e300,
+            5e-324,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            60.0,
+            59.99999949999,
+            12_345.678_5,
+        ];
+        for v in cases {
+            for d in 0..12 {
+                assert_eq!(
+                    Fixed(v, d).to_string(),
+                    std_fixed(v, d),
+                    "{v:e} with {d} decimals"
+                );
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fixed_prints_as_the_standard_library(
+            mantissa in -1.0e6f64..1.0e6,
+            exponent in -8i32..9,
+            d in 0usize..10,
+        ) {
+            let v = mantissa * 10f64.powi(exponent);
+            proptest::prop_assert_eq!(Fixed(v, d).to_string(), std_fixed(v, d));
+        }
+
+        #[test]
+        fn fixed_prints_every_bit_pattern_as_the_standard_library(bits in proptest::num::u64::ANY, d in 0usize..10) {
+            let v = f64::from_bits(bits);
+            proptest::prop_assert_eq!(Fixed(v, d).to_string(), std_fixed(v, d));
+        }
     }
 }
