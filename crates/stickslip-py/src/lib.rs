@@ -18,11 +18,16 @@ use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use stickslip::frequency::Response;
 use stickslip::resources::{Estimate, Limits};
 use stickslip::{Analysis, Metrics, RPM, Trend};
+use stickslip_case::record::RecordFormat;
 use stickslip_case::{CaseError, LoadedCase, Location, Override};
+use stickslip_fit::{
+    DriveMode, FitError, Problem, ProblemSettings, SearchSettings, default_parameters,
+};
 
 /// Raise the exception class `name` of `stickslip.errors` with `message` and the
 /// attributes `attrs`.
@@ -103,11 +108,30 @@ fn case_error(py: Python<'_>, e: &CaseError) -> PyErr {
     )
 }
 
-/// The command line's option names in a message, as the Python keyword arguments.
+/// The command line's option names in a message (`--max-memory`, `--time-column`) as
+/// the Python keyword arguments (`max_memory=`, `time_column=`); `--set` stays, as the
+/// place an override came from.
 fn python_words(message: &str) -> String {
-    message
-        .replace("--max-memory", "max_memory=")
-        .replace("--max-hours", "max_hours=")
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(i) = rest.find("--") {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 2..];
+        let end = after
+            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
+            .unwrap_or(after.len());
+        let name = &after[..end];
+        if name.is_empty() || name == "set" || name.starts_with('-') {
+            out.push_str("--");
+            rest = after;
+        } else {
+            out.push_str(&name.replace('-', "_"));
+            out.push('=');
+            rest = &after[end..];
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Overrides from `KEY=VALUE` texts (the Python side formats the values as TOML).
@@ -452,6 +476,178 @@ fn metrics_json(
     serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
+/// Read a recorded start-up CSV (`stickslip fit --data`): the columns named, in
+/// their units (`rpm` or `rad/s`; `N.m`, `kN.m` or `ft-lbf`), optionally cut to the
+/// record-time window `(from, to)`. Returns `(time_s, top_drive_speed_rpm, torque_nm,
+/// bit_speed_rpm or None)`.
+#[pyfunction]
+#[pyo3(signature = (path, time_column, speed_column, speed_unit, torque_column, torque_unit, bit_speed_column=None, window_s=None))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn read_record(
+    py: Python<'_>,
+    path: PathBuf,
+    time_column: String,
+    speed_column: String,
+    speed_unit: &str,
+    torque_column: String,
+    torque_unit: &str,
+    bit_speed_column: Option<String>,
+    window_s: Option<(f64, f64)>,
+) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Option<Vec<f64>>)> {
+    let option = |key: &str, e: String| {
+        raise(
+            py,
+            "OptionError",
+            format!("{key}: {e}"),
+            &[("key", Some(key.into()))],
+        )
+    };
+    let format = RecordFormat {
+        time_column,
+        speed_column,
+        speed_unit: speed_unit.parse().map_err(|e| option("speed_unit", e))?,
+        torque_column,
+        torque_unit: torque_unit.parse().map_err(|e| option("torque_unit", e))?,
+        bit_speed_required: bit_speed_column.is_some(),
+        bit_speed_column: bit_speed_column
+            .unwrap_or_else(|| RecordFormat::default().bit_speed_column),
+        window_s,
+        ..RecordFormat::default()
+    };
+    let rec = stickslip_case::record::read(&path, &format).map_err(|e| case_error(py, &e))?;
+    let t = rec.trend;
+    Ok((
+        t.time_s,
+        rpm(&t.top_drive_speed_rad_s),
+        t.motor_torque_nm,
+        rec.has_bit_speed.then(|| rpm(&t.bit_speed_rad_s)),
+    ))
+}
+
+/// A [`FitError`] as `stickslip.errors.FitError`, the setting it names as `key`.
+fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
+    let key = match e {
+        FitError::BadSetting { name, .. } => Some(name.to_string()),
+        FitError::Model(m) => stickslip_case::model_error_key(m).map(|k| k.to_string()),
+        _ => None,
+    };
+    raise(
+        py,
+        "FitError",
+        python_words(&e.to_string()),
+        &[("key", key)],
+    )
+}
+
+/// Fit the friction of `case` to a recorded start-up (time \[s\], top-drive speed
+/// \[rpm\], torque \[N m\], optionally bit speed \[rpm\]), as `stickslip fit`:
+/// `drive` is `recorded-speed` or `controller`; `bounds` maps parameter names
+/// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
+/// upper)`; `jobs` threads (default: the cores). The GIL is released. Returns the JSON
+/// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
+/// the parameters' case keys.
+#[pyfunction]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=8, smoothing_s=0.2, jobs=None))]
+#[allow(clippy::too_many_arguments)]
+fn fit(
+    py: Python<'_>,
+    case: &NativeCase,
+    time_s: Vec<f64>,
+    speed_rpm: Vec<f64>,
+    torque_nm: Vec<f64>,
+    bit_speed_rpm: Option<Vec<f64>>,
+    drive: &str,
+    fit_locked_torque: bool,
+    bounds: Option<HashMap<String, (f64, f64)>>,
+    starts: usize,
+    smoothing_s: f64,
+    jobs: Option<usize>,
+) -> PyResult<String> {
+    let option = |key: &str, e: String| {
+        raise(
+            py,
+            "OptionError",
+            format!("{key}: {e}"),
+            &[("key", Some(key.into()))],
+        )
+    };
+    let drive = match drive {
+        "recorded-speed" => DriveMode::RecordedSpeed,
+        "controller" => DriveMode::Controller,
+        other => {
+            return Err(option(
+                "drive",
+                format!("`{other}`: use \"recorded-speed\" or \"controller\""),
+            ));
+        }
+    };
+    let mut parameters = default_parameters(fit_locked_torque);
+    for (name, (lo, hi)) in bounds.unwrap_or_default() {
+        let Some(b) = parameters.iter_mut().find(|b| b.parameter.name() == name) else {
+            let names: Vec<&str> = parameters.iter().map(|b| b.parameter.name()).collect();
+            return Err(option(
+                "bounds",
+                format!(
+                    "`{name}`: not a fitted parameter; one of {}",
+                    names.join(", ")
+                ),
+            ));
+        };
+        *b = b.with_bounds(lo, hi);
+    }
+    if starts == 0 {
+        return Err(option("starts", "0: at least 1 local search".into()));
+    }
+    if jobs == Some(0) {
+        return Err(option("jobs", "0: at least 1 thread".into()));
+    }
+    let n = time_s.len();
+    let record = Trend {
+        top_drive_speed_rad_s: speed_rpm.iter().map(|v| v * RPM).collect(),
+        motor_torque_nm: torque_nm,
+        surface_torque_nm: Vec::new(),
+        bit_speed_rad_s: bit_speed_rpm
+            .map_or_else(Vec::new, |b| b.iter().map(|v| v * RPM).collect()),
+        time_s,
+    };
+    for (column, len) in [
+        ("speed_rpm", record.top_drive_speed_rad_s.len()),
+        ("torque_nm", record.motor_torque_nm.len()),
+    ] {
+        if len != n {
+            return Err(option(column, format!("{len} values, but time_s has {n}")));
+        }
+    }
+    let settings = ProblemSettings {
+        drive,
+        smoothing_s,
+        ..ProblemSettings::default()
+    };
+    let problem = Problem::new(&case.loaded.spec, &record, &parameters, &settings)
+        .map_err(|e| fit_error(py, &e))?;
+    let search = SearchSettings {
+        starts,
+        ..SearchSettings::default()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let result = py
+        .detach(|| pool.install(|| stickslip_fit::fit(&problem, &search, &|_| {})))
+        .map_err(|e| fit_error(py, &e))?;
+    let keys: HashMap<&str, &str> = parameters
+        .iter()
+        .map(|b| (b.parameter.name(), b.parameter.case_key()))
+        .collect();
+    let json = serde_json::json!({
+        "result": result,
+        "windows": problem.windows(),
+        "case_keys": keys,
+    });
+    Ok(json.to_string())
+}
+
 /// Total memory of this machine \[bytes\], if known (from /proc/meminfo).
 #[pyfunction]
 fn machine_memory_bytes() -> Option<f64> {
@@ -469,6 +665,8 @@ fn version() -> &'static str {
 fn _stickslip(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeCase>()?;
     m.add_function(wrap_pyfunction!(metrics_json, m)?)?;
+    m.add_function(wrap_pyfunction!(read_record, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(machine_memory_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())

@@ -22,6 +22,7 @@ The guide is docs/python.md in the repository.
 from . import errors
 from ._stickslip import version as _version
 from .case import Case, Run, metrics
+from .fit import FitResult, fit
 from .errors import (
     CaseError,
     FitError,
@@ -37,6 +38,8 @@ __all__ = [
     "Case",
     "Run",
     "metrics",
+    "fit",
+    "FitResult",
     "errors",
     "StickslipError",
     "CaseError",

@@ -39,3 +39,26 @@ def metrics_json(
 ) -> str: ...
 def machine_memory_bytes() -> Optional[float]: ...
 def version() -> str: ...
+def read_record(
+    path: str,
+    time_column: str,
+    speed_column: str,
+    speed_unit: str,
+    torque_column: str,
+    torque_unit: str,
+    bit_speed_column: Optional[str] = None,
+    window_s: Optional[Tuple[float, float]] = None,
+) -> Tuple[List[float], List[float], List[float], Optional[List[float]]]: ...
+def fit(
+    case: NativeCase,
+    time_s: List[float],
+    speed_rpm: List[float],
+    torque_nm: List[float],
+    bit_speed_rpm: Optional[List[float]] = None,
+    drive: str = "recorded-speed",
+    fit_locked_torque: bool = False,
+    bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+    starts: int = 8,
+    smoothing_s: float = 0.2,
+    jobs: Optional[int] = None,
+) -> str: ...

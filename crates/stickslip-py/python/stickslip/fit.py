@@ -1,0 +1,128 @@
+"""Friction from a recorded start-up (``stickslip fit``; the paper's section 5.2).
+
+    result = stickslip.fit(case, "rig.csv", torque_column="TQ", torque_unit="kN.m")
+    result.estimates        # {"static_coefficient": 0.31, "dynamic_ratio": 0.64, ...}
+    fitted = result.case    # the case with the estimates set
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Mapping, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _stickslip
+from .case import Case
+from .errors import OptionError
+
+#: The columns of an in-memory record (a dict of arrays or a DataFrame).
+RECORD_COLUMNS = ("time_s", "top_drive_speed_rpm", "torque_nm")
+
+
+class FitResult:
+    """What a fit found.
+
+    ``estimates``
+        the fitted parameters by name (``static_coefficient``, ``dynamic_ratio``,
+        ``threshold_speed_rad_s``, and ``locked_torque_fraction`` when fitted);
+    ``set``
+        the same as case keys, for :meth:`Case.with_set`;
+    ``case``
+        the case with the estimates set;
+    ``result``
+        everything else, as in ``fit.json``: per estimate its local standard error,
+        spread over the starts, bounds and whether it is at a bound; the error at the
+        estimates (``best``, its ``objective_nm`` the paper's RMS torque error); the correlation; the simulations run;
+    ``windows``
+        the record windows compared (first cycle and a half, subsequent cycles).
+    """
+
+    def __init__(self, case: Case, raw: Mapping[str, Any]) -> None:
+        self.result: Dict[str, Any] = dict(raw["result"])
+        self.windows: Dict[str, Any] = dict(raw["windows"])
+        keys = raw["case_keys"]
+        self.estimates: Dict[str, float] = {
+            e["parameter"]: e["value"] for e in self.result["estimates"]
+        }
+        self.set: Dict[str, float] = {keys[k]: v for k, v in self.estimates.items()}
+        self.case: Case = case.with_set(self.set)
+
+    def __repr__(self) -> str:
+        text = ", ".join(f"{k}={v:.4g}" for k, v in self.estimates.items())
+        return f"<FitResult {text}; error {self.result['best']['objective_nm']:.4g} N m>"
+
+
+def _record_arrays(record: Any, read: Dict[str, Any]) -> Tuple[list, list, list, Optional[list]]:
+    if isinstance(record, (str, os.PathLike)):
+        return _stickslip.read_record(os.fspath(record), **read)
+    if hasattr(record, "reset_index") and "time_s" not in getattr(record, "columns", []):
+        record = record.reset_index()
+    if not hasattr(record, "__getitem__"):
+        raise OptionError(
+            f"record: {type(record).__name__}: a CSV path, or a dict or DataFrame with "
+            f"the columns {', '.join(RECORD_COLUMNS)} (rpm, N m) and optionally bit_speed_rpm"
+        )
+    missing = [c for c in RECORD_COLUMNS if c not in record]
+    if missing:
+        err = OptionError(
+            f"record: missing the columns {', '.join(missing)} (an in-memory record has "
+            f"{', '.join(RECORD_COLUMNS)} in s, rpm and N m; other units: give the CSV path "
+            "with speed_unit= / torque_unit=)"
+        )
+        err.key = missing[0]
+        raise err
+    cols = [np.asarray(record[c], dtype=float).tolist() for c in RECORD_COLUMNS]
+    bit = record["bit_speed_rpm"] if "bit_speed_rpm" in record else None
+    return cols[0], cols[1], cols[2], None if bit is None else np.asarray(bit, float).tolist()
+
+
+def fit(
+    case: Case,
+    record: Union[str, "os.PathLike[str]", Mapping[str, Any], Any],
+    *,
+    time_column: str = "time_s",
+    speed_column: str = "top_drive_speed_rpm",
+    speed_unit: str = "rpm",
+    torque_column: str = "torque_nm",
+    torque_unit: str = "N.m",
+    bit_speed_column: Optional[str] = None,
+    window_s: Optional[Tuple[float, float]] = None,
+    drive: str = "recorded-speed",
+    fit_locked_torque: bool = False,
+    bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
+    starts: int = 8,
+    smoothing_s: float = 0.2,
+    jobs: Optional[int] = None,
+) -> FitResult:
+    """Estimate the static friction coefficient, the dynamic ratio and the threshold
+    speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
+    recorded start-up, bit off bottom, from rest: a coarse grid, then Nelder-Mead from
+    its best ``starts`` points, the simulations on ``jobs`` threads (default: the
+    cores), the GIL released.
+
+    ``record`` is a CSV path (columns and units as ``stickslip fit``'s options:
+    ``speed_unit`` ``rpm`` or ``rad/s``, ``torque_unit`` ``N.m``, ``kN.m`` or
+    ``ft-lbf``; ``window_s`` cuts it to a record-time window), or a dict / DataFrame
+    with ``time_s``, ``top_drive_speed_rpm``, ``torque_nm`` (and optionally
+    ``bit_speed_rpm``). ``drive="recorded-speed"`` drives the model with the recorded
+    speed, ``"controller"`` with the case's controller. ``bounds`` narrows the search,
+    e.g. ``{"static_coefficient": (0.2, 0.5)}``.
+    """
+    read = dict(
+        time_column=time_column,
+        speed_column=speed_column,
+        speed_unit=speed_unit,
+        torque_column=torque_column,
+        torque_unit=torque_unit,
+        bit_speed_column=bit_speed_column,
+        window_s=None if window_s is None else (float(window_s[0]), float(window_s[1])),
+    )
+    t, speed, torque, bit = _record_arrays(record, read)
+    raw = _stickslip.fit(
+        case._native, t, speed, torque, bit, drive, fit_locked_torque,
+        None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
+        int(starts), float(smoothing_s), jobs,
+    )
+    return FitResult(case, json.loads(raw))
