@@ -32,7 +32,10 @@ pub(crate) fn parse(source: &SourceText) -> Result<SurveyCsv, CaseError> {
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let fields: Vec<String> = crate::csv::split(line)
+            .into_iter()
+            .map(crate::csv::unquote)
+            .collect();
         let numbers: Vec<Option<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
         let is_header = header_allowed && numbers.iter().all(Option::is_none);
         header_allowed = false;
@@ -82,10 +85,10 @@ pub(crate) fn column_location(
     raw: &str,
     c: usize,
 ) -> Location {
-    let offset_in_line: usize = raw.split(',').take(c).map(|f| f.len() + 1).sum();
-    let field = raw.split(',').nth(c).unwrap_or("");
-    let lead = field.len() - field.trim_start().len();
-    let column = raw[..offset_in_line + lead].chars().count() + 1;
+    let column = crate::csv::fields(raw).get(c).map_or(1, |f| {
+        let lead = f.raw.len() - f.raw.trim_start().len();
+        raw[..f.offset + lead].chars().count() + 1
+    });
     source.line(line_no).with_column(Some(column))
 }
 
