@@ -10,6 +10,7 @@
 //! file, the line, the column and the value: a missing column, a cell that is not a
 //! number, a time that does not increase, a gap in the sampling.
 
+use crate::csv;
 use crate::error::{CaseError, Location};
 use crate::source::SourceText;
 use crate::survey::column_location;
@@ -17,8 +18,7 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use stickslip::{RPM, Trend};
 
-/// One foot-pound-force in newton metres.
-pub const FOOT_POUND_NM: f64 = 1.355_817_948_331_400_4;
+pub use stickslip::units::FOOT_POUND_NM;
 
 /// Unit of a speed column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -68,7 +68,7 @@ impl TorqueUnit {
     pub fn to_nm(self) -> f64 {
         match self {
             TorqueUnit::NewtonMetre => 1.0,
-            TorqueUnit::KiloNewtonMetre => 1e3,
+            TorqueUnit::KiloNewtonMetre => stickslip::units::KILO,
             TorqueUnit::FootPound => FOOT_POUND_NM,
         }
     }
@@ -182,7 +182,7 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
                 .into(),
         )
     })?;
-    let names: Vec<String> = header.split(',').map(clean).collect();
+    let names: Vec<String> = csv::split(header).into_iter().map(csv::unquote).collect();
     let find = |name: &str, option: &str| -> Result<usize, CaseError> {
         names.iter().position(|n| n == name).ok_or_else(|| {
             fail(
@@ -208,7 +208,7 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
     let mut row_lines = Vec::new();
     let mut previous: Option<(f64, usize)> = None;
     for (line_no, raw) in lines {
-        let fields: Vec<&str> = raw.split(',').collect();
+        let fields = csv::split(raw);
         if fields.len() != names.len() {
             return Err(fail(
                 source.line(line_no),
@@ -220,7 +220,7 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
             ));
         }
         let number = |c: usize| -> Result<f64, CaseError> {
-            let cell = clean(fields[c]);
+            let cell = csv::unquote(fields[c]);
             let at = || column_location(&source, line_no, raw, c);
             if cell.is_empty() {
                 return Err(fail(
@@ -317,11 +317,6 @@ fn check_gaps(
         }),
         None => Ok(()),
     }
-}
-
-/// A cell or header name without surrounding blanks and quotes.
-fn clean(cell: &str) -> String {
-    cell.trim().trim_matches('"').trim().to_string()
 }
 
 #[cfg(test)]

@@ -23,6 +23,8 @@
 //! * [`string`], [`well`], [`friction`], [`top_drive`], [`model`]: the physics;
 //! * [`grid`], [`kernel`], [`solver`]: the numerics; [`Simulator::step`] is the primitive;
 //! * [`output`]: trend, profiles and [`simulate`];
+//! * [`resolved`]: what a case resolves to before any step (sections, grid, gains);
+//! * [`units`]: the unit conversions at the edges (rpm, kN m, ft lbf);
 //! * [`analysis`], [`frequency`], [`metrics`]: the paper's predictions of the limit
 //!   cycle (break-off torque, amplitude, period, regime), the linear frequency response
 //!   of the string (paper Fig. 8), and the metrics observed in a trend.
@@ -38,12 +40,14 @@ pub mod kernel;
 pub mod metrics;
 pub mod model;
 pub mod output;
+pub mod resolved;
 pub mod resources;
 pub mod samples;
 pub mod solver;
 pub mod spec;
 pub mod string;
 pub mod top_drive;
+pub mod units;
 pub mod well;
 
 pub use analysis::{Analysis, Regime};
@@ -55,4 +59,4 @@ pub use model::{Bit, Case, Model, Numerics, RunSettings, Scheme};
 pub use output::{Profile, RunOutput, RunStats, Trend, run, simulate};
 pub use solver::{Energy, EnergyLedger, Simulator, State};
 pub use spec::CaseSpec;
-pub use top_drive::RPM;
+pub use units::RPM;

@@ -44,8 +44,7 @@ use crate::error::{ModelError, finite, non_negative, positive};
 use crate::spec::{ControllerSpec, TopDriveSpec};
 use std::f64::consts::TAU;
 
-/// Revolutions per minute to rad/s.
-pub const RPM: f64 = std::f64::consts::TAU / 60.0;
+pub use crate::units::RPM;
 
 /// Where the top drive is told to go.
 #[derive(Debug, Clone, PartialEq)]
