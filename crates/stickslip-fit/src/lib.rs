@@ -34,6 +34,7 @@ pub mod error;
 pub mod map;
 pub mod parameter;
 pub mod problem;
+pub mod report;
 pub mod search;
 pub mod synthetic;
 

@@ -1,0 +1,264 @@
+//! What a fit reports, computed from its result: the estimates by parameter name,
+//! their local standard errors and spread over the starts, the parameters at a bound,
+//! the warnings, the `--set` arguments that put the estimates into the case, the
+//! simulation counts, the fitted run as it was compared with the record, and the
+//! error map as a table. Printing and writing it is the caller's (`stickslip fit`
+//! writes `fit.json`, `fit.png` and `error-map.csv` from it).
+//!
+//! It lives here, beside the search and the error map, because every figure is read
+//! off their results ([`FitResult`], [`ErrorMap`], [`Problem`]'s windows); nothing in
+//! it is about files or the terminal.
+
+use crate::problem::interpolate;
+use crate::search::AT_BOUND_FRACTION;
+use crate::{ErrorMap, Evaluation, FitResult, Parameter, Problem};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::fmt::Write as _;
+use stickslip::Trend;
+
+/// The figures of a fit, by parameter name ([`Parameter::name`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// The estimates.
+    pub estimates: BTreeMap<&'static str, f64>,
+    /// Local standard errors (search only; see [`crate::search`]).
+    pub local_standard_errors: BTreeMap<&'static str, f64>,
+    /// Standard deviation over the converged local searches (search only, at least
+    /// two).
+    pub start_spread: BTreeMap<&'static str, f64>,
+    /// Local searches that ended within 10 % of the best error (search only).
+    pub converged_starts: Option<usize>,
+    /// Parameters whose estimate lies within [`AT_BOUND_FRACTION`] of the range of a
+    /// search bound.
+    pub at_bound: Vec<&'static str>,
+    /// What the user should know about the estimates.
+    pub warnings: Vec<Warning>,
+    /// `KEY=VALUE` overrides that put the estimates into the case.
+    pub set: Vec<String>,
+    /// Simulations run (a map: one per point).
+    pub simulations: usize,
+    /// Of those, on the search's coarse grid.
+    pub grid_simulations: usize,
+    /// Simulations that failed.
+    pub failed_simulations: usize,
+}
+
+/// A warning about a fit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Warning {
+    /// An estimate on (within [`AT_BOUND_FRACTION`] of) a search bound.
+    AtBound {
+        /// The parameter.
+        parameter: Parameter,
+        /// Its estimate.
+        value: f64,
+        /// The nearer bound.
+        bound: f64,
+        /// Lower bound searched.
+        lower: f64,
+        /// Upper bound searched.
+        upper: f64,
+    },
+    /// A local standard error larger than the estimate.
+    Unpinned {
+        /// The parameter.
+        parameter: Parameter,
+        /// Its estimate.
+        value: f64,
+        /// Its local standard error.
+        local_standard_error: f64,
+    },
+    /// The record ends before one period after the break-off peak.
+    EmptySubsequent {
+        /// End of the initial window \[s\].
+        end_s: f64,
+        /// Time of the break-off peak \[s\].
+        peak_time_s: f64,
+        /// The record's period \[s\], if it shows one.
+        period_s: Option<f64>,
+    },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Warning::AtBound {
+                parameter,
+                value,
+                bound,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "{} = {value:.4} lies within {:.0} % of the range of its search bound {bound} \
+                 (bounds {lower}:{upper}): the best fit may lie outside them, or the record \
+                 may not pin it",
+                parameter.name(),
+                100.0 * AT_BOUND_FRACTION,
+            ),
+            Warning::Unpinned {
+                parameter,
+                value,
+                local_standard_error,
+            } => write!(
+                f,
+                "{} = {value:.4} has a local standard error of {local_standard_error:.3e}, \
+                 more than the estimate itself: the record does not pin it",
+                parameter.name()
+            ),
+            Warning::EmptySubsequent {
+                end_s,
+                peak_time_s,
+                period_s,
+            } => write!(
+                f,
+                "the subsequent window is empty (the record ends at {end_s:.2} s, before one \
+                 period after the break-off peak at {peak_time_s:.2} s{}): only the start-up \
+                 is compared",
+                period_s.map_or(", and shows no period".into(), |p| format!(
+                    " plus {p:.2} s"
+                ))
+            ),
+        }
+    }
+}
+
+impl Report {
+    /// The report of a fit of `problem` whose best point is `best`: found by a
+    /// search (`search`) or on an error map (`map`).
+    pub fn new(
+        problem: &Problem,
+        best: &Evaluation,
+        search: Option<&FitResult>,
+        map: Option<&ErrorMap>,
+    ) -> Self {
+        let parameters = problem.parameters();
+        let estimates = parameters
+            .iter()
+            .map(|b| b.parameter.name())
+            .zip(best.values.iter().copied())
+            .collect();
+        let mut local_standard_errors = BTreeMap::new();
+        let mut start_spread = BTreeMap::new();
+        let mut at_bound = vec![];
+        let mut warnings = vec![];
+        for e in search.iter().flat_map(|r| &r.estimates) {
+            let name = e.parameter.name();
+            if let Some(se) = e.local_standard_error {
+                local_standard_errors.insert(name, se);
+            }
+            if let Some(s) = e.start_spread {
+                start_spread.insert(name, s);
+            }
+            if e.at_bound {
+                at_bound.push(name);
+                warnings.push(Warning::AtBound {
+                    parameter: e.parameter,
+                    value: e.value,
+                    bound: if e.value - e.lower <= e.upper - e.value {
+                        e.lower
+                    } else {
+                        e.upper
+                    },
+                    lower: e.lower,
+                    upper: e.upper,
+                });
+            }
+            if let Some(se) = e.local_standard_error
+                && se > e.value.abs()
+            {
+                warnings.push(Warning::Unpinned {
+                    parameter: e.parameter,
+                    value: e.value,
+                    local_standard_error: se,
+                });
+            }
+        }
+        let w = problem.windows();
+        if w.subsequent.is_empty() {
+            warnings.push(Warning::EmptySubsequent {
+                end_s: w.initial_s.1,
+                peak_time_s: w.peak_time_s,
+                period_s: w.period_s,
+            });
+        }
+        let set = parameters
+            .iter()
+            .zip(&best.values)
+            .map(|(b, v)| format!("{}={v:.6}", b.parameter.case_key()))
+            .collect();
+        let (simulations, grid_simulations, failed_simulations) = match (search, map) {
+            (Some(r), _) => (r.simulations, r.grid_simulations, r.failed_simulations),
+            (None, Some(m)) => (m.points.len(), 0, m.failed_simulations),
+            (None, None) => (0, 0, 0),
+        };
+        Self {
+            estimates,
+            local_standard_errors,
+            start_spread,
+            converged_starts: search.map(|r| r.converged_starts),
+            at_bound,
+            warnings,
+            set,
+            simulations,
+            grid_simulations,
+            failed_simulations,
+        }
+    }
+}
+
+/// The fitted run as it was compared with the record: on the record's times, the
+/// motor torque smoothed as the record's is, the speeds interpolated.
+pub fn compared_run(problem: &Problem, fitted: &Trend) -> Trend {
+    let recorded = problem.record();
+    let at_record = |y: &[f64]| -> Vec<f64> {
+        recorded
+            .time_s
+            .iter()
+            .map(|&t| interpolate(&fitted.time_s, y, t))
+            .collect()
+    };
+    let mut shown = fitted.clone();
+    shown.time_s.clone_from(&recorded.time_s);
+    shown.motor_torque_nm = problem.compared_torque(&fitted.time_s, &fitted.motor_torque_nm);
+    shown.top_drive_speed_rad_s = at_record(&fitted.top_drive_speed_rad_s);
+    shown.bit_speed_rad_s = at_record(&fitted.bit_speed_rad_s);
+    shown
+}
+
+/// The ends of the error windows that fall inside the compared record \[s\] (marked
+/// on the plot).
+pub fn window_marks_s(problem: &Problem) -> Vec<f64> {
+    let w = problem.windows();
+    let recorded = problem.record();
+    let end = recorded.time_s[recorded.len() - 1];
+    [w.initial_s.1, w.subsequent_s.1]
+        .into_iter()
+        .filter(|&t| t < end)
+        .collect()
+}
+
+/// `error-map.csv`: a header, then one row per grid point.
+pub fn error_map_csv(map: &ErrorMap) -> String {
+    let mut s = String::from(
+        "static_coefficient,dynamic_ratio,threshold_speed_rad_s,rms_initial_nm,\
+         rms_subsequent_nm,l2_initial_nm,l2_subsequent_nm,objective_nm\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.3}"));
+    for e in &map.points {
+        let _ = writeln!(
+            s,
+            "{},{},{},{:.3},{},{:.3},{},{:.3}",
+            e.values[0],
+            e.values[1],
+            e.values[2],
+            e.rms_initial_nm,
+            opt(e.rms_subsequent_nm),
+            e.l2_initial_nm,
+            opt(e.l2_subsequent_nm),
+            e.objective_nm
+        );
+    }
+    s
+}
