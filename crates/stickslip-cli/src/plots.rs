@@ -14,7 +14,7 @@ use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::OnceLock;
-use stickslip::{Profile, RPM, Trend};
+use stickslip::{Profile, Trend, units};
 
 mod bode;
 mod fit;
@@ -24,7 +24,7 @@ mod well;
 pub use bode::{BodePlot, write_bode};
 pub use fit::{ErrorMapsPlot, FitPlot, write_error_maps, write_fit};
 pub use sweep::{SweepPlot, write_sweep};
-pub use validation::{ValidationPlot, ValidationPoint, write_validation};
+pub use validation::{ValidationPlot, write_validation};
 pub use well::{WellPlot, write_well};
 
 /// Pixel size of both figures.
@@ -276,7 +276,7 @@ impl Figure for TrendPlot<'_> {
         let (upper, lower) = root.split_vertically(SIZE.1 as i32 / 2 - 20);
         let t = &self.trend.time_s;
         let t_end = t.last().copied().unwrap_or(1.0).max(1e-6);
-        let rpm = |v: &[f64]| v.iter().map(|w| w / RPM).collect::<Vec<f64>>();
+        let rpm = |v: &[f64]| v.iter().map(|&w| units::rpm(w)).collect::<Vec<f64>>();
         let td = rpm(&self.trend.top_drive_speed_rad_s);
         let bit = rpm(&self.trend.bit_speed_rad_s);
         let speeds = padded_range(
@@ -324,9 +324,9 @@ impl Figure for TrendPlot<'_> {
             ],
         )?;
 
-        let knm = |v: &[f64]| v.iter().map(|x| x / 1e3).collect::<Vec<f64>>();
+        let knm = |v: &[f64]| v.iter().map(|&x| units::kilo(x)).collect::<Vec<f64>>();
         let motor = knm(&self.trend.motor_torque_nm);
-        let bo = self.break_off_torque_nm / 1e3;
+        let bo = units::kilo(self.break_off_torque_nm);
         let torques = padded_range(motor.iter().copied(), &[0.0, bo]);
         let mut chart = panel(
             &lower,
@@ -441,8 +441,8 @@ impl Figure for ProfilesPlot<'_> {
         let torques = padded_range(
             self.profiles
                 .iter()
-                .flat_map(|p| p.torque_nm.iter().map(|x| x / 1e3))
-                .chain(self.break_off_nm.iter().map(|x| x / 1e3)),
+                .flat_map(|p| p.torque_nm.iter().map(|&x| units::kilo(x)))
+                .chain(self.break_off_nm.iter().map(|&x| units::kilo(x))),
             &[0.0],
         );
         // Room on the right, where torque is largest only near the surface, for the legend.
@@ -463,7 +463,7 @@ impl Figure for ProfilesPlot<'_> {
             self.break_off_md_m
                 .iter()
                 .zip(self.break_off_nm)
-                .map(|(x, t)| (t / 1e3, -x)),
+                .map(|(x, t)| (units::kilo(*t), -x)),
             BREAK_OFF,
             Stroke::Dashed,
             "break-off torque",
@@ -472,7 +472,10 @@ impl Figure for ProfilesPlot<'_> {
             let color = snapshot_color(i, n);
             series(
                 &mut chart,
-                p.md_m.iter().zip(&p.torque_nm).map(|(x, t)| (t / 1e3, -x)),
+                p.md_m
+                    .iter()
+                    .zip(&p.torque_nm)
+                    .map(|(x, t)| (units::kilo(*t), -x)),
                 color,
                 Stroke::Solid,
                 format!("t = {:.1} s", p.time_s),
@@ -483,7 +486,7 @@ impl Figure for ProfilesPlot<'_> {
         let speeds = padded_range(
             self.profiles
                 .iter()
-                .flat_map(|p| p.speed_rad_s.iter().map(|w| w / RPM)),
+                .flat_map(|p| p.speed_rad_s.iter().map(|&w| units::rpm(w))),
             &[0.0],
         );
         let mut chart = panel(
@@ -504,7 +507,7 @@ impl Figure for ProfilesPlot<'_> {
                 p.md_m
                     .iter()
                     .zip(&p.speed_rad_s)
-                    .map(|(x, w)| (w / RPM, -x)),
+                    .map(|(x, w)| (units::rpm(*w), -x)),
                 color,
                 Stroke::Solid,
                 format!("t = {:.1} s", p.time_s),

@@ -1,11 +1,12 @@
 //! `summary.json`, built from one serde struct: [`Summary`]. Commands that add
 //! figures (analysis, fits) add a field here; everything else about a case that is
-//! printed or saved comes from [`Resolved`], which `validate` prints as well.
+//! printed or saved comes from [`stickslip::resolved::Resolved`], which `validate`
+//! prints as well.
 
 use serde::Serialize;
 use std::time::Duration;
-use stickslip::friction::LoadFigures;
-use stickslip::{Analysis, Case, CaseSpec, Grid, Metrics, RPM, RunOutput};
+use stickslip::resolved::Resolved;
+use stickslip::{Analysis, CaseSpec, Metrics, RunOutput, units};
 use stickslip_case::LoadedCase;
 
 /// Everything `simulate` records about a run.
@@ -36,173 +37,6 @@ pub struct Summary {
     /// Stick-slip metrics observed in the trend (its second half); `null` when the
     /// trend is too short to hold any.
     pub metrics: Option<Metrics>,
-}
-
-/// What a case resolves to, before any time step.
-#[derive(Debug, Clone, Serialize)]
-pub struct Resolved {
-    /// Well geometry.
-    pub well: WellInfo,
-    /// Sections, top to bit, with their lengths and properties.
-    pub sections: Vec<SectionInfo>,
-    /// String length \[m\] (= bit depth).
-    pub string_length_m: f64,
-    /// One-way travel time of a torsional wave from top drive to bit \[s\].
-    pub travel_time_s: f64,
-    /// Break-off torque τ̄(0) = ∫₀ᴸ F_c dx [N m] (paper eq. 27): the surface torque
-    /// that frees the whole string from rest, bit off bottom; on bottom plus the bit's
-    /// μ_s W r.
-    pub break_off_torque_nm: f64,
-    /// Static loads, bit off bottom: hook load, largest normal force and dogleg
-    /// severity, rotating friction torque (docs/model.md §3).
-    pub loads: LoadFigures,
-    /// The top-drive controller with its resolved gains and filters.
-    pub controller: ControllerInfo,
-    /// The bit on bottom, if it is: its static and dynamic torque.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub bit: Option<BitInfo>,
-    /// The computational grid.
-    pub grid: GridInfo,
-    /// Times of the saved depth profiles \[s\].
-    pub profile_times_s: Vec<f64>,
-}
-
-/// Well geometry figures.
-#[derive(Debug, Clone, Serialize)]
-pub struct WellInfo {
-    /// Measured depth of the bit \[m\].
-    pub bit_depth_m: f64,
-    /// True vertical depth of the bit \[m\].
-    pub bit_tvd_m: f64,
-    /// Survey stations.
-    pub stations: usize,
-    /// Largest inclination along the string \[deg\].
-    pub max_inclination_deg: f64,
-}
-
-/// One string section as resolved.
-#[derive(Debug, Clone, Serialize)]
-pub struct SectionInfo {
-    /// Name.
-    pub name: String,
-    /// Top and bottom measured depth \[m\].
-    pub top_md_m: f64,
-    /// Bottom measured depth \[m\].
-    pub bottom_md_m: f64,
-    /// Length \[m\].
-    pub length_m: f64,
-    /// Outer diameter \[m\].
-    pub od_m: f64,
-    /// Polar moment J \[m⁴\].
-    pub polar_moment_m4: f64,
-    /// Steel area A \[m²\].
-    pub area_m2: f64,
-    /// Contact radius r_o \[m\].
-    pub outer_radius_m: f64,
-    /// Shear modulus G \[Pa\].
-    pub shear_modulus_pa: f64,
-    /// Density ρ \[kg/m³\].
-    pub density_kg_m3: f64,
-    /// Torsional wave speed √(G/ρ) \[m/s\].
-    pub wave_speed_m_s: f64,
-    /// Characteristic impedance J √(G ρ) [N m s/rad].
-    pub impedance_nm_s_per_rad: f64,
-    /// Cells on the grid.
-    pub cells: usize,
-    /// Cell size \[m\].
-    pub dx_m: f64,
-    /// Courant number c dt / dx.
-    pub courant: f64,
-}
-
-/// The controller as resolved (docs/controllers.md).
-#[derive(Debug, Clone, Serialize)]
-pub struct ControllerInfo {
-    /// `pi`, `soft-speed` or `z-torque`.
-    pub name: &'static str,
-    /// Impedance ζ of the top section [N m s/rad], what the tunings scale with.
-    pub top_impedance_nm_s_per_rad: f64,
-    /// The string's first torsional resonance \[Hz\] (`null`: none found).
-    pub first_resonance_hz: Option<f64>,
-    /// Proportional gain k_p [N m s/rad].
-    pub kp_nm_s_per_rad: f64,
-    /// Integral gain k_i [N m/rad].
-    pub ki_nm_per_rad: f64,
-    /// Soft-speed: the frequency absorbed \[Hz\].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub absorb_frequency_hz: Option<f64>,
-    /// Z-Torque: impedance feedback gain Z [rad/s per N m].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub feedback_rad_per_nm_s: Option<f64>,
-    /// Z-Torque: high-pass time constant \[s\].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub highpass_s: Option<f64>,
-    /// Z-Torque: low-pass time constant \[s\].
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lowpass_s: Option<f64>,
-    /// Reflection coefficient |R| at the first resonance.
-    pub reflection_at_first_resonance: Option<f64>,
-}
-
-/// The bit on bottom as resolved.
-#[derive(Debug, Clone, Serialize)]
-pub struct BitInfo {
-    /// Largest torque the bit holds at rest, μ_s W r [N m].
-    pub static_torque_nm: f64,
-    /// Torque of a fast-sliding bit, μ_d W r [N m].
-    pub dynamic_torque_nm: f64,
-    /// Steepest weakening (μ_s − μ_d) W r / ω_v [N m s/rad], below ζ of the lowest
-    /// section.
-    pub weakening_slope_nm_s_per_rad: f64,
-    /// ζ of the lowest section [N m s/rad].
-    pub bottom_impedance_nm_s_per_rad: f64,
-}
-
-impl ControllerInfo {
-    /// The controller of `case`.
-    pub fn of(case: &Case) -> Self {
-        use stickslip::top_drive::Controller;
-        let model = &case.model;
-        let td = &model.top_drive;
-        let response = stickslip::Response::new(model);
-        let f1 = response.first_resonance_hz();
-        let (absorb, z) = match td.controller {
-            Controller::Pi => (None, None),
-            Controller::SoftSpeed {
-                absorb_frequency_hz,
-            } => (Some(absorb_frequency_hz), None),
-            Controller::ZTorque(z) => (None, Some(z)),
-        };
-        Self {
-            name: td.controller.name(),
-            top_impedance_nm_s_per_rad: model.string.sections()[0].impedance(),
-            first_resonance_hz: f1,
-            kp_nm_s_per_rad: td.kp_nm_s_per_rad,
-            ki_nm_per_rad: td.ki_nm_per_rad,
-            absorb_frequency_hz: absorb,
-            feedback_rad_per_nm_s: z.map(|z| z.gain_rad_per_nm_s),
-            highpass_s: z.map(|z| z.highpass_s),
-            lowpass_s: z.map(|z| z.lowpass_s),
-            reflection_at_first_resonance: f1.map(|f| response.reflection(f)),
-        }
-    }
-}
-
-/// Grid figures.
-#[derive(Debug, Clone, Serialize)]
-pub struct GridInfo {
-    /// Cells along the string.
-    pub cells: usize,
-    /// Time step \[s\].
-    pub dt_s: f64,
-    /// Time steps per controller sample.
-    pub steps_per_controller_sample: usize,
-    /// Largest Courant number.
-    pub max_courant: f64,
-    /// Time steps for the whole run.
-    pub steps: u64,
-    /// Cell updates for the whole run (cells × steps).
-    pub cell_updates: f64,
 }
 
 /// Figures of a finished run.
@@ -237,85 +71,6 @@ pub struct TrendFigures {
     pub bit_speed_rpm: [f64; 2],
     /// Rows of trend.csv.
     pub rows: u64,
-}
-
-impl Resolved {
-    /// Resolve `case` with the profile times `profile_times_s`.
-    pub fn of(case: &Case, profile_times_s: &[f64]) -> Self {
-        let model = &case.model;
-        let grid = Grid::new(model, &case.numerics);
-        let well = &model.well;
-        let length = model.string.length_m();
-        let profile = model.friction_profile();
-        let max_inc = well
-            .stations()
-            .iter()
-            .filter(|s| s.md_m <= length)
-            .map(|s| s.inclination_rad)
-            .chain(std::iter::once(well.inclination_at(length)))
-            .fold(0.0, f64::max);
-        let sections = model
-            .string
-            .sections()
-            .iter()
-            .zip(&grid.sections)
-            .map(|(s, g)| SectionInfo {
-                name: s.name.clone(),
-                top_md_m: s.top_md_m,
-                bottom_md_m: s.bottom_md_m(),
-                length_m: s.length_m,
-                od_m: s.od_m,
-                polar_moment_m4: s.polar_moment_m4,
-                area_m2: s.area_m2,
-                outer_radius_m: s.outer_radius_m,
-                shear_modulus_pa: s.shear_modulus_pa,
-                density_kg_m3: s.density_kg_m3,
-                wave_speed_m_s: s.wave_speed_m_s(),
-                impedance_nm_s_per_rad: s.impedance(),
-                cells: g.cells,
-                dx_m: g.dx_m,
-                courant: g.courant,
-            })
-            .collect();
-        let samples = (case.run.duration_s / model.top_drive.controller_period_s).round() as u64;
-        let steps = samples * grid.substeps as u64;
-        Self {
-            well: WellInfo {
-                bit_depth_m: well.bit_depth_m(),
-                bit_tvd_m: well.point_at(well.bit_depth_m()).tvd_m,
-                stations: well.stations().len(),
-                max_inclination_deg: max_inc.to_degrees(),
-            },
-            sections,
-            string_length_m: length,
-            travel_time_s: model
-                .string
-                .sections()
-                .iter()
-                .map(|s| s.travel_time_s())
-                .sum(),
-            break_off_torque_nm: stickslip::analysis::break_off_torque_nm(model, 0.0),
-            loads: profile.figures(),
-            controller: ControllerInfo::of(case),
-            bit: model.bit.friction().map(|f| BitInfo {
-                static_torque_nm: f.static_torque_nm(),
-                dynamic_torque_nm: f.dynamic_coefficient * f.weight_on_bit_n * f.radius_m,
-                weakening_slope_nm_s_per_rad: f.weakening_slope_nm_s(),
-                bottom_impedance_nm_s_per_rad: model.string.sections()
-                    [model.string.sections().len() - 1]
-                    .impedance(),
-            }),
-            grid: GridInfo {
-                cells: grid.cells(),
-                dt_s: grid.dt_s,
-                steps_per_controller_sample: grid.substeps,
-                max_courant: grid.max_courant(),
-                steps,
-                cell_updates: grid.cells() as f64 * steps as f64,
-            },
-            profile_times_s: profile_times_s.to_vec(),
-        }
-    }
 }
 
 impl Summary {
@@ -356,10 +111,13 @@ impl Summary {
                 max_motor_torque_nm: x.max.motor_torque_nm,
                 max_surface_torque_nm: x.max.surface_torque_nm,
                 top_drive_speed_rpm: [
-                    x.min.top_drive_speed_rad_s / RPM,
-                    x.max.top_drive_speed_rad_s / RPM,
+                    units::rpm(x.min.top_drive_speed_rad_s),
+                    units::rpm(x.max.top_drive_speed_rad_s),
                 ],
-                bit_speed_rpm: [x.min.bit_speed_rad_s / RPM, x.max.bit_speed_rad_s / RPM],
+                bit_speed_rpm: [
+                    units::rpm(x.min.bit_speed_rad_s),
+                    units::rpm(x.max.bit_speed_rad_s),
+                ],
                 rows: output.trend_rows,
             },
             analysis: Analysis::new(&loaded.case.model),

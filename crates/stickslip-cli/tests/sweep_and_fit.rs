@@ -444,3 +444,62 @@ fn sweep_varies_the_controller_and_maps_it() {
     assert!(out.join("sweep.png").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The library's run gives the CLI's line of sweep.csv for every run (the wall time
+/// aside, which is the clock's): the CLI writes what `stickslip_study::run` computes,
+/// and the Python package, which calls it, gets the same rows.
+#[test]
+fn the_library_run_is_the_cli_row() {
+    let dir = scratch("library-row");
+    let out = dir.join("out");
+    let case = example("well-a.toml");
+    let set = ["simulation.cells=60", "simulation.duration_s=20"];
+    let vary = [
+        "friction.dynamic_ratio=0.7,1.0",
+        "top_drive.controller=pi,soft-speed",
+    ];
+    let mut args = vec![
+        "sweep",
+        case.as_str(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--quiet",
+    ];
+    for s in &set {
+        args.extend(["--set", s]);
+    }
+    for v in &vary {
+        args.extend(["--vary", v]);
+    }
+    ok(&args);
+    let plan = stickslip_study::Plan::new(
+        stickslip_study::CaseSource::read(Path::new(&case)).unwrap(),
+        set.iter().map(|s| s.parse().unwrap()).collect(),
+        vary.iter().map(|v| v.parse().unwrap()).collect(),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), plan.header().join(","));
+    let mut runs = vec![];
+    let mut in_stick_slip = 0;
+    for line in lines {
+        let cli = stickslip_study::Row::parse(2, line).unwrap();
+        assert_eq!(cli.csv_line(), line, "a line reads back as written");
+        let mut lib = stickslip_study::run(&plan, cli.run).unwrap();
+        assert!(lib.wall_time_s.is_some_and(|w| w > 0.0));
+        lib.wall_time_s = cli.wall_time_s;
+        assert_eq!(lib.csv_line(), line);
+        in_stick_slip += usize::from(cli.observed().is_some_and(|o| o.stick_slip));
+        runs.push(cli.run);
+    }
+    runs.sort_unstable();
+    assert_eq!(runs, [0, 1, 2, 3]);
+    // Both outcomes are compared: f_rat 0.7 sticks under the stiff PI, 1.0 does not.
+    assert!(
+        (1..4).contains(&in_stick_slip),
+        "{in_stick_slip} of 4 in stick-slip"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

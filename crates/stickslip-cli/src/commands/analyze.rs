@@ -5,7 +5,7 @@ use super::CaseArgs;
 use serde::Serialize;
 use stickslip::analysis::Analysis;
 use stickslip::friction::{LoadFigures, LoadProfile};
-use stickslip::{RPM, Regime};
+use stickslip::{Regime, units};
 
 /// Predict the stick-slip limit cycle without simulating it.
 ///
@@ -79,14 +79,14 @@ pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
         (
             "hook load",
             "σ_e(0)",
-            format!("{:.1}", f.hook_load_n / 1e3),
+            format!("{:.1}", units::kilo(f.hook_load_n)),
             "kN",
-            format!("string in air {:.1} kN", f.weight_in_air_n / 1e3),
+            format!("string in air {:.1} kN", units::kilo(f.weight_in_air_n)),
         ),
         (
             "rotating friction torque",
             "",
-            format!("{:.2}", f.rotating_friction_torque_nm / 1e3),
+            format!("{:.2}", units::kilo(f.rotating_friction_torque_nm)),
             "kN m",
             "∫ f_rat F_c: steady rotation less viscous torque".into(),
         ),
@@ -122,7 +122,7 @@ pub fn loads_report(f: &LoadFigures, rows: &LoadProfile) -> String {
             rows.inclination_deg[j],
             rows.azimuth_deg[j],
             rows.dogleg_severity_deg_per_30m[j],
-            rows.tension_n[j] / 1e3,
+            units::kilo(rows.tension_n[j]),
             rows.normal_force_n_per_m[j],
             rows.static_torque_nm_per_m[j],
         );
@@ -155,7 +155,7 @@ pub fn report(a: &Analysis) -> String {
         (
             "break-off torque",
             "τ̄_m",
-            format!("{:.2}", a.break_off_torque_nm / 1e3),
+            format!("{:.2}", units::kilo(a.break_off_torque_nm)),
             "kN m",
             "eq. 27",
         ),
@@ -183,14 +183,14 @@ pub fn report(a: &Analysis) -> String {
         (
             "torque minimum",
             "τ_min",
-            format!("{:.2}", a.min_torque_nm / 1e3),
+            format!("{:.2}", units::kilo(a.min_torque_nm)),
             "kN m",
             "eq. 30",
         ),
         (
             "torque amplitude, max - min",
             "Δτ_m",
-            format!("{:.2}", a.torque_amplitude_nm / 1e3),
+            format!("{:.2}", units::kilo(a.torque_amplitude_nm)),
             "kN m",
             "eq. 39",
         ),
@@ -204,7 +204,7 @@ pub fn report(a: &Analysis) -> String {
         (
             "setpoint",
             "ω_SP",
-            format!("{:.1}", a.setpoint_rad_s / RPM),
+            format!("{:.1}", units::rpm(a.setpoint_rad_s)),
             "rpm",
             "",
         ),

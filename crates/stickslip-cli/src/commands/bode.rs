@@ -6,7 +6,6 @@ use crate::plots::{self, BodePlot};
 use anyhow::Context;
 use serde::Serialize;
 use std::io::Write;
-use std::path::PathBuf;
 use stickslip::Response;
 use stickslip::frequency::{Extremum, Sweep};
 use stickslip_case::output::OutputDir;
@@ -39,9 +38,8 @@ pub struct Args {
     #[command(flatten)]
     pub case: CaseArgs,
 
-    /// Folder to write the results into (created, or replaced if it exists).
-    #[arg(long, short, value_name = "DIR")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub output: super::OutputArgs,
 
     /// Highest frequency of the sweep, in Hz.
     #[arg(long, default_value_t = 2.0, value_name = "HZ", value_parser = super::positive_number, allow_hyphen_values = true)]
@@ -55,10 +53,6 @@ pub struct Args {
     /// Skip the plot: only bode.csv and bode.json.
     #[arg(long)]
     pub no_plots: bool,
-
-    /// No report on stdout; errors are still printed.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 /// Most frequencies in a sweep: a million points (8 MB a column) resolve any peak
@@ -147,7 +141,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             reflection: least,
         },
     };
-    let out = OutputDir::create(&args.out, "bode", &loaded.input_files())?;
+    let out = OutputDir::create(&args.output.out, "bode", &loaded.input_files())?;
     out.write("bode.csv", |w| write_bode_csv(w, &sweep))?;
     out.write("bode.json", |w| {
         serde_json::to_writer_pretty(&mut *w, &summary)?;
@@ -165,7 +159,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .context("drawing bode.png")?;
     }
     let dir = out.commit()?;
-    if !args.quiet {
+    if !args.output.quiet {
         println!(
             "{}: frequency response 0 to {} Hz, {} points, k_t = {} 1/s",
             case.title,

@@ -3,7 +3,6 @@
 //! locked-in torque) from a recorded start-up (paper section 5.2).
 
 use super::CaseArgs;
-use super::sweep::thread_pool;
 use crate::plots::{self, ErrorMapsPlot, FitPlot};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -16,10 +15,12 @@ use std::sync::Mutex;
 use std::time::Instant;
 use stickslip_case::output::OutputDir;
 use stickslip_case::record::{self, RecordFormat, SpeedUnit, TorqueUnit};
+use stickslip_fit::report::{self, Report, Warning};
 use stickslip_fit::{
-    Bounded, DriveMode, ErrorMap, Evaluation, MapAxes, Parameter, Problem, ProblemSettings,
-    SearchSettings, Windows, default_parameters, error_map, fit, linspace,
+    Bounded, DriveMode, Evaluation, MapAxes, Parameter, Problem, ProblemSettings, SearchSettings,
+    Windows, default_parameters, error_map, fit,
 };
+use stickslip_study::thread_pool;
 
 /// Fit the friction of a case to a recorded rotational start-up, bit off bottom.
 ///
@@ -52,9 +53,8 @@ pub struct Args {
     #[arg(long, value_name = "RECORD.csv")]
     pub data: PathBuf,
 
-    /// Folder for fit.json and the plots (created, or replaced if it exists).
-    #[arg(long, short, value_name = "DIR")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub output: super::OutputArgs,
 
     /// The record's time column (s).
     #[arg(long, value_name = "NAME", default_value = "time_s")]
@@ -139,10 +139,6 @@ pub struct Args {
     /// Simulations run at once (default: the available cores).
     #[arg(long, value_name = "N", value_parser = super::jobs_number)]
     pub jobs: Option<usize>,
-
-    /// No progress bar and no report on stdout; errors are still printed.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 /// `--speed-unit`, parsed by the record module.
@@ -199,14 +195,7 @@ fn parse_range(arg: &str) -> Result<(f64, f64), String> {
 pub struct Axis(Vec<f64>);
 
 fn parse_axis(arg: &str) -> Result<Axis, String> {
-    let bad = || format!("`{arg}`: expected START:STOP:N, e.g. 0.2:0.8:13");
-    let parts: Vec<&str> = arg.split(':').map(str::trim).collect();
-    let [a, b, n] = parts[..] else {
-        return Err(bad());
-    };
-    let (a, b): (f64, f64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
-    let n: usize = n.parse().ok().filter(|&n| n >= 1).ok_or_else(bad)?;
-    Ok(Axis(linspace(a, b, n)))
+    super::range_values(arg).map(Axis)
 }
 
 fn parse_drive(arg: &str) -> Result<DriveMode, String> {
@@ -327,8 +316,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         })?;
     let mut inputs = loaded.input_files();
     inputs.push(&args.data);
-    let out = OutputDir::create(&args.out, "fit", &inputs)?;
-    let (pool, threads) = thread_pool(args.jobs)?;
+    let out = OutputDir::create(&args.output.out, "fit", &inputs)?;
+    let (pool, threads) = thread_pool(args.jobs).context("starting the simulation threads")?;
     // What the fit will cost: each trial simulates the record up to the end of its
     // compared windows; a search takes a few hundred trials (at most about
     // PLANNED_TRIALS), a map one per point.
@@ -337,7 +326,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     args.case.check(&trial, PLANNED_TRIALS, threads)?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },
-        args.quiet,
+        args.output.quiet,
     ));
     let report = |done: usize, planned: usize| {
         if let Ok(mut p) = progress.lock() {
@@ -369,79 +358,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .context("simulating the fitted case")?;
 
     let names: Vec<&'static str> = parameters.iter().map(|b| b.parameter.name()).collect();
-    let estimates: BTreeMap<&'static str, f64> = names
-        .iter()
-        .copied()
-        .zip(best.values.iter().copied())
-        .collect();
-    let mut local_standard_errors = BTreeMap::new();
-    let mut start_spread = BTreeMap::new();
-    let mut at_bound = vec![];
-    let mut warnings = vec![];
-    if let Some(r) = &search {
-        for e in &r.estimates {
-            let name = e.parameter.name();
-            if let Some(se) = e.local_standard_error {
-                local_standard_errors.insert(name, se);
-            }
-            if let Some(s) = e.start_spread {
-                start_spread.insert(name, s);
-            }
-            if e.at_bound {
-                at_bound.push(name);
-                let bound = if e.value - e.lower <= e.upper - e.value {
-                    e.lower
-                } else {
-                    e.upper
-                };
-                let option = match e.parameter {
-                    Parameter::StaticCoefficient => "; widen --mu-bounds",
-                    Parameter::DynamicRatio => "; widen --ratio-bounds",
-                    Parameter::ThresholdSpeed => "; widen --threshold-bounds",
-                    Parameter::LockedTorqueFraction => "",
-                };
-                warnings.push(format!(
-                    "{name} = {:.4} lies within {:.0} % of the range of its search bound {bound} \
-                     (bounds {}:{}): the best fit may lie outside them, or the record may not \
-                     pin it{option}",
-                    e.value,
-                    100.0 * stickslip_fit::search::AT_BOUND_FRACTION,
-                    e.lower,
-                    e.upper
-                ));
-            }
-            if let Some(se) = e.local_standard_error
-                && se > e.value.abs()
-            {
-                warnings.push(format!(
-                    "{name} = {:.4} has a local standard error of {se:.3e}, more than the \
-                     estimate itself: the record does not pin it",
-                    e.value
-                ));
-            }
-        }
+    let report = Report::new(&problem, &best, search.as_ref(), map.as_ref());
+    for w in &report.warnings {
+        let option = match w {
+            Warning::AtBound { parameter, .. } => match parameter {
+                Parameter::StaticCoefficient => "; widen --mu-bounds",
+                Parameter::DynamicRatio => "; widen --ratio-bounds",
+                Parameter::ThresholdSpeed => "; widen --threshold-bounds",
+                Parameter::LockedTorqueFraction => "",
+            },
+            _ => "",
+        };
+        eprintln!("warning: {w}{option}");
     }
-    let w = problem.windows();
-    if w.subsequent.is_empty() {
-        warnings.push(format!(
-            "the subsequent window is empty (the record ends at {:.2} s, before one period \
-             after the break-off peak at {:.2} s{}): only the start-up is compared",
-            w.initial_s.1,
-            w.peak_time_s,
-            w.period_s
-                .map_or(", and shows no period".into(), |p| format!(
-                    " plus {p:.2} s"
-                ))
-        ));
-    }
-    for text in &warnings {
-        eprintln!("warning: {text}");
-    }
-    let set: Vec<String> = parameters
-        .iter()
-        .zip(&best.values)
-        .map(|(b, v)| format!("{}={v:.6}", b.parameter.case_key()))
-        .collect();
     let spec = &loaded.spec.simulation;
     let json = FitJson {
         stickslip_version: env!("CARGO_PKG_VERSION"),
@@ -451,27 +380,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         mode: if args.grid { "grid" } else { "optimise" },
         drive: args.drive,
         drive_reason: args.drive.reason(),
-        estimates,
-        local_standard_errors,
-        start_spread,
-        converged_starts: search.as_ref().map(|r| r.converged_starts),
-        at_bound,
-        set: set.clone(),
+        estimates: report.estimates.clone(),
+        local_standard_errors: report.local_standard_errors.clone(),
+        start_spread: report.start_spread.clone(),
+        converged_starts: report.converged_starts,
+        at_bound: report.at_bound.clone(),
+        set: report.set.clone(),
         error: &best,
         windows: problem.windows(),
         bounds: problem.parameters(),
         correlation: search.as_ref().and_then(|r| r.correlation.as_ref()),
-        simulations: search
-            .as_ref()
-            .map_or(map.as_ref().map_or(0, |m| m.points.len()), |r| {
-                r.simulations
-            }),
-        grid_simulations: search.as_ref().map_or(0, |r| r.grid_simulations),
-        failed_simulations: search
-            .as_ref()
-            .map_or(map.as_ref().map_or(0, |m| m.failed_simulations), |r| {
-                r.failed_simulations
-            }),
+        simulations: report.simulations,
+        grid_simulations: report.grid_simulations,
+        failed_simulations: report.failed_simulations,
         wall_time_s: wall,
         threads,
         cells: spec.cells,
@@ -484,10 +405,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // The record as compared: up to the end of the error windows (a long record is
     // cut there, so the plot shows what was fitted).
     let recorded = problem.record();
-    let marks: Vec<f64> = [w.initial_s.1, w.subsequent_s.1]
-        .into_iter()
-        .filter(|&t| t < recorded.time_s[recorded.len() - 1])
-        .collect();
+    let marks = report::window_marks_s(&problem);
     let mut title = String::from("Fitted");
     for (b, v) in parameters.iter().zip(&best.values) {
         let symbol = match b.parameter {
@@ -500,21 +418,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     title.pop();
     // The torque as compared: the fitted run smoothed as the record is.
-    let mut shown = fitted.clone();
-    shown.time_s.clone_from(&recorded.time_s);
-    shown.motor_torque_nm = problem.compared_torque(&fitted.time_s, &fitted.motor_torque_nm);
-    shown.top_drive_speed_rad_s = recorded
-        .time_s
-        .iter()
-        .map(|&t| {
-            stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.top_drive_speed_rad_s, t)
-        })
-        .collect();
-    shown.bit_speed_rad_s = recorded
-        .time_s
-        .iter()
-        .map(|&t| stickslip_fit::problem::interpolate(&fitted.time_s, &fitted.bit_speed_rad_s, t))
-        .collect();
+    let shown = report::compared_run(&problem, &fitted);
     let plot = FitPlot {
         title: &title,
         record: recorded,
@@ -524,7 +428,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     plots::write_fit(&plot, &out.path_of("fit.png"), &out.path_of("fit.svg"))
         .context("drawing fit.png")?;
     if let Some(map) = &map {
-        out.write("error-map.csv", |w| write_map_csv(w, map))?;
+        out.write("error-map.csv", |w| {
+            w.write_all(report::error_map_csv(map).as_bytes())
+        })?;
         plots::write_error_maps(
             &ErrorMapsPlot { map },
             &out.path_of("error-maps.png"),
@@ -533,7 +439,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .context("drawing error-maps.png")?;
     }
     let dir = out.commit()?;
-    if !args.quiet {
+    if !args.output.quiet {
         println!(
             "{} simulations in {wall:.1} s on {threads} threads ({} cells, {} drive); error {:.0} N m RMS \
              (initial {:.0}, subsequent {})",
@@ -567,7 +473,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 "  ({c} local search ended within 10 % of the best error: no spread over starts)"
             );
         }
-        println!("rerun the case with: --set {}", set.join(" --set "));
+        println!("rerun the case with: --set {}", report.set.join(" --set "));
         println!(
             "wrote {}/: fit.json, fit.png{}",
             dir.display(),
@@ -577,30 +483,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 ""
             }
         );
-    }
-    Ok(())
-}
-
-/// `error-map.csv`: one row per grid point.
-fn write_map_csv(w: &mut impl Write, map: &ErrorMap) -> std::io::Result<()> {
-    writeln!(
-        w,
-        "static_coefficient,dynamic_ratio,threshold_speed_rad_s,rms_initial_nm,rms_subsequent_nm,l2_initial_nm,l2_subsequent_nm,objective_nm"
-    )?;
-    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.3}"));
-    for e in &map.points {
-        writeln!(
-            w,
-            "{},{},{},{:.3},{},{:.3},{},{:.3}",
-            e.values[0],
-            e.values[1],
-            e.values[2],
-            e.rms_initial_nm,
-            opt(e.rms_subsequent_nm),
-            e.l2_initial_nm,
-            opt(e.l2_subsequent_nm),
-            e.objective_nm
-        )?;
     }
     Ok(())
 }

@@ -1,14 +1,13 @@
 //! `stickslip merge SHARD... --out DIR`: join the tables of a sharded sweep into one
 //! `sweep.csv`, in run order, and draw its plots.
 
-use super::sweep::{
-    Fingerprint, Table, fingerprint_file, fingerprint_text, read_fingerprint, write_plots,
-};
+use super::sweep::{read_fingerprint, write_plots};
 use std::fs;
 use std::io;
 use std::path::PathBuf;
 use stickslip_case::CaseError;
 use stickslip_case::folder::{WorkFolder, write_atomic};
+use stickslip_study::{Fingerprint, Table, complete_len, fingerprint_path};
 
 /// Join the CSV tables of `stickslip sweep --shard I/N` runs into DIR/sweep.csv.
 ///
@@ -28,9 +27,8 @@ pub struct Args {
     #[arg(value_name = "SHARD", required = true)]
     pub inputs: Vec<PathBuf>,
 
-    /// Folder for the merged sweep.csv and the plots (created if missing).
-    #[arg(long, short, value_name = "DIR")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub output: super::OutputArgs,
 
     /// Write the merged table even when runs of the sweep are missing (they are
     /// listed); without it an incomplete merge is refused.
@@ -40,10 +38,6 @@ pub struct Args {
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,
-
-    /// No report on stdout; errors are still printed.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 /// The tables named by `inputs`: files as given, folders' sweep-shard-*.csv sorted.
@@ -96,7 +90,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 message: format!(
                     "no {} beside it, so it is not known which case, --set and --vary made \
                      its runs: not merged",
-                    fingerprint_file(file).display()
+                    fingerprint_path(file).display()
                 ),
             }
             .into());
@@ -144,7 +138,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             .into());
         }
-        if text.rfind('\n').map_or(0, |i| i + 1) < text.len() {
+        if complete_len(&text) < text.len() {
             eprintln!(
                 "warning: {}: its last line is cut off (a run stopped while it was \
                  written); that run counts as missing",
@@ -166,7 +160,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     .into());
                 }
                 for row in table.rows {
-                    if m.rows.iter().any(|r| r.0 == row.0) {
+                    if m.rows.iter().any(|r| r.run == row.run) {
                         duplicates += 1;
                     } else {
                         m.rows.push(row);
@@ -179,7 +173,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // A sweep.csv already in --out (not given as an input) is kept: its runs join the
     // merge when it is of the same sweep, and a table of another sweep is refused,
     // never replaced.
-    let existing = args.out.join("sweep.csv");
+    let existing = args.output.out.join("sweep.csv");
     if existing.is_file() && !files.iter().any(|f| same_file(f, &existing)) {
         let theirs = read_fingerprint(&existing)?.map(|f| f.print);
         let ours = fingerprint.as_ref().map(|(f, _)| f.print.clone());
@@ -213,18 +207,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .into());
             }
             for row in old.rows {
-                if !table.rows.iter().any(|r| r.0 == row.0) {
+                if !table.rows.iter().any(|r| r.run == row.run) {
                     table.rows.push(row);
                 }
             }
         }
     }
-    table.rows.sort_by_key(|r| r.0);
+    table.rows.sort_by_key(|r| r.run);
     let total = fingerprint.as_ref().and_then(|(f, _)| f.runs);
     let Some(total) = total else {
         return Err(CaseError::Record {
             at: Box::new(stickslip_case::Location::file(
-                fingerprint.map_or_else(|| files[0].clone(), |(_, f)| fingerprint_file(f)),
+                fingerprint.map_or_else(|| files[0].clone(), |(_, f)| fingerprint_path(f)),
             )),
             message: "it does not say how many runs the sweep has (written by an older \
                       stickslip), so missing runs cannot be told: rerun the shards"
@@ -233,7 +227,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .into());
     };
     let missing: Vec<usize> = (0..total)
-        .filter(|i| table.rows.binary_search_by_key(i, |r| r.0).is_err())
+        .filter(|i| table.rows.binary_search_by_key(i, |r| r.run).is_err())
         .collect();
     if !missing.is_empty() && !args.allow_missing {
         return Err(CaseError::Record {
@@ -248,16 +242,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         .into());
     }
-    let folder = WorkFolder::open(&args.out, "sweep", &[])?;
+    let folder = WorkFolder::open(&args.output.out, "sweep", &[])?;
     let path = folder.claim("sweep.csv")?;
     if let Some((print, _)) = &fingerprint {
-        let print_path = fingerprint_file(&path);
+        let print_path = fingerprint_path(&path);
         let name = print_path
             .file_name()
             .unwrap_or_default()
             .to_string_lossy()
             .into_owned();
-        folder.write(&name, fingerprint_text(print).as_bytes())?;
+        folder.write(&name, print.text().as_bytes())?;
     }
     write_atomic(&path, table.to_csv().as_bytes())?;
     let plot = if args.no_plots {
@@ -272,7 +266,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             runs_text(&missing)
         );
     }
-    if !args.quiet {
+    if !args.output.quiet {
         println!(
             "{} of {total} runs from {} tables ({duplicates} duplicates dropped); {}",
             table.rows.len(),

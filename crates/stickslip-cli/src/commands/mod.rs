@@ -39,6 +39,21 @@ pub struct CaseArgs {
     pub limits: LimitArgs,
 }
 
+/// Where a command writes its results, and whether it reports on the terminal:
+/// shared by every command that writes a folder.
+#[derive(Debug, clap::Args)]
+pub struct OutputArgs {
+    /// Folder to write into: new, empty, or an earlier output of this command
+    /// (replaced; a sweep's table of the same sweep is resumed); never a folder
+    /// holding other files or an input.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// No progress bar and no report on stdout; errors are still printed.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 /// What a command may use of the machine; checked on the estimate before a run.
 #[derive(Debug, Clone, clap::Args)]
 pub struct LimitArgs {
@@ -124,6 +139,11 @@ pub fn positive_number(arg: &str) -> Result<f64, String> {
     }
 }
 
+/// `START:STOP:N` (for options), N numbers from START to STOP.
+pub fn range_values(arg: &str) -> Result<Vec<f64>, String> {
+    stickslip_study::range::parse_range(arg)
+}
+
 /// A whole number from 1 to 1024 (threads).
 pub fn jobs_number(arg: &str) -> Result<usize, String> {
     match arg.trim().parse::<usize>() {
@@ -188,6 +208,10 @@ fn is_bad_input(error: &anyhow::Error) -> bool {
         c.is::<CaseError>()
             || c.is::<stickslip::ModelError>()
             || c.is::<BadOption>()
+            || c.downcast_ref::<stickslip_study::PlanError>()
+                .is_some_and(|e| !matches!(e, stickslip_study::PlanError::NoSuchRun { .. }))
+            || c.downcast_ref::<stickslip_study::validation::RunFailure>()
+                .is_some_and(|e| matches!(e, stickslip_study::validation::RunFailure::Model(_)))
             || c.downcast_ref::<stickslip_fit::FitError>()
                 .is_some_and(|e| !matches!(e, stickslip_fit::FitError::Optimiser(_)))
     })

@@ -4,14 +4,14 @@
 use super::CaseArgs;
 use crate::plots::{self, ProfilesPlot, TrendPlot, WellPlot};
 use crate::progress::Progress;
-use crate::summary::{Resolved, Summary};
+use crate::summary::Summary;
 use anyhow::Context;
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 use stickslip::friction::{Friction, FrictionProfile, NormalForce};
+use stickslip::resolved::Resolved;
 use stickslip::resources::{Estimate, duration_text};
-use stickslip::{Model, RPM};
+use stickslip::{Model, units};
 use stickslip_case::CaseError;
 use stickslip_case::output::{self, OutputDir};
 
@@ -36,19 +36,13 @@ pub struct Args {
     #[command(flatten)]
     pub case: CaseArgs,
 
-    /// Folder to write the results into: new, empty, or an earlier output of this
-    /// command (replaced); never a folder holding other files or an input.
-    #[arg(long, short, value_name = "DIR")]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub output: super::OutputArgs,
 
     /// Skip the plots (for batch runs): only trend.csv, profiles.csv, well.csv,
     /// summary.json.
     #[arg(long)]
     pub no_plots: bool,
-
-    /// No progress bar and no report on stdout; errors are still printed.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 /// Run the command.
@@ -57,10 +51,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let case = &loaded.case;
     let settings = case.run.with_default_snapshots();
     let resolved = Resolved::of(case, &settings.profile_times_s);
-    let out = OutputDir::create(&args.out, "simulate", &loaded.input_files())?;
+    let out = OutputDir::create(&args.output.out, "simulate", &loaded.input_files())?;
 
     let estimate = Estimate::of(&case.model, &case.numerics, &settings);
-    if !args.quiet && estimate.time_s > LONG_RUN_S {
+    if !args.output.quiet && estimate.time_s > LONG_RUN_S {
         eprintln!(
             "note: this run is estimated at {} ({:.2e} cell-updates); progress is shown, \
              Ctrl-C stops it and leaves no output",
@@ -73,13 +67,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut trend_csv = std::fs::File::create(&trend_path)
         .map(std::io::BufWriter::new)
         .map_err(|source| CaseError::Output {
-            path: args.out.join("trend.csv"),
+            path: args.output.out.join("trend.csv"),
             action: "write trend.csv".into(),
             source,
         })?;
     let decimals = output::time_decimals(settings.output_period_s);
     let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
-    let mut progress = Progress::new("simulating", args.quiet);
+    let mut progress = Progress::new("simulating", args.output.quiet);
     let start = Instant::now();
     let result = stickslip::output::run_streaming(
         &case.model,
@@ -97,7 +91,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let result = result?;
     if let Some(source) = trend_error.or_else(|| trend_csv.flush().err()) {
         return Err(CaseError::Output {
-            path: args.out.join("trend.csv"),
+            path: args.output.out.join("trend.csv"),
             action: "write trend.csv".into(),
             source,
         }
@@ -132,7 +126,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let setpoint_rpm: Vec<f64> = plotted
             .time_s
             .iter()
-            .map(|&t| case.model.top_drive.setpoint.at(t) / RPM)
+            .map(|&t| units::rpm(case.model.top_drive.setpoint.at(t)))
             .collect();
         let trend_plot = TrendPlot {
             title: &case.title,
@@ -177,7 +171,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .context("drawing well.png")?;
     }
     let dir = out.commit()?;
-    if !args.quiet {
+    if !args.output.quiet {
         let r = &summary.run;
         println!(
             "{}: {:.1} s simulated in {:.2} s ({} cells, dt = {:.3e} s, {:.3e} cell-updates/s)",
@@ -185,8 +179,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
         println!(
             "break-off torque {:.2} kN m; motor torque up to {:.2} kN m; bit speed {:.1} to {:.1} rpm",
-            summary.resolved.break_off_torque_nm / 1e3,
-            summary.trend.max_motor_torque_nm / 1e3,
+            units::kilo(summary.resolved.break_off_torque_nm),
+            units::kilo(summary.trend.max_motor_torque_nm),
             summary.trend.bit_speed_rpm[0],
             summary.trend.bit_speed_rpm[1],
         );
@@ -233,11 +227,11 @@ fn limit_cycle_report(summary: &Summary) -> String {
     s += &format!(
         "  motor torque {:.2} to {:.2} kN m, amplitude {:.2} kN m (predicted {:.2}, eq. 39); \
          peak bit speed {:.1} rpm; stuck {:.0} % of the time; severity {}\n",
-        m.motor_torque_min_nm / 1e3,
-        m.motor_torque_max_nm / 1e3,
-        m.motor_torque_amplitude_nm / 1e3,
-        a.torque_amplitude_nm / 1e3,
-        m.bit_speed_max_rad_s / RPM,
+        units::kilo(m.motor_torque_min_nm),
+        units::kilo(m.motor_torque_max_nm),
+        units::kilo(m.motor_torque_amplitude_nm),
+        units::kilo(a.torque_amplitude_nm),
+        units::rpm(m.bit_speed_max_rad_s),
         100.0 * m.stuck_fraction,
         m.severity.map_or_else(|| "-".into(), |v| format!("{v:.2}")),
     );

@@ -1,9 +1,9 @@
 //! `stickslip validate CASE`: check a case and print what it resolves to.
 
 use super::CaseArgs;
-use crate::summary::Resolved;
+use stickslip::resolved::Resolved;
 use stickslip::top_drive::Setpoint;
-use stickslip::{Case, RPM, Scheme};
+use stickslip::{Case, Scheme, units};
 
 /// Check a case file and print what it resolves to, without running it.
 ///
@@ -127,7 +127,7 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
             ""
         },
         r.break_off_torque_nm,
-        r.break_off_torque_nm / 1e3
+        units::kilo(r.break_off_torque_nm)
     );
     let l = &r.loads;
     let _ = writeln!(
@@ -135,10 +135,10 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         "  off bottom: hook load {:.1} kN (mud {} kg/m^3; string {:.1} kN in air), rotating \
          friction torque {:.2} kN m\n  normal force up to {:.0} N/m at {:.0} m; dogleg \
          severity up to {:.2} deg/30 m from {:.0} m",
-        l.hook_load_n / 1e3,
+        units::kilo(l.hook_load_n),
         num(l.mud_density_kg_m3),
-        l.weight_in_air_n / 1e3,
-        l.rotating_friction_torque_nm / 1e3,
+        units::kilo(l.weight_in_air_n),
+        units::kilo(l.rotating_friction_torque_nm),
         l.max_normal_force_n_per_m,
         l.max_normal_force_md_m,
         l.max_dogleg_severity_deg_per_30m,
@@ -147,12 +147,12 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let _ = writeln!(s);
     let td = &m.top_drive;
     let setpoint = match &td.setpoint {
-        Setpoint::Constant(w) => format!("{:.1} rpm", w / RPM),
+        Setpoint::Constant(w) => format!("{:.1} rpm", units::rpm(*w)),
         Setpoint::Schedule(rows) => format!(
             "schedule of {} rows: {}",
             rows.len(),
             rows.iter()
-                .map(|(t, w)| format!("{t} s: {:.1} rpm", w / RPM))
+                .map(|(t, w)| format!("{t} s: {:.1} rpm", units::rpm(*w)))
                 .collect::<Vec<_>>()
                 .join(", ")
         ),

@@ -8,7 +8,7 @@ use super::{Axes, DrawResult, Figure, Stroke, legend_row, padded_range, panel, s
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-use stickslip::{RPM, Trend};
+use stickslip::{Trend, units};
 use stickslip_fit::ErrorMap;
 
 const RECORDED: RGBColor = RGBColor(214, 39, 40);
@@ -66,7 +66,7 @@ impl Figure for FitPlot<'_> {
         let pairs = |t: &[f64], v: &[f64], scale: f64| -> Vec<(f64, f64)> {
             t.iter().zip(v).map(|(&t, &v)| (t, v * scale)).collect()
         };
-        let rpm = 1.0 / RPM;
+        let rpm = units::rpm(1.0);
         let mut speeds = vec![
             (
                 pairs(&rec.time_s, &rec.top_drive_speed_rad_s, rpm),
@@ -176,7 +176,7 @@ impl Figure for ErrorMapsPlot<'_> {
             .iter()
             .flat_map(|e| windows.iter().filter_map(|(_, f)| f(e)))
             .filter(|v| v.is_finite())
-            .map(|v| v / 1e3)
+            .map(units::kilo)
             .collect();
         let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -191,7 +191,7 @@ impl Figure for ErrorMapsPlot<'_> {
                 for e in &self.map.points {
                     if (e.values[2] - threshold).abs() <= 1e-12 * threshold.abs().max(1.0) {
                         let (i, j) = (index_of(&xs, e.values[0]), index_of(&ys, e.values[1]));
-                        values[i][j] = pick(e).map(|v| v / 1e3);
+                        values[i][j] = pick(e).map(units::kilo);
                     }
                 }
                 let cells = Cells {

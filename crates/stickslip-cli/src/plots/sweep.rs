@@ -10,11 +10,12 @@
 use super::{
     Axes, DrawResult, Figure, GRID, Stroke, legend_row, padded_range, panel, series, snapshot_color,
 };
-use crate::commands::sweep::Table;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
+use stickslip::units;
+use stickslip_study::{Row, Table};
 
 const OBSERVED: RGBColor = RGBColor(31, 119, 180);
 const PREDICTED: RGBColor = RGBColor(214, 39, 40);
@@ -49,12 +50,9 @@ pub struct SweepPlot {
     category: Option<(String, Vec<String>)>,
 }
 
-/// Whether every row's value of `key` is a number.
-fn numeric(table: &Table, key: &str) -> bool {
-    table
-        .rows
-        .iter()
-        .all(|(_, r)| table.number(r, key).is_some())
+/// Whether every row's value of the `k`-th key is a number.
+fn numeric(table: &Table, k: usize) -> bool {
+    table.rows.iter().all(|r| r.values[k].number.is_some())
 }
 
 impl SweepPlot {
@@ -62,48 +60,48 @@ impl SweepPlot {
     /// plus at most one whose values are words (a category) when there is a numeric
     /// one; `None` otherwise.
     pub fn of(table: &Table, title: String) -> Option<Self> {
-        let (numbers, words): (Vec<&String>, Vec<&String>) =
-            table.keys.iter().partition(|k| numeric(table, k));
+        let (numbers, words): (Vec<usize>, Vec<usize>) =
+            (0..table.keys.len()).partition(|&k| numeric(table, k));
         if numbers.is_empty() || numbers.len() > 2 || words.len() > 1 {
             return None;
         }
-        let keys: Vec<String> = numbers.iter().map(|k| k.to_string()).collect();
-        let category = words.first().map(|k| {
-            let mut rows: Vec<&(usize, Vec<String>)> = table.rows.iter().collect();
-            rows.sort_by_key(|r| r.0);
+        let keys: Vec<String> = numbers.iter().map(|&k| table.keys[k].clone()).collect();
+        let category = words.first().map(|&k| {
+            let mut rows: Vec<&Row> = table.rows.iter().collect();
+            rows.sort_by_key(|r| r.run);
             let mut names: Vec<String> = vec![];
-            for (_, r) in rows {
-                let v = table.cell(r, k).unwrap_or("").to_string();
-                if !names.contains(&v) {
-                    names.push(v);
+            for r in rows {
+                let v = &r.values[k].text;
+                if !names.contains(v) {
+                    names.push(v.clone());
                 }
             }
-            (k.to_string(), names)
+            (k, names)
         });
         let mut points = Vec::with_capacity(table.rows.len());
-        for (_, row) in &table.rows {
-            let x = table.number(row, &keys[0])?;
-            let y = match keys.get(1) {
-                Some(k) => table.number(row, k)?,
+        for row in &table.rows {
+            let x = row.values[numbers[0]].number?;
+            let y = match numbers.get(1) {
+                Some(&k) => row.values[k].number?,
                 None => 0.0,
             };
-            let category_index = category.as_ref().and_then(|(k, names)| {
-                let v = table.cell(row, k).unwrap_or("");
-                names.iter().position(|n| n == v)
-            });
-            let n = |c: &str| table.number(row, c);
+            let category_index = category
+                .as_ref()
+                .and_then(|(k, names)| names.iter().position(|n| *n == row.values[*k].text));
+            let e = row.estimates.as_ref();
+            let o = row.observed();
             points.push(Point {
                 x,
                 y,
                 category: category_index,
-                stick_slip: table.cell(row, "stick_slip").map(|c| c == "true"),
-                severity: n("severity"),
-                period_s: n("period_s"),
-                predicted_period_s: n("predicted_period_s"),
-                torque_max_nm: n("motor_torque_max_nm"),
-                torque_min_nm: n("motor_torque_min_nm"),
-                predicted_min_nm: n("predicted_min_torque_nm"),
-                break_off_nm: n("break_off_torque_nm"),
+                stick_slip: o.map(|o| o.stick_slip),
+                severity: o.and_then(|o| o.severity),
+                period_s: o.and_then(|o| o.period_s),
+                predicted_period_s: e.and_then(|e| e.predicted_period_s),
+                torque_max_nm: o.map(|o| o.motor_torque_max_nm),
+                torque_min_nm: o.map(|o| o.motor_torque_min_nm),
+                predicted_min_nm: e.map(|e| e.predicted_min_torque_nm),
+                break_off_nm: e.map(|e| e.break_off_torque_nm),
             });
         }
         points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
@@ -111,7 +109,7 @@ impl SweepPlot {
             title,
             keys,
             points,
-            category,
+            category: category.map(|(k, names)| (table.keys[k].clone(), names)),
         })
     }
 }
@@ -450,7 +448,7 @@ impl SweepPlot {
         series(&mut chart, predicted, PREDICTED, Stroke::Dashed, "eq. 35")?;
         // Torque.
         let knm = |v: Vec<(f64, f64)>| -> Vec<(f64, f64)> {
-            v.into_iter().map(|(a, b)| (a, b / 1e3)).collect()
+            v.into_iter().map(|(a, b)| (a, units::kilo(b))).collect()
         };
         let max = knm(pick(|p| p.torque_max_nm));
         let min = knm(pick(|p| p.torque_min_nm));
@@ -506,22 +504,28 @@ impl SweepPlot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::commands::sweep::COLUMNS;
+    use stickslip_study::{Outcome, Value};
 
     /// A table of `keys` with rows of (run, values of the keys, severity).
     fn table(keys: &[&str], rows: &[(usize, &[&str], &str)]) -> Table {
-        let sev = COLUMNS.iter().position(|c| *c == "severity").unwrap();
+        let ok = Row::parse(
+            0,
+            "0,ok,17000.000,5000.000,12000.000,,,,inertia-dominated,true,,20000.000,4000.000,\
+             16000.000,19000.000,3500.000,180.0000,0.0000,0.4000,,1.8000,",
+        )
+        .expect("an ok row");
         Table {
             keys: keys.iter().map(|k| k.to_string()).collect(),
             rows: rows
                 .iter()
                 .map(|(run, values, severity)| {
-                    let mut cells: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-                    let mut rest = vec![String::new(); COLUMNS.len()];
-                    rest[0] = "ok".into();
-                    rest[sev] = severity.to_string();
-                    cells.extend(rest);
-                    (*run, cells)
+                    let mut row = ok.clone();
+                    row.run = *run;
+                    row.values = values.iter().map(|v| Value::new(v)).collect();
+                    if let Outcome::Ok(o) = &mut row.outcome {
+                        o.severity = severity.parse().ok();
+                    }
+                    row
                 })
                 .collect(),
             defects: vec![],

@@ -7,6 +7,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
+use stickslip::units;
+use stickslip_study::validation::ValidationPoint;
 
 const COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),
@@ -15,22 +17,6 @@ const COLORS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 const EQUAL: RGBColor = RGBColor(120, 120, 120);
-
-/// One run in stick-slip.
-pub struct ValidationPoint {
-    /// Index of its case in [`ValidationPlot::series_names`].
-    pub series: usize,
-    /// The analysis calls it stick-dominated (else inertia-dominated).
-    pub stick_dominated: bool,
-    /// Eq. 35 \[s\].
-    pub predicted_period_s: f64,
-    /// Simulated period \[s\].
-    pub simulated_period_s: f64,
-    /// Eq. 39 \[N m\].
-    pub predicted_amplitude_nm: f64,
-    /// Simulated motor torque max − min \[N m\].
-    pub simulated_amplitude_nm: f64,
-}
 
 /// One scatter panel: simulated against predicted.
 struct Scatter {
@@ -76,8 +62,8 @@ impl Figure for ValidationPlot<'_> {
                     y_desc: "simulated motor torque (kN m)",
                     pick: |p| {
                         (
-                            p.predicted_amplitude_nm / 1e3,
-                            p.simulated_amplitude_nm / 1e3,
+                            units::kilo(p.predicted_amplitude_nm),
+                            units::kilo(p.simulated_amplitude_nm),
                         )
                     },
                 },

@@ -10,6 +10,7 @@ use super::{
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use stickslip::friction::LoadProfile;
+use stickslip::units;
 
 const LOAD: RGBColor = RGBColor(31, 119, 180);
 const GRAVITY: RGBColor = RGBColor(120, 120, 120);
@@ -212,13 +213,13 @@ impl Figure for WellPlot<'_> {
                 caption: "Effective tension",
                 y_desc: "tension (kN)",
                 lines: vec![Line {
-                    points: along(&l.tension_n, 1e3),
+                    points: along(&l.tension_n, units::KILO),
                     color: TENSION,
                     stroke: Stroke::Solid,
                     label: if self.mud_density_kg_m3 > 0.0 {
-                        format!("hook load {:.0} kN", hook / 1e3)
+                        format!("hook load {:.0} kN", units::kilo(hook))
                     } else {
-                        format!("hook load {:.0} kN, in air", hook / 1e3)
+                        format!("hook load {:.0} kN, in air", units::kilo(hook))
                     },
                 }],
                 legend: Some(SeriesLabelPosition::UpperRight),
