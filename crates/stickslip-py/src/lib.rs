@@ -14,6 +14,8 @@
 //! message.
 #![warn(missing_docs)]
 
+mod sweep;
+
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -31,7 +33,12 @@ use stickslip_fit::{
 
 /// Raise the exception class `name` of `stickslip.errors` with `message` and the
 /// attributes `attrs`.
-fn raise(py: Python<'_>, name: &str, message: String, attrs: &[(&str, Option<String>)]) -> PyErr {
+pub(crate) fn raise(
+    py: Python<'_>,
+    name: &str,
+    message: String,
+    attrs: &[(&str, Option<String>)],
+) -> PyErr {
     let class = match py.import("stickslip.errors").and_then(|m| m.getattr(name)) {
         Ok(c) => c,
         Err(e) => return e,
@@ -90,7 +97,7 @@ fn case_error_parts(e: &CaseError) -> (Option<String>, Option<String>, Option<St
 
 /// A [`CaseError`] as `stickslip.errors.CaseError` (or `ResourceError` for a run
 /// refused on its estimate).
-fn case_error(py: Python<'_>, e: &CaseError) -> PyErr {
+pub(crate) fn case_error(py: Python<'_>, e: &CaseError) -> PyErr {
     let (file, line, key) = case_error_parts(e);
     let class = match e {
         CaseError::Model {
@@ -134,8 +141,17 @@ fn python_words(message: &str) -> String {
     out
 }
 
+/// The limits a Python call gave (the Python side works out the defaults).
+pub(crate) fn limits_of(max_memory_bytes: f64, memory_source: String, max_time_s: f64) -> Limits {
+    Limits {
+        max_memory_bytes,
+        memory_source,
+        max_time_s,
+    }
+}
+
 /// Overrides from `KEY=VALUE` texts (the Python side formats the values as TOML).
-fn overrides(py: Python<'_>, sets: &[String]) -> PyResult<Vec<Override>> {
+pub(crate) fn overrides(py: Python<'_>, sets: &[String]) -> PyResult<Vec<Override>> {
     sets.iter()
         .map(|s| s.parse::<Override>().map_err(|e| case_error(py, &e)))
         .collect()
@@ -249,11 +265,7 @@ impl NativeCase {
     ) -> PyResult<Bound<'py, PyDict>> {
         let c = &self.loaded.case;
         let settings = c.run.with_default_snapshots();
-        let limits = Limits {
-            max_memory_bytes,
-            memory_source,
-            max_time_s,
-        };
+        let limits = limits_of(max_memory_bytes, memory_source, max_time_s);
         Estimate::of(&c.model, &c.numerics, &settings)
             .check(1, 1, &limits)
             .map_err(|source| {
@@ -629,9 +641,7 @@ fn fit(
         starts,
         ..SearchSettings::default()
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
+    let (pool, _) = stickslip_study::thread_pool(jobs)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let result = py
         .detach(|| pool.install(|| stickslip_fit::fit(&problem, &search, &|_| {})))
@@ -664,6 +674,7 @@ fn version() -> &'static str {
 #[pymodule]
 fn _stickslip(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeCase>()?;
+    m.add_class::<sweep::NativePlan>()?;
     m.add_function(wrap_pyfunction!(metrics_json, m)?)?;
     m.add_function(wrap_pyfunction!(read_record, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;

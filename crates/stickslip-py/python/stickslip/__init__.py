@@ -23,6 +23,8 @@ from . import errors
 from ._stickslip import version as _version
 from .case import Case, Run, metrics
 from .fit import FitResult, fit
+from .sweep import Sweep, sweep
+from .sweep import plan as sweep_plan
 from .errors import (
     CaseError,
     FitError,
@@ -39,6 +41,9 @@ __all__ = [
     "Run",
     "metrics",
     "fit",
+    "sweep",
+    "Sweep",
+    "sweep_plan",
     "FitResult",
     "errors",
     "StickslipError",
