@@ -41,7 +41,10 @@ use crate::parameter::{Bounded, Parameter};
 use serde::Serialize;
 use std::ops::Range;
 use stickslip::top_drive::{Drive, Setpoint};
-use stickslip::{Case, CaseSpec, Metrics, MetricsSettings, RPM, Simulator, Trend};
+use stickslip::{
+    Case, CaseSpec, End, Flow, Metrics, MetricsSettings, ModelError, Observer, RPM, Simulator,
+    Trend,
+};
 
 /// Fewest record rows a fit accepts.
 pub const MIN_ROWS: usize = 20;
@@ -455,34 +458,24 @@ impl Problem {
         let ts = case.model.top_drive.controller_period_s;
         let samples = (self.duration_s / ts).round() as usize;
         let t0 = self.record.time_s[0];
-        // The initial window is known once the moving average past its end is.
-        let check_s = self.windows.initial_s.1 - t0 + 0.5 * self.settings.smoothing_s;
-        let mut checked = !limit_nm.is_finite() || self.windows.subsequent.is_empty();
-        let mut time_s = Vec::with_capacity(samples + 1);
-        let mut torque = Vec::with_capacity(samples + 1);
-        for k in 0..=samples {
-            time_s.push(t0 + k as f64 * ts);
-            torque.push(sim.motor_torque_nm());
-            if !checked && k as f64 * ts >= check_s {
-                checked = true;
-                let partial = self.evaluation(values, &self.compared_torque(&time_s, &torque));
-                let bound = partial.rms_initial_nm / std::f64::consts::SQRT_2;
-                if bound > limit_nm {
-                    return Ok(Evaluation {
-                        objective_nm: bound,
-                        rms_subsequent_nm: None,
-                        l2_subsequent_nm: None,
-                        complete: false,
-                        ..partial
-                    });
-                }
-            }
-            if k < samples {
-                sim.advance_sample()?;
-            }
+        let mut trial = Trial {
+            problem: self,
+            values,
+            limit_nm,
+            ts,
+            t0,
+            // The initial window is known once the moving average past its end is.
+            check_s: self.windows.initial_s.1 - t0 + 0.5 * self.settings.smoothing_s,
+            checked: !limit_nm.is_finite() || self.windows.subsequent.is_empty(),
+            time_s: Vec::with_capacity(samples + 1),
+            torque_nm: Vec::with_capacity(samples + 1),
+            stopped: None,
+        };
+        sim.run(samples as u64, &mut trial)?;
+        if let Some(bound) = trial.stopped {
+            return Ok(bound);
         }
-        sim.check_finite()?;
-        let simulated = self.compared_torque(&time_s, &torque);
+        let simulated = self.compared_torque(&trial.time_s, &trial.torque_nm);
         Ok(self.evaluation(values, &simulated))
     }
 
@@ -582,6 +575,62 @@ impl Problem {
     /// The value of `parameter` in the base case.
     pub fn base_value(&self, parameter: Parameter) -> f64 {
         parameter.get(&self.base)
+    }
+}
+
+/// The observer of one trial simulation: records the motor torque at every
+/// controller sample (at record time) and, once the initial window is past, stops
+/// the run if its error alone puts the objective above the limit
+/// ([`Problem::evaluate_within`]).
+struct Trial<'a> {
+    problem: &'a Problem,
+    values: &'a [f64],
+    limit_nm: f64,
+    /// Controller period \[s\].
+    ts: f64,
+    /// Record time of the run's start \[s\].
+    t0: f64,
+    /// Run time at which the initial window's error is known \[s\].
+    check_s: f64,
+    checked: bool,
+    time_s: Vec<f64>,
+    torque_nm: Vec<f64>,
+    /// The lower-bound evaluation the run was stopped with.
+    stopped: Option<Evaluation>,
+}
+
+impl Observer for Trial<'_> {
+    fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
+        let run_s = sample as f64 * self.ts;
+        self.time_s.push(self.t0 + run_s);
+        self.torque_nm.push(sim.motor_torque_nm());
+        if !self.checked && run_s >= self.check_s {
+            self.checked = true;
+            let p = self.problem;
+            let partial = p.evaluation(
+                self.values,
+                &p.compared_torque(&self.time_s, &self.torque_nm),
+            );
+            let bound = partial.rms_initial_nm / std::f64::consts::SQRT_2;
+            if bound > self.limit_nm {
+                self.stopped = Some(Evaluation {
+                    objective_nm: bound,
+                    rms_subsequent_nm: None,
+                    l2_subsequent_nm: None,
+                    complete: false,
+                    ..partial
+                });
+                return Ok(Flow::Stop);
+            }
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn finish(&mut self, sim: &Simulator, end: End) -> Result<(), ModelError> {
+        match end {
+            End::Completed => sim.check_finite(),
+            End::Stopped { .. } => Ok(()),
+        }
     }
 }
 

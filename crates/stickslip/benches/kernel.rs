@@ -17,11 +17,10 @@ fn measure(label: &str, scheme: SchemeSpec, energy: bool) {
         let start = Instant::now();
         if energy {
             let mut sim = stickslip::Simulator::new(&case.model, &case.numerics);
-            sim.track_energy();
             let samples = (case.run.duration_s / 0.01).round() as u64;
-            for _ in 0..samples {
-                sim.advance_sample().expect("finite");
-            }
+            let mut energy = stickslip::observe::EnergyWatch::new();
+            sim.run(samples, &mut energy).expect("finite");
+            assert!(energy.residual_j().is_some());
             updates = sim.grid().cells() as f64 * sim.state().steps as f64;
         } else {
             let out = simulate(&case).expect("reference case runs");

@@ -22,7 +22,9 @@
 //!   into [`Model`], [`Numerics`], [`RunSettings`];
 //! * [`string`], [`well`], [`friction`], [`top_drive`], [`model`]: the physics;
 //! * [`grid`], [`kernel`], [`solver`]: the numerics; [`Simulator::step`] is the primitive;
-//! * [`output`]: trend, profiles and [`simulate`];
+//! * [`observe`]: the one time loop, [`Simulator::run`], and the [`Observer`]s it shows
+//!   each controller sample to (progress, energy ledger, early stop);
+//! * [`output`]: the trend and profile observers, and [`simulate`];
 //! * [`analysis`], [`frequency`], [`metrics`]: the paper's predictions of the limit
 //!   cycle (break-off torque, amplitude, period, regime), the linear frequency response
 //!   of the string (paper Fig. 8), and the metrics observed in a trend.
@@ -37,6 +39,7 @@ pub mod grid;
 pub mod kernel;
 pub mod metrics;
 pub mod model;
+pub mod observe;
 pub mod output;
 pub mod resources;
 pub mod samples;
@@ -52,6 +55,7 @@ pub use frequency::Response;
 pub use grid::Grid;
 pub use metrics::{Metrics, MetricsSettings};
 pub use model::{Bit, Case, Model, Numerics, RunSettings, Scheme};
+pub use observe::{End, Flow, Observer};
 pub use output::{Profile, RunOutput, RunStats, Trend, run, simulate};
 pub use solver::{Energy, EnergyLedger, Simulator, State};
 pub use spec::CaseSpec;

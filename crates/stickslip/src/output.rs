@@ -1,8 +1,10 @@
 //! Running a case and sampling it: the trend at an output period, depth profiles at
-//! requested times, the final state. A loop around [`Simulator::advance_sample`].
+//! requested times, the final state: the observers [`TrendObserver`] and
+//! [`Snapshots`] in the one time loop ([`Simulator::run`], [`crate::observe`]).
 
 use crate::error::ModelError;
 use crate::model::{Case, Model, Numerics, RunSettings};
+use crate::observe::{End, Flow, Observer, Progress};
 use crate::solver::{Simulator, State};
 
 /// A sampled time series. Row i holds the state at `time_s[i]` and the motor torque
@@ -272,6 +274,100 @@ pub struct RunOutput {
     pub final_state: State,
     /// Run statistics.
     pub stats: RunStats,
+    /// Whether the run went to its end or an observer stopped it.
+    pub end: End,
+}
+
+/// Samples the trend every `every` controller samples into bounded buffers
+/// ([`MAX_TREND_ROWS`]), passing each row to a sink as it is sampled; checks at each
+/// row that every cell is finite ([`Simulator::check_finite`]).
+#[derive(Debug)]
+pub struct TrendObserver<S: FnMut(&TrendRow)> {
+    every: u64,
+    keeper: TrendKeeper,
+    sink: S,
+}
+
+impl<S: FnMut(&TrendRow)> TrendObserver<S> {
+    /// A row every `every` controller samples (at least 1), at most `max_rows` rows
+    /// held per buffer, each row passed to `sink`.
+    pub fn new(every: u64, max_rows: usize, sink: S) -> Self {
+        Self {
+            every: every.max(1),
+            keeper: TrendKeeper::new(max_rows, 0),
+            sink,
+        }
+    }
+
+    /// The kept trend, the overview of a long run (or `None`), the extremes of every
+    /// column and the number of rows sampled.
+    pub fn into_parts(self) -> (Trend, Option<Trend>, TrendExtremes, u64) {
+        self.keeper.finish()
+    }
+}
+
+impl<S: FnMut(&TrendRow)> Observer for TrendObserver<S> {
+    fn start(&mut self, _: &mut Simulator, samples: u64) {
+        if self.keeper.rows == 0 {
+            self.keeper = TrendKeeper::new(self.keeper.max_rows, samples / self.every + 1);
+        }
+    }
+    fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
+        if sample.is_multiple_of(self.every) {
+            sim.check_finite()?;
+            let row = TrendRow::of(sim);
+            (self.sink)(&row);
+            self.keeper.push(row);
+        }
+        Ok(Flow::Continue)
+    }
+}
+
+/// Takes a depth [`Profile`] at each of the given samples.
+#[derive(Debug, Clone, Default)]
+pub struct Snapshots {
+    /// `(sample, index in the request)`, in sample order.
+    schedule: Vec<(u64, usize)>,
+    next: usize,
+    profiles: Vec<Profile>,
+}
+
+impl Snapshots {
+    /// Snapshots at `times_s` (any order), each at the nearest controller sample of
+    /// period `controller_period_s`; the profiles come out in time order.
+    pub fn at_times(times_s: &[f64], controller_period_s: f64) -> Self {
+        let mut schedule: Vec<(u64, usize)> = times_s
+            .iter()
+            .enumerate()
+            .map(|(i, t)| ((t / controller_period_s).round() as u64, i))
+            .collect();
+        schedule.sort_unstable();
+        Self {
+            profiles: Vec::with_capacity(schedule.len()),
+            schedule,
+            next: 0,
+        }
+    }
+
+    /// The profiles taken, in time order.
+    pub fn into_profiles(self) -> Vec<Profile> {
+        self.profiles
+    }
+}
+
+impl Observer for Snapshots {
+    fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
+        while self.next < self.schedule.len() && self.schedule[self.next].0 == sample {
+            self.profiles.push(Profile {
+                time_s: sim.time_s(),
+                md_m: sim.grid().cell_md_m.clone(),
+                torque_nm: sim.torque_profile(),
+                speed_rad_s: sim.speed_profile(),
+            });
+            self.next += 1;
+        }
+        Ok(Flow::Continue)
+    }
 }
 
 /// Run a validated case.
@@ -302,57 +398,52 @@ pub fn run_streaming(
     run_bounded(model, numerics, settings, MAX_TREND_ROWS, progress, sink)
 }
 
-/// The run loop, keeping at most `max_rows` trend rows per buffer.
+/// As [`run_streaming`], keeping at most `max_rows` trend rows per buffer.
 #[doc(hidden)]
 pub fn run_bounded(
     model: &Model,
     numerics: &Numerics,
     settings: &RunSettings,
     max_rows: usize,
-    mut progress: impl FnMut(f64),
-    mut sink: impl FnMut(&TrendRow),
+    progress: impl FnMut(f64),
+    sink: impl FnMut(&TrendRow),
+) -> Result<RunOutput, ModelError> {
+    run_observed(
+        model,
+        numerics,
+        settings,
+        max_rows,
+        sink,
+        &mut Progress::new(progress),
+    )
+}
+
+/// The run of `settings` in the one time loop ([`Simulator::run`]): the trend
+/// ([`TrendObserver`], at most `max_rows` rows per buffer, each row passed to
+/// `sink`) and the profile snapshots ([`Snapshots`]) are recorded, and `observer`
+/// (progress, the energy ledger, an early stop; `&mut ()` for none) sees every
+/// sample after them. A run stopped by `observer` returns what was recorded up to
+/// the stop, with [`RunOutput::end`] saying so.
+pub fn run_observed(
+    model: &Model,
+    numerics: &Numerics,
+    settings: &RunSettings,
+    max_rows: usize,
+    sink: impl FnMut(&TrendRow),
+    observer: &mut impl Observer,
 ) -> Result<RunOutput, ModelError> {
     let mut sim = Simulator::new(model, numerics);
     let ts = model.top_drive.controller_period_s;
     let samples = (settings.duration_s / ts).round() as u64;
     let every = ((settings.output_period_s / ts).round() as u64).max(1);
-    let mut profile_samples: Vec<(u64, usize)> = settings
-        .profile_times_s
-        .iter()
-        .enumerate()
-        .map(|(i, t)| ((t / ts).round() as u64, i))
-        .collect();
-    profile_samples.sort_unstable();
-    let mut next_profile = 0;
-    let mut trend = TrendKeeper::new(max_rows, samples / every + 1);
-    let mut profiles = Vec::with_capacity(profile_samples.len());
-    let report_every = (samples / 200).max(1);
-    for k in 0..=samples {
-        if k.is_multiple_of(every) {
-            sim.check_finite()?;
-            let row = TrendRow::of(&sim);
-            sink(&row);
-            trend.push(row);
-        }
-        while next_profile < profile_samples.len() && profile_samples[next_profile].0 == k {
-            profiles.push(Profile {
-                time_s: sim.time_s(),
-                md_m: sim.grid().cell_md_m.clone(),
-                torque_nm: sim.torque_profile(),
-                speed_rad_s: sim.speed_profile(),
-            });
-            next_profile += 1;
-        }
-        if k == samples {
-            break;
-        }
-        sim.advance_sample()?;
-        if k.is_multiple_of(report_every) {
-            progress(k as f64 / samples as f64);
-        }
-    }
-    progress(1.0);
-    let (trend, overview, extremes, trend_rows) = trend.finish();
+    let mut observers = (
+        TrendObserver::new(every, max_rows, sink),
+        Snapshots::at_times(&settings.profile_times_s, ts),
+        observer,
+    );
+    let end = sim.run(samples, &mut observers)?;
+    let (trend, snapshots, _) = observers;
+    let (trend, overview, extremes, trend_rows) = trend.into_parts();
     let grid = sim.grid();
     let stats = RunStats {
         cells: grid.cells(),
@@ -366,9 +457,10 @@ pub fn run_bounded(
         overview,
         extremes,
         trend_rows,
-        profiles,
+        profiles: snapshots.into_profiles(),
         final_state: sim.state().clone(),
         stats,
+        end,
     })
 }
 

@@ -63,6 +63,34 @@ fn time_loop_does_not_allocate() {
         );
     }
     with_any_controller_and_the_bit_on_bottom();
+    the_observed_loop();
+}
+
+/// The one time loop with the observers that keep no rows (progress, the energy
+/// ledger, an early stop) allocates nothing either.
+fn the_observed_loop() {
+    use stickslip::observe::{EnergyWatch, Progress, StopWhen};
+    let mut spec = samples::well_b_reference();
+    spec.simulation.cells = 200;
+    let case = Case::new(&spec).unwrap();
+    let mut sim = Simulator::new(&case.model, &case.numerics);
+    let mut reports = 0usize;
+    let mut observers = (
+        Progress::new(|_| reports += 1),
+        EnergyWatch::new(),
+        StopWhen(|s: &Simulator, _| !s.top_drive_speed().is_finite()),
+    );
+    let before = allocations();
+    let end = sim.run(1000, &mut observers).unwrap();
+    let during = allocations() - before;
+    assert_eq!(end, stickslip::End::Completed);
+    assert_eq!(
+        during, 0,
+        "observed loop: {during} allocations in 1000 samples"
+    );
+    assert!(observers.1.residual_j().is_some());
+    drop(observers);
+    assert!(reports > 100, "{reports} progress reports");
 }
 
 /// The other controllers, with the torque limit, the bit on bottom and the energy

@@ -81,16 +81,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
     let mut progress = Progress::new("simulating", args.quiet);
     let start = Instant::now();
-    let result = stickslip::output::run_streaming(
+    // The one time loop: the trend (each row written as it is sampled) and the
+    // snapshots, with the progress bar as a further observer.
+    let result = stickslip::output::run_observed(
         &case.model,
         &case.numerics,
         &settings,
-        |f| progress.update(f),
+        stickslip::output::MAX_TREND_ROWS,
         |row| {
             if trend_error.is_none() {
                 trend_error = output::write_trend_row(&mut trend_csv, row, decimals).err();
             }
         },
+        &mut stickslip::observe::Progress::new(|f| progress.update(f)),
     );
     let wall = start.elapsed();
     progress.finish();
