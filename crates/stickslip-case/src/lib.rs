@@ -38,7 +38,7 @@ pub use overrides::Override;
 use key::Segment;
 use source::{SourceText, SpanMap};
 use std::path::{Path, PathBuf};
-use stickslip::{Case, CaseSpec, ModelError};
+use stickslip::{Case, CaseSpec};
 use toml::Spanned;
 use toml::de::DeTable;
 
@@ -126,12 +126,15 @@ pub fn load_str_with(
         survey_file = Some(file);
     }
     let case = Case::new(&spec).map_err(|error| {
-        let key = model_error_key(&error);
-        let at = match (&key, &survey_lines) {
-            (Some(k), Some((csv, lines))) if k.starts_with(&survey_key()) => match k.0.get(2) {
-                Some(Segment::Index(row)) if *row < lines.len() => csv.line(lines[*row]),
-                _ => Location::file(&csv.path),
-            },
+        // The model names the key as data; a survey row read from a CSV file is
+        // located in that file.
+        let at = match (error.key(), &survey_lines) {
+            (Some(k), Some((csv, lines))) if k.starts_with(&survey_key()) => {
+                match k.segments().get(2) {
+                    Some(Segment::Index(row)) if *row < lines.len() => csv.line(lines[*row]),
+                    _ => Location::file(&csv.path),
+                }
+            }
             (Some(k), _) => locate(&source, &spans, overrides, k),
             (None, _) => Location::file(path),
         };
@@ -149,10 +152,7 @@ pub fn load_str_with(
 }
 
 fn survey_key() -> KeyPath {
-    KeyPath(vec![
-        Segment::Key("well".into()),
-        Segment::Key("survey".into()),
-    ])
+    KeyPath::of("well.survey")
 }
 
 /// Parse the TOML, apply the overrides and deserialise into a [`CaseSpec`].
@@ -207,105 +207,4 @@ fn locate(source: &SourceText, spans: &SpanMap, overrides: &[Override], key: &Ke
 
 fn first_line(message: &str) -> String {
     message.trim().lines().next().unwrap_or("").to_string()
-}
-
-/// The key a model error is about. The model's messages start with the key path
-/// (`string[1].id_m = ...`, `well.survey row 3, inclination = ...`,
-/// `string[1] (BHA): id_m = ...`); this reads it back, so any new error variant that
-/// keeps to that convention is located without a change here.
-pub fn model_error_key(error: &ModelError) -> Option<KeyPath> {
-    let message = error.to_string();
-    let end = message.find([' ', ':', '=', ',']).unwrap_or(message.len());
-    let mut key = KeyPath::parse(&message[..end]).ok()?;
-    let mut rest = message[end..].trim_start();
-    if let Some(r) = rest.strip_prefix("row ") {
-        let digits: String = r.chars().take_while(char::is_ascii_digit).collect();
-        if let Ok(row) = digits.parse() {
-            key = key.join(Segment::Index(row));
-            rest = r[digits.len()..].trim_start();
-        }
-    }
-    // `string[1] (BHA): id_m = ...`: the sub-key after the name.
-    if rest.starts_with('(')
-        && let Some(close) = rest.find("): ")
-    {
-        let after = &rest[close + 3..];
-        let word: String = after
-            .chars()
-            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-            .collect();
-        if !word.is_empty() && after[word.len()..].starts_with(" =") {
-            key = key.join(Segment::Key(word));
-        }
-    } else if let Some(after) = rest.strip_prefix(": ") {
-        let word: String = after
-            .chars()
-            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-            .collect();
-        if !word.is_empty() && word.contains('_') && after[word.len()..].starts_with(" =") {
-            key = key.join(Segment::Key(word));
-        }
-    }
-    // A key that is not a path into the case ("the simulation became ...").
-    let known = [
-        "title",
-        "well",
-        "string",
-        "friction",
-        "top_drive",
-        "bit",
-        "initial",
-        "simulation",
-    ];
-    match key.0.first() {
-        Some(Segment::Key(k)) if known.contains(&k.as_str()) => Some(key),
-        _ => None,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn reads_keys_back_from_model_errors() {
-        let key = |e: ModelError| model_error_key(&e).map(|k| k.to_string());
-        assert_eq!(
-            key(ModelError::IdNotBelowOd {
-                key: "string[1] (BHA)".into(),
-                id_m: 0.3,
-                od_m: 0.2
-            })
-            .as_deref(),
-            Some("string[1].id_m")
-        );
-        assert_eq!(
-            key(ModelError::IdNotBelowOd {
-                key: "string[1]".into(),
-                id_m: 0.3,
-                od_m: 0.2
-            })
-            .as_deref(),
-            Some("string[1].id_m")
-        );
-        assert_eq!(
-            key(ModelError::NonFinite {
-                key: "well.survey row 3, inclination".into(),
-                value: f64::NAN
-            })
-            .as_deref(),
-            Some("well.survey[3]")
-        );
-        assert_eq!(
-            key(ModelError::CourantTooLarge { courant: 2.0 }).as_deref(),
-            Some("simulation.courant")
-        );
-        assert_eq!(
-            key(ModelError::NonFiniteState {
-                time_s: 1.0,
-                depth_m: 2.0
-            }),
-            None
-        );
-    }
 }

@@ -70,7 +70,7 @@ impl Override {
     /// Put the value into `root`, creating tables on the way where needed.
     pub(crate) fn apply<'i>(&'i self, root: &mut DeTable<'i>) -> Result<(), CaseError> {
         let value = self.parse_value()?;
-        set_in_table(root, &self.key.0, value, &KeyPath::default()).map_err(|reason| {
+        set_in_table(root, self.key.segments(), value, &KeyPath::default()).map_err(|reason| {
             CaseError::BadOverride {
                 arg: self.arg.clone(),
                 reason,
@@ -96,21 +96,21 @@ fn set_in_table<'i>(
     };
     let here = done.join(Segment::Key(key.clone()));
     if path.len() == 1 {
-        table.insert(Spanned::new(0..0, Cow::Owned(key.clone())), value);
+        table.insert(Spanned::new(0..0, Cow::Owned(key.to_string())), value);
         return Ok(());
     }
-    if table.get(key.as_str()).is_none() {
+    if table.get(key.as_ref()).is_none() {
         if let Segment::Index(i) = path[1] {
             return Err(format!(
                 "{here} is not in the case, so it has no element [{i}]"
             ));
         }
         table.insert(
-            Spanned::new(0..0, Cow::Owned(key.clone())),
+            Spanned::new(0..0, Cow::Owned(key.to_string())),
             Spanned::new(0..0, DeValue::Table(DeTable::new())),
         );
     }
-    match table.get_mut(key.as_str()) {
+    match table.get_mut(key.as_ref()) {
         Some(v) => set_in_value(v.get_mut(), &path[1..], value, &here),
         None => Err(format!("{here} could not be created")),
     }

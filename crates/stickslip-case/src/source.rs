@@ -76,7 +76,7 @@ impl SpanMap {
 
     fn table(&mut self, prefix: &KeyPath, table: &DeTable<'_>) {
         for (k, v) in table.iter() {
-            let path = prefix.join(Segment::Key(k.get_ref().to_string()));
+            let path = prefix.join(Segment::Key(k.get_ref().to_string().into()));
             let span = if k.span().is_empty() {
                 v.span()
             } else {

@@ -46,6 +46,7 @@
 //! The inclusion itself is resolved in the source step of [`crate::kernel`].
 
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
+use crate::key::Path;
 use crate::spec::{FrictionSpec, NormalForceSpec};
 use crate::string::DrillString;
 use crate::well::Well;
@@ -112,19 +113,20 @@ impl Friction {
         let end = well.survey_end_md_m();
         let mut intervals = Vec::with_capacity(spec.interval.len());
         for (i, iv) in spec.interval.iter().enumerate() {
-            let key = |k: &str| format!("friction.interval[{i}].{k}");
+            let interval = Path::of("friction.interval").index(i);
+            let key = |k: &'static str| interval.clone().key(k);
             let from_md_m = finite(key("from_md_m"), iv.from_md_m)?;
             let to_md_m = finite(key("to_md_m"), iv.to_md_m)?;
             if from_md_m >= to_md_m {
                 return Err(ModelError::EmptyInterval {
-                    key: format!("friction.interval[{i}]"),
+                    key: interval,
                     from_md_m,
                     to_md_m,
                 });
             }
             if from_md_m < 0.0 || to_md_m > end * (1.0 + 1e-12) {
                 return Err(ModelError::IntervalOutsideWell {
-                    key: format!("friction.interval[{i}]"),
+                    key: interval,
                     from_md_m,
                     to_md_m,
                     survey_end_md_m: end,
@@ -151,8 +153,8 @@ impl Friction {
             let ((ia, a), (ib, b)) = (w[0], w[1]);
             if b.from_md_m < a.to_md_m {
                 return Err(ModelError::IntervalsOverlap {
-                    key: format!("friction.interval[{}]", ia.max(ib)),
-                    other: format!("friction.interval[{}]", ia.min(ib)),
+                    key: Path::of("friction.interval").index(ia.max(ib)),
+                    other: Path::of("friction.interval").index(ia.min(ib)),
                     overlap_from_m: b.from_md_m,
                     overlap_to_m: a.to_md_m.min(b.to_md_m),
                 });

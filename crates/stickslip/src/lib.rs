@@ -37,6 +37,7 @@ pub mod frequency;
 pub mod friction;
 pub mod grid;
 pub mod kernel;
+pub mod key;
 pub mod metrics;
 pub mod model;
 pub mod observe;

@@ -4,6 +4,7 @@
 
 use crate::error::{ModelError, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
+use crate::key::Path;
 use crate::spec::{BitSpec, BitStateSpec, CaseSpec, SchemeSpec};
 use crate::string::DrillString;
 use crate::top_drive::{TopDrive, Tuning};
@@ -139,9 +140,7 @@ impl Bit {
         match spec.state {
             BitStateSpec::OffBottom => {
                 if let Some((key, _)) = given.iter().find(|(_, v)| v.is_some()) {
-                    return Err(ModelError::BitKeyOffBottom {
-                        key: key.to_string(),
-                    });
+                    return Err(ModelError::BitKeyOffBottom { key: Path::of(key) });
                 }
                 Ok(Bit::OffBottom)
             }
@@ -149,7 +148,7 @@ impl Bit {
                 let need = |i: usize, what: &'static str| {
                     let (key, v) = given[i];
                     v.ok_or(ModelError::MissingBitKey {
-                        key: key.into(),
+                        key: Path::of(key),
                         what,
                     })
                 };
@@ -179,6 +178,7 @@ impl Bit {
                 let slope = f.weakening_slope_nm_s();
                 if slope >= impedance {
                     return Err(ModelError::BitWeakensTooFast {
+                        key: Path::of(given[4].0),
                         value: v,
                         slope_nm_s: slope,
                         impedance_nm_s: impedance,
@@ -291,7 +291,9 @@ impl Case {
         let friction = Friction::new(&spec.friction, &well)?;
         if friction.normal_force == NormalForce::SoftString && spec.well.mud_density_kg_m3.is_none()
         {
-            return Err(ModelError::MissingMudDensity);
+            return Err(ModelError::MissingMudDensity {
+                key: Path::of("well.mud_density_kg_m3"),
+            });
         }
         let mud = well.mud_density_kg_m3();
         if let Some((i, s)) = string
@@ -301,7 +303,8 @@ impl Case {
             .find(|(_, s)| mud >= s.density_kg_m3)
         {
             return Err(ModelError::MudTooDense {
-                key: format!("string[{i}]"),
+                key: Path::of("well.mud_density_kg_m3"),
+                section: Path::of("string").index(i),
                 mud_density_kg_m3: mud,
                 density_kg_m3: s.density_kg_m3,
             });
@@ -328,7 +331,10 @@ impl Case {
             SchemeSpec::Upwind => {
                 let c = crate::error::finite("simulation.courant", sim.courant)?;
                 if !(c > 0.0 && c <= 1.0) {
-                    return Err(ModelError::CourantTooLarge { courant: c });
+                    return Err(ModelError::CourantTooLarge {
+                        key: Path::of("simulation.courant"),
+                        courant: c,
+                    });
                 }
                 Scheme::Upwind { courant: c }
             }
@@ -337,6 +343,7 @@ impl Case {
         let min_cells = string.sections().len();
         if sim.cells < min_cells {
             return Err(ModelError::TooFewCells {
+                key: Path::of("simulation.cells"),
                 cells: sim.cells,
                 min: min_cells,
             });
@@ -346,12 +353,14 @@ impl Case {
         let ts = top_drive.controller_period_s;
         if duration_s < ts * (1.0 - 1e-9) {
             return Err(ModelError::RunTooShort {
+                key: Path::of("simulation.duration_s"),
                 value: duration_s,
                 period_s: ts,
             });
         }
         if output_period_s > duration_s * (1.0 + 1e-9) {
             return Err(ModelError::OutputPeriodTooLong {
+                key: Path::of("simulation.output_period_s"),
                 value: output_period_s,
                 duration_s,
             });
@@ -359,17 +368,18 @@ impl Case {
         let ratio = output_period_s / ts;
         if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
             return Err(ModelError::NotMultipleOfSample {
-                key: "simulation.output_period_s".into(),
+                key: Path::of("simulation.output_period_s"),
                 value: output_period_s,
                 period_s: ts,
             });
         }
         let mut profile_times_s = Vec::with_capacity(sim.profile_times_s.len());
         for (i, &t) in sim.profile_times_s.iter().enumerate() {
-            let t = crate::error::finite(format!("simulation.profile_times_s[{i}]"), t)?;
+            let key = Path::of("simulation.profile_times_s").index(i);
+            let t = crate::error::finite(key.clone(), t)?;
             if !(0.0..=duration_s).contains(&t) {
                 return Err(ModelError::ProfileTimeOutsideRun {
-                    index: i,
+                    key,
                     time_s: t,
                     duration_s,
                 });

@@ -7,6 +7,7 @@
 //! the torsional inertia stays J ρ.
 
 use crate::error::{ModelError, non_negative, positive};
+use crate::key::Path;
 use crate::spec::SectionSpec;
 use std::f64::consts::PI;
 
@@ -85,18 +86,21 @@ impl DrillString {
     /// Validate the sections of a case against the bit depth.
     pub fn new(specs: &[SectionSpec], bit_depth_m: f64) -> Result<Self, ModelError> {
         if specs.is_empty() {
-            return Err(ModelError::NoSections);
+            return Err(ModelError::NoSections {
+                key: Path::of("string"),
+            });
         }
         let mut open: Option<usize> = None;
         let mut fixed = 0.0;
         for (i, s) in specs.iter().enumerate() {
             match s.length_m {
-                Some(l) => fixed += positive(format!("string[{i}].length_m"), l)?,
+                Some(l) => fixed += positive(section(i).key("length_m"), l)?,
                 None => {
                     if let Some(first) = open {
                         return Err(ModelError::SeveralOpenLengths {
-                            key: format!("string[{i}] ({})", s.name),
-                            first: format!("string[{first}] ({})", specs[first].name),
+                            key: section(i).key("length_m"),
+                            name: s.name.clone(),
+                            first: format!("{} ({})", section(first), specs[first].name),
                         });
                     }
                     open = Some(i);
@@ -108,6 +112,7 @@ impl DrillString {
                 let rest = bit_depth_m - fixed;
                 if rest <= 1e-9 * bit_depth_m.max(1.0) {
                     return Err(ModelError::StringLongerThanHole {
+                        key: Path::of("string"),
                         open: specs[k].name.clone(),
                         fixed_m: fixed,
                         bit_depth_m,
@@ -118,6 +123,7 @@ impl DrillString {
             None => {
                 if (fixed - bit_depth_m).abs() > 1e-6 * bit_depth_m.max(1.0) {
                     return Err(ModelError::LengthMismatch {
+                        key: Path::of("string"),
                         total_m: fixed,
                         bit_depth_m,
                     });
@@ -157,13 +163,18 @@ impl DrillString {
     }
 }
 
+/// The key of section `i`: `string[i]`.
+fn section(i: usize) -> Path {
+    Path::of("string").index(i)
+}
+
 fn validate_section(
     i: usize,
     s: &SectionSpec,
     top_md_m: f64,
     length_m: f64,
 ) -> Result<Section, ModelError> {
-    let key = |k: &str| format!("string[{i}].{k}");
+    let key = |k: &'static str| section(i).key(k);
     let od = positive(key("od_m"), s.od_m)?;
     let g = positive(key("shear_modulus_pa"), s.shear_modulus_pa)?;
     let rho = positive(key("density_kg_m3"), s.density_kg_m3)?;
@@ -172,7 +183,8 @@ fn validate_section(
             let id = non_negative(key("id_m"), id)?;
             if id >= od {
                 return Err(ModelError::IdNotBelowOd {
-                    key: format!("string[{i}] ({})", s.name),
+                    key: key("id_m"),
+                    name: s.name.clone(),
                     id_m: id,
                     od_m: od,
                 });
@@ -181,15 +193,17 @@ fn validate_section(
         }
         None => None,
     };
-    let derived = |explicit: Option<f64>, name: &str, formula: fn(f64, f64) -> f64| match explicit {
-        Some(v) => positive(key(name), v),
-        None => match id {
-            Some(id) => Ok(formula(od, id)),
-            None => Err(ModelError::MissingInnerDiameter {
-                key: format!("string[{i}] ({})", s.name),
-            }),
-        },
-    };
+    let derived =
+        |explicit: Option<f64>, name: &'static str, formula: fn(f64, f64) -> f64| match explicit {
+            Some(v) => positive(key(name), v),
+            None => match id {
+                Some(id) => Ok(formula(od, id)),
+                None => Err(ModelError::MissingInnerDiameter {
+                    key: key("id_m"),
+                    name: s.name.clone(),
+                }),
+            },
+        };
     let polar_moment_m4 = derived(s.polar_moment_m4, "polar_moment_m4", |od, id| {
         PI / 32.0 * (od.powi(4) - id.powi(4))
     })?;

@@ -40,7 +40,8 @@
 //! computed from the string: ζ = J √(G ρ) of the top section and f_c its first
 //! torsional resonance ([`crate::frequency::Response::first_resonance_hz`]).
 
-use crate::error::{ModelError, finite, non_negative, positive};
+use crate::error::{At, ModelError, finite, non_negative, positive};
+use crate::key::Path;
 use crate::spec::{ControllerSpec, TopDriveSpec};
 use std::f64::consts::TAU;
 
@@ -212,19 +213,20 @@ impl TopDrive {
                 let key = "top_drive.setpoint_schedule";
                 if rows.is_empty() {
                     return Err(ModelError::BadSchedule {
-                        key: key.into(),
+                        key: Path::of(key),
                         reason: "needs at least one row [time s, rpm]".into(),
                     });
                 }
                 let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.len());
                 for (i, r) in rows.iter().enumerate() {
-                    let t = non_negative(format!("{key} row {i}, time"), r[0])?;
-                    let w = finite(format!("{key} row {i}, rpm"), r[1])?;
+                    let row = Path::of(key).index(i);
+                    let t = non_negative(At::column(row.clone(), "time"), r[0])?;
+                    let w = finite(At::column(row, "rpm"), r[1])?;
                     if let Some(&(tp, _)) = out.last()
                         && t <= tp
                     {
                         return Err(ModelError::BadSchedule {
-                            key: key.into(),
+                            key: Path::of(key),
                             reason: format!(
                                 "row {i}: time {t} s is not after the row before ({tp} s); times must increase"
                             ),
@@ -236,13 +238,13 @@ impl TopDrive {
             }
             (Some(_), Some(_)) => {
                 return Err(ModelError::BadSchedule {
-                    key: "top_drive".into(),
+                    key: Path::of("top_drive"),
                     reason: "give setpoint_rpm or setpoint_schedule, not both".into(),
                 });
             }
             (None, None) => {
                 return Err(ModelError::BadSchedule {
-                    key: "top_drive".into(),
+                    key: Path::of("top_drive"),
                     reason: "no setpoint: give setpoint_rpm or setpoint_schedule".into(),
                 });
             }
@@ -350,8 +352,8 @@ fn resolve_controller(
     inertia_kg_m2: f64,
 ) -> Result<(f64, f64, Controller), ModelError> {
     let zeta = tuning.impedance_nm_s_per_rad;
-    let misplaced = |table: &str, wants: &str| ModelError::ControllerTable {
-        key: format!("top_drive.{table}"),
+    let misplaced = |table: &'static str, wants: &str| ModelError::ControllerTable {
+        key: Path::of("top_drive").key(table),
         controller: spec.controller.as_str(),
         wants: wants.into(),
     };
@@ -361,7 +363,7 @@ fn resolve_controller(
     if spec.z_torque.is_some() && spec.controller != ControllerSpec::ZTorque {
         return Err(misplaced("z_torque", "z-torque"));
     }
-    let or = |key: &str, v: Option<f64>, default: f64| match v {
+    let or = |key: &'static str, v: Option<f64>, default: f64| match v {
         Some(v) => non_negative(key, v),
         None => Ok(default),
     };
@@ -377,7 +379,7 @@ fn resolve_controller(
             let f = match (o.absorb_frequency_hz, tuning.first_resonance_hz) {
                 (Some(f), _) => positive(key, f)?,
                 (None, Some(f)) => f,
-                (None, None) => return Err(ModelError::NoResonance { key: key.into() }),
+                (None, None) => return Err(ModelError::NoResonance { key: Path::of(key) }),
             };
             let w = TAU * f;
             Ok((

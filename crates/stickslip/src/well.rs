@@ -9,7 +9,8 @@
 //!
 //! Coordinates: north, east, true vertical depth (down), all in metres.
 
-use crate::error::{ModelError, finite, in_range, non_negative, positive};
+use crate::error::{At, ModelError, finite, in_range, non_negative, positive};
+use crate::key::Path;
 
 /// A survey station in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,27 +136,27 @@ impl Well {
         let bit_depth_m = positive("well.bit_depth_m", bit_depth_m)?;
         if survey_deg.len() < 2 {
             return Err(ModelError::SurveyTooShort {
+                key: Path::of("well.survey"),
                 count: survey_deg.len(),
             });
         }
         let mut stations = Vec::with_capacity(survey_deg.len());
         for (row, r) in survey_deg.iter().enumerate() {
-            let md = finite(format!("well.survey row {row}, measured depth"), r[0])?;
-            let inc = in_range(
-                format!("well.survey row {row}, inclination"),
-                r[1],
-                0.0,
-                180.0,
-            )?;
-            let azi = finite(format!("well.survey row {row}, azimuth"), r[2])?;
+            let at = |column| At::column(Path::of("well.survey").index(row), column);
+            let md = finite(at("measured depth"), r[0])?;
+            let inc = in_range(at("inclination"), r[1], 0.0, 180.0)?;
+            let azi = finite(at("azimuth"), r[2])?;
             if row == 0 && md != 0.0 {
-                return Err(ModelError::SurveyNotFromSurface { md_m: md });
+                return Err(ModelError::SurveyNotFromSurface {
+                    key: Path::of("well.survey").index(0),
+                    md_m: md,
+                });
             }
             if let Some(prev) = stations.last().map(|s: &Station| s.md_m)
                 && md <= prev
             {
                 return Err(ModelError::SurveyNotIncreasing {
-                    row,
+                    key: Path::of("well.survey").index(row),
                     md_m: md,
                     previous_m: prev,
                 });
@@ -169,6 +170,7 @@ impl Well {
         let last_md_m = stations.last().map_or(0.0, |s| s.md_m);
         if bit_depth_m > last_md_m * (1.0 + 1e-12) {
             return Err(ModelError::BitBelowSurvey {
+                key: Path::of("well.bit_depth_m"),
                 bit_depth_m,
                 last_md_m,
             });
@@ -371,7 +373,7 @@ mod tests {
         );
         assert!(matches!(
             e,
-            Err(ModelError::SurveyNotIncreasing { row: 2, .. })
+            Err(ModelError::SurveyNotIncreasing { ref key, .. }) if key == "well.survey[2]"
         ));
     }
 }

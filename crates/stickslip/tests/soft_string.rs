@@ -424,13 +424,19 @@ fn well_b_break_off_gravity_and_soft_string() {
 fn invalid_soft_string_inputs_name_the_key() {
     let mut spec = samples::well_3d_soft_string();
     spec.well.mud_density_kg_m3 = None;
-    assert_eq!(Case::new(&spec), Err(ModelError::MissingMudDensity));
+    assert_eq!(
+        Case::new(&spec),
+        Err(ModelError::MissingMudDensity {
+            key: "well.mud_density_kg_m3".into()
+        })
+    );
 
     let mut spec = samples::well_3d_soft_string();
     spec.well.mud_density_kg_m3 = Some(8000.0);
     assert!(matches!(
         Case::new(&spec),
-        Err(ModelError::MudTooDense { ref key, .. }) if key == "string[0]"
+        Err(ModelError::MudTooDense { ref key, ref section, .. })
+            if key == "well.mud_density_kg_m3" && section == "string[0]"
     ));
 
     let mut spec = samples::well_3d_soft_string();
@@ -483,6 +489,9 @@ fn invalid_soft_string_inputs_name_the_key() {
         Case::new(&spec),
         Err(ModelError::NonPositive { ref key, .. }) if key == "string[0].linear_mass_kg_per_m"
     ));
-    let e = ModelError::MissingMudDensity.to_string();
+    let e = ModelError::MissingMudDensity {
+        key: "well.mud_density_kg_m3".into(),
+    }
+    .to_string();
     assert!(e.contains("well.mud_density_kg_m3") && e.contains("soft-string"));
 }
