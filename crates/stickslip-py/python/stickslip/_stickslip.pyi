@@ -1,0 +1,64 @@
+"""Type stubs of the native module (src/lib.rs); the Python API is in case.py."""
+
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+class NativeCase:
+    """A case read and validated (the native side of stickslip.Case)."""
+
+    @staticmethod
+    def load(path: str, sets: List[str]) -> "NativeCase": ...
+    @staticmethod
+    def load_text(name: str, text: str, sets: List[str]) -> "NativeCase": ...
+    @property
+    def title(self) -> str: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def sets(self) -> List[str]: ...
+    def spec_json(self) -> str: ...
+    def estimate(self) -> Tuple[int, float, float, float]: ...
+    def simulate(
+        self,
+        max_memory_bytes: float,
+        memory_source: str,
+        max_time_s: float,
+        progress: Optional[Callable[[float], Any]] = None,
+    ) -> Dict[str, Any]: ...
+    def analyze_json(self) -> str: ...
+    def bode(self, max_frequency_hz: float, points: Optional[int] = None) -> Dict[str, Any]: ...
+
+def metrics_json(
+    time_s: List[float],
+    top_drive_speed_rpm: List[float],
+    motor_torque_nm: List[float],
+    surface_torque_nm: List[float],
+    bit_speed_rpm: List[float],
+) -> str: ...
+def machine_memory_bytes() -> Optional[float]: ...
+def version() -> str: ...
+def read_record(
+    path: str,
+    time_column: str,
+    speed_column: str,
+    speed_unit: str,
+    torque_column: str,
+    torque_unit: str,
+    bit_speed_column: Optional[str] = None,
+    window_s: Optional[Tuple[float, float]] = None,
+) -> Tuple[List[float], List[float], List[float], Optional[List[float]]]: ...
+def fit(
+    case: NativeCase,
+    time_s: List[float],
+    speed_rpm: List[float],
+    torque_nm: List[float],
+    bit_speed_rpm: Optional[List[float]] = None,
+    drive: str = "recorded-speed",
+    fit_locked_torque: bool = False,
+    bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+    starts: int = 8,
+    smoothing_s: float = 0.2,
+    jobs: Optional[int] = None,
+) -> str: ...
