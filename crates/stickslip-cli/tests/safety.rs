@@ -391,16 +391,23 @@ fn sweep_and_merge_lose_no_run() {
         dir.join("m1").to_str().unwrap(),
     ]);
     refused(&o, &["2 of the sweep's 4 runs", "missing: 1, 3"]);
-    // The last row cut off: that run is missing, not silently lost.
+    // The last row cut off: that run is missing, not silently lost. Rows are written
+    // as runs finish, so the last row is run 1 or run 3.
     let text = fs::read_to_string(&shard_b).unwrap();
-    let cut = &text[..text.trim_end().rfind('\n').unwrap() + 20];
+    let last = text.trim_end().rfind('\n').unwrap() + 1;
+    let last_run = text[last..].split(',').next().unwrap().to_string();
+    assert!(last_run == "1" || last_run == "3", "{text}");
+    let cut = &text[..last + 20];
     fs::write(&shard_b, cut).unwrap();
     let o = merge(&[]);
-    refused(&o, &["3 of the sweep's 4 runs", "missing: 3"]);
+    refused(
+        &o,
+        &["3 of the sweep's 4 runs", &format!("missing: {last_run}")],
+    );
     let o = merge(&["--allow-missing"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("1 of 4 runs missing"), "{}", stderr(&o));
-    // Merged again into the complete table: its run 3 is kept, not lost.
+    // Merged again into the complete table: that run is kept, not lost.
     let o = merge_into(&merged, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(lines(&merged), 5);

@@ -89,7 +89,7 @@ fn case_error_parts(e: &CaseError) -> (Option<String>, Option<String>, Option<St
             (
                 f,
                 l,
-                stickslip_case::model_error_key(source).map(|k| k.to_string()),
+                source.key().map(|k| k.to_string()),
             )
         }
     }
@@ -540,7 +540,7 @@ fn read_record(
 fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
     let key = match e {
         FitError::BadSetting { name, .. } => Some(name.to_string()),
-        FitError::Model(m) => stickslip_case::model_error_key(m).map(|k| k.to_string()),
+        FitError::Model(m) => m.key().map(|k| k.to_string()),
         _ => None,
     };
     raise(

@@ -22,7 +22,9 @@
 //!   into [`Model`], [`Numerics`], [`RunSettings`];
 //! * [`string`], [`well`], [`friction`], [`top_drive`], [`model`]: the physics;
 //! * [`grid`], [`kernel`], [`solver`]: the numerics; [`Simulator::step`] is the primitive;
-//! * [`output`]: trend, profiles and [`simulate`];
+//! * [`observe`]: the one time loop, [`Simulator::run`], and the [`Observer`]s it shows
+//!   each controller sample to (progress, energy ledger, early stop);
+//! * [`output`]: the trend and profile observers, and [`simulate`];
 //! * [`resolved`]: what a case resolves to before any step (sections, grid, gains);
 //! * [`units`]: the unit conversions at the edges (rpm, kN m, ft lbf);
 //! * [`analysis`], [`frequency`], [`metrics`]: the paper's predictions of the limit
@@ -37,8 +39,10 @@ pub mod frequency;
 pub mod friction;
 pub mod grid;
 pub mod kernel;
+pub mod key;
 pub mod metrics;
 pub mod model;
+pub mod observe;
 pub mod output;
 pub mod resolved;
 pub mod resources;
@@ -56,6 +60,7 @@ pub use frequency::Response;
 pub use grid::Grid;
 pub use metrics::{Metrics, MetricsSettings};
 pub use model::{Bit, Case, Model, Numerics, RunSettings, Scheme};
+pub use observe::{End, Flow, Observer};
 pub use output::{Profile, RunOutput, RunStats, Trend, run, simulate};
 pub use solver::{Energy, EnergyLedger, Simulator, State};
 pub use spec::CaseSpec;
