@@ -38,7 +38,7 @@ pub use overrides::Override;
 use key::Segment;
 use source::{SourceText, SpanMap};
 use std::path::{Path, PathBuf};
-use stickslip::{Case, CaseSpec};
+use stickslip::{Case, CaseSpec, ModelError};
 use toml::Spanned;
 use toml::de::DeTable;
 
@@ -216,4 +216,10 @@ fn locate(source: &SourceText, spans: &SpanMap, overrides: &[Override], key: &Ke
 
 fn first_line(message: &str) -> String {
     message.trim().lines().next().unwrap_or("").to_string()
+}
+
+/// The key a model error is about, as data ([`ModelError::key`]); `None` for an
+/// error of a run, which no one key causes.
+pub fn model_error_key(error: &ModelError) -> Option<KeyPath> {
+    error.key().cloned()
 }

@@ -131,5 +131,5 @@ fn bit_on_bottom_example_drills_with_the_stiff_pi() {
     let bit = m.bit.friction().expect("on bottom");
     assert!((bit.static_torque_nm() - 6480.0).abs() < 1e-9);
     assert_eq!(m.top_drive.controller, stickslip::top_drive::Controller::Pi);
-    assert_eq!(m.friction.dynamic_ratio, 1.0);
+    assert_eq!(m.friction.dynamic_ratio(), 1.0);
 }

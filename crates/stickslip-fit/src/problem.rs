@@ -40,7 +40,7 @@ use crate::error::FitError;
 use crate::parameter::{Bounded, Parameter};
 use serde::Serialize;
 use std::ops::Range;
-use stickslip::top_drive::{Drive, Setpoint};
+use stickslip::top_drive::Setpoint;
 use stickslip::{
     Case, CaseSpec, End, Flow, Metrics, MetricsSettings, ModelError, Observer, RPM, Simulator,
     Trend,
@@ -429,7 +429,7 @@ impl Problem {
         let mut case = Case::new(&self.spec_with(values))?;
         case.run.output_period_s = case.model.top_drive.controller_period_s;
         if let Some(speed) = &self.speed {
-            case.model.top_drive.drive = Drive::PrescribedSpeed(speed.clone());
+            case.model.top_drive = case.model.top_drive.with_prescribed_speed(speed.clone())?;
         }
         Ok(case)
     }

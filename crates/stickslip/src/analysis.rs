@@ -190,8 +190,8 @@ impl Analysis {
         let string_break_off_nm = profile.integral(0.0, length);
         let string_twist_rad = break_off_twist_rad(model);
         // One f_rat for the whole string: the paper's forms, exactly.
-        let uniform = model.friction.intervals.is_empty();
-        let f_case = model.friction.dynamic_ratio;
+        let uniform = model.friction.intervals().is_empty();
+        let f_case = model.friction.dynamic_ratio();
         let (string_sliding_nm, string_sliding_twist_rad) = if uniform {
             (f_case * string_break_off_nm, f_case * string_twist_rad)
         } else {

@@ -290,7 +290,7 @@ impl Response {
             kp_nm_s_per_rad: td.kp_nm_s_per_rad,
             ki_nm_per_rad: td.ki_nm_per_rad,
             feedback,
-            ..Self::of_string(&model.string, model.friction.viscous_damping_per_s)
+            ..Self::of_string(&model.string, model.friction.viscous_damping_per_s())
         }
     }
 

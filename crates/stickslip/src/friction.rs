@@ -87,21 +87,17 @@ pub struct FrictionInterval {
     pub dynamic_ratio: f64,
 }
 
-/// Validated friction parameters.
+/// Validated friction parameters. The fields are private: a `Friction` is made by
+/// [`Friction::new`] from a case, or changed by [`Friction::with_coefficients`], both
+/// of which validate, so it never holds a value the case file would refuse.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Friction {
-    /// Normal-force model.
-    pub normal_force: NormalForce,
-    /// Static friction coefficient μ outside every interval.
-    pub static_coefficient: f64,
-    /// Dynamic-to-static ratio f_rat ∈ [0, 1] outside every interval.
-    pub dynamic_ratio: f64,
-    /// Coefficients by depth interval, sorted by depth, not overlapping.
-    pub intervals: Vec<FrictionInterval>,
-    /// Threshold speed ω_c [rad/s].
-    pub threshold_speed_rad_s: f64,
-    /// Viscous damping rate k_t [1/s].
-    pub viscous_damping_per_s: f64,
+    normal_force: NormalForce,
+    static_coefficient: f64,
+    dynamic_ratio: f64,
+    intervals: Vec<FrictionInterval>,
+    threshold_speed_rad_s: f64,
+    viscous_damping_per_s: f64,
 }
 
 impl Friction {
@@ -176,6 +172,61 @@ impl Friction {
                 "friction.viscous_damping_per_s",
                 spec.viscous_damping_per_s,
             )?,
+        })
+    }
+
+    /// Normal-force model.
+    pub fn normal_force(&self) -> NormalForce {
+        self.normal_force
+    }
+    /// Static friction coefficient μ outside every interval.
+    pub fn static_coefficient(&self) -> f64 {
+        self.static_coefficient
+    }
+    /// Dynamic-to-static ratio f_rat ∈ [0, 1] outside every interval.
+    pub fn dynamic_ratio(&self) -> f64 {
+        self.dynamic_ratio
+    }
+    /// Coefficients by depth interval, sorted by depth, not overlapping.
+    pub fn intervals(&self) -> &[FrictionInterval] {
+        &self.intervals
+    }
+    /// Threshold speed ω_c [rad/s].
+    pub fn threshold_speed_rad_s(&self) -> f64 {
+        self.threshold_speed_rad_s
+    }
+    /// Viscous damping rate k_t [1/s].
+    pub fn viscous_damping_per_s(&self) -> f64 {
+        self.viscous_damping_per_s
+    }
+
+    /// These parameters with another normal-force model (for comparing the models on
+    /// one string; a case checks that the soft-string model has its mud density).
+    pub fn with_normal_force(&self, normal_force: NormalForce) -> Self {
+        Self {
+            normal_force,
+            ..self.clone()
+        }
+    }
+
+    /// These parameters with the top-level static coefficient μ, dynamic ratio f_rat
+    /// and threshold speed ω_c replaced, validated as [`Friction::new`] does (errors
+    /// name `friction.static_coefficient`, `friction.dynamic_ratio`,
+    /// `friction.threshold_speed_rad_s`).
+    pub fn with_coefficients(
+        &self,
+        static_coefficient: f64,
+        dynamic_ratio: f64,
+        threshold_speed_rad_s: f64,
+    ) -> Result<Self, ModelError> {
+        Ok(Self {
+            static_coefficient: non_negative("friction.static_coefficient", static_coefficient)?,
+            dynamic_ratio: in_range("friction.dynamic_ratio", dynamic_ratio, 0.0, 1.0)?,
+            threshold_speed_rad_s: positive(
+                "friction.threshold_speed_rad_s",
+                threshold_speed_rad_s,
+            )?,
+            ..self.clone()
         })
     }
 

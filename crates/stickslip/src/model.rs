@@ -289,7 +289,8 @@ impl Case {
         }
         let string = DrillString::new(&spec.string, well.bit_depth_m())?;
         let friction = Friction::new(&spec.friction, &well)?;
-        if friction.normal_force == NormalForce::SoftString && spec.well.mud_density_kg_m3.is_none()
+        if friction.normal_force() == NormalForce::SoftString
+            && spec.well.mud_density_kg_m3.is_none()
         {
             return Err(ModelError::MissingMudDensity {
                 key: Path::of("well.mud_density_kg_m3"),
@@ -314,7 +315,7 @@ impl Case {
             impedance_nm_s_per_rad: sections[0].impedance(),
             first_resonance_hz: crate::frequency::Response::of_string(
                 &string,
-                friction.viscous_damping_per_s,
+                friction.viscous_damping_per_s(),
             )
             .first_resonance_hz(),
         };

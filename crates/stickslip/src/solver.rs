@@ -125,8 +125,8 @@ impl<'m> Simulator<'m> {
             .map(|s| SectionStep {
                 courant: s.courant,
                 dt_s: grid.dt_s,
-                damping_per_s: model.friction.viscous_damping_per_s,
-                threshold_rad_s: model.friction.threshold_speed_rad_s,
+                damping_per_s: model.friction.viscous_damping_per_s(),
+                threshold_rad_s: model.friction.threshold_speed_rad_s(),
             })
             .collect();
         let z_ratios = grid

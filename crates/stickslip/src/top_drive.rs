@@ -204,6 +204,43 @@ pub struct ControllerState {
 }
 
 impl TopDrive {
+    /// This top drive with its speed prescribed by `speed` instead of set by the
+    /// controller ([`Drive::PrescribedSpeed`]), validated: a finite speed, or a
+    /// schedule of at least one row with finite values and increasing times (errors
+    /// name `top_drive.prescribed_speed[row]`).
+    pub fn with_prescribed_speed(&self, speed: Setpoint) -> Result<Self, ModelError> {
+        let key = || Path::of("top_drive.prescribed_speed");
+        match &speed {
+            Setpoint::Constant(w) => {
+                finite(key(), *w)?;
+            }
+            Setpoint::Schedule(rows) => {
+                if rows.is_empty() {
+                    return Err(ModelError::BadSchedule {
+                        key: key(),
+                        reason: "needs at least one row [time s, rad/s]".into(),
+                    });
+                }
+                for (i, &(t, w)) in rows.iter().enumerate() {
+                    finite(At::column(key().index(i), "time"), t)?;
+                    finite(At::column(key().index(i), "speed"), w)?;
+                    if i > 0 && t <= rows[i - 1].0 {
+                        return Err(ModelError::BadSchedule {
+                            key: key(),
+                            reason: format!(
+                                "row {i}: time {t} s is not after the row before ({} s); times must increase",
+                                rows[i - 1].0
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            drive: Drive::PrescribedSpeed(speed),
+            ..self.clone()
+        })
+    }
     /// Validate the top-drive part of a case; `tuning` gives the string figures the
     /// controllers' default gains are computed from.
     pub fn new(spec: &TopDriveSpec, tuning: Tuning) -> Result<Self, ModelError> {

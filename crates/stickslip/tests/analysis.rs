@@ -112,7 +112,7 @@ fn twist_quadrature_equals_nested_form_on_curved_well() {
 fn amplitude_minimum_buildup_and_regime_follow_the_equations() {
     let m = model(&samples::well_b_reference());
     let a = Analysis::new(&m);
-    let f = m.friction.dynamic_ratio;
+    let f = m.friction.dynamic_ratio();
     println!("{a:#?}");
     // The reference README: break-off torque ≈ 20.5 kN m for this case.
     assert!((a.break_off_torque_nm - 20.5e3).abs() < 0.05e3);

@@ -192,7 +192,7 @@ fn torque_limit_caps_the_motor_and_the_integrator_does_not_wind_up() {
         .bit_speed_rad_s
         .iter()
         .fold(0.0f64, |m, w| m.max(w.abs()));
-    assert!(bit < case.model.friction.threshold_speed_rad_s);
+    assert!(bit < case.model.friction.threshold_speed_rad_s());
     // Without windup the integral stays near what holds the limit: once the limit is
     // lifted the command returns below it within one sample of a speed error change.
     let state = out.final_state.controller;

@@ -284,3 +284,56 @@ fn run_errors_name_no_key() {
     };
     assert_eq!(e.key(), None);
 }
+
+/// The validated ways to change a model refuse what the case file would refuse,
+/// naming the same keys, and change only what they are given.
+#[test]
+fn validated_changes_refuse_bad_values_with_their_keys() {
+    use stickslip::top_drive::{Drive, Setpoint};
+    let case = Case::new(&samples::well_a()).unwrap();
+    let friction = case.model.friction.clone();
+    let changed = friction.with_coefficients(0.4, 0.6, 2.0).unwrap();
+    assert_eq!(
+        (
+            changed.static_coefficient(),
+            changed.dynamic_ratio(),
+            changed.threshold_speed_rad_s()
+        ),
+        (0.4, 0.6, 2.0)
+    );
+    assert_eq!(
+        changed.viscous_damping_per_s(),
+        friction.viscous_damping_per_s()
+    );
+    let key = |e: ModelError| e.key().map(ToString::to_string);
+    let bad = [
+        (
+            friction.with_coefficients(-0.1, 0.6, 1.0),
+            "friction.static_coefficient",
+        ),
+        (
+            friction.with_coefficients(0.3, 1.2, 1.0),
+            "friction.dynamic_ratio",
+        ),
+        (
+            friction.with_coefficients(0.3, 0.6, 0.0),
+            "friction.threshold_speed_rad_s",
+        ),
+    ];
+    for (result, expected) in bad {
+        assert_eq!(key(result.unwrap_err()).as_deref(), Some(expected));
+    }
+    let top = &case.model.top_drive;
+    let rows = vec![(0.0, 0.0), (1.0, 2.0), (1.0, 3.0)];
+    let e = top
+        .with_prescribed_speed(Setpoint::Schedule(rows))
+        .unwrap_err();
+    assert_eq!(key(e).as_deref(), Some("top_drive.prescribed_speed"));
+    let rows = vec![(0.0, 0.0), (1.0, f64::NAN)];
+    let e = top
+        .with_prescribed_speed(Setpoint::Schedule(rows))
+        .unwrap_err();
+    assert_eq!(key(e).as_deref(), Some("top_drive.prescribed_speed[1]"));
+    let ok = top.with_prescribed_speed(Setpoint::Constant(1.0)).unwrap();
+    assert_eq!(ok.drive, Drive::PrescribedSpeed(Setpoint::Constant(1.0)));
+}

@@ -103,7 +103,7 @@ fn static_limits_of_speed_ratio_and_closed_loop() {
 #[test]
 fn well_a_matches_paper_fig_8() {
     let (m, r) = response(&samples::well_a());
-    assert_eq!(m.friction.viscous_damping_per_s, 0.1);
+    assert_eq!(m.friction.viscous_damping_per_s(), 0.1);
     let f1 = r.first_resonance_hz().unwrap();
     let sweep = r.sweep(2.0, None);
     let peaks: Vec<f64> = sweep.resonances.iter().map(|e| e.frequency_hz).collect();

@@ -239,7 +239,7 @@ fn bit_stays_stuck_until_the_surface_torque_nears_break_off() {
     // Broken free: the bit slides (faster than the threshold speed). Before that a
     // torque wave may make the lowest cells creep for a moment (the reference code
     // shows the same blip at 6.0 s), but friction holds them.
-    let threshold = case.model.friction.threshold_speed_rad_s;
+    let threshold = case.model.friction.threshold_speed_rad_s();
     let first_move = tr
         .bit_speed_rad_s
         .iter()

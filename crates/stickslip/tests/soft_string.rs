@@ -375,7 +375,9 @@ fn off_bottom_rotating_torque_is_dynamic_break_off_plus_viscous() {
         .string
         .sections()
         .iter()
-        .map(|s| case.model.friction.viscous_damping_per_s * s.inertia_per_m() * omega * s.length_m)
+        .map(|s| {
+            case.model.friction.viscous_damping_per_s() * s.inertia_per_m() * omega * s.length_m
+        })
         .sum();
     let sliding = profile.dynamic_integral(0.0, l);
     assert!(rel(sliding, 0.65 * profile.integral(0.0, l)) < 1e-12);

@@ -133,7 +133,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         title: &case.title,
         case_file: loaded.path.display().to_string(),
         overrides: args.case.override_args(),
-        viscous_damping_per_s: case.model.friction.viscous_damping_per_s,
+        viscous_damping_per_s: case.model.friction.viscous_damping_per_s(),
         max_frequency_hz: args.max_frequency_hz,
         points: sweep.points.len(),
         fundamental_frequency_hz: first,

@@ -9,7 +9,7 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
-use stickslip::friction::{Friction, FrictionProfile, NormalForce};
+use stickslip::friction::{FrictionProfile, NormalForce};
 use stickslip::resources::{Estimate, duration_text};
 use stickslip::{Model, RPM};
 use stickslip_case::CaseError;
@@ -168,7 +168,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let well_plot = WellPlot {
             title: &case.title,
             loads: &loads,
-            model: &case.model.friction.normal_force.to_string(),
+            model: &case.model.friction.normal_force().to_string(),
             mud_density_kg_m3: case.model.well.mud_density_kg_m3(),
             gravity_normal_force_n_per_m: gravity.as_deref(),
         };
@@ -253,13 +253,10 @@ fn limit_cycle_report(summary: &Summary) -> String {
 /// The normal force of paper eq. 6 at `md_m`, for comparison, when `model` uses
 /// another normal-force model.
 fn gravity_normal_force(model: &Model, md_m: &[f64]) -> Option<Vec<f64>> {
-    if model.friction.normal_force == NormalForce::Gravity {
+    if model.friction.normal_force() == NormalForce::Gravity {
         return None;
     }
-    let friction = Friction {
-        normal_force: NormalForce::Gravity,
-        ..model.friction.clone()
-    };
+    let friction = model.friction.with_normal_force(NormalForce::Gravity);
     let profile = FrictionProfile::new(&model.string, &model.well, &friction);
     Some(
         md_m.iter()

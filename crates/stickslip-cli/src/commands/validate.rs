@@ -102,13 +102,13 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let _ = writeln!(
         s,
         "Friction: normal force {}, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
-        f.normal_force,
-        num(f.static_coefficient),
-        num(f.dynamic_ratio),
-        num(f.threshold_speed_rad_s),
-        num(f.viscous_damping_per_s)
+        f.normal_force(),
+        num(f.static_coefficient()),
+        num(f.dynamic_ratio()),
+        num(f.threshold_speed_rad_s()),
+        num(f.viscous_damping_per_s())
     );
-    for iv in &f.intervals {
+    for iv in f.intervals() {
         let _ = writeln!(
             s,
             "  {:.1}-{:.1} m: mu = {}, f_rat = {}",
