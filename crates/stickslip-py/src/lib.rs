@@ -86,11 +86,7 @@ fn case_error_parts(e: &CaseError) -> (Option<String>, Option<String>, Option<St
         ),
         CaseError::Model { at, source } => {
             let (f, l) = place(at);
-            (
-                f,
-                l,
-                source.key().map(|k| k.to_string()),
-            )
+            (f, l, source.key().map(|k| k.to_string()))
         }
     }
 }
@@ -641,8 +637,8 @@ fn fit(
         starts,
         ..SearchSettings::default()
     };
-    let (pool, _) = stickslip_study::thread_pool(jobs)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let (pool, _) =
+        stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let result = py
         .detach(|| pool.install(|| stickslip_fit::fit(&problem, &search, &|_| {})))
         .map_err(|e| fit_error(py, &e))?;
