@@ -285,7 +285,6 @@ mod tests {
             Progress::new(|f| reports.push(f)),
         );
         let end = sim.run(100, &mut observers).unwrap();
-        drop(observers);
         assert_eq!(end, End::Stopped { sample: 7 });
         assert_eq!(last, 7);
         assert_eq!(sim.state().steps, 7 * sim.grid().substeps as u64);

@@ -24,9 +24,13 @@ fn check(what: &str, edit: impl FnOnce(&mut CaseSpec), key: &str, message: &str)
     }
 }
 
+/// A bad case: what it is, how to spoil the reference case, the key and the start of
+/// the message it must give.
+type BadCase = (&'static str, Box<dyn FnOnce(&mut CaseSpec)>, &'static str, &'static str);
+
 #[test]
 fn every_validation_error_names_its_key() {
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut CaseSpec)>, &str, &str)> = vec![
+    let cases: Vec<BadCase> = vec![
         (
             "id above od",
             Box::new(|s| s.string[1].id_m = Some(0.3)),

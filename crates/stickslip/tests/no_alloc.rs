@@ -89,7 +89,6 @@ fn the_observed_loop() {
         "observed loop: {during} allocations in 1000 samples"
     );
     assert!(observers.1.residual_j().is_some());
-    drop(observers);
     assert!(reports > 100, "{reports} progress reports");
 }
 
