@@ -26,7 +26,12 @@ fn check(what: &str, edit: impl FnOnce(&mut CaseSpec), key: &str, message: &str)
 
 /// A bad case: what it is, how to spoil the reference case, the key and the start of
 /// the message it must give.
-type BadCase = (&'static str, Box<dyn FnOnce(&mut CaseSpec)>, &'static str, &'static str);
+type BadCase = (
+    &'static str,
+    Box<dyn FnOnce(&mut CaseSpec)>,
+    &'static str,
+    &'static str,
+);
 
 #[test]
 fn every_validation_error_names_its_key() {
