@@ -15,7 +15,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits
+from .case import DEFAULT_MAX_HOURS, Case, _limits, toml_value
 from .errors import OptionError
 
 #: ``vary=``: case keys and their values: a list (numbers, words), a numpy array, or
@@ -24,23 +24,21 @@ Varied = Mapping[str, Any]
 
 
 def _value_text(key: str, v: Any) -> str:
+    """A varied value as the text of ``--vary``: a word as it is (not quoted), a
+    finite number or a boolean as :func:`toml_value` writes it."""
     if isinstance(v, np.generic):
         v = v.item()
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if not math.isfinite(v):
-            err = OptionError(f"vary {key}: {v!r}: the values must be finite")
-            err.key = key
-            raise err
-        return repr(v)
     if isinstance(v, str):
         return v
-    err = OptionError(f"vary {key}: {v!r} ({type(v).__name__}): numbers or words")
-    err.key = key
-    raise err
+    if isinstance(v, float) and not math.isfinite(v):
+        err = OptionError(f"vary {key}: {v!r}: the values must be finite")
+        err.key = key
+        raise err
+    if not isinstance(v, (bool, int, float)):
+        err = OptionError(f"vary {key}: {v!r} ({type(v).__name__}): numbers or words")
+        err.key = key
+        raise err
+    return toml_value(v)
 
 
 def vary_texts(vary: Varied) -> List[Tuple[str, List[str]]]:
