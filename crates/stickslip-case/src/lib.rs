@@ -26,6 +26,7 @@ pub mod csv;
 pub mod error;
 pub mod folder;
 pub mod key;
+pub mod log;
 pub mod output;
 pub mod overrides;
 pub mod record;
