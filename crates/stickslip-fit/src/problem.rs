@@ -133,6 +133,10 @@ pub struct ProblemSettings {
     pub subsequent_cycles: Option<f64>,
     /// Compare the subsequent window at the best shift of the simulation.
     pub align_subsequent: bool,
+    /// Take the mean torque logged at rest before the start-up as the torque
+    /// sensor's zero and remove it from the record (module docs). Not with the
+    /// locked-in torque among the parameters, which that rest torque measures.
+    pub remove_offset: bool,
 }
 
 impl Default for ProblemSettings {
@@ -140,10 +144,11 @@ impl Default for ProblemSettings {
         Self {
             drive: DriveMode::RecordedSpeed,
             smoothing_s: 0.2,
-            speed_smoothing_s: 0.1,
+            speed_smoothing_s: 0.0,
             period_s: None,
             subsequent_cycles: Some(2.0),
             align_subsequent: true,
+            remove_offset: true,
         }
     }
 }
@@ -168,10 +173,12 @@ pub struct Windows {
 }
 
 impl Windows {
-    /// Find the windows of `record` (module docs).
-    pub fn find(record: &Trend, settings: &ProblemSettings) -> Self {
+    /// Find the windows of `record`, with `string_torque_nm` the record's torque
+    /// without the top drive's inertia term ([`Problem::string_torque_nm`]), whose
+    /// largest value is the break-off and not the top drive's start-up spike.
+    pub fn find(record: &Trend, string_torque_nm: &[f64], settings: &ProblemSettings) -> Self {
         let t = &record.time_s;
-        let tau = &record.motor_torque_nm;
+        let tau = string_torque_nm;
         let n = t.len();
         let max = tau.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let rise = tau.iter().position(|&x| x >= 0.5 * max).unwrap_or(0);
@@ -270,8 +277,13 @@ pub struct Problem {
     settings: ProblemSettings,
     /// The prescribed speed, `(time since the record's start s, rad/s)`.
     speed: Option<Setpoint>,
-    /// The recorded torque the simulations are compared with, smoothed \[N m\].
+    /// The recorded torque the simulations are compared with, offset removed and
+    /// smoothed \[N m\].
     target_nm: Vec<f64>,
+    /// The record's string torque at the surface (see [`Problem::string_torque_nm`]).
+    string_torque_nm: Vec<f64>,
+    /// The torque offset removed from the record \[N m\].
+    offset_nm: Option<f64>,
     windows: Windows,
     duration_s: f64,
 }
@@ -343,8 +355,28 @@ impl Problem {
             )),
             DriveMode::Controller => None,
         };
-        let mut target_nm = moving_average(&record.time_s, &record.motor_torque_nm, s.smoothing_s);
-        let windows = Windows::find(record, settings);
+        let fits_locked_torque = parameters
+            .iter()
+            .any(|b| b.parameter == Parameter::LockedTorqueFraction);
+        let offset_nm = if s.remove_offset && !fits_locked_torque {
+            rest_offset_nm(record)
+        } else {
+            None
+        };
+        let zeroed: Vec<f64> = record
+            .motor_torque_nm
+            .iter()
+            .map(|x| x - offset_nm.unwrap_or(0.0))
+            .collect();
+        let mut target_nm = moving_average(&record.time_s, &zeroed, s.smoothing_s);
+        let mut string_torque_nm = string_torque(
+            &record.time_s,
+            &zeroed,
+            &record.top_drive_speed_rad_s,
+            case.model.top_drive.inertia_kg_m2,
+            s.smoothing_s.max(STRING_TORQUE_SMOOTHING_S),
+        );
+        let windows = Windows::find(record, &string_torque_nm, settings);
         check_start_up(record, &target_nm, &windows)?;
         // Only the rows up to the end of the compared windows matter, with room for
         // the smoothing and the alignment's shift of half a period: a long record is
@@ -361,6 +393,7 @@ impl Problem {
             if keep < record.len() {
                 record.truncate(keep);
                 target_nm.truncate(keep);
+                string_torque_nm.truncate(keep);
                 if let Some(Setpoint::Schedule(rows)) = &mut speed {
                     rows.truncate(keep);
                 }
@@ -375,9 +408,40 @@ impl Problem {
             settings: settings.clone(),
             speed,
             target_nm,
+            string_torque_nm,
+            offset_nm,
             windows,
             duration_s,
         })
+    }
+
+    /// The same problem simulated on `cells` cells (the record, windows and drive
+    /// unchanged): the coarse model of a search.
+    pub fn with_cells(&self, cells: usize) -> Result<Self, FitError> {
+        let mut coarse = self.clone();
+        coarse.base.simulation.cells = cells;
+        Case::new(&coarse.base)?;
+        Ok(coarse)
+    }
+
+    /// Cells of the simulations.
+    pub fn cells(&self) -> usize {
+        self.base.simulation.cells
+    }
+
+    /// The torque sensor's offset removed from the record \[N m\]: the mean torque
+    /// logged at rest before the start-up; `None` when none was removed (module docs).
+    pub fn torque_offset_nm(&self) -> Option<f64> {
+        self.offset_nm
+    }
+
+    /// The record's torque in the string at the surface: the logged torque, its
+    /// offset removed, smoothed over [`STRING_TORQUE_SMOOTHING_S`] (or the comparison's
+    /// smoothing if wider), less the top drive's inertia times its acceleration,
+    /// I_TD dω/dt \[N m\]. Its largest value is the break-off, where the logged torque's
+    /// is often the top drive's start-up spike.
+    pub fn string_torque_nm(&self) -> &[f64] {
+        &self.string_torque_nm
     }
 
     /// Simulated time of each trial \[s\]: the record up to the end of its compared
@@ -734,6 +798,56 @@ fn check_start_up(record: &Trend, target_nm: &[f64], windows: &Windows) -> Resul
         });
     }
     Ok(())
+}
+
+/// Smoothing of the record's string torque (wider than the comparison's, since it
+/// differentiates the speed's noise) \[s\].
+pub const STRING_TORQUE_SMOOTHING_S: f64 = 0.5;
+
+/// Rest logged before the start-up shorter than this gives no offset \[s\].
+pub const MIN_REST_FOR_OFFSET_S: f64 = 0.2;
+
+/// The mean torque logged at rest before the start-up: over the rows before the
+/// top-drive speed first leaves rest ([`REST_FRACTION`] of its top speed, at least
+/// [`REST_FLOOR_RPM`]), less a margin of 0.1 s; `None` when that rest is shorter than
+/// [`MIN_REST_FOR_OFFSET_S`].
+pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
+    let t = &record.time_s;
+    let w = &record.top_drive_speed_rad_s;
+    let smooth = moving_average(t, w, 0.1);
+    let top = smooth.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let limit = (REST_FRACTION * top).max(REST_FLOOR_RPM * RPM);
+    let rise = smooth.iter().position(|v| v.abs() > limit)?;
+    let end_s = t[rise] - 0.1;
+    let rows = t.partition_point(|&x| x < end_s);
+    (rows >= 5 && end_s - t[0] >= MIN_REST_FOR_OFFSET_S)
+        .then(|| record.motor_torque_nm[..rows].iter().sum::<f64>() / rows as f64)
+}
+
+/// τ − I_TD dω/dt of a record, both smoothed over `width_s` first (a linear filter
+/// commutes with d/dt, so this is the smoothed string torque), the derivative by
+/// central differences (one-sided at the ends).
+pub fn string_torque(
+    t: &[f64],
+    torque_nm: &[f64],
+    speed_rad_s: &[f64],
+    inertia_kg_m2: f64,
+    width_s: f64,
+) -> Vec<f64> {
+    let tau = moving_average(t, torque_nm, width_s);
+    let w = moving_average(t, speed_rad_s, width_s);
+    let n = t.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let dwdt = if b > a {
+                (w[b] - w[a]) / (t[b] - t[a])
+            } else {
+                0.0
+            };
+            tau[i] - inertia_kg_m2 * dwdt
+        })
+        .collect()
 }
 
 /// `y` at `t` by linear interpolation in the increasing `ts`, held at the ends.

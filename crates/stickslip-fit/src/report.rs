@@ -10,7 +10,7 @@
 //! it is about files or the terminal.
 
 use crate::problem::interpolate;
-use crate::search::AT_BOUND_FRACTION;
+use crate::search::{AT_BOUND_FRACTION, PINNED_FRACTION};
 use crate::{ErrorMap, Evaluation, FitResult, Parameter, Problem};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -60,14 +60,16 @@ pub enum Warning {
         /// Upper bound searched.
         upper: f64,
     },
-    /// A local standard error larger than the estimate.
+    /// A parameter the record does not pin: its standard error is more than
+    /// [`PINNED_FRACTION`] of the estimate, or the error does not curve upwards
+    /// along it (`None`).
     Unpinned {
         /// The parameter.
         parameter: Parameter,
         /// Its estimate.
         value: f64,
-        /// Its local standard error.
-        local_standard_error: f64,
+        /// Its standard error, if the error curves upwards along it.
+        local_standard_error: Option<f64>,
     },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
@@ -101,12 +103,21 @@ impl fmt::Display for Warning {
                 parameter,
                 value,
                 local_standard_error,
-            } => write!(
-                f,
-                "{} = {value:.4} has a local standard error of {local_standard_error:.3e}, \
-                 more than the estimate itself: the record does not pin it",
-                parameter.name()
-            ),
+            } => match local_standard_error {
+                Some(se) => write!(
+                    f,
+                    "{} = {value:.4} has a standard error of {se:.3e}, more than {:.0} % of \
+                     the estimate: the record does not pin it",
+                    parameter.name(),
+                    100.0 * PINNED_FRACTION
+                ),
+                None => write!(
+                    f,
+                    "{} = {value:.4}: the error does not rise on both sides of it, so the \
+                     record does not pin it",
+                    parameter.name()
+                ),
+            },
             Warning::EmptySubsequent {
                 end_s,
                 peak_time_s,
@@ -165,13 +176,11 @@ impl Report {
                     upper: e.upper,
                 });
             }
-            if let Some(se) = e.local_standard_error
-                && se > e.value.abs()
-            {
+            if !e.pinned {
                 warnings.push(Warning::Unpinned {
                     parameter: e.parameter,
                     value: e.value,
-                    local_standard_error: se,
+                    local_standard_error: e.local_standard_error,
                 });
             }
         }

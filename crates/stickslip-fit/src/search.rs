@@ -1,36 +1,44 @@
-//! The search for the best parameters: a coarse grid, then Nelder-Mead from its best
-//! points, then local standard errors and the spread over the starts.
+//! The search for the best parameters: physics first, then a global search on a
+//! coarse model, then a refinement on the case's own cells.
 //!
-//! 1. **Coarse grid** (in parallel): the Cartesian product of each parameter's grid
-//!    points across its bounds; the static coefficient's grid spans ±50 % around the
-//!    break-off estimate μ₀, for which the break-off torque τ̄_m(μ) (paper eq. 27,
-//!    affine in μ) equals the record's peak torque.
-//! 2. **Local search** (in parallel, one per start): Nelder-Mead (`argmin`) in
-//!    coordinates scaled to the bounds, u = (θ − lower)/(upper − lower), from the
-//!    `starts` best grid points, with an initial simplex of half a grid spacing. It is
-//!    derivative-free: the error of a stick-slip trend is not smooth in μ and f_rat.
-//!    Trial points outside the bounds cost the error at the nearest point inside,
-//!    times 1 + 100 d², d the scaled distance outside. It stops when the standard
-//!    deviation of the simplex's errors falls below `tolerance` × the best error, or
-//!    after `max_evaluations` simulations.
-//!
-//! A trial simulation in steps 1 and 2 is stopped once the initial window is past
-//! if that window alone puts its error above twice the best so far
-//! ([`Problem::evaluate_within`]); most of the grid and many trial points of the
-//! simplex are that far off, so this saves about a third of the time.
-//!
-//! 3. **Uncertainty**: with residuals r_k = τ_sim,k − τ_rec,k and their Jacobian J by
-//!    central differences (2 p simulations, steps of 1 % of each bound range), the
-//!    Gauss-Newton covariance C = g s² (JᵀJ)⁻¹, with s² = Σ r²/(n − p) and g = 1 + 2 Σ ρ_k
-//!    the residuals' autocorrelation summed up to its first zero (neighbouring
-//!    samples of a 100 Hz record are not independent errors). These *local standard
-//!    errors* √C_jj come from the curvature of the objective at the optimum alone:
-//!    they say how sharply the record pins a parameter there, and they are a local
-//!    sensitivity, not a confidence interval. Even on an exact synthetic record the
-//!    actual error is 5-13 times larger (the objective of a stick-slip trend is not
-//!    quadratic beyond a small neighbourhood, and its valleys trade μ against f_rat).
-//!    A second, more honest spread is the standard deviation of the estimates over the
-//!    local searches that ended within [`CONVERGED_FRACTION`] of the best objective
+//! 1. **First guesses from the record** ([`first_guess`]). The record's torque in the
+//!    string at the surface, τ_rec − I_TD dω/dt ([`Problem::string_torque_nm`]),
+//!    peaks at the break-off (the logged torque's own maximum is often the top
+//!    drive's start-up spike). The break-off torque of paper eq. 27 is affine in μ
+//!    (`analyze` gives it per unit μ), so the μ whose break-off is that peak is μ₀.
+//!    The mean string torque over the subsequent window against the peak gives
+//!    f_rat₀.
+//! 2. **Peak-matched grid on the coarse model** ([`DEFAULT_COARSE_CELLS`] cells, about
+//!    25 times cheaper than 1000). The grid runs over the other parameters (f_rat
+//!    within ±0.3 of f_rat₀, ω_c log-spaced over its bounds); at each of its points
+//!    μ is matched to the record's break-off peak by three simulations: at μ₀, at μ₀
+//!    times the ratio of the record's peak to that run's, and at the secant's μ
+//!    ([`match_peak`]). Every point therefore lies near the valley of the objective,
+//!    whose floor is about 1 % wide in μ, where a blind grid spaces μ 20 % apart.
+//!    Without μ among the parameters, or without a break-off that grows with μ, the
+//!    grid spans every parameter ([`coarse_grid`]); a bracket that tight bounds cut
+//!    is replaced by the bounds, so that a grid never collapses to one value.
+//! 3. **Local searches on the coarse model**: Nelder-Mead (`argmin`) in coordinates
+//!    scaled to the bounds, u = (θ − lower)/(upper − lower), from the `starts` best
+//!    grid points (alternately by the whole objective and by the initial window's
+//!    error, whose landscape is smoother). Derivative-free, since the error of a
+//!    stick-slip trend is not smooth in the parameters. Trial points outside the
+//!    bounds cost the error at the nearest point inside times 1 + 100 d². A trial is
+//!    abandoned after the initial window when that window alone puts its error above
+//!    twice the best *its own* search has found ([`Problem::evaluate_within`]), so the
+//!    result does not depend on the number of threads.
+//! 4. **Refinement on the case's own cells** ([`SearchSettings::refinement_rounds`]):
+//!    around the best coarse result, the 3ᵖ points of a box of ±2 % in μ and f_rat
+//!    (±15 % in ω_c) in parallel, a quadratic fitted to E² over them, and its
+//!    minimum; again around the best point while it lies on the box's edge.
+//! 5. **Uncertainty from the objective actually minimised**: the Hessian H of that
+//!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
+//!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
+//!    correlation length (neighbouring samples of a smoothed 100 Hz record are not
+//!    independent errors): C = 2 g σ² H⁻¹ / N. A parameter whose standard error
+//!    exceeds [`PINNED_FRACTION`] of its value, or whose curvature is not positive,
+//!    is reported as not pinned by the record ([`Estimate::pinned`]); ω_c often is
+//!    not. The spread of the coarse local searches that converged is reported too
 //!    ([`Estimate::start_spread`]).
 
 use crate::error::FitError;
@@ -40,7 +48,7 @@ use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// An estimate is reported at a bound when it lies within this fraction of the
 /// bound range of it.
@@ -50,23 +58,35 @@ pub const AT_BOUND_FRACTION: f64 = 0.01;
 /// converged for [`Estimate::start_spread`].
 pub const CONVERGED_FRACTION: f64 = 0.1;
 
-/// How hard to search.
+/// How hard to search (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchSettings {
-    /// Local searches, each from one of the best coarse-grid points.
+    /// Local searches on the coarse model, each from one of the best grid points.
     pub starts: usize,
-    /// Most simulations per local search.
+    /// Most simulations per local search on the coarse model.
     pub max_evaluations: usize,
-    /// Stop when the simplex's errors spread less than this fraction of the best.
+    /// Stop a local search when the simplex's errors spread less than this fraction
+    /// of the best.
     pub tolerance: f64,
+    /// Cells of the coarse model; `None` for [`DEFAULT_COARSE_CELLS`] (or the case's
+    /// own cells when fewer).
+    pub coarse_cells: Option<usize>,
+    /// Most rounds of the refinement on the case's own cells (module docs, step 4).
+    pub refinement_rounds: usize,
 }
+
+/// Cells of the coarse model by default: a simulation costs about the square of the
+/// cells, so 200 cells run about 25 times faster than 1000.
+pub const DEFAULT_COARSE_CELLS: usize = 200;
 
 impl Default for SearchSettings {
     fn default() -> Self {
         Self {
             starts: 8,
-            max_evaluations: 80,
+            max_evaluations: 40,
             tolerance: 1e-3,
+            coarse_cells: None,
+            refinement_rounds: 2,
         }
     }
 }
@@ -93,6 +113,9 @@ pub struct Estimate {
     /// True when the estimate lies on a bound (within [`AT_BOUND_FRACTION`] of the
     /// range).
     pub at_bound: bool,
+    /// True when the record pins the parameter: its local standard error is at most
+    /// [`PINNED_FRACTION`] of its value (ω_c often is not pinned).
+    pub pinned: bool,
 }
 
 /// What a fit found.
@@ -102,8 +125,12 @@ pub struct FitResult {
     pub estimates: Vec<Estimate>,
     /// The error at the estimates.
     pub best: Evaluation,
-    /// The best coarse-grid point.
+    /// The best coarse-grid point (its error is on the coarse model).
     pub grid_best: Evaluation,
+    /// The first guesses from the record's physics.
+    pub first_guess: FirstGuess,
+    /// Cells of the coarse model the grid and the first local searches ran on.
+    pub coarse_cells: usize,
     /// Correlation matrix of the estimates (rows and columns in parameter order);
     /// `None` if the curvature is singular.
     pub correlation: Option<Vec<Vec<f64>>>,
@@ -123,16 +150,13 @@ pub struct FitResult {
 pub struct SearchProgress {
     /// Simulations done.
     pub done: usize,
-    /// The most the search will run (grid + local searches + uncertainty).
+    /// The most the search will run (all its stages).
     pub planned: usize,
 }
 
-/// The error of a trial point, counting simulations; a failed run is scored as
-/// very bad rather than stopping the search.
+/// Counts simulations and reports progress; a failed run is scored as very bad
+/// rather than stopping the search.
 struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
-    problem: &'a Problem,
-    /// The best complete objective so far \[N m\], as f64 bits.
-    best_bits: AtomicU64,
     done: AtomicUsize,
     failed: AtomicUsize,
     planned: usize,
@@ -140,42 +164,44 @@ struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
 }
 
 /// A trial is stopped after the initial window once that window alone puts its error
-/// above this many times the best so far.
+/// above this many times the best its own local search has found.
 const ABORT_FACTOR: f64 = 2.0;
 
 /// Error given to a simulation that failed \[N m\].
 const FAILED_NM: f64 = 1e30;
 
 impl<F: Fn(SearchProgress) + Sync> Scorer<'_, F> {
-    fn evaluate(&self, values: &[f64]) -> Evaluation {
-        let limit = ABORT_FACTOR * f64::from_bits(self.best_bits.load(Ordering::Relaxed));
-        let out = self
-            .problem
-            .evaluate_within(values, limit)
+    fn evaluate(&self, problem: &Problem, values: &[f64], limit_nm: f64) -> Evaluation {
+        let out = problem
+            .evaluate_within(values, limit_nm)
             .unwrap_or_else(|_| {
                 self.failed.fetch_add(1, Ordering::Relaxed);
                 Evaluation::failed(values, FAILED_NM)
             });
-        if out.complete {
-            // Non-negative floats order as their bits do.
-            self.best_bits
-                .fetch_min(out.objective_nm.to_bits(), Ordering::Relaxed);
-        }
+        self.tick();
+        out
+    }
+
+    fn tick(&self) {
         let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         (self.progress)(SearchProgress {
             done,
             planned: self.planned,
         });
-        out
     }
 }
 
-/// Nelder-Mead's view of the problem: scaled coordinates, bounds by penalty.
+/// Nelder-Mead's view of one local search: scaled coordinates, bounds by penalty,
+/// trials abandoned against this search's own best (so that the result does not
+/// depend on what other searches running beside it found).
 struct Scaled<'a, 's, F: Fn(SearchProgress) + Sync> {
     scorer: &'s Scorer<'a, F>,
+    problem: &'s Problem,
     budget: usize,
     used: AtomicUsize,
-    best: std::sync::Mutex<Option<Evaluation>>,
+    best: std::sync::Mutex<Evaluation>,
+    /// Every complete evaluation inside the bounds.
+    visited: std::sync::Mutex<Vec<Evaluation>>,
 }
 
 impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
@@ -183,7 +209,8 @@ impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
     type Output = f64;
 
     fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        let bounds = self.scorer.problem.parameters();
+        let lock = || FitError::Optimiser("a local search's lock was poisoned".into());
+        let bounds = self.problem.parameters();
         let mut outside = 0.0;
         let values: Vec<f64> = bounds
             .iter()
@@ -194,72 +221,203 @@ impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
                 b.lower + c * b.range()
             })
             .collect();
+        let best_nm = self.best.lock().map_err(|_| lock())?.objective_nm;
         // Past the budget the search is over: report the best cost, so the simplex
         // stops moving and the executor's iteration cap ends it.
         if self.used.fetch_add(1, Ordering::Relaxed) >= self.budget {
-            let best = self
-                .best
-                .lock()
-                .map_err(|_| FitError::Optimiser("lock".into()))?;
-            return Ok(best.as_ref().map_or(FAILED_NM, |e| e.objective_nm));
+            return Ok(best_nm);
         }
-        let e = self.scorer.evaluate(&values);
+        let e = self
+            .scorer
+            .evaluate(self.problem, &values, ABORT_FACTOR * best_nm);
         let cost = e.objective_nm * (1.0 + 100.0 * outside);
-        let mut best = self
-            .best
-            .lock()
-            .map_err(|_| FitError::Optimiser("lock".into()))?;
-        if outside == 0.0
-            && best
-                .as_ref()
-                .is_none_or(|b| e.objective_nm < b.objective_nm)
-        {
-            *best = Some(e);
+        if outside == 0.0 && e.complete {
+            let mut best = self.best.lock().map_err(|_| lock())?;
+            if e.objective_nm < best.objective_nm {
+                *best = e.clone();
+            }
+            self.visited.lock().map_err(|_| lock())?.push(e);
         }
         Ok(cost)
     }
 }
 
-/// The coarse-grid values of each parameter (module docs, step 1).
-pub fn coarse_grid(problem: &Problem) -> Vec<Vec<f64>> {
-    let mu0 = break_off_estimate(problem);
-    problem
-        .parameters()
-        .iter()
-        .map(|b| {
-            let (lo, hi) = match (b.parameter, mu0) {
-                (Parameter::StaticCoefficient, Some(mu0)) => {
-                    (b.clamp(0.5 * mu0), b.clamp(1.5 * mu0))
-                }
-                _ => (b.lower, b.upper),
-            };
-            if b.grid_points == 1 {
-                vec![0.5 * (lo + hi)]
-            } else {
-                linspace(lo, hi, b.grid_points)
-            }
-        })
-        .collect()
+/// The first guesses of a search, from the physics of the record (module docs,
+/// step 1).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FirstGuess {
+    /// μ₀ from the break-off peak of the record's string torque.
+    pub static_coefficient: Option<f64>,
+    /// f_rat₀ from the mean string torque after the break-off against its peak.
+    pub dynamic_ratio: Option<f64>,
 }
 
-/// μ₀: the static coefficient whose break-off torque is the record's peak torque.
-/// `None` when the break-off torque does not grow with μ (no inclined hole).
-pub fn break_off_estimate(problem: &Problem) -> Option<f64> {
+/// The record's string-torque break-off peak \[N m\] and the mean string torque from
+/// one period after it to the end of the compared windows \[N m\].
+fn record_torques(problem: &Problem) -> (f64, Option<f64>) {
+    let t = &problem.record().time_s;
+    let tau = problem.string_torque_nm();
+    let w = problem.windows();
+    let i = t.partition_point(|&x| x < w.peak_time_s).min(t.len() - 1);
+    let later = &tau[w.subsequent.clone()];
+    let mean = (!later.is_empty()).then(|| later.iter().sum::<f64>() / later.len() as f64);
+    (tau[i], mean)
+}
+
+/// μ₀ and f_rat₀ (module docs, step 1): μ₀ the μ whose break-off torque (paper
+/// eq. 27, affine in μ) is the record's string-torque peak; f_rat₀ the mean string
+/// torque over the subsequent window against that peak. No simulation.
+pub fn first_guess(problem: &Problem) -> FirstGuess {
+    let (peak, later) = record_torques(problem);
+    let ratio = later.map(|m| (m / peak).clamp(0.05, 1.0));
     let at = |mu: f64| -> Option<f64> {
         let mut spec = problem.base().clone();
         Parameter::StaticCoefficient.set(&mut spec, mu);
         let case = stickslip::Case::new(&spec).ok()?;
         Some(stickslip::analysis::break_off_torque_nm(&case.model, 0.0))
     };
-    let (t0, t1) = (at(0.0)?, at(1.0)?);
-    let peak = problem
-        .record()
-        .motor_torque_nm
+    let statics = (|| {
+        let (t0, t1) = (at(0.0)?, at(1.0)?);
+        let slope = t1 - t0;
+        (slope > 0.0 && peak > t0).then(|| (peak - t0) / slope)
+    })();
+    let Some(mu_static) = statics else {
+        return FirstGuess {
+            static_coefficient: None,
+            dynamic_ratio: ratio,
+        };
+    };
+    FirstGuess {
+        static_coefficient: Some(mu_static),
+        dynamic_ratio: ratio,
+    }
+}
+
+/// Simulations [`first_guess`] runs.
+const FIRST_GUESS_SIMULATIONS: usize = 0;
+
+/// μ spans this factor either way of μ₀ on the coarse grid.
+const MU_SPAN: f64 = 1.3;
+
+/// f_rat spans this much either way of f_rat₀ on the coarse grid.
+const RATIO_SPAN: f64 = 0.3;
+
+/// Coarse-grid points by parameter (μ, f_rat, ω_c, locked-in torque).
+const GRID_POINTS: [usize; 4] = [6, 7, 4, 3];
+
+/// The coarse-grid values of each parameter (module docs, step 2): μ log-spaced
+/// within a factor [`MU_SPAN`] of μ₀, f_rat within ±[`RATIO_SPAN`] of f_rat₀, ω_c
+/// log-spaced over its bounds. A bracket that the bounds cut to less than half of
+/// itself and of the bounds is replaced by the bounds, so that a grid never
+/// collapses inside tight bounds.
+pub fn coarse_grid(problem: &Problem, guess: &FirstGuess) -> Vec<Vec<f64>> {
+    problem
+        .parameters()
         .iter()
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
-    let slope = t1 - t0;
-    (slope > 0.0 && peak > t0).then(|| (peak - t0) / slope)
+        .map(|b| {
+            let (lo, hi, log) = match b.parameter {
+                Parameter::StaticCoefficient => match guess.static_coefficient {
+                    Some(m) => (m / MU_SPAN, m * MU_SPAN, true),
+                    None => (b.lower, b.upper, true),
+                },
+                Parameter::DynamicRatio => match guess.dynamic_ratio {
+                    Some(f) => (f - RATIO_SPAN, f + RATIO_SPAN, false),
+                    None => (b.lower, b.upper, false),
+                },
+                Parameter::ThresholdSpeed => (b.lower, b.upper, true),
+                Parameter::LockedTorqueFraction => (b.lower, b.upper, false),
+            };
+            // A bracket the bounds cut to less than half of itself and of the bounds
+            // (a first guess outside tight bounds) becomes the bounds.
+            let (mut lo_c, mut hi_c) = (b.clamp(lo), b.clamp(hi));
+            if hi_c - lo_c < 0.5 * (hi - lo).min(b.range()) {
+                (lo_c, hi_c) = (b.lower, b.upper);
+            }
+            let (lo, hi) = (lo_c, hi_c);
+            let points = match Parameter::ALL.iter().position(|&p| p == b.parameter) {
+                Some(k) if b.grid_points == b.parameter.default_grid_points() => GRID_POINTS[k],
+                _ => b.grid_points,
+            };
+            match points {
+                1 => vec![0.5 * (lo + hi)],
+                n if log && lo > 0.0 => linspace(lo.ln(), hi.ln(), n)
+                    .into_iter()
+                    .map(f64::exp)
+                    .collect(),
+                n => linspace(lo, hi, n),
+            }
+        })
+        .collect()
+}
+
+/// Simulations of one peak-matched grid point ([`match_peak`]).
+const MATCH_SIMULATIONS: usize = 3;
+
+/// The local searches' initial simplex step in μ, as a fraction of its value.
+const MU_STEP: f64 = 0.05;
+
+/// The grid point `values` (μ, at index `j`, unset) with μ matched to the record's
+/// break-off peak (module docs, step 2): simulated at μ₀, at μ₀ times the ratio of
+/// the record's peak to that run's, and at the secant's μ through the two; all three
+/// evaluations are returned.
+fn match_peak<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    values: &[f64],
+    j: usize,
+    mu0: f64,
+) -> Vec<Evaluation> {
+    let b = problem.parameters()[j];
+    let (target, _) = record_torques(problem);
+    let run = |mu: f64| -> (Evaluation, Option<f64>) {
+        let mut v = values.to_vec();
+        v[j] = b.clamp(mu);
+        let out = problem.simulate(&v).ok().map(|trend| {
+            let simulated = problem.compared_torque(&trend.time_s, &trend.motor_torque_nm);
+            (
+                problem.evaluation(&v, &simulated),
+                surface_peak_nm(problem, &trend),
+            )
+        });
+        scorer.tick();
+        match out {
+            Some((e, peak)) => (e, peak),
+            None => {
+                scorer.failed.fetch_add(1, Ordering::Relaxed);
+                (Evaluation::failed(&v, FAILED_NM), None)
+            }
+        }
+    };
+    let (ea, pa) = run(mu0);
+    let mu_a = ea.values[j];
+    let mut out = vec![ea];
+    let Some(pa) = pa.filter(|p| *p > 0.0) else {
+        return out;
+    };
+    let mu_b = mu_a * target / pa;
+    let (eb, pb) = run(mu_b);
+    let mu_b = eb.values[j];
+    out.push(eb);
+    let Some(pb) = pb else { return out };
+    let slope = (pb - pa) / (mu_b - mu_a);
+    if slope > 0.0 && slope.is_finite() {
+        let mu_c = mu_b + (target - pb) / slope;
+        out.push(run(mu_c).0);
+    }
+    out
+}
+
+/// The largest string torque at the surface of a simulated `trend` over the
+/// initial window, smoothed as the record's string torque is \[N m\].
+fn surface_peak_nm(problem: &Problem, trend: &stickslip::Trend) -> Option<f64> {
+    let width = problem
+        .settings()
+        .smoothing_s
+        .max(crate::problem::STRING_TORQUE_SMOOTHING_S);
+    let smooth = crate::problem::moving_average(&trend.time_s, &trend.surface_torque_nm, width);
+    let end = problem.windows().initial_s.1;
+    let rows = trend.time_s.partition_point(|&x| x <= end);
+    smooth[..rows].iter().copied().reduce(f64::max)
 }
 
 /// Every point of the Cartesian product of `axes`, first axis slowest.
@@ -279,16 +437,17 @@ pub fn product(axes: &[Vec<f64>]) -> Vec<Vec<f64>> {
 
 /// Fit the problem's parameters to its record (module docs), running simulations in
 /// parallel on rayon's current pool. `progress` is called after every simulation.
+/// The result does not depend on the number of threads.
 pub fn fit(
     problem: &Problem,
     settings: &SearchSettings,
     progress: &(impl Fn(SearchProgress) + Sync),
 ) -> Result<FitResult, FitError> {
-    if settings.starts == 0 || settings.max_evaluations == 0 {
+    if settings.starts == 0 || settings.max_evaluations == 0 || settings.refinement_rounds == 0 {
         return Err(FitError::BadSetting {
-            name: "starts / max_evaluations",
+            name: "starts / max_evaluations / refinement_rounds",
             value: 0.0,
-            allowed: "both must be at least 1",
+            allowed: "all must be at least 1",
         });
     }
     if !(settings.tolerance >= 0.0 && settings.tolerance.is_finite()) {
@@ -298,49 +457,102 @@ pub fn fit(
             allowed: "must be 0 or more",
         });
     }
+    if settings.coarse_cells.is_some_and(|c| c < 10) {
+        return Err(FitError::BadSetting {
+            name: "coarse_cells",
+            value: settings.coarse_cells.unwrap_or(0) as f64,
+            allowed: "must be at least 10",
+        });
+    }
     let bounds = problem.parameters();
-    let p = bounds.len();
-    let axes = coarse_grid(problem);
-    let points = product(&axes);
-    let starts = settings.starts.min(points.len());
+    let coarse_cells = settings
+        .coarse_cells
+        .unwrap_or(DEFAULT_COARSE_CELLS)
+        .min(problem.cells());
+    let coarse = problem.with_cells(coarse_cells)?;
+    let guess = first_guess(&coarse);
+    let axes = coarse_grid(&coarse, &guess);
+    let mu = bounds
+        .iter()
+        .position(|b| b.parameter == Parameter::StaticCoefficient);
+    // With μ among the parameters and a first guess of it, the grid runs over the
+    // other parameters and each point's μ matches the record's break-off peak.
+    let matched = mu.zip(guess.static_coefficient);
+    let points = match matched {
+        Some((j, _)) => {
+            let mut others = axes.clone();
+            others[j] = vec![f64::NAN];
+            product(&others)
+        }
+        None => product(&axes),
+    };
+    let per_point = if matched.is_some() {
+        MATCH_SIMULATIONS
+    } else {
+        1
+    };
+    let starts = settings.starts.min(points.len() * per_point);
     let scorer = Scorer {
-        problem,
-        best_bits: AtomicU64::new(f64::INFINITY.to_bits()),
-        done: AtomicUsize::new(0),
+        done: AtomicUsize::new(FIRST_GUESS_SIMULATIONS),
         failed: AtomicUsize::new(0),
-        planned: points.len() + starts * settings.max_evaluations + 2 * p,
+        planned: FIRST_GUESS_SIMULATIONS
+            + points.len() * per_point
+            + starts * settings.max_evaluations
+            + settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
+            + 2 * bounds.len()
+            + 1,
         progress,
     };
-    let mut grid: Vec<Evaluation> = points.par_iter().map(|v| scorer.evaluate(v)).collect();
+
+    // Step 2: the coarse grid, every point simulated in full.
+    let mut grid: Vec<Evaluation> = match matched {
+        Some((j, mu0)) => points
+            .par_iter()
+            .flat_map_iter(|v| match_peak(&scorer, &coarse, v, j, mu0))
+            .collect(),
+        None => points
+            .par_iter()
+            .map(|v| scorer.evaluate(&coarse, v, f64::INFINITY))
+            .collect(),
+    };
     let grid_simulations = grid.len();
     grid.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
     let grid_best = grid[0].clone();
 
+    // Step 3: local searches on the coarse model from the best grid points, with an
+    // initial simplex of half a grid spacing (μ: MU_STEP of its value).
     let spacing: Vec<f64> = axes
         .iter()
         .zip(bounds)
-        .map(|(axis, b)| match axis.len() {
+        .enumerate()
+        .map(|(k, (axis, b))| match axis.len() {
+            _ if matched.is_some_and(|(j, _)| j == k) => {
+                2.0 * MU_STEP * grid_best.values[k] / b.range()
+            }
             0 | 1 => 0.25,
             n => (axis[n - 1] - axis[0]) / (n - 1) as f64 / b.range(),
         })
         .collect();
     let chosen = choose_starts(&grid, starts);
-    let local: Vec<Result<Evaluation, FitError>> = chosen
+    let coarse_results = chosen
         .par_iter()
-        .map(|start| local_search(&scorer, start, &spacing, settings))
-        .collect();
-    let local = local
-        .into_iter()
-        .collect::<Result<Vec<Evaluation>, FitError>>()?;
-    let mut best = grid_best.clone();
-    for e in &local {
-        if e.objective_nm < best.objective_nm {
-            best = e.clone();
-        }
-    }
-    let converged: Vec<&Evaluation> = local
+        .map(|start| {
+            let steps: Vec<f64> = spacing.iter().map(|h| 0.5 * h).collect();
+            local_search(
+                &scorer,
+                &coarse,
+                start,
+                &steps,
+                settings.max_evaluations,
+                settings.tolerance,
+            )
+        })
+        .collect::<Result<Vec<_>, FitError>>()?;
+    let mut coarse_best: Vec<Evaluation> = coarse_results.into_iter().map(|(e, _)| e).collect();
+    coarse_best.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+    let converged: Vec<&Evaluation> = coarse_best
         .iter()
-        .filter(|e| e.complete && e.objective_nm <= (1.0 + CONVERGED_FRACTION) * best.objective_nm)
+        .filter(|e| e.objective_nm <= (1.0 + CONVERGED_FRACTION) * coarse_best[0].objective_nm)
         .collect();
     let spread = |j: usize| -> Option<f64> {
         let m = converged.len();
@@ -350,25 +562,39 @@ pub fn fit(
             (ss / (m - 1) as f64).sqrt()
         })
     };
-    let (errors, correlation) = uncertainty(&scorer, &best);
+
+    // Step 4: the refinement on the case's own cells around the best coarse result.
+    let (best, quadratic) = refine(
+        &scorer,
+        problem,
+        &coarse_best[0],
+        settings.refinement_rounds,
+    );
+    let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     let estimates = bounds
         .iter()
         .zip(&best.values)
         .enumerate()
-        .map(|(j, (b, &value))| Estimate {
-            parameter: b.parameter,
-            value,
-            local_standard_error: errors.as_ref().map(|e| e[j]),
-            start_spread: spread(j),
-            lower: b.lower,
-            upper: b.upper,
-            at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
+        .map(|(j, (b, &value))| {
+            let se = errors.as_ref().and_then(|e| e[j]);
+            Estimate {
+                parameter: b.parameter,
+                value,
+                local_standard_error: se,
+                start_spread: spread(j),
+                lower: b.lower,
+                upper: b.upper,
+                at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
+                pinned: se.is_some_and(|se| se <= PINNED_FRACTION * value.abs().max(1e-9)),
+            }
         })
         .collect();
     Ok(FitResult {
         estimates,
         best,
         grid_best,
+        first_guess: guess,
+        coarse_cells,
         correlation,
         converged_starts: converged.len(),
         simulations: scorer.done.load(Ordering::Relaxed),
@@ -376,6 +602,10 @@ pub fn fit(
         failed_simulations: scorer.failed.load(Ordering::Relaxed),
     })
 }
+
+/// A parameter is pinned by the record when its standard error is at most this
+/// fraction of its value.
+pub const PINNED_FRACTION: f64 = 0.25;
 
 /// The starts of the local searches from the grid sorted by objective: the best
 /// points by the objective and, alternately, by the initial window's error alone,
@@ -401,128 +631,368 @@ fn choose_starts(grid: &[Evaluation], starts: usize) -> Vec<Evaluation> {
     out
 }
 
-/// Nelder-Mead from `start` (module docs, step 2).
+/// Nelder-Mead on `problem` from `start` with an initial simplex of `steps` (in
+/// coordinates scaled to the bounds) along each axis, inwards where the start is on
+/// the far side: the best point and every complete evaluation inside the bounds.
 fn local_search<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
+    problem: &Problem,
     start: &Evaluation,
-    spacing: &[f64],
-    settings: &SearchSettings,
-) -> Result<Evaluation, FitError> {
-    let bounds = scorer.problem.parameters();
+    steps: &[f64],
+    budget: usize,
+    tolerance: f64,
+) -> Result<(Evaluation, Vec<Evaluation>), FitError> {
+    let bounds = problem.parameters();
     let u0: Vec<f64> = bounds
         .iter()
         .zip(&start.values)
         .map(|(b, v)| (v - b.lower) / b.range())
         .collect();
-    // Initial simplex: the start and one step of half a grid spacing along each
-    // axis, inwards where the start is on the far half.
     let mut simplex = vec![u0.clone()];
-    for (j, &h) in spacing.iter().enumerate() {
+    for (j, &h) in steps.iter().enumerate() {
         let mut v = u0.clone();
-        let step = 0.5 * h;
-        v[j] += if u0[j] + step <= 1.0 { step } else { -step };
+        v[j] += if u0[j] + h <= 1.0 { h } else { -h };
         simplex.push(v);
     }
-    let tolerance = settings.tolerance * start.objective_nm;
     let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(tolerance)
+        .with_sd_tolerance(tolerance * start.objective_nm.min(1e29))
         .map_err(|e| FitError::Optimiser(e.to_string()))?;
     let cost = Scaled {
         scorer,
-        budget: settings.max_evaluations,
+        problem,
+        budget,
         used: AtomicUsize::new(0),
-        best: std::sync::Mutex::new(Some(start.clone())),
+        best: std::sync::Mutex::new(start.clone()),
+        visited: std::sync::Mutex::new(Vec::new()),
     };
     let result = Executor::new(cost, solver)
-        .configure(|state| state.max_iters(settings.max_evaluations as u64))
+        .configure(|state| state.max_iters(budget as u64))
         .run()
         .map_err(|e| FitError::Optimiser(e.to_string()))?;
-    let best = result
-        .problem
-        .problem
-        .as_ref()
-        .and_then(|p| p.best.lock().ok().and_then(|b| b.clone()))
-        .unwrap_or_else(|| start.clone());
-    Ok(best)
+    let Some(cost) = result.problem.problem else {
+        return Ok((start.clone(), Vec::new()));
+    };
+    let best = cost.best.into_inner().unwrap_or_else(|e| e.into_inner());
+    let visited = cost.visited.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok((best, visited))
 }
 
-/// Standard errors and correlations at `best` (module docs, step 3).
-fn uncertainty<F: Fn(SearchProgress) + Sync>(
-    scorer: &Scorer<'_, F>,
-    best: &Evaluation,
-) -> (Option<Vec<f64>>, Option<Vec<Vec<f64>>>) {
-    let problem = scorer.problem;
-    let bounds = problem.parameters();
-    let p = bounds.len();
-    let residuals = |values: &[f64]| -> Option<Vec<f64>> {
-        let trend = problem.simulate(values).ok()?;
-        let sim = problem.compared_torque(&trend.time_s, &trend.motor_torque_nm);
-        let rec = problem.target_torque_nm();
-        Some(sim.iter().zip(rec).map(|(s, r)| s - r).collect())
-    };
-    // Central differences, one-sided against a bound.
-    let columns: Vec<Option<Vec<f64>>> = (0..p)
-        .into_par_iter()
-        .map(|j| {
-            let b = &bounds[j];
-            let h = 0.01 * b.range();
-            let v = best.values[j];
-            let (lo, hi) = (b.clamp(v - h), b.clamp(v + h));
-            let mut a = best.values.clone();
-            let mut c = best.values.clone();
-            a[j] = lo;
-            c[j] = hi;
-            let ra = residuals(&a);
-            let rc = residuals(&c);
-            for _ in 0..2 {
-                scorer.done.fetch_add(1, Ordering::Relaxed);
+/// Refinement steps by parameter (μ, f_rat, ω_c: fractions of the value; the
+/// locked-in torque: of its range).
+const REFINE_STEPS: [f64; 4] = [0.02, 0.02, 0.15, 0.05];
+
+/// A quadratic model of E² around a centre, in the offsets z_j = (θ_j − c_j)/s_j.
+#[derive(Debug, Clone)]
+struct Quadratic {
+    centre: Vec<f64>,
+    steps: Vec<f64>,
+    /// Gradient of E² in z at the centre \[N² m²\].
+    gradient: Vec<f64>,
+    /// Hessian of E² in z \[N² m²\].
+    hessian: Vec<Vec<f64>>,
+}
+
+impl Quadratic {
+    /// The least-squares quadratic through the complete `points` (at least the
+    /// 1 + p + p(p+1)/2 terms and two more); `None` when they do not determine it.
+    fn fit(centre: &[f64], steps: &[f64], points: &[Evaluation]) -> Option<Self> {
+        let p = centre.len();
+        let terms = 1 + p + p * (p + 1) / 2;
+        let points: Vec<&Evaluation> = points.iter().filter(|e| e.complete).collect();
+        if points.len() < terms + 2 {
+            return None;
+        }
+        let row = |e: &Evaluation| -> Vec<f64> {
+            let z: Vec<f64> = (0..p)
+                .map(|j| (e.values[j] - centre[j]) / steps[j])
+                .collect();
+            let mut r = vec![1.0];
+            r.extend(z.iter().copied());
+            for a in 0..p {
+                for b in a..p {
+                    r.push(if a == b {
+                        0.5 * z[a] * z[a]
+                    } else {
+                        z[a] * z[b]
+                    });
+                }
             }
-            let (ra, rc) = (ra?, rc?);
-            Some(
-                ra.iter()
-                    .zip(&rc)
-                    .map(|(x, y)| (y - x) / (hi - lo))
-                    .collect(),
-            )
-        })
-        .collect();
-    let (Some(r), Some(jac)) = (
-        residuals(&best.values),
-        columns.into_iter().collect::<Option<Vec<Vec<f64>>>>(),
-    ) else {
-        return (None, None);
-    };
-    scorer.done.fetch_add(1, Ordering::Relaxed);
-    // Only the rows inside the windows count.
-    let weights = problem.residual_weights();
-    let rows: Vec<usize> = (0..r.len()).filter(|&i| weights[i] > 0.0).collect();
-    let n = rows.len();
-    if n <= p {
-        return (None, None);
-    }
-    let mut jtj = vec![vec![0.0; p]; p];
-    for &i in &rows {
-        for a in 0..p {
-            for b in 0..p {
-                jtj[a][b] += jac[a][i] * jac[b][i];
+            r
+        };
+        let mut ata = vec![vec![0.0; terms]; terms];
+        let mut aty = vec![0.0; terms];
+        for e in &points {
+            let r = row(e);
+            let y = e.objective_nm * e.objective_nm;
+            for a in 0..terms {
+                aty[a] += r[a] * y;
+                for b in 0..terms {
+                    ata[a][b] += r[a] * r[b];
+                }
             }
         }
+        let inv = invert(&ata)?;
+        let coef: Vec<f64> = (0..terms)
+            .map(|a| (0..terms).map(|b| inv[a][b] * aty[b]).sum())
+            .collect();
+        let mut hessian = vec![vec![0.0; p]; p];
+        let mut k = 1 + p;
+        for a in 0..p {
+            for b in a..p {
+                hessian[a][b] = coef[k];
+                hessian[b][a] = coef[k];
+                k += 1;
+            }
+        }
+        Some(Self {
+            centre: centre.to_vec(),
+            steps: steps.to_vec(),
+            gradient: coef[1..=p].to_vec(),
+            hessian,
+        })
     }
-    let window_residuals: Vec<f64> = rows.iter().map(|&i| r[i]).collect();
-    let s2 = window_residuals.iter().map(|x| x * x).sum::<f64>() / (n - p) as f64;
-    let g = correlation_factor(&window_residuals);
-    let Some(inv) = invert(&jtj) else {
+
+    /// True when the Hessian is positive definite (a Cholesky factorisation exists).
+    fn positive_definite(&self) -> bool {
+        let h = &self.hessian;
+        let p = h.len();
+        let mut l = vec![vec![0.0; p]; p];
+        for i in 0..p {
+            for j in 0..=i {
+                let s: f64 = h[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+                if i == j {
+                    if s <= 0.0 {
+                        return false;
+                    }
+                    l[i][i] = s.sqrt();
+                } else {
+                    l[i][j] = s / l[j][j];
+                }
+            }
+        }
+        true
+    }
+
+    /// The minimum of the model, each offset held within `reach` steps of the
+    /// centre; `None` unless the Hessian is positive definite.
+    fn minimum(&self, reach: f64) -> Option<Vec<f64>> {
+        if !self.positive_definite() {
+            return None;
+        }
+        let h = &self.hessian;
+        let p = h.len();
+        let inv = invert(h)?;
+        Some(
+            (0..p)
+                .map(|a| {
+                    let z: f64 = -(0..p).map(|b| inv[a][b] * self.gradient[b]).sum::<f64>();
+                    self.centre[a] + z.clamp(-reach, reach) * self.steps[a]
+                })
+                .collect(),
+        )
+    }
+}
+
+/// Step 4 of the module docs: on the case's own cells, the 3ᵖ points of a box of
+/// ±1 step (REFINE_STEPS) around the centre, in parallel, a quadratic fitted to E²
+/// over every point simulated so far, and its minimum (within 2 steps) simulated; a
+/// new round around the best point while that best lies on the box's edge, up to
+/// `rounds`. Returns the best point and the last quadratic.
+fn refine<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    seed: &Evaluation,
+    rounds: usize,
+) -> (Evaluation, Option<Quadratic>) {
+    let bounds = problem.parameters();
+    let steps: Vec<f64> = bounds
+        .iter()
+        .zip(&seed.values)
+        .map(|(b, v)| {
+            let k = Parameter::ALL
+                .iter()
+                .position(|&q| q == b.parameter)
+                .unwrap_or(0);
+            match b.parameter {
+                Parameter::LockedTorqueFraction => REFINE_STEPS[k] * b.range(),
+                _ => (REFINE_STEPS[k] * v.abs()).max(1e-3 * b.range()),
+            }
+        })
+        .collect();
+    let mut centre = seed.values.clone();
+    let mut all: Vec<Evaluation> = Vec::new();
+    let mut best: Option<Evaluation> = None;
+    let mut quadratic = None;
+    for _ in 0..rounds {
+        let axes: Vec<Vec<f64>> = centre
+            .iter()
+            .zip(&steps)
+            .zip(bounds)
+            .map(|((c, h), b)| {
+                let mut axis = vec![b.clamp(c - h), *c, b.clamp(c + h)];
+                axis.dedup();
+                axis
+            })
+            .collect();
+        let points: Vec<Vec<f64>> = product(&axes)
+            .into_iter()
+            .filter(|v| !all.iter().any(|e| &e.values == v))
+            .collect();
+        let round: Vec<Evaluation> = points
+            .par_iter()
+            .map(|v| scorer.evaluate(problem, v, f64::INFINITY))
+            .collect();
+        all.extend(round);
+        let fitted = Quadratic::fit(&centre, &steps, &all);
+        if let Some(v) = fitted.as_ref().and_then(|q| q.minimum(2.0))
+            && !all.iter().any(|e| e.values == v)
+        {
+            all.push(scorer.evaluate(problem, &v, f64::INFINITY));
+        }
+        quadratic = fitted;
+        let round_best = all
+            .iter()
+            .filter(|e| e.complete)
+            .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm))
+            .cloned();
+        let Some(round_best) = round_best else { break };
+        let on_edge = round_best
+            .values
+            .iter()
+            .zip(&centre)
+            .zip(&steps)
+            .any(|((v, c), h)| (v - c).abs() >= 0.99 * h);
+        best = Some(round_best.clone());
+        if !on_edge {
+            break;
+        }
+        centre = round_best.values.clone();
+    }
+    let best = best.unwrap_or_else(|| scorer.evaluate(problem, &seed.values, f64::INFINITY));
+    (best, quadratic)
+}
+
+/// Steps of the uncertainty's stencil by parameter (μ, f_rat, ω_c: fractions of the
+/// value; the locked-in torque: of its range).
+const STENCIL_STEPS: [f64; 4] = [0.005, 0.005, 0.05, 0.02];
+
+/// Standard errors and correlations at `best` from the objective actually minimised
+/// (module docs, step 5). Along each parameter j, E² at best ± h_j (STENCIL_STEPS,
+/// 2p simulations) gives the curvature c_j = ∂²E²/∂θ_j²; with N compared rows, σ² the
+/// best E² and g the residuals' correlation length (one more simulation), the error
+/// with the others held is √(2 g σ² / (N c_j)). When the refinement's quadratic has a
+/// positive-definite Hessian H its correlations widen these to the full covariance
+/// C = 2 g σ² H⁻¹ / N (the diagonal of C scaled to the stencil's curvatures). A
+/// parameter whose curvature is not positive gets no standard error (`None`): the
+/// record does not pin it.
+#[allow(clippy::type_complexity)]
+fn uncertainty<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    best: &Evaluation,
+    quadratic: Option<&Quadratic>,
+) -> (Option<Vec<Option<f64>>>, Option<Vec<Vec<f64>>>) {
+    let bounds = problem.parameters();
+    let p = bounds.len();
+    let steps: Vec<f64> = bounds
+        .iter()
+        .zip(&best.values)
+        .map(|(b, v)| {
+            let k = Parameter::ALL
+                .iter()
+                .position(|&q| q == b.parameter)
+                .unwrap_or(0);
+            match b.parameter {
+                Parameter::LockedTorqueFraction => STENCIL_STEPS[k] * b.range(),
+                _ => (STENCIL_STEPS[k] * v.abs()).max(1e-4 * b.range()),
+            }
+        })
+        .collect();
+    // 2p points of the stencil, then the residuals at the best.
+    let stencil: Vec<(usize, f64)> = (0..p).flat_map(|j| [(j, -1.0), (j, 1.0)]).collect();
+    let sides: Vec<(usize, f64, f64)> = stencil
+        .par_iter()
+        .map(|&(j, sign)| {
+            let mut v = best.values.clone();
+            v[j] = bounds[j].clamp(v[j] + sign * steps[j]);
+            let e = scorer.evaluate(problem, &v, f64::INFINITY);
+            let e2 = if e.complete {
+                e.objective_nm.powi(2)
+            } else {
+                f64::NAN
+            };
+            (j, v[j] - best.values[j], e2)
+        })
+        .collect();
+    let residuals = problem.simulate(&best.values).ok().map(|trend| {
+        let sim = problem.compared_torque(&trend.time_s, &trend.motor_torque_nm);
+        let weights = problem.residual_weights();
+        sim.iter()
+            .zip(problem.target_torque_nm())
+            .zip(&weights)
+            .filter(|(_, w)| **w > 0.0)
+            .map(|((s, r), _)| s - r)
+            .collect::<Vec<f64>>()
+    });
+    scorer.tick();
+    let Some(r) = residuals.filter(|r| r.len() > p) else {
         return (None, None);
     };
-    let cov: Vec<Vec<f64>> = inv
+    let n = r.len() as f64;
+    let g = correlation_factor(&r);
+    let e0 = best.objective_nm.powi(2);
+    let k = 2.0 * g * e0 / n;
+    // Curvature of E² along each parameter through the three points (−, 0, +).
+    let curvature: Vec<Option<f64>> = (0..p)
+        .map(|j| {
+            let side: Vec<(f64, f64)> = sides
+                .iter()
+                .filter(|(i, d, e2)| *i == j && *d != 0.0 && e2.is_finite())
+                .map(|&(_, d, e2)| (d, e2))
+                .collect();
+            let [(d1, y1), (d2, y2)] = side[..] else {
+                return None;
+            };
+            // Parabola y = e0 + b d + c d²/2 through (0, e0), (d1, y1), (d2, y2).
+            let c = 2.0 * ((y1 - e0) / d1 - (y2 - e0) / d2) / (d1 - d2);
+            (c > 0.0).then_some(c)
+        })
+        .collect();
+    let se: Vec<Option<f64>> = curvature
         .iter()
-        .map(|row| row.iter().map(|x| x * g * s2).collect())
+        .map(|c| c.map(|c| (k / c).sqrt()))
         .collect();
-    let se: Vec<f64> = (0..p).map(|j| cov[j][j].max(0.0).sqrt()).collect();
-    let corr = (0..p)
-        .map(|a| (0..p).map(|b| cov[a][b] / (se[a] * se[b])).collect())
-        .collect();
-    (Some(se), Some(corr))
+    // Correlations from the refinement's quadratic, when it is positive definite.
+    let corr = quadratic
+        .filter(|q| q.positive_definite())
+        .and_then(|q| invert(&q.hessian))
+        .map(|hinv| {
+            (0..p)
+                .map(|a| {
+                    (0..p)
+                        .map(|b| hinv[a][b] / (hinv[a][a] * hinv[b][b]).sqrt())
+                        .collect::<Vec<f64>>()
+                })
+                .collect::<Vec<_>>()
+        });
+    // With correlations, the error of each parameter when the others move with it:
+    // the conditional error over √(1 − R²_j), R²_j = 1 − 1/(Hinv_jj H_jj).
+    let se = match (&corr, quadratic) {
+        (Some(_), Some(q)) => {
+            let hinv = invert(&q.hessian);
+            se.iter()
+                .enumerate()
+                .map(|(j, s)| {
+                    let widen = hinv
+                        .as_ref()
+                        .map_or(1.0, |hi| (hi[j][j] * q.hessian[j][j]).max(1.0).sqrt());
+                    s.map(|s| s * widen)
+                })
+                .collect()
+        }
+        _ => se,
+    };
+    (Some(se), corr)
 }
 
 /// g = 1 + 2 Σ_k ρ_k over the lags before the autocorrelation first drops to 0 or

@@ -68,10 +68,9 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
         "true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.4}, {ratio_fit:.4}, \
          {threshold_fit:.4}"
     );
-    // Every parameter is pinned by this record: off its bounds, with a local standard
-    // error far below the estimate (the fit command warns from 100 % on). So all
-    // three are asserted, ω_c too, at about five times the errors achieved (0.17 %,
-    // 0.18 %, 0.73 %).
+    // Every parameter is pinned by this record: off its bounds, with a standard
+    // error far below the estimate. So all three are asserted, ω_c too, at about three
+    // times the errors achieved (0.31 %, 0.17 %, 0.41 %).
     for e in &result.estimates {
         assert!(!e.at_bound, "{} at a bound: {}", e.parameter, e.value);
         let se = e.local_standard_error.expect("a local standard error");
@@ -81,10 +80,18 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
             e.parameter
         );
     }
+    assert!(e_pinned(&result), "a parameter is reported as not pinned");
     assert!(rel(mu_fit, mu) < 0.01, "mu {mu_fit} vs {mu}");
-    assert!(rel(ratio_fit, ratio) < 0.01, "ratio {ratio_fit} vs {ratio}");
     assert!(
-        rel(threshold_fit, threshold) < 0.037,
+        rel(ratio_fit, ratio) < 0.006,
+        "ratio {ratio_fit} vs {ratio}"
+    );
+    assert!(
+        rel(threshold_fit, threshold) < 0.015,
         "threshold {threshold_fit} vs {threshold}"
     );
+}
+
+fn e_pinned(result: &stickslip_fit::FitResult) -> bool {
+    result.estimates.iter().all(|e| e.pinned)
 }

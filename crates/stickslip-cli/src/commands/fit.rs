@@ -29,10 +29,12 @@ use stickslip_study::thread_pool;
 /// top-drive speed drives the model (no controller gains needed) and the static
 /// coefficient, the dynamic ratio and the threshold speed are found by minimising
 /// the RMS error between recorded and simulated torque over the first cycle and a
-/// half and over the two cycles after it (paper section 5.2): a coarse grid, then
-/// Nelder-Mead from its best points, then local standard errors (a sensitivity from the
-/// curvature of the error, several times smaller than the actual error) and the
-/// spread of the estimates over the starts that converged. With --grid the
+/// half and over the two cycles after it (paper section 5.2): first guesses from the
+/// record's break-off peak, a grid whose points match that peak and Nelder-Mead from
+/// its best points on a coarse model (200 cells), then a refinement on the case's
+/// cells, whose quadratic fit of the error gives standard errors and says which
+/// parameters the record does not pin. The torque logged at rest before the
+/// start-up is taken as the sensor's zero. With --grid the
 /// error is mapped over (μ, f_rat) for each threshold instead, as the paper's Figs.
 /// 13-14. The case's numerics (scheme, cells) are used as given. Writes DIR/fit.json
 /// (estimates, local standard errors, spread over starts, error, simulations, wall
@@ -110,10 +112,21 @@ pub struct Args {
     /// Moving-average width applied to both torques before comparing (s).
     #[arg(long, value_name = "S", default_value_t = 0.2)]
     pub smoothing_s: f64,
-    /// Moving-average width applied to the recorded speed that drives the model (s).
-    #[arg(long, value_name = "S", default_value_t = 0.1)]
+    /// Moving-average width applied to the recorded speed that drives the model (s);
+    /// 0, the default, drives it with the speed as recorded (smoothing moves the
+    /// slips and with them the optimum; the speed's noise only raises the error's
+    /// floor).
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub speed_smoothing_s: f64,
-    /// Local searches from the best coarse-grid points.
+    /// Keep the torque logged at rest before the start-up instead of taking it as the
+    /// torque sensor's zero.
+    #[arg(long)]
+    pub keep_torque_offset: bool,
+    /// Cells of the coarse model the global search runs on (the refinement runs on
+    /// the case's cells); default 200, or the case's cells when fewer.
+    #[arg(long, value_name = "N")]
+    pub coarse_cells: Option<usize>,
+    /// Local searches on the coarse model from the best grid points.
     #[arg(long, value_name = "N", default_value_t = 8)]
     pub starts: usize,
 
@@ -241,6 +254,20 @@ struct FitJson<'a> {
     error: &'a Evaluation,
     windows: &'a Windows,
     bounds: &'a [Bounded],
+    /// Parameters the record does not pin (standard error above 25 % of the
+    /// estimate, or no upward curvature of the error along it); search only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    not_pinned: Option<Vec<&'static str>>,
+    /// The first guesses from the record's physics (search only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    first_guess: Option<&'a stickslip_fit::search::FirstGuess>,
+    /// Cells of the coarse model of the global search (search only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    coarse_cells: Option<usize>,
+    /// The torque logged at rest before the start-up, taken as the sensor's zero and
+    /// removed from the record \[N m\]; absent when none was removed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    torque_offset_nm: Option<f64>,
     /// Correlation of the estimates, rows and columns in the order of `bounds`.
     #[serde(skip_serializing_if = "Option::is_none")]
     correlation: Option<&'a Vec<Vec<f64>>>,
@@ -253,9 +280,11 @@ struct FitJson<'a> {
     scheme: String,
 }
 
-/// Trials a fit is planned for, when checking its cost before it starts (the default
-/// search takes 520-730, a map at most a few hundred points).
-const PLANNED_TRIALS: usize = 1000;
+/// Trials at the case's cells a fit is planned for, when checking its cost before it
+/// starts: the default search runs about 30-60 simulations at the case's cells and
+/// 300-500 on the coarse model of 200 cells, which cost about 1/25 each; a map at
+/// most a few hundred points.
+const PLANNED_TRIALS: usize = 300;
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -282,6 +311,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         period_s: args.period_s,
         subsequent_cycles: args.subsequent_cycles.0,
         align_subsequent: !args.no_align,
+        remove_offset: !args.keep_torque_offset,
     };
     let map_axes = MapAxes {
         static_coefficient: args.grid_mu.0.clone(),
@@ -344,6 +374,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     } else {
         let search = SearchSettings {
             starts: args.starts,
+            coarse_cells: args.coarse_cells,
             ..SearchSettings::default()
         };
         let result = pool.install(|| fit(&problem, &search, &|p| report(p.done, p.planned)))?;
@@ -389,6 +420,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         error: &best,
         windows: problem.windows(),
         bounds: problem.parameters(),
+        not_pinned: search.as_ref().map(|r| {
+            r.estimates
+                .iter()
+                .filter(|e| !e.pinned)
+                .map(|e| e.parameter.name())
+                .collect()
+        }),
+        first_guess: search.as_ref().map(|r| &r.first_guess),
+        coarse_cells: search.as_ref().map(|r| r.coarse_cells),
+        torque_offset_nm: problem.torque_offset_nm(),
         correlation: search.as_ref().and_then(|r| r.correlation.as_ref()),
         simulations: report.simulations,
         grid_simulations: report.grid_simulations,

@@ -1,0 +1,127 @@
+//! The recovery benchmark (not a timed test): the default fit on synthetic rig
+//! records made by the simulator here, with known friction (docs/sweep-and-fit.md,
+//! "How well the fit recovers friction").
+//!
+//! `cargo bench -p stickslip-fit --bench recovery` fits each of the 24 records of
+//! [`benchmark_scenarios`] (Wells A and B, μ 0.15–0.6, f_rat 0.5–0.9, ω_c 0.5–2 rad/s,
+//! 30–120 rpm, 1500–4000 m, 0.3 rpm and 300 N m of noise, a torque offset, rest before
+//! the start-up, a gap) on all cores, and prints per record the fitted against the
+//! true values, the fit's wall time and simulations, its error, and the best error
+//! within ±2 % of the truth (a 5 × 5 × 3 grid on μ, f_rat and ω_c around it): the
+//! yardstick of a search, since noise and the drive move the optimum a little off the
+//! exact truth. Then the summary: records with μ and f_rat within 5 %, records whose
+//! error is more than 20 % above that yardstick, and the median and largest wall time.
+//!
+//! `RECORDS=N` fits only the first N records; `SKIP_NEIGHBOURHOOD=1` skips the
+//! yardstick.
+
+use rayon::prelude::*;
+use std::time::Instant;
+use stickslip_fit::search::product;
+use stickslip_fit::synthetic::benchmark_scenarios;
+use stickslip_fit::{Problem, ProblemSettings, SearchSettings, default_parameters, fit};
+
+fn main() {
+    let n: usize = std::env::var("RECORDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(24);
+    let neighbourhood = std::env::var("SKIP_NEIGHBOURHOOD").is_err();
+    let threads = rayon::current_num_threads();
+    println!(
+        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
+    for (i, sc) in benchmark_scenarios(n).iter().enumerate() {
+        let record = sc.record().expect("the scenario runs");
+        let problem = match Problem::new(
+            &sc.case(),
+            &record,
+            &default_parameters(false),
+            &ProblemSettings::default(),
+        ) {
+            Ok(p) => p,
+            Err(e) => {
+                println!(
+                    "| {i} | {} | {} | {} | {} | {} | {} | refused: {e} |",
+                    sc.well,
+                    sc.bit_depth_m,
+                    sc.rpm,
+                    sc.static_coefficient,
+                    sc.dynamic_ratio,
+                    sc.threshold_speed_rad_s
+                );
+                continue;
+            }
+        };
+        fitted += 1;
+        let start = Instant::now();
+        let result = fit(&problem, &SearchSettings::default(), &|_| {}).expect("the fit runs");
+        let wall = start.elapsed().as_secs_f64();
+        walls.push(wall);
+        let truth = sc.truth();
+        let v: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+        let d = |j: usize| 100.0 * (v[j] - truth[j]) / truth[j];
+        let ok = d(0).abs() <= 5.0 && d(1).abs() <= 5.0;
+        within += usize::from(ok);
+        let yardstick = neighbourhood.then(|| {
+            let axes = [
+                [-0.02, -0.01, 0.0, 0.01, 0.02]
+                    .map(|f| truth[0] * (1.0 + f))
+                    .to_vec(),
+                [-0.02, -0.01, 0.0, 0.01, 0.02]
+                    .map(|f| truth[1] * (1.0 + f))
+                    .to_vec(),
+                [-0.02, 0.0, 0.02].map(|f| truth[2] * (1.0 + f)).to_vec(),
+            ];
+            product(&axes)
+                .par_iter()
+                .map(|p| {
+                    problem
+                        .evaluate(p)
+                        .map_or(f64::INFINITY, |e| e.objective_nm)
+                })
+                .reduce(|| f64::INFINITY, f64::min)
+        });
+        if std::env::var("VERBOSE").is_ok() {
+            eprintln!(
+                "  #{i}: first guess {:?}, coarse grid best {:?} ({:.0} N m, {} cells)",
+                result.first_guess,
+                result.grid_best.values,
+                result.grid_best.objective_nm,
+                result.coarse_cells
+            );
+        }
+        let ratio = yardstick.map(|y| result.best.objective_nm / y);
+        if ratio.is_some_and(|r| r > 1.2) {
+            above += 1;
+        }
+        println!(
+            "| {i} | {} | {} | {} | {} | {} | {} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} |",
+            sc.well,
+            sc.bit_depth_m,
+            sc.rpm,
+            truth[0],
+            truth[1],
+            truth[2],
+            v[0],
+            v[1],
+            v[2],
+            d(0),
+            d(1),
+            result.best.objective_nm,
+            yardstick.map_or("-".into(), |y| format!("{y:.0}")),
+            ratio.map_or("-".into(), |r| format!("{r:.2}")),
+            result.simulations,
+        );
+    }
+    walls.sort_by(f64::total_cmp);
+    println!(
+        "\n{fitted} records fitted on {threads} threads: μ and f_rat within 5 % on {within}; \
+         error more than 20 % above the best within ±2 % of the truth on {above}; wall \
+         time median {:.1} s, largest {:.1} s",
+        walls.get(walls.len() / 2).copied().unwrap_or(f64::NAN),
+        walls.last().copied().unwrap_or(f64::NAN)
+    );
+}
