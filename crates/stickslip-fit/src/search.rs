@@ -303,7 +303,7 @@ const MU_SPAN: f64 = 1.3;
 const RATIO_SPAN: f64 = 0.3;
 
 /// Coarse-grid points by parameter (μ, f_rat, ω_c, locked-in torque).
-const GRID_POINTS: [usize; 4] = [6, 7, 4, 3];
+const GRID_POINTS: [usize; 4] = [6, 9, 6, 3];
 
 /// The coarse-grid values of each parameter (module docs, step 2): μ log-spaced
 /// within a factor [`MU_SPAN`] of μ₀, f_rat within ±[`RATIO_SPAN`] of f_rat₀, ω_c
