@@ -22,10 +22,13 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod columns;
 pub mod csv;
+mod datetime;
 pub mod error;
 pub mod folder;
 pub mod key;
+pub mod las;
 pub mod log;
 pub mod output;
 pub mod overrides;

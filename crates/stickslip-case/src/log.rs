@@ -4,18 +4,26 @@
 //! bottom from one on bottom or with axial motion when the log has them (bit depth,
 //! hole depth, block position, hook load).
 //!
-//! [`read`] reads a CSV with a header line naming its columns (the names of
-//! [`LogFormat`]); blank lines and lines starting with `#` are skipped, and every
-//! problem is an error naming the file, the line, the column and the value.
+//! [`read`] reads a CSV with a header line naming its columns (and, optionally, a
+//! units row below it) or a LAS 2.0 file indexed by time (told by its content,
+//! whatever the extension: [`crate::las`]). The columns are those of [`LogFormat`],
+//! by default the SI names or the common rig mnemonics (`TIME`, `RPMA`/`SRPM`,
+//! `TQA`/`STOR`, `DBTM`, `DMEA`, `BPOS`, `HKLA`: [`crate::columns::Channel`]) in the
+//! units the file names (`TQA (kN.m)`, `HKLA [klbf]`, a units row, the LAS curve
+//! unit) or else the SI name's. A time column of date-times becomes seconds since the
+//! first row. A LAS row with the NULL value in a channel read is left out (a gap in
+//! time; [`RigLog::null_lines`] lists them). Blank lines and lines starting with `#`
+//! are skipped, and every problem is an error naming the file, the line, the column
+//! and the value.
 
-use crate::csv;
+use crate::columns::{self, Channel, Nulls, Wanted};
 use crate::error::{CaseError, Location};
-use crate::record::{SpeedUnit, TorqueUnit};
 use crate::source::SourceText;
-use crate::survey::column_location;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use stickslip::Trend;
+
+pub use crate::columns::{ExplicitUnits, ForceUnit, LengthUnit, SpeedUnit, TorqueUnit};
 
 /// A rig log in SI units, one row per sample, times increasing.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -38,6 +46,11 @@ pub struct RigLog {
     pub hook_load_n: Option<Vec<f64>>,
     /// 1-based file line of each row.
     pub lines: Vec<usize>,
+    /// The first row's date-time as written, when the time column holds date-times
+    /// (`time_s` counts from it); `None` for a time in seconds.
+    pub time_origin: Option<String>,
+    /// 1-based file lines of the LAS rows left out for a NULL value.
+    pub null_lines: Vec<usize>,
 }
 
 impl RigLog {
@@ -67,24 +80,32 @@ impl RigLog {
 /// Which columns of a log CSV hold what, in which units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogFormat {
-    /// Time column \[s\].
+    /// Time column (seconds or date-times). Each column name that is the channel's
+    /// SI name (the default) also finds the channel's mnemonics; another name finds
+    /// only that column.
     pub time_column: String,
     /// Top-drive speed column.
     pub speed_column: String,
-    /// Unit of the speed column.
+    /// Unit of the speed column where the file names none (header, units row, LAS).
     pub speed_unit: SpeedUnit,
     /// Top-drive torque column.
     pub torque_column: String,
-    /// Unit of the torque column.
+    /// Unit of the torque column where the file names none.
     pub torque_unit: TorqueUnit,
-    /// Bit depth column \[m\], read if present.
+    /// Bit depth column, read if present.
     pub bit_depth_column: String,
-    /// Hole depth column \[m\], read if present.
+    /// Hole depth column, read if present.
     pub hole_depth_column: String,
-    /// Block position column \[m\], read if present.
+    /// Block position column, read if present.
     pub block_position_column: String,
-    /// Hook load column \[N\], read if present.
+    /// Hook load column, read if present.
     pub hook_load_column: String,
+    /// Unit of the depth and block position columns where the file names none.
+    pub length_unit: LengthUnit,
+    /// Unit of the hook load column where the file names none.
+    pub force_unit: ForceUnit,
+    /// Units given by the user, which win over those the file names.
+    pub explicit_units: ExplicitUnits,
 }
 
 impl Default for LogFormat {
@@ -99,6 +120,9 @@ impl Default for LogFormat {
             hole_depth_column: "hole_depth_m".into(),
             block_position_column: "block_position_m".into(),
             hook_load_column: "hook_load_n".into(),
+            length_unit: LengthUnit::Metre,
+            force_unit: ForceUnit::Newton,
+            explicit_units: ExplicitUnits::default(),
         }
     }
 }
@@ -113,115 +137,64 @@ pub fn read(path: &Path, format: &LogFormat) -> Result<RigLog, CaseError> {
     parse(path, text, format)
 }
 
-/// Parse the text of a log CSV; `path` names it in messages.
+/// Parse the text of a log (CSV or LAS); `path` names it in messages.
 pub fn parse(path: &Path, text: String, format: &LogFormat) -> Result<RigLog, CaseError> {
     let source = SourceText::new(path, text);
-    let fail = |at: Location, message: String| CaseError::Record {
-        at: Box::new(at),
-        message,
+    let table = columns::table(&source, "time_s,top_drive_speed_rpm,torque_nm,bit_depth_m")?;
+    let given = &format.explicit_units;
+    let length = |channel, name| {
+        Wanted::new(channel, name, "its column option")
+            .units(given.length.map(Into::into), format.length_unit.into())
     };
-    let mut lines = source
-        .text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (header_line, header) = lines.next().ok_or_else(|| {
-        fail(
-            Location::file(path),
-            "the file is empty; expected a header line naming the columns, e.g. \
-             time_s,top_drive_speed_rpm,torque_nm,bit_depth_m"
-                .into(),
+    let time = Wanted::new(Channel::Time, &format.time_column, "--time-column").required();
+    let wanted = [
+        Wanted::new(Channel::Speed, &format.speed_column, "--speed-column")
+            .units(given.speed.map(Into::into), format.speed_unit.into())
+            .unit_option("--speed-unit")
+            .required(),
+        Wanted::new(Channel::Torque, &format.torque_column, "--torque-column")
+            .units(given.torque.map(Into::into), format.torque_unit.into())
+            .unit_option("--torque-unit")
+            .required(),
+        length(Channel::BitDepth, &format.bit_depth_column),
+        length(Channel::HoleDepth, &format.hole_depth_column),
+        length(Channel::BlockPosition, &format.block_position_column),
+        Wanted::new(
+            Channel::HookLoad,
+            &format.hook_load_column,
+            "its column option",
         )
-    })?;
-    let names: Vec<String> = csv::split(header).into_iter().map(csv::unquote).collect();
-    let position = |name: &str| names.iter().position(|n| n == name);
-    let find = |name: &str, option: &str| -> Result<usize, CaseError> {
-        position(name).ok_or_else(|| {
-            fail(
-                source.line(header_line),
-                format!(
-                    "no column `{name}` (the header has {}); name another with {option} NAME",
-                    names.join(", ")
-                ),
-            )
-        })
-    };
-    let time_c = find(&format.time_column, "--time-column")?;
-    let speed_c = find(&format.speed_column, "--speed-column")?;
-    let torque_c = find(&format.torque_column, "--torque-column")?;
-    let optional = [
-        position(&format.bit_depth_column),
-        position(&format.hole_depth_column),
-        position(&format.block_position_column),
-        position(&format.hook_load_column),
+        .units(given.force.map(Into::into), format.force_unit.into()),
     ];
-    let (speed_factor, torque_factor) = (format.speed_unit.to_rad_s(), format.torque_unit.to_nm());
-    let mut log = RigLog {
+    let cols = columns::read(&table, &time, &wanted, Nulls::Skip, None)?;
+    if cols.time_s.is_empty() {
+        return Err(CaseError::Record {
+            at: Box::new(Location::file(path)),
+            message: if cols.null_lines.is_empty() {
+                "the log has a header but no rows".into()
+            } else {
+                format!(
+                    "the log has no rows without a NULL value ({} left out)",
+                    cols.null_lines.len()
+                )
+            },
+        });
+    }
+    let [speed, torque, bit, hole, block, hook] =
+        <[Option<Vec<f64>>; 6]>::try_from(cols.values).expect("one column per channel wanted");
+    Ok(RigLog {
         path: path.to_path_buf(),
-        ..RigLog::default()
-    };
-    let mut extra: [Vec<f64>; 4] = Default::default();
-    let mut previous: Option<(f64, usize)> = None;
-    for (line_no, raw) in lines {
-        let fields = csv::split(raw);
-        if fields.len() != names.len() {
-            return Err(fail(
-                source.line(line_no),
-                format!(
-                    "{} cells, but the header names {} columns",
-                    fields.len(),
-                    names.len()
-                ),
-            ));
-        }
-        let number = |c: usize| -> Result<f64, CaseError> {
-            let cell = csv::unquote(fields[c]);
-            match cell.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(fail(
-                    column_location(&source, line_no, raw, c),
-                    format!("column {}: `{cell}` is not a finite number", names[c]),
-                )),
-            }
-        };
-        let t = number(time_c)?;
-        if let Some((tp, lp)) = previous
-            && t <= tp
-        {
-            return Err(fail(
-                column_location(&source, line_no, raw, time_c),
-                format!(
-                    "column {}: time {t} s is not after {tp} s on line {lp}; times must increase",
-                    names[time_c]
-                ),
-            ));
-        }
-        previous = Some((t, line_no));
-        log.time_s.push(t);
-        log.top_drive_speed_rad_s
-            .push(number(speed_c)? * speed_factor);
-        log.torque_nm.push(number(torque_c)? * torque_factor);
-        for (c, v) in optional.iter().zip(extra.iter_mut()) {
-            if let Some(c) = *c {
-                v.push(number(c)?);
-            }
-        }
-        log.lines.push(line_no);
-    }
-    let [bit, hole, block, hook] = extra;
-    let some = |c: Option<usize>, v: Vec<f64>| c.map(|_| v);
-    log.bit_depth_m = some(optional[0], bit);
-    log.hole_depth_m = some(optional[1], hole);
-    log.block_position_m = some(optional[2], block);
-    log.hook_load_n = some(optional[3], hook);
-    if log.is_empty() {
-        return Err(fail(
-            Location::file(path),
-            "the log has a header but no rows".into(),
-        ));
-    }
-    Ok(log)
+        time_s: cols.time_s,
+        top_drive_speed_rad_s: speed.unwrap_or_default(),
+        torque_nm: torque.unwrap_or_default(),
+        bit_depth_m: bit,
+        hole_depth_m: hole,
+        block_position_m: block,
+        hook_load_n: hook,
+        lines: cols.lines,
+        time_origin: cols.origin,
+        null_lines: cols.null_lines,
+    })
 }
 
 #[cfg(test)]

@@ -1,113 +1,46 @@
-//! Recorded start-ups: the rig's CSV of time, top-drive speed and torque (and, where
+//! Recorded start-ups: the rig's file of time, top-drive speed and torque (and, where
 //! logged, bit speed), read into a [`Trend`] for fitting (`stickslip fit`).
 //!
-//! The file has a header line naming its columns; blank lines and lines starting
-//! with `#` are skipped. The default columns are `time_s`, `top_drive_speed_rpm`,
+//! The file is a CSV with a header line naming its columns (and, optionally, a units
+//! row below it), or a LAS 2.0 file indexed by time (told by its content, [`crate::las`]);
+//! blank lines and lines starting with `#` are skipped. The columns are found by the
+//! shared machinery of [`crate::columns`]: by default `time_s`, `top_drive_speed_rpm`,
 //! `torque_nm` (the top-drive torque as the rig logs it: the drive's current, which
-//! holds the top drive's inertia) and, if present, `bit_speed_rpm`. Other names and
-//! units are mapped with a [`RecordFormat`]; the values are converted to SI here, at
-//! the edge. A time window cuts the record. Every problem is an error that names the
-//! file, the line, the column and the value: a missing column, a cell that is not a
-//! number, a time that does not increase, a gap in the sampling.
+//! holds the top drive's inertia) and, if present, `bit_speed_rpm`, or the common rig
+//! mnemonics (`TIME`, `RPMA`/`SRPM`, `TQA`/`STOR`), in the units the file names
+//! (`TQA (kN.m)`) or else the SI name's. Other names and units are mapped with a
+//! [`RecordFormat`]; the values are converted to SI here, at the edge, and a time
+//! column of date-times becomes seconds since the first row. A time window cuts the
+//! record. Every problem is an error that names the file, the line, the column and the
+//! value: a missing column, a unit that is not one, a cell that is not a number, a
+//! NULL value, a time that does not increase, a gap in the sampling.
 
-use crate::csv;
+use crate::columns::{self, Channel, Nulls, Wanted};
 use crate::error::{CaseError, Location};
 use crate::source::SourceText;
-use crate::survey::column_location;
 use std::path::{Path, PathBuf};
-use std::str::FromStr;
-use stickslip::{RPM, Trend};
+use stickslip::Trend;
 
+pub use crate::columns::{ExplicitUnits, SpeedUnit, TorqueUnit};
 pub use stickslip::units::FOOT_POUND_NM;
-
-/// Unit of a speed column.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SpeedUnit {
-    /// Revolutions per minute (`rpm`).
-    #[default]
-    Rpm,
-    /// Radians per second (`rad/s`).
-    RadPerS,
-}
-
-impl SpeedUnit {
-    /// Factor to rad/s.
-    pub fn to_rad_s(self) -> f64 {
-        match self {
-            SpeedUnit::Rpm => RPM,
-            SpeedUnit::RadPerS => 1.0,
-        }
-    }
-}
-
-impl FromStr for SpeedUnit {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "rpm" | "rev/min" => Ok(SpeedUnit::Rpm),
-            "rad/s" | "rad_s" | "rad-s" | "rads" => Ok(SpeedUnit::RadPerS),
-            other => Err(format!("`{other}` is not a speed unit; use rpm or rad/s")),
-        }
-    }
-}
-
-/// Unit of a torque column.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TorqueUnit {
-    /// Newton metres (`N m`, `Nm`).
-    #[default]
-    NewtonMetre,
-    /// Kilonewton metres (`kN m`, `kNm`).
-    KiloNewtonMetre,
-    /// Foot-pounds force (`ft-lbf`, `ft lbf`, `lbf ft`).
-    FootPound,
-}
-
-impl TorqueUnit {
-    /// Factor to N m.
-    pub fn to_nm(self) -> f64 {
-        match self {
-            TorqueUnit::NewtonMetre => 1.0,
-            TorqueUnit::KiloNewtonMetre => stickslip::units::KILO,
-            TorqueUnit::FootPound => FOOT_POUND_NM,
-        }
-    }
-}
-
-impl FromStr for TorqueUnit {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let key: String = s
-            .trim()
-            .to_ascii_lowercase()
-            .chars()
-            .filter(|c| c.is_ascii_alphabetic())
-            .collect();
-        match key.as_str() {
-            "nm" => Ok(TorqueUnit::NewtonMetre),
-            "knm" => Ok(TorqueUnit::KiloNewtonMetre),
-            "ftlbf" | "lbfft" | "ftlb" => Ok(TorqueUnit::FootPound),
-            _ => Err(format!(
-                "`{}` is not a torque unit; use N.m, kN.m or ft-lbf",
-                s.trim()
-            )),
-        }
-    }
-}
 
 /// Which columns hold what, in which units, and which part of the record to use.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordFormat {
-    /// Time column \[s\].
+    /// Time column (seconds or date-times); the default `time_s` also finds a
+    /// column named by a mnemonic (`TIME`, `ETIM`, ...: [`Channel::mnemonics`]).
     pub time_column: String,
-    /// Top-drive speed column.
+    /// Top-drive speed column; the default `top_drive_speed_rpm` also finds `RPMA`,
+    /// `SRPM`.
     pub speed_column: String,
-    /// Unit of the speed columns.
+    /// Unit of the speed columns where the file names none (header, units row).
     pub speed_unit: SpeedUnit,
-    /// Top-drive torque column.
+    /// Top-drive torque column; the default `torque_nm` also finds `TQA`, `STOR`.
     pub torque_column: String,
-    /// Unit of the torque column.
+    /// Unit of the torque column where the file names none.
     pub torque_unit: TorqueUnit,
+    /// Units given by the user, which win over those the file names.
+    pub explicit_units: ExplicitUnits,
     /// Bit-speed column, read if present.
     pub bit_speed_column: String,
     /// An error if the bit-speed column is missing (set when it was named).
@@ -126,6 +59,7 @@ impl Default for RecordFormat {
             speed_unit: SpeedUnit::Rpm,
             torque_column: "torque_nm".into(),
             torque_unit: TorqueUnit::NewtonMetre,
+            explicit_units: ExplicitUnits::default(),
             bit_speed_column: "bit_speed_rpm".into(),
             bit_speed_required: false,
             window_s: None,
@@ -161,134 +95,70 @@ pub fn read(path: &Path, format: &RecordFormat) -> Result<Record, CaseError> {
     parse(path, text, format)
 }
 
-/// Parse the text of a record CSV; `path` names it in messages.
+/// Parse the text of a record (CSV or LAS); `path` names it in messages.
 pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record, CaseError> {
     let source = SourceText::new(path, text);
-    let fail = |at: Location, message: String| CaseError::Record {
-        at: Box::new(at),
-        message,
+    let table = columns::table(&source, "time_s,top_drive_speed_rpm,torque_nm")?;
+    let given = &format.explicit_units;
+    let time = Wanted::new(Channel::Time, &format.time_column, "--time-column").required();
+    let speed = |channel, name, option| {
+        Wanted::new(channel, name, option)
+            .units(given.speed.map(Into::into), format.speed_unit.into())
+            .unit_option("--speed-unit")
     };
-    let mut lines = source
-        .text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (header_line, header) = lines.next().ok_or_else(|| {
-        fail(
-            Location::file(path),
-            "the file is empty; expected a header line naming the columns, e.g. \
-             time_s,top_drive_speed_rpm,torque_nm"
-                .into(),
-        )
-    })?;
-    let names: Vec<String> = csv::split(header).into_iter().map(csv::unquote).collect();
-    let find = |name: &str, option: &str| -> Result<usize, CaseError> {
-        names.iter().position(|n| n == name).ok_or_else(|| {
-            fail(
-                source.line(header_line),
-                format!(
-                    "no column `{name}` (the header has {}); name another with {option} NAME",
-                    names.join(", ")
-                ),
-            )
-        })
+    let bit = speed(
+        Channel::BitSpeed,
+        &format.bit_speed_column,
+        "--bit-speed-column",
+    );
+    let wanted = [
+        speed(Channel::Speed, &format.speed_column, "--speed-column").required(),
+        Wanted::new(Channel::Torque, &format.torque_column, "--torque-column")
+            .units(given.torque.map(Into::into), format.torque_unit.into())
+            .unit_option("--torque-unit")
+            .required(),
+        if format.bit_speed_required {
+            bit.required()
+        } else {
+            bit
+        },
+    ];
+    let cols = columns::read(&table, &time, &wanted, Nulls::Refuse, format.window_s)?;
+    let [speed, torque, bit] =
+        <[Option<Vec<f64>>; 3]>::try_from(cols.values).expect("one column per channel wanted");
+    let has_bit_speed = bit.is_some();
+    let trend = Trend {
+        time_s: cols.time_s,
+        top_drive_speed_rad_s: speed.unwrap_or_default(),
+        motor_torque_nm: torque.unwrap_or_default(),
+        surface_torque_nm: Vec::new(),
+        bit_speed_rad_s: bit.unwrap_or_default(),
     };
-    let time_c = find(&format.time_column, "--time-column")?;
-    let speed_c = find(&format.speed_column, "--speed-column")?;
-    let torque_c = find(&format.torque_column, "--torque-column")?;
-    let bit_c = match find(&format.bit_speed_column, "--bit-speed-column") {
-        Ok(c) => Some(c),
-        Err(e) if format.bit_speed_required => return Err(e),
-        Err(_) => None,
-    };
-    let speed_factor = format.speed_unit.to_rad_s();
-    let torque_factor = format.torque_unit.to_nm();
-    let mut trend = Trend::default();
-    let mut row_lines = Vec::new();
-    let mut previous: Option<(f64, usize)> = None;
-    for (line_no, raw) in lines {
-        let fields = csv::split(raw);
-        if fields.len() != names.len() {
-            return Err(fail(
-                source.line(line_no),
-                format!(
-                    "{} cells, but the header names {} columns",
-                    fields.len(),
-                    names.len()
-                ),
-            ));
-        }
-        let number = |c: usize| -> Result<f64, CaseError> {
-            let cell = csv::unquote(fields[c]);
-            let at = || column_location(&source, line_no, raw, c);
-            if cell.is_empty() {
-                return Err(fail(
-                    at(),
-                    format!("column {}: the cell is empty", names[c]),
-                ));
-            }
-            match cell.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(fail(
-                    at(),
-                    format!("column {}: `{cell}` is not a number", names[c]),
-                )),
-            }
-        };
-        let t = number(time_c)?;
-        if let Some((tp, lp)) = previous
-            && t <= tp
-        {
-            return Err(fail(
-                column_location(&source, line_no, raw, time_c),
-                format!(
-                    "column {}: time {t} s is not after {tp} s on line {lp}; times must increase",
-                    names[time_c]
-                ),
-            ));
-        }
-        previous = Some((t, line_no));
-        if let Some((from, to)) = format.window_s
-            && !(from..=to).contains(&t)
-        {
-            continue;
-        }
-        trend.time_s.push(t);
-        trend
-            .top_drive_speed_rad_s
-            .push(number(speed_c)? * speed_factor);
-        trend
-            .motor_torque_nm
-            .push(number(torque_c)? * torque_factor);
-        if let Some(c) = bit_c {
-            trend.bit_speed_rad_s.push(number(c)? * speed_factor);
-        }
-        row_lines.push(line_no);
-    }
     let rows = trend.len();
     if rows < MIN_ROWS {
-        let what = match (format.window_s, previous) {
-            (Some((from, to)), Some(_)) => format!(" in the window {from} to {to} s"),
+        let what = match format.window_s {
+            Some((from, to)) if !table.rows.is_empty() => {
+                format!(" in the window {from} to {to} s")
+            }
             _ => String::new(),
         };
-        return Err(fail(
-            Location::file(path),
-            format!("{rows} rows{what}; a record needs at least {MIN_ROWS}"),
-        ));
+        return Err(CaseError::Record {
+            at: Box::new(Location::file(path)),
+            message: format!("{rows} rows{what}; a record needs at least {MIN_ROWS}"),
+        });
     }
     check_gaps(
         &source,
         &trend.time_s,
-        &row_lines,
+        &cols.lines,
         format.max_gap_factor,
-        &names[time_c],
+        &cols.time_name,
     )?;
     Ok(Record {
         path: path.to_path_buf(),
-        has_bit_speed: bit_c.is_some(),
+        has_bit_speed,
         trend,
-        lines: row_lines,
+        lines: cols.lines,
     })
 }
 
@@ -322,6 +192,7 @@ fn check_gaps(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use stickslip::RPM;
 
     fn read_text(text: &str, format: &RecordFormat) -> Result<Record, String> {
         parse(Path::new("rec.csv"), text.into(), format).map_err(|e| e.to_string())
@@ -386,11 +257,30 @@ mod tests {
             &RecordFormat::default(),
         )
         .unwrap_err();
+        assert_eq!(
+            e,
+            "rec.csv, line 1: no column for the top-drive speed: the header has time_s, rpm, \
+             torque_nm; recognised: top_drive_speed_rpm, RPMA, SRPM (any case; a unit may \
+             follow in brackets, `RPMA (unit)`, or stand in a units row below the header); \
+             name the column with --speed-column NAME\n  1 | time_s,rpm,torque_nm"
+        );
+        // A column named by the user is looked for under that name only.
+        let format = RecordFormat {
+            speed_column: "RPMA".into(),
+            ..RecordFormat::default()
+        };
+        let e = read_text(
+            &format!("time_s,SRPM,torque_nm\n{}", rows(30, 0.01)),
+            &format,
+        )
+        .unwrap_err();
         assert!(
-            e.starts_with("rec.csv, line 1: no column `top_drive_speed_rpm`"),
+            e.starts_with(
+                "rec.csv, line 1: no column `RPMA` (the header has time_s, SRPM, torque_nm); \
+                 name another with --speed-column NAME"
+            ),
             "{e}"
         );
-        assert!(e.contains("--speed-column"), "{e}");
 
         let mut body = rows(30, 0.01);
         body = body.replacen("1003", "abc", 1);

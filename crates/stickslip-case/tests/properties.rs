@@ -318,3 +318,20 @@ proptest! {
         prop_assert_eq!(line, Some(k + 1), "{}", e);
     }
 }
+
+proptest! {
+    #![proptest_config(config(128))]
+
+    /// A LAS file of any lines after its ~Version line: no panic, and every error
+    /// names a line of the file (or is a record too short).
+    #[test]
+    fn las_reader_never_panics_and_names_the_line(
+        body in "([-0-9.:~ACOPVW# a-zA-Z]{0,24}\n){0,30}",
+    ) {
+        let text = format!("~Version\n VERS. 2.0 :\n{body}");
+        let lines = line_count(&text);
+        if let Err(e) = parse_record(Path::new("rec.csv"), text, &RecordFormat::default()) {
+            assert_record_error_located(&e, lines);
+        }
+    }
+}
