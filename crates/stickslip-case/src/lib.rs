@@ -26,6 +26,7 @@ pub mod columns;
 pub mod csv;
 mod datetime;
 pub mod error;
+pub mod field_units;
 pub mod folder;
 pub mod key;
 pub mod las;
@@ -113,6 +114,9 @@ pub fn load_str_with(
     read_file: &dyn Fn(&Path) -> std::io::Result<String>,
 ) -> Result<LoadedCase, CaseError> {
     let source = SourceText::new(path, text);
+    // Field-unit keys of `--set` become their SI keys (`string[1].length_ft` →
+    // `string[1].length_m`), so that a model error about the SI key finds its `--set`.
+    let overrides = &field_units::overrides(overrides)?;
     let (mut spec, spans) = read_spec(&source, overrides)?;
     let mut survey_lines = None;
     let mut survey_file = None;
@@ -169,7 +173,8 @@ fn survey_key() -> KeyPath {
     KeyPath::of("well.survey")
 }
 
-/// Parse the TOML, apply the overrides and deserialise into a [`CaseSpec`].
+/// Parse the TOML, convert its field-unit keys to SI, apply the overrides (whose
+/// field-unit keys are already converted) and deserialise into a [`CaseSpec`].
 fn read_spec(
     source: &SourceText,
     overrides: &[Override],
@@ -182,9 +187,11 @@ fn read_spec(
             )),
             message: first_line(e.message()),
         })?;
-    let spans = SpanMap::of(doc.get_ref());
+    let conversions = field_units::scan(source, doc.get_ref())?;
     let span = doc.span();
     let mut root = doc.into_inner();
+    field_units::apply(&mut root, &conversions);
+    let spans = SpanMap::of(&root);
     for o in overrides {
         o.apply(&mut root)?;
     }
