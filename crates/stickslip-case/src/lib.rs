@@ -8,9 +8,14 @@
 //!   [`stickslip::Case::new`]. Every failure is a [`CaseError`] whose message names
 //!   the file and line (or the `--set` argument), the key, the value and what is
 //!   allowed.
-//! * [`record`] reads a recorded start-up (CSV of time, top-drive speed, torque and
-//!   optionally bit speed; column names, units and a time window mapped by a
-//!   [`record::RecordFormat`]) into a [`stickslip::Trend`] for fitting.
+//!   Field-unit keys (`od_in`, `length_ft`, `mud_density_ppg`) are converted to their
+//!   SI keys first ([`field_units`]).
+//! * [`record`] reads a recorded start-up (CSV or LAS 2.0 of time, top-drive speed,
+//!   torque and optionally bit speed; column names, units and a time window mapped by
+//!   a [`record::RecordFormat`]) into a [`stickslip::Trend`] for fitting, and [`log`]
+//!   a rig log for `scan` into a [`log::RigLog`]; both find their columns through
+//!   [`columns`] (rig mnemonics, units in the header, a units row or the LAS curve,
+//!   date-times) and read LAS files with [`las`].
 //! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`, `well.csv`) and
 //!   [`output::OutputDir`], which writes a whole output folder or nothing.
 //!

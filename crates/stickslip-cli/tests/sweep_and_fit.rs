@@ -372,8 +372,12 @@ fn fit_writes_estimates_and_plots_and_names_bad_records() {
     ]);
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
+    // `Time` is a time mnemonic; `TD speed` is no speed's.
     assert!(
-        err.contains("rig.csv, line 1: no column `time_s`") && err.contains("--time-column"),
+        err.contains(
+            "rig.csv, line 1: no column for the top-drive speed: the header has Time, TD speed, \
+             Torque; recognised: top_drive_speed_rpm, RPMA, SRPM"
+        ) && err.contains("--speed-column NAME"),
         "{err}"
     );
     assert!(!dir.join("bad").exists());

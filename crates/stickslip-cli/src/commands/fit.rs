@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 use stickslip_case::output::OutputDir;
-use stickslip_case::record::{self, RecordFormat, SpeedUnit, TorqueUnit};
+use stickslip_case::record::{self, ExplicitUnits, RecordFormat, SpeedUnit, TorqueUnit};
 use stickslip_fit::report::{self, Report, Warning};
 use stickslip_fit::{
     Bounded, DriveMode, Evaluation, MapAxes, Parameter, Problem, ProblemSettings, SearchSettings,
@@ -24,8 +24,10 @@ use stickslip_study::thread_pool;
 
 /// Fit the friction of a case to a recorded rotational start-up, bit off bottom.
 ///
-/// The record is a CSV of time, top-drive speed and top-drive torque as the rig logs
-/// it (optionally bit speed); see docs/sweep-and-fit.md. By default the recorded
+/// The record is a CSV (or a LAS 2.0 file indexed by time) of time, top-drive speed
+/// and top-drive torque as the rig logs it (optionally bit speed), under stickslip's
+/// SI names or the rig mnemonics (TIME, RPMA/SRPM, TQA/STOR), in the units its header
+/// or units row names (`TQA (kN.m)`); see docs/sweep-and-fit.md. By default the recorded
 /// top-drive speed drives the model (no controller gains needed) and the static
 /// coefficient, the dynamic ratio and the threshold speed are found by minimising
 /// the RMS error between recorded and simulated torque over the first cycle and a
@@ -44,6 +46,7 @@ use stickslip_study::thread_pool;
 #[command(after_help = "Examples:\n  \
     stickslip fit examples/well-b-reference.toml --data examples/well-b-startup-record.csv --out out/fit\n  \
     stickslip fit case.toml --data rig.csv --out out/fit --torque-unit ft-lbf --time-column Time --window 120:170\n  \
+    stickslip fit case.toml --data rig.las --out out/fit --window 3600:3650\n  \
     stickslip fit case.toml --data rig.csv --out out/maps --grid --grid-thresholds 0.5,1,1.5,2")]
 pub struct Args {
     #[command(flatten)]
@@ -56,24 +59,29 @@ pub struct Args {
     #[command(flatten)]
     pub output: super::OutputArgs,
 
-    /// The record's time column (s).
-    #[arg(long, value_name = "NAME", default_value = "time_s")]
-    pub time_column: String,
-    /// The record's top-drive speed column.
-    #[arg(long, value_name = "NAME", default_value = "top_drive_speed_rpm")]
-    pub speed_column: String,
-    /// The record's top-drive torque column.
-    #[arg(long, value_name = "NAME", default_value = "torque_nm")]
-    pub torque_column: String,
+    /// The record's time column, seconds or date-times (default: `time_s`, or a
+    /// column named TIME, ETIM, DATETIME or TIMESTAMP, any case, with DATE beside a
+    /// TIME of clock times).
+    #[arg(long, value_name = "NAME")]
+    pub time_column: Option<String>,
+    /// The record's top-drive speed column (default: `top_drive_speed_rpm`, RPMA or
+    /// SRPM).
+    #[arg(long, value_name = "NAME")]
+    pub speed_column: Option<String>,
+    /// The record's top-drive torque column (default: `torque_nm`, TQA or STOR).
+    #[arg(long, value_name = "NAME")]
+    pub torque_column: Option<String>,
     /// The record's bit speed column (read if present; an error if named and missing).
     #[arg(long, value_name = "NAME")]
     pub bit_speed_column: Option<String>,
-    /// Unit of the speed columns: rpm or rad/s.
-    #[arg(long, value_name = "UNIT", default_value = "rpm", value_parser = clap::value_parser!(SpeedUnitArg))]
-    pub speed_unit: SpeedUnitArg,
-    /// Unit of the torque column: N.m, kN.m or ft-lbf.
-    #[arg(long, value_name = "UNIT", default_value = "N.m", value_parser = clap::value_parser!(TorqueUnitArg))]
-    pub torque_unit: TorqueUnitArg,
+    /// Unit of the speed columns, rpm or rad/s; wins over a unit in the record's
+    /// header or units row (default: the record's unit, else rpm).
+    #[arg(long, value_name = "UNIT", value_parser = clap::value_parser!(SpeedUnitArg))]
+    pub speed_unit: Option<SpeedUnitArg>,
+    /// Unit of the torque column, N.m, kN.m, ft-lbf or kft-lbf; wins over a unit in the
+    /// record's header or units row (default: the record's unit, else N.m).
+    #[arg(long, value_name = "UNIT", value_parser = clap::value_parser!(TorqueUnitArg))]
+    pub torque_unit: Option<TorqueUnitArg>,
     /// Use only the rows with FROM ≤ time ≤ TO (s, record time).
     #[arg(long, value_name = "FROM:TO", value_parser = parse_range, allow_hyphen_values = true)]
     pub window: Option<(f64, f64)>,
@@ -260,12 +268,16 @@ const PLANNED_TRIALS: usize = 1000;
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
+    let default = RecordFormat::default();
     let format = RecordFormat {
-        time_column: args.time_column.clone(),
-        speed_column: args.speed_column.clone(),
-        speed_unit: args.speed_unit.0,
-        torque_column: args.torque_column.clone(),
-        torque_unit: args.torque_unit.0,
+        time_column: args.time_column.clone().unwrap_or(default.time_column),
+        speed_column: args.speed_column.clone().unwrap_or(default.speed_column),
+        torque_column: args.torque_column.clone().unwrap_or(default.torque_column),
+        explicit_units: ExplicitUnits {
+            speed: args.speed_unit.map(|u| u.0),
+            torque: args.torque_unit.map(|u| u.0),
+            ..ExplicitUnits::default()
+        },
         bit_speed_column: args
             .bit_speed_column
             .clone()
