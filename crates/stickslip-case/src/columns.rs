@@ -4,9 +4,9 @@
 //! the code that finds a channel's column and its unit in a header.
 //!
 //! A file is a CSV with a header line (and, optionally, a units row just below it) or
-//! a LAS 2.0 file ([`crate::las`]); both are read into a [`Table`] of named columns,
+//! a LAS 2.0 file ([`crate::las`]); both are read into a `Table` of named columns,
 //! each with the unit the file gives it, and the readers take their channels from it
-//! with [`read`]. A channel's column is the one the user names (a format's column
+//! with `read`. A channel's column is the one the user names (a format's column
 //! field set to another name than the channel's SI name), or else the first column
 //! whose name is the SI name or one of the channel's mnemonics (any case; blanks,
 //! `_`, `-` and `.` ignored). Its unit is the one the user gives, or else the one in

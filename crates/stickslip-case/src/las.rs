@@ -1,5 +1,5 @@
 //! LAS 2.0 files (Canadian Well Logging Society, *LAS Version 2.0: A Digital
-//! Standard for Logging Data*, 1992, updated 2017) read as a [`Table`] of curves,
+//! Standard for Logging Data*, 1992, updated 2017) read as a `Table` of curves,
 //! for the record and log readers.
 //!
 //! Sections start with `~` and are told by their first letter: `~Version` (`VERS`
