@@ -8,9 +8,14 @@
 //!   [`stickslip::Case::new`]. Every failure is a [`CaseError`] whose message names
 //!   the file and line (or the `--set` argument), the key, the value and what is
 //!   allowed.
-//! * [`record`] reads a recorded start-up (CSV of time, top-drive speed, torque and
-//!   optionally bit speed; column names, units and a time window mapped by a
-//!   [`record::RecordFormat`]) into a [`stickslip::Trend`] for fitting.
+//!   Field-unit keys (`od_in`, `length_ft`, `mud_density_ppg`) are converted to their
+//!   SI keys first ([`field_units`]).
+//! * [`record`] reads a recorded start-up (CSV or LAS 2.0 of time, top-drive speed,
+//!   torque and optionally bit speed; column names, units and a time window mapped by
+//!   a [`record::RecordFormat`]) into a [`stickslip::Trend`] for fitting, and [`log`]
+//!   a rig log for `scan` into a [`log::RigLog`]; both find their columns through
+//!   [`columns`] (rig mnemonics, units in the header, a units row or the LAS curve,
+//!   date-times) and read LAS files with [`las`].
 //! * [`output`] holds the result file formats (`trend.csv`, `profiles.csv`, `well.csv`) and
 //!   [`output::OutputDir`], which writes a whole output folder or nothing.
 //!
@@ -22,10 +27,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod columns;
 pub mod csv;
+mod datetime;
 pub mod error;
+pub mod field_units;
 pub mod folder;
 pub mod key;
+pub mod las;
 pub mod log;
 pub mod output;
 pub mod overrides;
@@ -110,6 +119,9 @@ pub fn load_str_with(
     read_file: &dyn Fn(&Path) -> std::io::Result<String>,
 ) -> Result<LoadedCase, CaseError> {
     let source = SourceText::new(path, text);
+    // Field-unit keys of `--set` become their SI keys (`string[1].length_ft` →
+    // `string[1].length_m`), so that a model error about the SI key finds its `--set`.
+    let overrides = &field_units::overrides(overrides)?;
     let (mut spec, spans) = read_spec(&source, overrides)?;
     let mut survey_lines = None;
     let mut survey_file = None;
@@ -166,7 +178,8 @@ fn survey_key() -> KeyPath {
     KeyPath::of("well.survey")
 }
 
-/// Parse the TOML, apply the overrides and deserialise into a [`CaseSpec`].
+/// Parse the TOML, convert its field-unit keys to SI, apply the overrides (whose
+/// field-unit keys are already converted) and deserialise into a [`CaseSpec`].
 fn read_spec(
     source: &SourceText,
     overrides: &[Override],
@@ -179,9 +192,11 @@ fn read_spec(
             )),
             message: first_line(e.message()),
         })?;
-    let spans = SpanMap::of(doc.get_ref());
+    let conversions = field_units::scan(source, doc.get_ref())?;
     let span = doc.span();
     let mut root = doc.into_inner();
+    field_units::apply(&mut root, &conversions);
+    let spans = SpanMap::of(&root);
     for o in overrides {
         o.apply(&mut root)?;
     }
