@@ -807,18 +807,21 @@ pub const STRING_TORQUE_SMOOTHING_S: f64 = 0.5;
 /// Rest logged before the start-up shorter than this gives no offset \[s\].
 pub const MIN_REST_FOR_OFFSET_S: f64 = 0.2;
 
+/// Margin before the speed leaves rest that the torque offset leaves out (the motor
+/// torque rises before the speed does) \[s\].
+pub const OFFSET_MARGIN_S: f64 = 0.2;
+
 /// The mean torque logged at rest before the start-up: over the rows before the
-/// top-drive speed first leaves rest ([`REST_FRACTION`] of its top speed, at least
-/// [`REST_FLOOR_RPM`]), less a margin of 0.1 s; `None` when that rest is shorter than
+/// top-drive speed, averaged over 0.1 s, first exceeds [`REST_FLOOR_RPM`], less
+/// [`OFFSET_MARGIN_S`]; `None` when that rest is shorter than
 /// [`MIN_REST_FOR_OFFSET_S`].
 pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
     let t = &record.time_s;
     let w = &record.top_drive_speed_rad_s;
     let smooth = moving_average(t, w, 0.1);
-    let top = smooth.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let limit = (REST_FRACTION * top).max(REST_FLOOR_RPM * RPM);
+    let limit = REST_FLOOR_RPM * RPM;
     let rise = smooth.iter().position(|v| v.abs() > limit)?;
-    let end_s = t[rise] - 0.1;
+    let end_s = t[rise] - OFFSET_MARGIN_S;
     let rows = t.partition_point(|&x| x < end_s);
     (rows >= 5 && end_s - t[0] >= MIN_REST_FOR_OFFSET_S)
         .then(|| record.motor_torque_nm[..rows].iter().sum::<f64>() / rows as f64)

@@ -1,0 +1,135 @@
+//! The search's parts: the torque offset, the string torque at the break-off, grids
+//! inside tight bounds, and a result that does not depend on the number of threads.
+
+use stickslip_fit::search::{FirstGuess, coarse_grid};
+use stickslip_fit::synthetic::benchmark_scenarios;
+use stickslip_fit::{
+    Bounded, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
+};
+
+/// A benchmark scenario made cheap: 100 cells, 20 s.
+fn small(i: usize) -> stickslip_fit::synthetic::Scenario {
+    let mut sc = benchmark_scenarios(i + 1).pop().unwrap();
+    sc.duration_s = 20.0;
+    sc
+}
+
+fn problem_of(sc: &stickslip_fit::synthetic::Scenario, cells: usize) -> Problem {
+    let mut case = sc.case();
+    case.simulation.cells = cells;
+    let record = sc.record().unwrap();
+    Problem::new(
+        &case,
+        &record,
+        &default_parameters(false),
+        &ProblemSettings::default(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_torque_at_rest_is_taken_as_the_sensors_zero() {
+    // Rest of 1-3 s at 100 Hz with 300 N m of noise: the mean of 80-280 rows has a
+    // standard error of 18-34 N m. Measured errors: 40, 24 and 4 N m; taking the
+    // rising torque of the start-up into the mean gives hundreds.
+    for i in [1, 2, 3] {
+        let sc = small(i);
+        let p = problem_of(&sc, 100);
+        let found = p.torque_offset_nm().expect("an offset");
+        assert!(
+            (found - sc.torque_offset_nm).abs() < 60.0,
+            "scenario {i}: offset {found:.0} N m, true {}",
+            sc.torque_offset_nm
+        );
+    }
+    // Without the offset removed, the same record keeps it.
+    let sc = small(1);
+    let settings = ProblemSettings {
+        remove_offset: false,
+        ..ProblemSettings::default()
+    };
+    let p = Problem::new(
+        &sc.case(),
+        &sc.record().unwrap(),
+        &default_parameters(false),
+        &settings,
+    )
+    .unwrap();
+    assert_eq!(p.torque_offset_nm(), None);
+}
+
+#[test]
+fn the_break_off_is_found_on_the_string_torque_not_the_start_up_spike() {
+    // The logged torque of a PI start-up peaks while the top drive accelerates (within
+    // the first second after the rest); the string torque at the break-off, seconds
+    // later.
+    let sc = small(2);
+    let p = problem_of(&sc, 100);
+    let rec = p.record();
+    let logged_peak = rec
+        .motor_torque_nm
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, _)| rec.time_s[i] - rec.time_s[0])
+        .unwrap();
+    let break_off = p.windows().peak_time_s - rec.time_s[0];
+    assert!(
+        logged_peak < sc.rest_s + 1.0,
+        "logged peak at {logged_peak:.2} s"
+    );
+    assert!(break_off > sc.rest_s + 2.0, "break-off at {break_off:.2} s");
+}
+
+#[test]
+fn a_grid_never_collapses_inside_tight_bounds() {
+    let sc = small(2);
+    let case = sc.case();
+    let record = sc.record().unwrap();
+    let bounds: Vec<Bounded> = default_parameters(false)
+        .into_iter()
+        .map(|b| match b.parameter {
+            Parameter::StaticCoefficient => b.with_bounds(0.44, 0.46),
+            Parameter::DynamicRatio => b.with_bounds(0.5, 0.52),
+            _ => b,
+        })
+        .collect();
+    let p = Problem::new(&case, &record, &bounds, &ProblemSettings::default()).unwrap();
+    // First guesses outside the bounds.
+    let guess = FirstGuess {
+        static_coefficient: Some(0.8),
+        dynamic_ratio: Some(0.9),
+    };
+    let axes = coarse_grid(&p, &guess);
+    for (axis, b) in axes.iter().zip(&bounds) {
+        let mut distinct = axis.clone();
+        distinct.dedup();
+        assert!(distinct.len() >= 3, "{}: {axis:?}", b.parameter);
+        assert!(
+            axis.iter().all(|v| (b.lower..=b.upper).contains(v)),
+            "{axis:?}"
+        );
+    }
+}
+
+#[test]
+fn the_answer_does_not_depend_on_the_threads() {
+    let sc = small(3);
+    let p = problem_of(&sc, 60);
+    let settings = SearchSettings {
+        starts: 3,
+        max_evaluations: 15,
+        ..SearchSettings::default()
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| fit(&p, &settings, &|_| {}).unwrap())
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.best.values, two.best.values);
+    assert_eq!(one.best.objective_nm, two.best.objective_nm);
+    assert_eq!(one.simulations, two.simulations);
+}
