@@ -45,6 +45,90 @@ pub fn fingerprint_path(table: &Path) -> PathBuf {
     table.with_extension("fingerprint")
 }
 
+/// FNV-1a 64 over the little-endian bytes of `words`, in order (a log's values).
+pub(crate) fn words_digest(words: impl Iterator<Item = u64>) -> u64 {
+    words.fold(FNV_OFFSET, |h, w| {
+        w.to_le_bytes()
+            .iter()
+            .fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(FNV_PRIME))
+    })
+}
+
+/// The words of the messages about a table of another study: what the study is called,
+/// what its rows are, and what makes one.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Study {
+    /// `sweep`, `scan`.
+    pub name: &'static str,
+    /// `runs`, `fits`.
+    pub rows: &'static str,
+    /// What made the rows, for a table without a fingerprint.
+    pub made_by: &'static str,
+    /// What may have changed, for a table with another fingerprint.
+    pub changed: &'static str,
+}
+
+impl Study {
+    /// A sweep's table.
+    pub const SWEEP: Study = Study {
+        name: "sweep",
+        rows: "runs",
+        made_by: "case, --set and --vary",
+        changed: "case, --set, --vary or stickslip version",
+    };
+    /// A scan's table of fits.
+    pub const SCAN: Study = Study {
+        name: "scan",
+        rows: "fits",
+        made_by: "case, --set, log and scan options",
+        changed: "case, --set, log, column or scan options or stickslip version",
+    };
+}
+
+/// The error for a table at `path` whose fingerprint is `stored` (or none), not
+/// `mine`: its rows are not this study's, and what changed is not known.
+pub(crate) fn not_this_study(
+    path: &Path,
+    stored: Option<&str>,
+    mine: &str,
+    study: &Study,
+) -> stickslip_case::CaseError {
+    let file_name = |p: &Path| {
+        p.file_name().map_or_else(
+            || p.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    };
+    let name = file_name(&fingerprint_path(path));
+    let why = match stored {
+        None => format!(
+            "{} has finished {} but no {name}, so it is not known which {} made them",
+            file_name(path),
+            study.rows,
+            study.made_by,
+        ),
+        Some(s) => format!(
+            "its {} were made with another {} ({name} is {s}, this {}'s {mine}); what \
+             changed is not known",
+            study.rows, study.changed, study.name
+        ),
+    };
+    stickslip_case::CaseError::Output {
+        path: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        action: format!("resume the {}", study.name),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "{why}: use a new --out (or remove the table) rather than mix {}",
+                study.rows
+            ),
+        ),
+    }
+}
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0100_0000_01b3;
+
 /// `fnv1a64:` and the hash of `definition`'s canonical JSON.
 pub(crate) fn print_of(definition: &serde_json::Value) -> String {
     let mut canonical = String::new();
@@ -86,8 +170,8 @@ fn canonical_json(value: &serde_json::Value, out: &mut String) {
 
 /// FNV-1a, 64 bits: stable across Rust releases, unlike `DefaultHasher`.
 fn fnv1a_64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    bytes.iter().fold(FNV_OFFSET, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(FNV_PRIME)
     })
 }
 
@@ -101,6 +185,15 @@ mod tests {
         assert_eq!(fnv1a_64(b""), 0xcbf2_9ce4_8422_2325);
         assert_eq!(fnv1a_64(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(fnv1a_64(b"foobar"), 0x8594_4171_f739_67e8);
+        // The words' digest is FNV-1a of their little-endian bytes.
+        let bytes: Vec<u8> = [1u64, 0xdead_beef]
+            .iter()
+            .flat_map(|w| w.to_le_bytes())
+            .collect();
+        assert_eq!(
+            words_digest([1u64, 0xdead_beef].into_iter()),
+            fnv1a_64(&bytes)
+        );
         let v = serde_json::json!({"b": [1, {"d": "x", "c": null}], "a": 0.5});
         let mut s = String::new();
         canonical_json(&v, &mut s);

@@ -49,6 +49,7 @@ mod plan;
 pub mod range;
 mod row;
 mod run;
+pub mod scan;
 mod table;
 pub mod validation;
 

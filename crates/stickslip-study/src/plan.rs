@@ -2,7 +2,7 @@
 //! their values. Run `i` is the `i`-th combination of the Cartesian product, the
 //! first key changing slowest; shards are interleaved (`run % N == I - 1`).
 
-use crate::fingerprint::{Fingerprint, fingerprint_path, print_of};
+use crate::fingerprint::{Fingerprint, Study, not_this_study, print_of};
 use crate::range;
 use crate::table::{Table, complete_len};
 use rayon::prelude::*;
@@ -457,33 +457,7 @@ impl Plan {
 
     /// The error for a table whose fingerprint is `stored` (or none), not this plan's.
     fn other_sweep(&self, path: &Path, stored: Option<&str>) -> CaseError {
-        let file_name = |p: &Path| {
-            p.file_name().map_or_else(
-                || p.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            )
-        };
-        let name = file_name(&fingerprint_path(path));
-        let why = match stored {
-            None => format!(
-                "{} has finished runs but no {name}, so it is not known which case, --set \
-                 and --vary made them",
-                file_name(path),
-            ),
-            Some(s) => format!(
-                "its runs were made with another case, --set, --vary or stickslip version \
-                 ({name} is {s}, this sweep's {}); what changed is not known",
-                self.fingerprint
-            ),
-        };
-        CaseError::Output {
-            path: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-            action: "resume the sweep".into(),
-            source: io::Error::new(
-                io::ErrorKind::InvalidData,
-                format!("{why}: use a new --out (or remove the table) rather than mix runs"),
-            ),
-        }
+        not_this_study(path, stored, &self.fingerprint, &Study::SWEEP)
     }
 }
 
