@@ -44,6 +44,7 @@ enum Command {
     Sweep(commands::sweep::Args),
     Merge(commands::merge::Args),
     Fit(Box<commands::fit::Args>),
+    Scan(Box<commands::scan::Args>),
     Analyze(commands::analyze::Args),
     Bode(commands::bode::Args),
     Validation(commands::validation::Args),
@@ -59,7 +60,7 @@ fn main() -> ExitCode {
         stickslip_case::folder::remove_partials();
         eprintln!(
             "stickslip: interrupted; partial output removed (a sweep keeps the rows of its \
-             finished runs, so that it resumes)"
+             finished runs and a scan its finished fits, so that they resume)"
         );
         std::process::exit(EXIT_INTERRUPTED);
     });
@@ -70,6 +71,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Merge(args) => commands::merge::run(args),
         Command::Fit(args) => commands::fit::run(args),
+        Command::Scan(args) => commands::scan::run(args),
         Command::Analyze(args) => commands::analyze::run(args),
         Command::Bode(args) => commands::bode::run(args),
         Command::Validation(args) => commands::validation::run(args),

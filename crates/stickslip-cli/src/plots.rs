@@ -18,11 +18,13 @@ use stickslip::{Profile, Trend, units};
 
 mod bode;
 mod fit;
+mod scan;
 mod sweep;
 mod validation;
 mod well;
 pub use bode::{BodePlot, write_bode};
 pub use fit::{ErrorMapsPlot, FitPlot, write_error_maps, write_fit};
+pub use scan::{FrictionTrendPlot, TrendPoint, write_friction_trend};
 pub use sweep::{SweepPlot, write_sweep};
 pub use validation::{ValidationPlot, write_validation};
 pub use well::{WellPlot, write_well};

@@ -5,6 +5,7 @@ pub mod analyze;
 pub mod bode;
 pub mod fit;
 pub mod merge;
+pub mod scan;
 pub mod simulate;
 pub mod sweep;
 pub mod validate;
@@ -202,6 +203,7 @@ fn is_bad_input(error: &anyhow::Error) -> bool {
             || c.is::<BadOption>()
             || c.downcast_ref::<stickslip_study::PlanError>()
                 .is_some_and(|e| !matches!(e, stickslip_study::PlanError::NoSuchRun { .. }))
+            || c.is::<stickslip_study::scan::ScanError>()
             || c.downcast_ref::<stickslip_study::validation::RunFailure>()
                 .is_some_and(|e| matches!(e, stickslip_study::validation::RunFailure::Model(_)))
             || c.downcast_ref::<stickslip_fit::FitError>()

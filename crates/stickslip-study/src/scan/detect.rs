@@ -238,8 +238,8 @@ impl std::fmt::Display for Reason {
                 tolerance_m,
             } => write!(
                 f,
-                "on-bottom: the bit at {bit_m:.2} m came within {:.2} m of the hole depth \
-                 {hole_m:.2} m (less than {tolerance_m} m): a fit needs the bit off bottom",
+                "on-bottom: the bit at {bit_m:.2} m was {:.2} m off the hole depth of \
+                 {hole_m:.2} m, less than {tolerance_m} m: a fit needs the bit off bottom",
                 hole_m - bit_m
             ),
             Reason::AxialMotion {
@@ -691,7 +691,7 @@ mod tests {
         );
         let text = d.reason_text();
         assert!(
-            text.contains("came within 0.00 m") && text.contains("less than 0.5 m"),
+            text.contains("was 0.00 m off the hole depth") && text.contains("less than 0.5 m"),
             "{text}"
         );
         // 59 s of drilling in the 60 s record (it starts 1 s before the rise) at
