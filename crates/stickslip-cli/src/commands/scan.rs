@@ -175,6 +175,32 @@ fn header_of(path: &Path) -> Option<(usize, Vec<String>)> {
     None
 }
 
+/// A detection setting refused by the library, in the words of its option.
+fn setting_option(args: &Args, message: &str) -> BadOption {
+    let (field, rest) = message.split_once(" = ").unwrap_or((message, ""));
+    let why = rest.split_once(": ").map_or(rest, |(_, why)| why);
+    let (option, value) = match field {
+        "rest_rpm" => ("--rest-rpm", args.rest_rpm),
+        "min_rest_s" => ("--min-rest-s", args.min_rest_s),
+        "lead_s" => ("--lead-s", args.lead_s),
+        "min_hold_s" => ("--min-hold-s", args.min_hold_s),
+        "max_record_s" => ("--max-record-s", args.max_record_s),
+        "on_bottom_m" => ("--on-bottom-tolerance-m", args.on_bottom_tolerance_m),
+        "axial_m" => ("--axial-tolerance-m", args.axial_tolerance_m),
+        "hook_load_n" => ("--hook-load-tolerance-kn", args.hook_load_tolerance_kn),
+        _ => {
+            return BadOption {
+                option: "scan".into(),
+                message: message.into(),
+            };
+        }
+    };
+    BadOption {
+        option: format!("{option} {value}"),
+        message: why.replace("a fit needs at least 5 s", "a fit needs at least 5 s of record"),
+    }
+}
+
 /// `scan.json`.
 #[derive(Debug, Serialize)]
 struct ScanJson<'a> {
@@ -402,10 +428,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .into());
     }
     let scan = Scan::new(&loaded.path, &loaded.spec, &log, settings).map_err(|e| match e {
-        ScanError::Setting(s) => anyhow::Error::from(BadOption {
-            option: format!("--{}", s.split(' ').next().unwrap_or("").replace('_', "-")),
-            message: s,
-        }),
+        ScanError::Setting(s) => anyhow::Error::from(setting_option(args, &s)),
         other => other.into(),
     })?;
     let accepted = scan.accepted();

@@ -1,0 +1,263 @@
+//! `stickslip scan` end to end through the binary: a small synthetic log of Well B
+//! (two start-ups off bottom at their own depth and friction, drilling on bottom)
+//! is scanned, the fitted μ checked against the truth, a rerun and an interrupted
+//! scan resume without refitting, and bad input exits 2 naming the file and column.
+
+use serde_json::Value;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+use stickslip_study::scan::synthetic::{LogPlan, Piece, log_csv, make_log};
+
+mod common;
+use common::{BIN, example, ok, stickslip};
+
+fn scratch(name: &str) -> PathBuf {
+    common::scratch("scan", name)
+}
+
+/// Cells of the log's simulations and of the scan's fits (coarse, to keep it fast).
+const CELLS: &str = "120";
+
+/// The truth: (bit depth m, μ, f_rat).
+const TRUTH: [(f64, f64, f64); 2] = [(2000.0, 0.30, 0.65), (2400.0, 0.38, 0.60)];
+
+/// Write the log: 10 Hz, noise 0.1 rpm and 100 N m.
+fn write_log(path: &Path) {
+    let mut base = stickslip::samples::well_b_reference();
+    base.simulation.cells = CELLS.parse().unwrap();
+    let mut pieces = vec![];
+    for (k, &(depth, mu, ratio)) in TRUTH.iter().enumerate() {
+        pieces.push(Piece::Rest {
+            secs: 10.0,
+            bit_depth_m: depth,
+            to_depth_m: depth,
+        });
+        pieces.push(Piece::StartUp {
+            bit_depth_m: depth,
+            static_coefficient: mu,
+            dynamic_ratio: ratio,
+            threshold_speed_rad_s: 1.5,
+            setpoint_rpm: 40.0,
+            lead_s: 3.0,
+            turning_s: 30.0,
+            stop_s: 6.0,
+        });
+        let next = TRUTH.get(k + 1).map_or(2500.0, |t| t.0);
+        pieces.push(Piece::Rest {
+            secs: 20.0,
+            bit_depth_m: depth,
+            to_depth_m: next,
+        });
+    }
+    pieces.push(Piece::Drilling {
+        secs: 40.0,
+        from_depth_m: 2500.0,
+        rate_m_per_h: 60.0,
+        setpoint_rpm: 60.0,
+        weight_on_bit_n: 100e3,
+    });
+    pieces.push(Piece::Rest {
+        secs: 5.0,
+        bit_depth_m: 2500.7,
+        to_depth_m: 2500.7,
+    });
+    let plan = LogPlan {
+        base,
+        pieces,
+        sample_period_s: 0.1,
+        hole_depth_m: 2500.0,
+        hook_load_n: 1.0e6,
+        speed_noise_rpm: 0.1,
+        torque_noise_nm: 100.0,
+        depth_noise_m: 0.01,
+        hook_load_noise_n: 2e3,
+        seed: 5,
+    };
+    let (log, _) = make_log(&plan).unwrap();
+    std::fs::write(path, log_csv(&log, &["test log".into()])).unwrap();
+}
+
+fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![
+        "scan",
+        "--data",
+        log,
+        "--out",
+        out,
+        "--set",
+        "simulation.cells=120",
+        "--starts",
+        "2",
+    ];
+    v.extend(extra);
+    v
+}
+
+/// The rows of startups.csv by column name.
+fn startups(dir: &Path) -> Vec<HashMap<String, String>> {
+    let text = std::fs::read_to_string(dir.join("startups.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.splitn(header.len(), ',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn json(dir: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("scan.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
+    let dir = scratch("fits");
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let case = example("well-b-reference.toml");
+    let out = dir.join("scan");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &[]);
+    args.insert(1, &case);
+    let start = Instant::now();
+    let first = ok(&args);
+    let wall = start.elapsed().as_secs_f64();
+    println!("{first}\nscan of 2 start-ups at {CELLS} cells: {wall:.1} s");
+    let rows = startups(&out);
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    for (row, &(depth, mu, ratio)) in rows.iter().zip(&TRUTH) {
+        assert_eq!(row["status"], "fitted", "{row:?}");
+        let got_depth: f64 = row["bit_depth_m"].parse().unwrap();
+        assert!((got_depth - depth).abs() < 0.01, "{got_depth} vs {depth}");
+        let got_mu: f64 = row["static_coefficient"].parse().unwrap();
+        let got_ratio: f64 = row["dynamic_ratio"].parse().unwrap();
+        println!("depth {depth}: mu {got_mu} (true {mu}), f_rat {got_ratio} (true {ratio})");
+        // Measured: μ within 0.7-0.8 %, f_rat within 0.9 % (the log's own numerics,
+        // --starts 2); the limits are about five times that.
+        assert!((got_mu - mu).abs() < 0.04 * mu, "mu {got_mu} vs {mu}");
+        assert!((got_ratio - ratio).abs() < 0.05 * ratio, "f_rat {got_ratio} vs {ratio}");
+        assert!(row["static_coefficient_se"].parse::<f64>().unwrap() > 0.0);
+    }
+    let drilling = &rows[2];
+    assert_eq!(drilling["status"], "rejected");
+    for code in ["on-bottom", "axial-motion", "hook-load"] {
+        assert!(drilling["reason"].contains(code), "{drilling:?}");
+    }
+    let j = json(&out);
+    assert_eq!(
+        (j["candidates"].as_u64(), j["fitted"].as_u64(), j["rejected"].as_u64()),
+        (Some(3), Some(2), Some(1))
+    );
+    assert_eq!(j["fitted_this_run"], 2);
+    assert!(out.join("startups/000.png").is_file() && out.join("startups/001.png").is_file());
+    assert!(out.join("friction-trend.png").is_file());
+    // The finished fits' side folder is gone once DIR is written.
+    assert!(!dir.join(".scan.scan-fits").exists());
+
+    // The same command again: nothing is refitted, the table is the same.
+    let before = std::fs::read_to_string(out.join("startups.csv")).unwrap();
+    let start = Instant::now();
+    let again = ok(&args);
+    let rerun = start.elapsed().as_secs_f64();
+    assert!(again.contains("2 start-ups already fitted, 0 to fit"), "{again}");
+    assert_eq!(json(&out)["fitted_this_run"], 0);
+    assert_eq!(std::fs::read_to_string(out.join("startups.csv")).unwrap(), before);
+    println!("rerun: {rerun:.1} s (first run {wall:.1} s)");
+    assert!(rerun < 0.5 * wall, "rerun {rerun:.1} s, first {wall:.1} s");
+
+    // Another case is another scan: its fits are not mixed with these.
+    let mut changed = args.clone();
+    changed.extend(["--set", "friction.viscous_damping_per_s=0.1"]);
+    let other = stickslip(&changed);
+    assert_eq!(other.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(err.contains("resume the scan") && err.contains("rather than mix fits"), "{err}");
+
+    // Interrupted after the first fit (one thread: one start-up at a time), the scan
+    // leaves no DIR, keeps that fit, and the rerun fits only the other one.
+    let out2 = dir.join("cut");
+    let out2_s = out2.to_str().unwrap();
+    let mut cut_args = scan_args(log_s, out2_s, &["--jobs", "1", "--quiet"]);
+    cut_args.insert(1, &case);
+    let mut child = Command::new(BIN).args(&cut_args).spawn().unwrap();
+    let side = dir.join(".cut.scan-fits/fits.csv");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while std::fs::read_to_string(&side).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(Instant::now() < deadline, "no fit finished in 120 s");
+        assert!(child.try_wait().unwrap().is_none(), "the scan ended before it was cut");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    assert!(!out2.exists(), "an interrupted scan wrote its DIR");
+    assert_eq!(std::fs::read_to_string(&side).unwrap().lines().count(), 2);
+    let mut resume_args = scan_args(log_s, out2_s, &["--jobs", "1"]);
+    resume_args.insert(1, &case);
+    let resumed = ok(&resume_args);
+    assert!(resumed.contains("1 start-ups already fitted, 1 to fit"), "{resumed}");
+    assert_eq!(json(&out2)["resumed"], 1);
+    // The same fits as the uninterrupted scan.
+    let fitted: Vec<_> = startups(&out2)
+        .iter()
+        .map(|r| r["static_coefficient"].clone())
+        .collect();
+    let expected: Vec<_> = startups(&out)
+        .iter()
+        .map(|r| r["static_coefficient"].clone())
+        .collect();
+    assert_eq!(fitted, expected);
+}
+
+#[test]
+fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
+    let dir = scratch("bad");
+    let case = example("well-b-reference.toml");
+    let log = dir.join("rig.csv");
+    std::fs::write(
+        &log,
+        "# a log\ntime_s,top_drive_speed_rpm,Torque,bit_depth_m\n0,0,10,1500\n0.1,0,10,1500\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &[]);
+    args.insert(1, &case);
+    let o = stickslip(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("rig.csv, line 2: no column `torque_nm` (the header has time_s, \
+                      top_drive_speed_rpm, Torque, bit_depth_m)")
+            && err.contains("--torque-column"),
+        "{err}"
+    );
+    args.extend(["--torque-column", "Torque", "--depth-column", "DBTM"]);
+    let o = stickslip(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("rig.csv, line 2: no column `DBTM`") && err.contains("--depth-column"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    // A tolerance of 0 is refused, naming the option.
+    let mut args = scan_args(log_s, out_s, &["--torque-column", "Torque", "--axial-tolerance-m", "0"]);
+    args.insert(1, &case);
+    let o = stickslip(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("error: --axial-tolerance-m 0: must be a number greater than 0"),
+        "{err}"
+    );
+}
