@@ -141,7 +141,10 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
         // Measured: μ within 0.7-0.8 %, f_rat within 0.9 % (the log's own numerics,
         // --starts 2); the limits are about five times that.
         assert!((got_mu - mu).abs() < 0.04 * mu, "mu {got_mu} vs {mu}");
-        assert!((got_ratio - ratio).abs() < 0.05 * ratio, "f_rat {got_ratio} vs {ratio}");
+        assert!(
+            (got_ratio - ratio).abs() < 0.05 * ratio,
+            "f_rat {got_ratio} vs {ratio}"
+        );
         assert!(row["static_coefficient_se"].parse::<f64>().unwrap() > 0.0);
     }
     let drilling = &rows[2];
@@ -151,7 +154,11 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     }
     let j = json(&out);
     assert_eq!(
-        (j["candidates"].as_u64(), j["fitted"].as_u64(), j["rejected"].as_u64()),
+        (
+            j["candidates"].as_u64(),
+            j["fitted"].as_u64(),
+            j["rejected"].as_u64()
+        ),
         (Some(3), Some(2), Some(1))
     );
     assert_eq!(j["fitted_this_run"], 2);
@@ -165,9 +172,15 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let start = Instant::now();
     let again = ok(&args);
     let rerun = start.elapsed().as_secs_f64();
-    assert!(again.contains("2 start-ups already fitted, 0 to fit"), "{again}");
+    assert!(
+        again.contains("2 start-ups already fitted, 0 to fit"),
+        "{again}"
+    );
     assert_eq!(json(&out)["fitted_this_run"], 0);
-    assert_eq!(std::fs::read_to_string(out.join("startups.csv")).unwrap(), before);
+    assert_eq!(
+        std::fs::read_to_string(out.join("startups.csv")).unwrap(),
+        before
+    );
     println!("rerun: {rerun:.1} s (first run {wall:.1} s)");
     assert!(rerun < 0.5 * wall, "rerun {rerun:.1} s, first {wall:.1} s");
 
@@ -177,7 +190,10 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let other = stickslip(&changed);
     assert_eq!(other.status.code(), Some(2));
     let err = String::from_utf8_lossy(&other.stderr);
-    assert!(err.contains("resume the scan") && err.contains("rather than mix fits"), "{err}");
+    assert!(
+        err.contains("resume the scan") && err.contains("rather than mix fits"),
+        "{err}"
+    );
 
     // Interrupted after the first fit (one thread: one start-up at a time), the scan
     // leaves no DIR, keeps that fit, and the rerun fits only the other one.
@@ -190,7 +206,10 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let deadline = Instant::now() + Duration::from_secs(120);
     while std::fs::read_to_string(&side).map_or(0, |t| t.lines().count()) < 2 {
         assert!(Instant::now() < deadline, "no fit finished in 120 s");
-        assert!(child.try_wait().unwrap().is_none(), "the scan ended before it was cut");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the scan ended before it was cut"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     Command::new("kill")
@@ -204,7 +223,10 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let mut resume_args = scan_args(log_s, out2_s, &["--jobs", "1"]);
     resume_args.insert(1, &case);
     let resumed = ok(&resume_args);
-    assert!(resumed.contains("1 start-ups already fitted, 1 to fit"), "{resumed}");
+    assert!(
+        resumed.contains("1 start-ups already fitted, 1 to fit"),
+        "{resumed}"
+    );
     assert_eq!(json(&out2)["resumed"], 1);
     // The same fits as the uninterrupted scan.
     let fitted: Vec<_> = startups(&out2)
@@ -236,9 +258,10 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("rig.csv, line 2: no column `torque_nm` (the header has time_s, \
-                      top_drive_speed_rpm, Torque, bit_depth_m)")
-            && err.contains("--torque-column"),
+        err.contains(
+            "rig.csv, line 2: no column `torque_nm` (the header has time_s, \
+                      top_drive_speed_rpm, Torque, bit_depth_m)"
+        ) && err.contains("--torque-column"),
         "{err}"
     );
     args.extend(["--torque-column", "Torque", "--depth-column", "DBTM"]);
@@ -251,7 +274,11 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     );
     assert!(!out.exists());
     // A tolerance of 0 is refused, naming the option.
-    let mut args = scan_args(log_s, out_s, &["--torque-column", "Torque", "--axial-tolerance-m", "0"]);
+    let mut args = scan_args(
+        log_s,
+        out_s,
+        &["--torque-column", "Torque", "--axial-tolerance-m", "0"],
+    );
     args.insert(1, &case);
     let o = stickslip(&args);
     assert_eq!(o.status.code(), Some(2));

@@ -197,7 +197,10 @@ fn setting_option(args: &Args, message: &str) -> BadOption {
     };
     BadOption {
         option: format!("{option} {value}"),
-        message: why.replace("a fit needs at least 5 s", "a fit needs at least 5 s of record"),
+        message: why.replace(
+            "a fit needs at least 5 s",
+            "a fit needs at least 5 s of record",
+        ),
     }
 }
 
