@@ -816,4 +816,94 @@ mod tests {
             assert!(e.contains(why), "{e} lacks {why}");
         }
     }
+
+    /// A 10 Hz log with two start-ups from rest to 40 rpm (no friction behind it:
+    /// enough for the detection and the table).
+    fn two_start_ups() -> RigLog {
+        let mut log = RigLog::default();
+        for k in 0..2000 {
+            let t = k as f64 * 0.1;
+            let turning = (10.0..60.0).contains(&t) || (110.0..160.0).contains(&t);
+            log.time_s.push(t);
+            log.top_drive_speed_rad_s
+                .push(if turning { 40.0 * stickslip::RPM } else { 0.0 });
+            log.torque_nm.push(if turning { 1e4 } else { 0.0 });
+        }
+        log.lines = (2..2002).collect();
+        log
+    }
+
+    #[test]
+    fn a_table_of_this_scan_resumes_and_one_of_another_is_refused() {
+        let log = two_start_ups();
+        let spec = stickslip::samples::well_b_reference();
+        let scan = Scan::new(Path::new("case.toml"), &spec, &log, ScanSettings::default()).unwrap();
+        assert_eq!(scan.accepted(), [0, 1]);
+        let path = Path::new("out/fits.csv");
+        let mut first = row(0, false);
+        first.start_time_s = scan.candidates()[0].start_time_s;
+        let mut second = row(1, true);
+        second.start_time_s = scan.candidates()[1].start_time_s;
+        let mine = scan.fingerprint_file();
+        // Both done; a cut-off third line is dropped.
+        let text = format!(
+            "{}\n{}\n{}\n2,30",
+            fits_header(),
+            first.csv_line(),
+            second.csv_line()
+        );
+        let r = scan.resume(path, Some(&text), Some(&mine)).unwrap();
+        assert_eq!(r.done, [0, 1]);
+        assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+        assert!(r.warnings[0].contains("cut off"));
+        assert_eq!(r.rewrite.as_deref(), Some(&text[..complete_len(&text)]));
+        let back: Vec<String> = scan.rows(&text).iter().map(FitRow::csv_line).collect();
+        assert_eq!(back, [first.csv_line(), second.csv_line()]);
+        // A row of a start-up at another time is fitted again.
+        let mut moved = first.clone();
+        moved.start_time_s += 5.0;
+        let text = format!("{}\n{}\n", fits_header(), moved.csv_line());
+        let r = scan.resume(path, Some(&text), Some(&mine)).unwrap();
+        assert!(r.done.is_empty());
+        assert!(
+            r.warnings[0].contains("start-up 0 starts at 13.800 s, this scan's at 8.800 s"),
+            "{:?}",
+            r.warnings
+        );
+        // Another scan's table (another fingerprint, or none) is refused.
+        let text = format!("{}\n{}\n", fits_header(), first.csv_line());
+        let other = Fingerprint {
+            print: "fnv1a64:0000000000000000".into(),
+            runs: Some(2),
+        };
+        let e = scan
+            .resume(path, Some(&text), Some(&other))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("resume the scan") && e.contains("rather than mix fits"),
+            "{e}"
+        );
+        let e = scan
+            .resume(path, Some(&text), None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fits.csv has finished fits but no fits.fingerprint"),
+            "{e}"
+        );
+        // Another log is another scan.
+        let mut changed = log.clone();
+        changed.torque_nm[5] += 1.0;
+        let again = Scan::new(
+            Path::new("case.toml"),
+            &spec,
+            &changed,
+            ScanSettings::default(),
+        )
+        .unwrap();
+        assert_ne!(again.fingerprint(), scan.fingerprint());
+        let same = Scan::new(Path::new("case.toml"), &spec, &log, ScanSettings::default()).unwrap();
+        assert_eq!(same.fingerprint(), scan.fingerprint());
+    }
 }
