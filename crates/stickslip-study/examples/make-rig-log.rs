@@ -7,8 +7,11 @@
 //! 1 cm on the depths and 2 kN on the hook load.
 //!
 //! ```sh
-//! cargo run --release -p stickslip-study --example make-rig-log [OUT.csv]
+//! cargo run --release -p stickslip-study --example make-rig-log [OUT.csv [PERIOD_S [CELLS]]]
 //! ```
+//!
+//! (`PERIOD_S`: the sample period, default 0.1; `CELLS`: the simulations' cells,
+//! default the case's 1000.)
 //!
 //! Prints the truth of each start-up (time, depth, friction).
 
@@ -20,7 +23,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args()
         .nth(1)
         .map_or_else(|| root.join("examples/rig-log.csv"), Into::into);
-    let case = stickslip_case::load(&root.join("examples/well-b-reference.toml"), &[])?;
+    let mut case = stickslip_case::load(&root.join("examples/well-b-reference.toml"), &[])?;
+    let period_s: f64 = std::env::args().nth(2).map_or(Ok(0.1), |a| a.parse())?;
+    if let Some(cells) = std::env::args().nth(3) {
+        case.spec.simulation.cells = cells.parse()?;
+    }
     let depths = [1800.0, 2200.0, 2600.0, 3000.0];
     let mut pieces = vec![];
     for (k, &d) in depths.iter().enumerate() {
@@ -66,9 +73,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         to_depth_m: 3006.0,
     });
     let plan = LogPlan {
-        base: case.spec,
+        base: case.spec.clone(),
         pieces,
-        sample_period_s: 0.1,
+        sample_period_s: period_s,
         hole_depth_m: 3005.0,
         hook_load_n: 1.05e6,
         speed_noise_rpm: 0.3,
@@ -81,7 +88,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut comment = vec![
         "Synthetic rig log of Well B (examples/well-b-reference.toml), made by".to_string(),
         "cargo run --release -p stickslip-study --example make-rig-log".to_string(),
-        "10 Hz; noise 0.3 rpm, 300 N m, 0.01 m, 2 kN. The truth of each start-up:".to_string(),
+        format!(
+            "{:.0} Hz, {} cells; noise 0.3 rpm, 300 N m, 0.01 m, 2 kN. The truth of each start-up:",
+            1.0 / period_s,
+            case.spec.simulation.cells
+        ),
     ];
     println!("setpoint_time_s,bit_depth_m,static_coefficient,dynamic_ratio,threshold_speed_rad_s");
     for t in &truths {
