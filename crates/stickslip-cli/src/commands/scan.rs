@@ -488,10 +488,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     inputs.push(&args.data);
     let out = OutputDir::create(&args.output.out, "scan", &inputs)?;
     let side = side_folder(&args.output.out);
-    let folder = WorkFolder::open(&side, "scan-fits", &inputs)?;
-    let table_path = folder.claim("fits.csv")?;
+    let table_path = side.join("fits.csv");
     let print_path = fingerprint_path(&table_path);
-    folder.claim("fits.fingerprint")?;
+    // What is done: read before the side folder is made, so that a scan refused here
+    // (a table of another scan) leaves nothing behind.
     let mut existing = read_optional(&table_path)?;
     let mut stored = read_optional(&print_path)?.map(|t| Fingerprint::parse(&t));
     if existing.is_none() {
@@ -505,6 +505,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     let resume = scan.resume(&table_path, existing.as_deref(), stored.as_ref())?;
+    let folder = WorkFolder::open(&side, "scan-fits", &inputs)?;
+    folder.claim("fits.csv")?;
+    folder.claim("fits.fingerprint")?;
     for w in &resume.warnings {
         eprintln!("warning: {w}");
     }
