@@ -125,6 +125,22 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let mut args = scan_args(log_s, out_s, &[]);
     args.insert(1, &case);
+    // The work is estimated before anything is fitted: 1000 trials of each accepted
+    // start-up, here about 5 s of computing at the nominal 3e8 cell-updates per second.
+    let mut quick = args.clone();
+    quick.extend(["--max-hours", "0.001", "--jobs", "1"]);
+    let start = Instant::now();
+    let refused = stickslip(&quick);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("rig.csv: 2000 runs would need about 5.0 s of computing")
+            && err.contains("the limit is 3.6 s")
+            && err.contains("--max-hours"),
+        "{err}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+    assert!(!out.exists() && !dir.join(".scan.scan-fits").exists());
     let start = Instant::now();
     let first = ok(&args);
     let wall = start.elapsed().as_secs_f64();
