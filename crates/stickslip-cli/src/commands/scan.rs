@@ -440,14 +440,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // The work: every accepted start-up's trial simulation, PLANNED_TRIALS of each.
     let estimates = pool.install(|| scan.estimates(&accepted));
     let combined = Estimate::combine(&estimates);
-    if let Some(worst) = &combined {
-        worst
-            .check(estimates.len() * PLANNED_TRIALS, threads, &limits)
-            .map_err(|source| CaseError::Model {
-                at: Box::new(Location::file(&args.data)),
-                source,
-            })?;
-    }
     let duration = log.time_s.last().copied().unwrap_or(0.0) - log.time_s[0];
     if !args.output.quiet {
         println!(
@@ -484,6 +476,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
 
+    if let Some(worst) = &combined {
+        worst
+            .check(estimates.len() * PLANNED_TRIALS, threads, &limits)
+            .map_err(|source| CaseError::Model {
+                at: Box::new(Location::file(&args.data)),
+                source,
+            })?;
+    }
     let mut inputs = loaded.input_files();
     inputs.push(&args.data);
     let out = OutputDir::create(&args.output.out, "scan", &inputs)?;
