@@ -292,7 +292,7 @@ struct FitJson<'a> {
 /// starts: the default search runs about 30-60 simulations at the case's cells and
 /// 300-500 on the coarse model of 200 cells, which cost about 1/25 each; a map at
 /// most a few hundred points.
-const PLANNED_TRIALS: usize = 300;
+pub(crate) const PLANNED_TRIALS: usize = 300;
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
