@@ -125,17 +125,18 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let mut args = scan_args(log_s, out_s, &[]);
     args.insert(1, &case);
-    // The work is estimated before anything is fitted: 1000 trials of each accepted
-    // start-up, here about 5 s of computing at the nominal 3e8 cell-updates per second.
+    // The work is estimated before anything is fitted: 300 trials at the case's cells
+    // for each accepted start-up, here about 1.5 s of computing at the nominal 3e8
+    // cell-updates per second, more than 0.36 s.
     let mut quick = args.clone();
-    quick.extend(["--max-hours", "0.001", "--jobs", "1"]);
+    quick.extend(["--max-hours", "0.0001", "--jobs", "1"]);
     let start = Instant::now();
     let refused = stickslip(&quick);
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(
-        err.contains("rig.csv: 2000 runs would need about 5.0 s of computing")
-            && err.contains("the limit is 3.6 s")
+        err.contains("rig.csv: 600 runs would need about 1.5 s of computing")
+            && err.contains("the limit is 0.4 s")
             && err.contains("--max-hours"),
         "{err}"
     );
@@ -275,8 +276,8 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains(
-            "rig.csv, line 2: no column `torque_nm` (the header has time_s, \
-                      top_drive_speed_rpm, Torque, bit_depth_m)"
+            "rig.csv, line 2: no column for the torque: the header has time_s, \
+                      top_drive_speed_rpm, Torque, bit_depth_m"
         ) && err.contains("--torque-column"),
         "{err}"
     );
