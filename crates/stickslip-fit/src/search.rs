@@ -13,7 +13,7 @@
 //!    within ±0.3 of f_rat₀, ω_c log-spaced over its bounds); at each of its points
 //!    μ is matched to the record's break-off peak by three simulations: at μ₀, at μ₀
 //!    times the ratio of the record's peak to that run's, and at the secant's μ
-//!    ([`match_peak`]). Every point therefore lies near the valley of the objective,
+//!    (`match_peak`). Every point therefore lies near the valley of the objective,
 //!    whose floor is about 1 % wide in μ, where a blind grid spaces μ 20 % apart.
 //!    Without μ among the parameters, or without a break-off that grows with μ, the
 //!    grid spans every parameter ([`coarse_grid`]); a bracket that tight bounds cut
@@ -297,10 +297,10 @@ pub fn first_guess(problem: &Problem) -> FirstGuess {
 const FIRST_GUESS_SIMULATIONS: usize = 0;
 
 /// μ spans this factor either way of μ₀ on the coarse grid.
-const MU_SPAN: f64 = 1.3;
+pub const MU_SPAN: f64 = 1.3;
 
 /// f_rat spans this much either way of f_rat₀ on the coarse grid.
-const RATIO_SPAN: f64 = 0.3;
+pub const RATIO_SPAN: f64 = 0.3;
 
 /// Coarse-grid points by parameter (μ, f_rat, ω_c, locked-in torque).
 const GRID_POINTS: [usize; 4] = [6, 9, 6, 3];
@@ -350,7 +350,7 @@ pub fn coarse_grid(problem: &Problem, guess: &FirstGuess) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Simulations of one peak-matched grid point ([`match_peak`]).
+/// Simulations of one peak-matched grid point (`match_peak`).
 const MATCH_SIMULATIONS: usize = 3;
 
 /// The local searches' initial simplex step in μ, as a fraction of its value.
@@ -735,14 +735,12 @@ impl Quadratic {
         let coef: Vec<f64> = (0..terms)
             .map(|a| (0..terms).map(|b| inv[a][b] * aty[b]).sum())
             .collect();
+        // The quadratic terms are in the order (a, b ≥ a) of `row`.
+        let pairs: Vec<(usize, usize)> = (0..p).flat_map(|a| (a..p).map(move |b| (a, b))).collect();
         let mut hessian = vec![vec![0.0; p]; p];
-        let mut k = 1 + p;
-        for a in 0..p {
-            for b in a..p {
-                hessian[a][b] = coef[k];
-                hessian[b][a] = coef[k];
-                k += 1;
-            }
+        for (&(a, b), &c) in pairs.iter().zip(&coef[1 + p..]) {
+            hessian[a][b] = c;
+            hessian[b][a] = c;
         }
         Some(Self {
             centre: centre.to_vec(),

@@ -1,5 +1,5 @@
 //! A scan of a rig log: every rotational start-up from rest with the bit off bottom
-//! found ([`detect`]), and each fitted at its own bit depth with the friction fit of
+//! found ([`detect`](mod@detect)), and each fitted at its own bit depth with the friction fit of
 //! `stickslip-fit`, in parallel, resumably (`stickslip scan`).
 //!
 //! * [`Scan::new`] finds the candidates in the log and fingerprints the scan: the case
