@@ -51,10 +51,15 @@ fn main() {
             e.local_standard_error.unwrap_or(f64::NAN)
         );
     }
+    let at_truth = problem
+        .evaluate(&truth_values)
+        .expect("the true parameters run");
     println!(
-        "  error {:.0} N m RMS (initial window {:.0}, subsequent {:.0})",
+        "  error {:.0} N m RMS (initial window {:.0}, subsequent {:.0}); at the true \
+         parameters {:.0} N m",
         result.best.objective_nm,
         result.best.rms_initial_nm,
-        result.best.rms_subsequent_nm.unwrap_or(f64::NAN)
+        result.best.rms_subsequent_nm.unwrap_or(f64::NAN),
+        at_truth.objective_nm
     );
 }
