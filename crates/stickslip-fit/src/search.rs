@@ -677,6 +677,26 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
     Ok((best, visited))
 }
 
+/// Steps around `values` by parameter, from `table` (in [`Parameter::ALL`] order): a
+/// fraction of each value, at least `floor` of the bound range; for the locked-in
+/// torque a fraction of its range.
+fn relative_steps(bounds: &[Bounded], values: &[f64], table: &[f64; 4], floor: f64) -> Vec<f64> {
+    bounds
+        .iter()
+        .zip(values)
+        .map(|(b, v)| {
+            let k = Parameter::ALL
+                .iter()
+                .position(|&q| q == b.parameter)
+                .unwrap_or(0);
+            match b.parameter {
+                Parameter::LockedTorqueFraction => table[k] * b.range(),
+                _ => (table[k] * v.abs()).max(floor * b.range()),
+            }
+        })
+        .collect()
+}
+
 /// Refinement steps by parameter (μ, f_rat, ω_c: fractions of the value; the
 /// locked-in torque: of its range).
 const REFINE_STEPS: [f64; 4] = [0.02, 0.02, 0.15, 0.05];
@@ -803,20 +823,7 @@ fn refine<F: Fn(SearchProgress) + Sync>(
     rounds: usize,
 ) -> (Evaluation, Option<Quadratic>) {
     let bounds = problem.parameters();
-    let steps: Vec<f64> = bounds
-        .iter()
-        .zip(&seed.values)
-        .map(|(b, v)| {
-            let k = Parameter::ALL
-                .iter()
-                .position(|&q| q == b.parameter)
-                .unwrap_or(0);
-            match b.parameter {
-                Parameter::LockedTorqueFraction => REFINE_STEPS[k] * b.range(),
-                _ => (REFINE_STEPS[k] * v.abs()).max(1e-3 * b.range()),
-            }
-        })
-        .collect();
+    let steps = relative_steps(bounds, &seed.values, &REFINE_STEPS, 1e-3);
     let mut centre = seed.values.clone();
     let mut all: Vec<Evaluation> = Vec::new();
     let mut best: Option<Evaluation> = None;
@@ -892,20 +899,7 @@ fn uncertainty<F: Fn(SearchProgress) + Sync>(
 ) -> (Option<Vec<Option<f64>>>, Option<Vec<Vec<f64>>>) {
     let bounds = problem.parameters();
     let p = bounds.len();
-    let steps: Vec<f64> = bounds
-        .iter()
-        .zip(&best.values)
-        .map(|(b, v)| {
-            let k = Parameter::ALL
-                .iter()
-                .position(|&q| q == b.parameter)
-                .unwrap_or(0);
-            match b.parameter {
-                Parameter::LockedTorqueFraction => STENCIL_STEPS[k] * b.range(),
-                _ => (STENCIL_STEPS[k] * v.abs()).max(1e-4 * b.range()),
-            }
-        })
-        .collect();
+    let steps = relative_steps(bounds, &best.values, &STENCIL_STEPS, 1e-4);
     // 2p points of the stencil, then the residuals at the best.
     let stencil: Vec<(usize, f64)> = (0..p).flat_map(|j| [(j, -1.0), (j, 1.0)]).collect();
     let sides: Vec<(usize, f64, f64)> = stencil
