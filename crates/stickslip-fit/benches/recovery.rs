@@ -12,8 +12,8 @@
 //! exact truth. Then the summary: records with μ and f_rat within 5 %, records whose
 //! error is more than 20 % above that yardstick, and the median and largest wall time.
 //!
-//! `RECORDS=N` fits only the first N records; `SKIP_NEIGHBOURHOOD=1` skips the
-//! yardstick.
+//! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
+//! `SKIP_NEIGHBOURHOOD=1` skips the yardstick.
 
 use rayon::prelude::*;
 use std::time::Instant;
@@ -33,7 +33,13 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
+    let only: Option<Vec<usize>> = std::env::var("ONLY")
+        .ok()
+        .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
     for (i, sc) in benchmark_scenarios(n).iter().enumerate() {
+        if only.as_ref().is_some_and(|o| !o.contains(&i)) {
+            continue;
+        }
         let record = sc.record().expect("the scenario runs");
         let problem = match Problem::new(
             &sc.case(),

@@ -71,7 +71,12 @@ pub struct SearchSettings {
     /// Cells of the coarse model; `None` for [`DEFAULT_COARSE_CELLS`] (or the case's
     /// own cells when fewer).
     pub coarse_cells: Option<usize>,
-    /// Most rounds of the refinement on the case's own cells (module docs, step 4).
+    /// Refinements on the case's own cells, each around one of the best distinct
+    /// coarse results (module docs, step 4). Default 1: on the six hardest records of
+    /// the recovery benchmark 2 brought two of them within 5 % and one further off,
+    /// at 1.4 times the time.
+    pub refinements: usize,
+    /// Most rounds of each refinement.
     pub refinement_rounds: usize,
 }
 
@@ -86,6 +91,7 @@ impl Default for SearchSettings {
             max_evaluations: 40,
             tolerance: 1e-3,
             coarse_cells: None,
+            refinements: 1,
             refinement_rounds: 2,
         }
     }
@@ -498,7 +504,9 @@ pub fn fit(
         planned: FIRST_GUESS_SIMULATIONS
             + points.len() * per_point
             + starts * settings.max_evaluations
-            + settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
+            + settings.refinements
+                * settings.refinement_rounds
+                * (3usize.pow(bounds.len() as u32) + 1)
             + 2 * bounds.len()
             + 1,
         progress,
@@ -563,13 +571,25 @@ pub fn fit(
         })
     };
 
-    // Step 4: the refinement on the case's own cells around the best coarse result.
-    let (best, quadratic) = refine(
-        &scorer,
-        problem,
-        &coarse_best[0],
-        settings.refinement_rounds,
-    );
+    // Step 4: the refinement on the case's own cells around the best distinct coarse
+    // results (apart by more than a refinement box), the best refined point wins.
+    let mut seeds: Vec<&Evaluation> = Vec::new();
+    for e in &coarse_best {
+        let distinct = seeds.iter().all(|s| {
+            s.values
+                .iter()
+                .zip(&e.values)
+                .any(|(a, b)| (a - b).abs() > 2.0 * REFINE_STEPS[0] * a.abs())
+        });
+        if distinct && seeds.len() < settings.refinements {
+            seeds.push(e);
+        }
+    }
+    let (best, quadratic) = seeds
+        .iter()
+        .map(|seed| refine(&scorer, problem, seed, settings.refinement_rounds))
+        .min_by(|a, b| a.0.objective_nm.total_cmp(&b.0.objective_nm))
+        .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     let estimates = bounds
         .iter()
