@@ -206,8 +206,6 @@ struct Scaled<'a, 's, F: Fn(SearchProgress) + Sync> {
     budget: usize,
     used: AtomicUsize,
     best: std::sync::Mutex<Evaluation>,
-    /// Every complete evaluation inside the bounds.
-    visited: std::sync::Mutex<Vec<Evaluation>>,
 }
 
 impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
@@ -240,9 +238,8 @@ impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
         if outside == 0.0 && e.complete {
             let mut best = self.best.lock().map_err(|_| lock())?;
             if e.objective_nm < best.objective_nm {
-                *best = e.clone();
+                *best = e;
             }
-            self.visited.lock().map_err(|_| lock())?.push(e);
         }
         Ok(cost)
     }
@@ -556,7 +553,7 @@ pub fn fit(
             )
         })
         .collect::<Result<Vec<_>, FitError>>()?;
-    let mut coarse_best: Vec<Evaluation> = coarse_results.into_iter().map(|(e, _)| e).collect();
+    let mut coarse_best: Vec<Evaluation> = coarse_results;
     coarse_best.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
     let converged: Vec<&Evaluation> = coarse_best
         .iter()
@@ -653,7 +650,7 @@ fn choose_starts(grid: &[Evaluation], starts: usize) -> Vec<Evaluation> {
 
 /// Nelder-Mead on `problem` from `start` with an initial simplex of `steps` (in
 /// coordinates scaled to the bounds) along each axis, inwards where the start is on
-/// the far side: the best point and every complete evaluation inside the bounds.
+/// the far side: the best point inside the bounds.
 fn local_search<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
@@ -661,7 +658,7 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
     steps: &[f64],
     budget: usize,
     tolerance: f64,
-) -> Result<(Evaluation, Vec<Evaluation>), FitError> {
+) -> Result<Evaluation, FitError> {
     let bounds = problem.parameters();
     let u0: Vec<f64> = bounds
         .iter()
@@ -683,18 +680,15 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
         budget,
         used: AtomicUsize::new(0),
         best: std::sync::Mutex::new(start.clone()),
-        visited: std::sync::Mutex::new(Vec::new()),
     };
     let result = Executor::new(cost, solver)
         .configure(|state| state.max_iters(budget as u64))
         .run()
         .map_err(|e| FitError::Optimiser(e.to_string()))?;
     let Some(cost) = result.problem.problem else {
-        return Ok((start.clone(), Vec::new()));
+        return Ok(start.clone());
     };
-    let best = cost.best.into_inner().unwrap_or_else(|e| e.into_inner());
-    let visited = cost.visited.into_inner().unwrap_or_else(|e| e.into_inner());
-    Ok((best, visited))
+    Ok(cost.best.into_inner().unwrap_or_else(|e| e.into_inner()))
 }
 
 /// Steps around `values` by parameter, from `table` (in [`Parameter::ALL`] order): a
