@@ -154,6 +154,29 @@ pub struct Fitted {
 }
 
 impl Fitted {
+    /// The cells of a fit in `fits.csv` and `startups.csv`: per parameter its value,
+    /// local standard error and spread over the starts, then the parameters at a
+    /// bound, the RMS error and the simulations.
+    fn push_cells(&self, cells: &mut Vec<String>) {
+        let sci = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4e}"));
+        for p in &self.parameters {
+            cells.push(Fixed(p.value, 6).to_string());
+            cells.push(sci(p.local_standard_error));
+            cells.push(sci(p.start_spread));
+        }
+        let at_bound: Vec<&str> = PARAMETERS
+            .iter()
+            .zip(&self.parameters)
+            .filter(|(_, p)| p.at_bound)
+            .map(|(q, _)| q.name())
+            .collect();
+        cells.push(at_bound.join(";"));
+        cells.push(Fixed(self.rms_error_nm, 3).to_string());
+        cells.push(self.simulations.to_string());
+    }
+}
+
+impl Fitted {
     /// The estimates, in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [
@@ -218,23 +241,9 @@ impl FitRow {
             Fixed(self.bit_depth_m, 3).to_string(),
             self.status().to_string(),
         ];
-        let sci = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4e}"));
         match &self.outcome {
             FitOutcome::Fitted(f) => {
-                for p in &f.parameters {
-                    cells.push(Fixed(p.value, 6).to_string());
-                    cells.push(sci(p.local_standard_error));
-                    cells.push(sci(p.start_spread));
-                }
-                let at_bound: Vec<&str> = PARAMETERS
-                    .iter()
-                    .zip(&f.parameters)
-                    .filter(|(_, p)| p.at_bound)
-                    .map(|(q, _)| q.name())
-                    .collect();
-                cells.push(at_bound.join(";"));
-                cells.push(Fixed(f.rms_error_nm, 3).to_string());
-                cells.push(f.simulations.to_string());
+                f.push_cells(&mut cells);
                 cells.push(Fixed(self.wall_time_s, 3).to_string());
                 cells.push(String::new());
             }
@@ -662,7 +671,6 @@ impl<'a> Scan<'a> {
              threshold_speed_rad_s_se,threshold_speed_rad_s_spread,at_bound,rms_error_nm,\
              simulations,reason\n",
         );
-        let sci = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4e}"));
         for c in &self.candidates {
             let row = rows.iter().find(|r| r.startup == c.index);
             let status = match row {
@@ -682,20 +690,7 @@ impl<'a> Scan<'a> {
             ];
             match row.and_then(FitRow::fitted) {
                 Some(f) => {
-                    for p in &f.parameters {
-                        cells.push(Fixed(p.value, 6).to_string());
-                        cells.push(sci(p.local_standard_error));
-                        cells.push(sci(p.start_spread));
-                    }
-                    let at_bound: Vec<&str> = PARAMETERS
-                        .iter()
-                        .zip(&f.parameters)
-                        .filter(|(_, p)| p.at_bound)
-                        .map(|(q, _)| q.name())
-                        .collect();
-                    cells.push(at_bound.join(";"));
-                    cells.push(Fixed(f.rms_error_nm, 3).to_string());
-                    cells.push(f.simulations.to_string());
+                    f.push_cells(&mut cells);
                     cells.push(String::new());
                 }
                 None => {
