@@ -27,10 +27,16 @@
 //!    abandoned after the initial window when that window alone puts its error above
 //!    twice the best *its own* search has found ([`Problem::evaluate_within`]), so the
 //!    result does not depend on the number of threads.
-//! 4. **Refinement on the case's own cells** ([`SearchSettings::refinement_rounds`]):
-//!    around the best coarse result, the 3ᵖ points of a box of ±2 % in μ and f_rat
-//!    (±15 % in ω_c) in parallel, a quadratic fitted to E² over them, and its
-//!    minimum; again around the best point while it lies on the box's edge.
+//! 4. **Polish and refinement on the case's own cells**. The coarse model's optimum
+//!    lies off the fine one's, on some records by more than a refinement box (a
+//!    noiseless Well B start-up: f_rat +2.8 %, at 21 times the error of the truth), so
+//!    first a Nelder-Mead search on the case's cells from the best coarse result,
+//!    with a simplex of the refinement's steps ([`SearchSettings::polish_evaluations`]
+//!    trials; on that record the error fell from 1118 to 471 N m, f_rat to +1.7 %).
+//!    Then ([`SearchSettings::refinement_rounds`]) the 3ᵖ points of a box of ±2 % in
+//!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
+//!    to E² over them, and its minimum; again around the best point while it lies on
+//!    the box's edge.
 //! 5. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -78,6 +84,11 @@ pub struct SearchSettings {
     pub refinements: usize,
     /// Most rounds of each refinement.
     pub refinement_rounds: usize,
+    /// Most simulations of the Nelder-Mead search on the case's own cells from each
+    /// coarse result before it is refined (module docs, step 4); 0 for none. The
+    /// coarse model's optimum lies off the fine one's by more than the refinement's
+    /// box on some records (a noiseless Well B start-up: f_rat +2.8 %).
+    pub polish_evaluations: usize,
 }
 
 /// Cells of the coarse model by default: a simulation costs about the square of the
@@ -93,6 +104,7 @@ impl Default for SearchSettings {
             coarse_cells: None,
             refinements: 1,
             refinement_rounds: 2,
+            polish_evaluations: 40,
         }
     }
 }
@@ -502,8 +514,9 @@ pub fn fit(
             + points.len() * per_point
             + starts * settings.max_evaluations
             + settings.refinements
-                * settings.refinement_rounds
-                * (3usize.pow(bounds.len() as u32) + 1)
+                * (settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
+                    + settings.polish_evaluations
+                    + 1)
             + 2 * bounds.len()
             + 1,
         progress,
@@ -584,7 +597,17 @@ pub fn fit(
     }
     let (best, quadratic) = seeds
         .iter()
-        .map(|seed| refine(&scorer, problem, seed, settings.refinement_rounds))
+        .map(|seed| {
+            let polished = polish(&scorer, problem, seed, settings)?;
+            Ok(refine(
+                &scorer,
+                problem,
+                &polished,
+                settings.refinement_rounds,
+            ))
+        })
+        .collect::<Result<Vec<_>, FitError>>()?
+        .into_iter()
         .min_by(|a, b| a.0.objective_nm.total_cmp(&b.0.objective_nm))
         .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
@@ -689,6 +712,35 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
         return Ok(start.clone());
     };
     Ok(cost.best.into_inner().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Nelder-Mead on the case's own cells from a coarse result `seed`, with a simplex of
+/// the refinement's steps, for at most `settings.polish_evaluations` simulations: the
+/// best point found (the seed itself, simulated on these cells, if none is better).
+fn polish<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    seed: &Evaluation,
+    settings: &SearchSettings,
+) -> Result<Evaluation, FitError> {
+    let start = scorer.evaluate(problem, &seed.values, f64::INFINITY);
+    if settings.polish_evaluations == 0 {
+        return Ok(start);
+    }
+    let bounds = problem.parameters();
+    let steps: Vec<f64> = relative_steps(bounds, &seed.values, &REFINE_STEPS, 1e-3)
+        .iter()
+        .zip(bounds)
+        .map(|(h, b)| h / b.range())
+        .collect();
+    local_search(
+        scorer,
+        problem,
+        &start,
+        &steps,
+        settings.polish_evaluations,
+        settings.tolerance,
+    )
 }
 
 /// Steps around `values` by parameter, from `table` (in [`Parameter::ALL`] order): a

@@ -374,7 +374,7 @@ impl SweepPlot {
             cells.bar(&bar_area, "severity")?;
         }
         strip.draw_text(
-            "dots: in stick-slip; black line: stick-slip boundary; grey: no result",
+            "dots: in stick-slip; black line: stick-slip boundary; grey: no severity (the bit did not turn in the second half, or the run failed)",
             &super::text(17).pos(Pos::new(HPos::Left, VPos::Center)),
             (96, 22),
         )?;
