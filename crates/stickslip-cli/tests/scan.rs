@@ -102,10 +102,14 @@ fn startups(dir: &Path) -> Vec<HashMap<String, String>> {
     let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     lines
         .map(|l| {
+            let cells = stickslip_case::csv::split(l);
+            // Every row, fitted or not, has the header's cells (a rejected row once
+            // had one too many, shifting its reason).
+            assert_eq!(cells.len(), header.len(), "row `{l}`");
             header
                 .iter()
                 .cloned()
-                .zip(l.splitn(header.len(), ',').map(String::from))
+                .zip(cells.into_iter().map(stickslip_case::csv::unquote))
                 .collect()
         })
         .collect()

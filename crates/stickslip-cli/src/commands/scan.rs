@@ -252,6 +252,8 @@ struct StartupJson {
     start_spread: BTreeMap<&'static str, f64>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     at_bound: Vec<&'static str>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    not_pinned: Vec<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     rms_error_nm: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -278,6 +280,7 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
         local_standard_errors: BTreeMap::new(),
         start_spread: BTreeMap::new(),
         at_bound: vec![],
+        not_pinned: vec![],
         rms_error_nm: None,
         simulations: None,
         wall_time_s: row.map(|r| r.wall_time_s),
@@ -296,6 +299,9 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
                 }
                 if p.at_bound {
                     j.at_bound.push(q.name());
+                }
+                if !p.pinned {
+                    j.not_pinned.push(q.name());
                 }
             }
             j.rms_error_nm = Some(f.rms_error_nm);
@@ -615,8 +621,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 let f = r.fitted()?;
                 Some(TrendPoint {
                     depth_m: r.bit_depth_m,
-                    mu: (f.parameters[0].value, f.parameters[0].spread()),
-                    ratio: (f.parameters[1].value, f.parameters[1].spread()),
+                    mu: (
+                        f.parameters[0].value,
+                        f.parameters[0].spread(),
+                        f.parameters[0].pinned,
+                    ),
+                    ratio: (
+                        f.parameters[1].value,
+                        f.parameters[1].spread(),
+                        f.parameters[1].pinned,
+                    ),
                 })
             })
             .collect();

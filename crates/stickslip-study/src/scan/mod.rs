@@ -51,7 +51,7 @@ pub const PARAMETERS: [Parameter; 3] = [
 ];
 
 /// Columns of the table of finished fits (`fits.csv`), in order.
-pub const FIT_COLUMNS: [&str; 19] = [
+pub const FIT_COLUMNS: [&str; 20] = [
     "startup",
     "start_time_s",
     "end_time_s",
@@ -67,6 +67,7 @@ pub const FIT_COLUMNS: [&str; 19] = [
     "threshold_speed_rad_s_se",
     "threshold_speed_rad_s_spread",
     "at_bound",
+    "not_pinned",
     "rms_error_nm",
     "simulations",
     "wall_time_s",
@@ -129,6 +130,9 @@ pub struct ParameterFit {
     pub start_spread: Option<f64>,
     /// On a search bound.
     pub at_bound: bool,
+    /// Pinned by the record: a local standard error at most a quarter of the value
+    /// ([`stickslip_fit::Estimate::pinned`]).
+    pub pinned: bool,
 }
 
 impl ParameterFit {
@@ -156,7 +160,7 @@ pub struct Fitted {
 impl Fitted {
     /// The cells of a fit in `fits.csv` and `startups.csv`: per parameter its value,
     /// local standard error and spread over the starts, then the parameters at a
-    /// bound, the RMS error and the simulations.
+    /// bound, those the record does not pin, the RMS error and the simulations.
     fn push_cells(&self, cells: &mut Vec<String>) {
         let sci = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4e}"));
         for p in &self.parameters {
@@ -171,6 +175,13 @@ impl Fitted {
             .map(|(q, _)| q.name())
             .collect();
         cells.push(at_bound.join(";"));
+        let not_pinned: Vec<&str> = PARAMETERS
+            .iter()
+            .zip(&self.parameters)
+            .filter(|(_, p)| !p.pinned)
+            .map(|(q, _)| q.name())
+            .collect();
+        cells.push(not_pinned.join(";"));
         cells.push(Fixed(self.rms_error_nm, 3).to_string());
         cells.push(self.simulations.to_string());
     }
@@ -248,7 +259,7 @@ impl FitRow {
                 cells.push(String::new());
             }
             FitOutcome::Failed(e) => {
-                cells.extend(std::iter::repeat_n(String::new(), 12));
+                cells.extend(std::iter::repeat_n(String::new(), 13));
                 cells.push(Fixed(self.wall_time_s, 3).to_string());
                 cells.push(csv::quote(&e.replace(['\n', '\r'], " ")));
             }
@@ -286,6 +297,7 @@ impl FitRow {
         let outcome = match cells[4].as_str() {
             "fitted" => {
                 let at_bound: Vec<&str> = cells[14].split(';').collect();
+                let not_pinned: Vec<&str> = cells[15].split(';').collect();
                 let mut parameters = Vec::with_capacity(3);
                 for (k, p) in PARAMETERS.iter().enumerate() {
                     parameters.push(ParameterFit {
@@ -293,21 +305,22 @@ impl FitRow {
                         local_standard_error: optional(6 + 3 * k)?,
                         start_spread: optional(7 + 3 * k)?,
                         at_bound: at_bound.contains(&p.name()),
+                        pinned: !not_pinned.contains(&p.name()),
                     });
                 }
-                let simulations = cells[16]
+                let simulations = cells[17]
                     .parse::<usize>()
-                    .map_err(|_| format!("simulations = `{}` is not a count", cells[16]))?;
+                    .map_err(|_| format!("simulations = `{}` is not a count", cells[17]))?;
                 let parameters: [ParameterFit; 3] = parameters
                     .try_into()
                     .map_err(|_| "three parameters".to_string())?;
                 FitOutcome::Fitted(Fitted {
                     parameters,
-                    rms_error_nm: number(15)?,
+                    rms_error_nm: number(16)?,
                     simulations,
                 })
             }
-            "failed" if !cells[18].is_empty() => FitOutcome::Failed(cells[18].clone()),
+            "failed" if !cells[19].is_empty() => FitOutcome::Failed(cells[19].clone()),
             "failed" => return Err("a failed fit without its error".into()),
             other => return Err(format!("status `{other}` is not fitted or failed")),
         };
@@ -317,7 +330,7 @@ impl FitRow {
             end_time_s: number(2)?,
             bit_depth_m: number(3)?,
             outcome,
-            wall_time_s: number(17)?,
+            wall_time_s: number(18)?,
         })
     }
 }
@@ -489,6 +502,7 @@ impl<'a> Scan<'a> {
                     local_standard_error: e.local_standard_error,
                     start_spread: e.start_spread,
                     at_bound: e.at_bound,
+                    pinned: e.pinned,
                 });
             }
             Ok(Fitted {
@@ -662,14 +676,15 @@ impl<'a> Scan<'a> {
 
     /// `startups.csv`: every candidate, in log order, with its status (`fitted`,
     /// `failed` or `rejected`), its times, setpoint and depth, the estimates with
-    /// their local standard errors and spread over the starts, and the reason.
+    /// their local standard errors and spread over the starts, the parameters at a
+    /// bound and those the record does not pin, and the reason.
     pub fn startups_csv(&self, rows: &[FitRow]) -> String {
         let mut s = String::from(
             "startup,status,rise_time_s,start_time_s,end_time_s,setpoint_rpm,bit_depth_m,\
              static_coefficient,static_coefficient_se,static_coefficient_spread,\
              dynamic_ratio,dynamic_ratio_se,dynamic_ratio_spread,threshold_speed_rad_s,\
-             threshold_speed_rad_s_se,threshold_speed_rad_s_spread,at_bound,rms_error_nm,\
-             simulations,reason\n",
+             threshold_speed_rad_s_se,threshold_speed_rad_s_spread,at_bound,not_pinned,\
+             rms_error_nm,simulations,reason\n",
         );
         for c in &self.candidates {
             let row = rows.iter().find(|r| r.startup == c.index);
@@ -694,7 +709,8 @@ impl<'a> Scan<'a> {
                     cells.push(String::new());
                 }
                 None => {
-                    cells.extend(std::iter::repeat_n(String::new(), 12));
+                    // The fit's cells (Fitted::push_cells), empty.
+                    cells.extend(std::iter::repeat_n(String::new(), 13));
                     let reason = match row.map(|r| &r.outcome) {
                         Some(FitOutcome::Failed(e)) => e.clone(),
                         _ => c.reason_text(),
@@ -760,18 +776,21 @@ mod tests {
                             local_standard_error: Some(1.25e-4),
                             start_spread: None,
                             at_bound: false,
+                            pinned: true,
                         },
                         ParameterFit {
                             value: 0.65,
                             local_standard_error: None,
                             start_spread: Some(0.0125),
                             at_bound: true,
+                            pinned: true,
                         },
                         ParameterFit {
                             value: 1.5,
                             local_standard_error: Some(2.5e-3),
                             start_spread: Some(0.25),
                             at_bound: true,
+                            pinned: false,
                         },
                     ],
                     rms_error_nm: 412.5,
@@ -789,8 +808,8 @@ mod tests {
         assert_eq!(
             line,
             "3,30.250,80.500,2000.125,fitted,0.312500,1.2500e-4,,0.650000,,1.2500e-2,\
-             1.500000,2.5000e-3,2.5000e-1,dynamic_ratio;threshold_speed_rad_s,412.500,640,\
-             3.500,"
+             1.500000,2.5000e-3,2.5000e-1,dynamic_ratio;threshold_speed_rad_s,\
+             threshold_speed_rad_s,412.500,640,3.500,"
         );
         assert_eq!(FitRow::parse(&line).unwrap(), r);
         let f = row(4, true);
