@@ -61,7 +61,7 @@ fn well_3d_reads_its_survey_file() {
     let turn = azimuths.iter().cloned().fold(0.0, f64::max)
         - azimuths[6..].iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(turn >= 90.0, "the well turns by {turn} deg");
-    assert_eq!(loaded.case.model.string.sections().len(), 3);
+    assert_eq!(loaded.case.model.string().sections().len(), 3);
 }
 
 #[test]
@@ -86,7 +86,7 @@ fn overrides_change_the_resolved_case() {
     );
     assert_eq!(s.simulation.profile_times_s, vec![1.0, 2.5]);
     assert_eq!(s.initial.locked_torque_fraction, 0.5);
-    assert_eq!(loaded.case.model.string.sections()[1].length_m, 200.0);
+    assert_eq!(loaded.case.model.string().sections()[1].length_m(), 200.0);
 }
 
 /// The ```toml blocks of a Markdown file.
@@ -128,8 +128,11 @@ fn cases_in_the_readme_and_the_format_doc_are_valid() {
 fn bit_on_bottom_example_drills_with_the_stiff_pi() {
     let loaded = load(&example("bit-on-bottom.toml"), &[]).unwrap();
     let m = &loaded.case.model;
-    let bit = m.bit.friction().expect("on bottom");
+    let bit = m.bit().friction().expect("on bottom");
     assert!((bit.static_torque_nm() - 6480.0).abs() < 1e-9);
-    assert_eq!(m.top_drive.controller, stickslip::top_drive::Controller::Pi);
-    assert_eq!(m.friction.dynamic_ratio(), 1.0);
+    assert_eq!(
+        m.top_drive().controller(),
+        stickslip::top_drive::Controller::Pi
+    );
+    assert_eq!(m.friction().dynamic_ratio(), 1.0);
 }

@@ -227,10 +227,10 @@ proptest! {
         prop_assert_eq!(s.simulation.cells, cells);
         // And into the validated model.
         let m = &loaded.case.model;
-        prop_assert_eq!(m.friction.dynamic_ratio(), ratio);
-        prop_assert_eq!(m.top_drive.kp_nm_s_per_rad, kp);
-        prop_assert_eq!(m.string.sections()[1].length_m, bha);
-        prop_assert_eq!(loaded.case.run.duration_s, duration);
+        prop_assert_eq!(m.friction().dynamic_ratio(), ratio);
+        prop_assert_eq!(m.top_drive().kp_nm_s_per_rad(), kp);
+        prop_assert_eq!(m.string().sections()[1].length_m(), bha);
+        prop_assert_eq!(loaded.case.run.duration_s(), duration);
     }
 }
 

@@ -39,7 +39,7 @@ fn well_csv_holds_the_path_and_the_static_loads() {
     assert_eq!(tension[3], 0.0);
     // 2.4 deg/30 m from the kick-off at 600 m.
     assert!((column("dogleg_severity_deg_per_30m")[1] - 2.4).abs() < 1e-3);
-    assert!((column("tvd_m")[3] - case.model.well.point_at(3000.0).tvd_m).abs() < 1e-4);
+    assert!((column("tvd_m")[3] - case.model.well().point_at(3000.0).tvd_m).abs() < 1e-4);
     let f_n = column("normal_force_n_per_m");
     assert!((f_n[2] - profile.normal_force_per_m(2000.0)).abs() < 1e-3);
 }

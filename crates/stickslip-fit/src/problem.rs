@@ -336,7 +336,7 @@ impl Problem {
         // Validate the base case once, so that a bad case fails here and not in a
         // worker thread.
         let case = Case::new(base)?;
-        let ts = case.model.top_drive.controller_period_s;
+        let ts = case.model.top_drive().controller_period_s();
         let t0 = record.time_s[0];
         let span = record.time_s[record.len() - 1] - t0;
         let duration_s = (span / ts).ceil().max(1.0) * ts;
@@ -373,7 +373,7 @@ impl Problem {
             &record.time_s,
             &zeroed,
             &record.top_drive_speed_rad_s,
-            case.model.top_drive.inertia_kg_m2,
+            case.model.top_drive().inertia_kg_m2(),
             s.smoothing_s.max(STRING_TORQUE_SMOOTHING_S),
         );
         let windows = Windows::find(record, &string_torque_nm, settings);
@@ -491,9 +491,10 @@ impl Problem {
     /// every controller sample.
     fn case_with(&self, values: &[f64]) -> Result<Case, FitError> {
         let mut case = Case::new(&self.spec_with(values))?;
-        case.run.output_period_s = case.model.top_drive.controller_period_s;
+        let ts = case.model.top_drive().controller_period_s();
+        case.run = case.run.with_output_period_s(ts, ts)?;
         if let Some(speed) = &self.speed {
-            case.model.top_drive = case.model.top_drive.with_prescribed_speed(speed.clone())?;
+            case.model = case.model.with_prescribed_speed(speed.clone())?;
         }
         Ok(case)
     }
@@ -519,7 +520,7 @@ impl Problem {
     pub fn evaluate_within(&self, values: &[f64], limit_nm: f64) -> Result<Evaluation, FitError> {
         let case = self.case_with(values)?;
         let mut sim = Simulator::new(&case.model, &case.numerics);
-        let ts = case.model.top_drive.controller_period_s;
+        let ts = case.model.top_drive().controller_period_s();
         let samples = (self.duration_s / ts).round() as usize;
         let t0 = self.record.time_s[0];
         let mut trial = Trial {

@@ -307,7 +307,7 @@ impl NativeCase {
             .trend
             .time_s
             .iter()
-            .map(|&t| c.model.top_drive.setpoint.at(t) / RPM)
+            .map(|&t| c.model.top_drive().setpoint().at(t) / RPM)
             .collect();
         d.set_item("setpoint_rpm", setpoint.into_pyarray(py))?;
         let p = PyDict::new(py);
@@ -349,7 +349,7 @@ impl NativeCase {
         s.set_item("steps", out.stats.steps)?;
         s.set_item("max_courant", out.stats.max_courant)?;
         s.set_item("trend_rows", out.trend_rows)?;
-        s.set_item("output_period_s", settings.output_period_s)?;
+        s.set_item("output_period_s", settings.output_period_s())?;
         d.set_item("stats", s)?;
         match metrics {
             Some(m) => d.set_item(

@@ -199,7 +199,7 @@ impl Run {
             .first()
             .map(|p| p.md_m.clone())
             .unwrap_or_default();
-        let length = case.model.string.length_m();
+        let length = case.model.string().length_m();
         let mut break_off_md_m = vec![0.0];
         break_off_md_m.extend_from_slice(&md);
         break_off_md_m.push(length);
@@ -207,7 +207,7 @@ impl Run {
         break_off_nm.extend(break_off_torques_nm(&case.model, &md));
         break_off_nm.push(0.0);
         Ok(Run {
-            output_period_s: settings.output_period_s,
+            output_period_s: settings.output_period_s(),
             loaded,
             sets,
             output,
@@ -250,7 +250,7 @@ impl Run {
     }
     /// Setpoint at the trend times \[rpm\].
     pub fn setpoint_rpm(&self) -> Vec<f64> {
-        let setpoint = &self.loaded.case.model.top_drive.setpoint;
+        let setpoint = self.loaded.case.model.top_drive().setpoint();
         self.output
             .trend
             .time_s

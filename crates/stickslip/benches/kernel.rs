@@ -17,7 +17,7 @@ fn measure(label: &str, scheme: SchemeSpec, energy: bool) {
         let start = Instant::now();
         if energy {
             let mut sim = stickslip::Simulator::new(&case.model, &case.numerics);
-            let samples = (case.run.duration_s / 0.01).round() as u64;
+            let samples = (case.run.duration_s() / 0.01).round() as u64;
             let mut energy = stickslip::observe::EnergyWatch::new();
             sim.run(samples, &mut energy).expect("finite");
             assert!(energy.residual_j().is_some());

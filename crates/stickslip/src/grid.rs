@@ -20,47 +20,96 @@
 
 use crate::model::{Model, Numerics, Scheme};
 
-/// One section on the grid.
+/// One section on the grid, built by [`Grid::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionGrid {
-    /// Number of cells.
-    pub cells: usize,
-    /// Global index of the first cell.
-    pub first_cell: usize,
-    /// Measured depth of the top of the section \[m\].
-    pub top_md_m: f64,
-    /// Cell size \[m\].
-    pub dx_m: f64,
-    /// Courant number c dt / dx.
-    pub courant: f64,
-    /// Wave speed used on the grid [m/s] (fitted for `characteristic`).
-    pub wave_speed_m_s: f64,
-    /// Impedance used on the grid, J ρ c [N m s/rad].
-    pub impedance: f64,
-    /// Inertia per metre J ρ [kg m²/m].
-    pub inertia_per_m: f64,
+    pub(crate) cells: usize,
+    pub(crate) first_cell: usize,
+    pub(crate) top_md_m: f64,
+    pub(crate) dx_m: f64,
+    pub(crate) courant: f64,
+    pub(crate) wave_speed_m_s: f64,
+    pub(crate) impedance: f64,
+    pub(crate) inertia_per_m: f64,
 }
 
-/// The grid of one model under one set of numerics.
+impl SectionGrid {
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.cells
+    }
+    /// Global index of the first cell.
+    pub fn first_cell(&self) -> usize {
+        self.first_cell
+    }
+    /// Measured depth of the top of the section \[m\].
+    pub fn top_md_m(&self) -> f64 {
+        self.top_md_m
+    }
+    /// Cell size \[m\].
+    pub fn dx_m(&self) -> f64 {
+        self.dx_m
+    }
+    /// Courant number c dt / dx.
+    pub fn courant(&self) -> f64 {
+        self.courant
+    }
+    /// Wave speed used on the grid [m/s] (fitted for `characteristic`).
+    pub fn wave_speed_m_s(&self) -> f64 {
+        self.wave_speed_m_s
+    }
+    /// Impedance used on the grid, J ρ c [N m s/rad].
+    pub fn impedance(&self) -> f64 {
+        self.impedance
+    }
+    /// Inertia per metre J ρ [kg m²/m].
+    pub fn inertia_per_m(&self) -> f64 {
+        self.inertia_per_m
+    }
+}
+
+/// The grid of one model under one set of numerics, built by [`Grid::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
-    /// Time step \[s\].
-    pub dt_s: f64,
-    /// Time steps per controller sample.
-    pub substeps: usize,
-    /// Sections, top to bit.
-    pub sections: Vec<SectionGrid>,
-    /// Cell-centre measured depth \[m\], per cell.
-    pub cell_md_m: Vec<f64>,
-    /// Static Coulomb bound per unit inertia F_c / (J ρ) [rad/s²], per cell.
-    pub static_accel: Vec<f64>,
-    /// Dynamic Coulomb level per unit inertia f_rat F_c / (J ρ) [rad/s²], per cell.
-    pub dynamic_accel: Vec<f64>,
-    /// Largest relative wave-speed change made to fit whole cells (0 for upwind).
-    pub max_speed_fit: f64,
+    pub(crate) dt_s: f64,
+    pub(crate) substeps: usize,
+    pub(crate) sections: Vec<SectionGrid>,
+    pub(crate) cell_md_m: Vec<f64>,
+    pub(crate) static_accel: Vec<f64>,
+    pub(crate) dynamic_accel: Vec<f64>,
+    pub(crate) max_speed_fit: f64,
 }
 
 impl Grid {
+    /// Time step \[s\].
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+    /// Time steps per controller sample.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+    /// Sections, top to bit.
+    pub fn sections(&self) -> &[SectionGrid] {
+        &self.sections
+    }
+    /// Cell-centre measured depth \[m\], per cell.
+    pub fn cell_md_m(&self) -> &[f64] {
+        &self.cell_md_m
+    }
+    /// Static Coulomb bound per unit inertia F_c / (J ρ) [rad/s²], per cell.
+    pub fn static_accel(&self) -> &[f64] {
+        &self.static_accel
+    }
+    /// Dynamic Coulomb level per unit inertia f_rat F_c / (J ρ) [rad/s²], per cell.
+    pub fn dynamic_accel(&self) -> &[f64] {
+        &self.dynamic_accel
+    }
+    /// Largest relative wave-speed change made to fit whole cells (0 for upwind).
+    pub fn max_speed_fit(&self) -> f64 {
+        self.max_speed_fit
+    }
+
     /// Build the grid of `model` for `numerics`.
     pub fn new(model: &Model, numerics: &Numerics) -> Self {
         let sections = model.string.sections();

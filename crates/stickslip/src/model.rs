@@ -7,7 +7,7 @@ use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::key::Path;
 use crate::spec::{BitSpec, BitStateSpec, CaseSpec, SchemeSpec};
 use crate::string::DrillString;
-use crate::top_drive::{TopDrive, Tuning};
+use crate::top_drive::{Setpoint, TopDrive, Tuning};
 use crate::well::Well;
 
 /// Velocity-weakening bit-rock friction (after Brett 1992): the bit torque of a bit
@@ -175,43 +175,120 @@ impl Bit {
                     dynamic_coefficient: mu_d,
                     decay_speed_rad_s: v,
                 };
-                let slope = f.weakening_slope_nm_s();
-                if slope >= impedance {
-                    return Err(ModelError::BitWeakensTooFast {
-                        key: Path::of(given[4].0),
-                        value: v,
-                        slope_nm_s: slope,
-                        impedance_nm_s: impedance,
-                        min: v * slope / impedance,
-                    });
-                }
+                f.check_weakening(impedance)?;
                 Ok(Bit::OnBottom(f))
             }
         }
     }
+
+    /// Check a bit built in code against the lowest section's impedance: a constant
+    /// torque must be finite, a bit-rock law must hold the checks of [`Bit::new`]
+    /// (errors name the `bit` keys).
+    fn validated(self, impedance: f64) -> Result<Self, ModelError> {
+        match self {
+            Bit::OffBottom => {}
+            Bit::ConstantTorque(t) => {
+                crate::error::finite("bit", t)?;
+            }
+            Bit::OnBottom(f) => {
+                non_negative("bit.weight_on_bit_n", f.weight_on_bit_n)?;
+                positive("bit.radius_m", f.radius_m)?;
+                non_negative("bit.static_coefficient", f.static_coefficient)?;
+                in_range(
+                    "bit.dynamic_coefficient",
+                    f.dynamic_coefficient,
+                    0.0,
+                    f.static_coefficient,
+                )?;
+                positive("bit.decay_speed_rad_s", f.decay_speed_rad_s)?;
+                f.check_weakening(impedance)?;
+            }
+        }
+        Ok(self)
+    }
 }
 
-/// The physics of one case, validated.
+impl BitFriction {
+    /// The sliding bit's root is unique only if the weakening slope is below the
+    /// impedance ζ of the lowest section ([`Bit::boundary`]).
+    fn check_weakening(&self, impedance: f64) -> Result<(), ModelError> {
+        let slope = self.weakening_slope_nm_s();
+        if slope >= impedance {
+            let v = self.decay_speed_rad_s;
+            return Err(ModelError::BitWeakensTooFast {
+                key: Path::of("bit.decay_speed_rad_s"),
+                value: v,
+                slope_nm_s: slope,
+                impedance_nm_s: impedance,
+                min: v * slope / impedance,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The physics of one case, validated: built by [`Case::new`] and changed only
+/// through the checked `with_*` methods, so it never holds a value the case file
+/// would refuse.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
-    /// Well path and bit depth.
-    pub well: Well,
-    /// String sections.
-    pub string: DrillString,
-    /// Coulomb and viscous friction.
-    pub friction: Friction,
-    /// Top drive and controller.
-    pub top_drive: TopDrive,
-    /// Bit boundary.
-    pub bit: Bit,
-    /// Locked-in torque at t = 0 as a fraction of the break-off profile, in [−1, 1].
-    pub locked_torque_fraction: f64,
+    pub(crate) well: Well,
+    pub(crate) string: DrillString,
+    pub(crate) friction: Friction,
+    pub(crate) top_drive: TopDrive,
+    pub(crate) bit: Bit,
+    pub(crate) locked_torque_fraction: f64,
 }
 
 impl Model {
+    /// Well path and bit depth.
+    pub fn well(&self) -> &Well {
+        &self.well
+    }
+    /// String sections, top to bit.
+    pub fn string(&self) -> &DrillString {
+        &self.string
+    }
+    /// Coulomb and viscous friction.
+    pub fn friction(&self) -> &Friction {
+        &self.friction
+    }
+    /// Top drive and controller.
+    pub fn top_drive(&self) -> &TopDrive {
+        &self.top_drive
+    }
+    /// Bit boundary.
+    pub fn bit(&self) -> &Bit {
+        &self.bit
+    }
+    /// Locked-in torque at t = 0 as a fraction of the break-off profile, in [−1, 1].
+    pub fn locked_torque_fraction(&self) -> f64 {
+        self.locked_torque_fraction
+    }
+
     /// The exact static friction profile F_c(x) of this model.
     pub fn friction_profile(&self) -> FrictionProfile<'_> {
         FrictionProfile::new(&self.string, &self.well, &self.friction)
+    }
+
+    /// This model with the top-drive speed prescribed by `speed`
+    /// ([`TopDrive::with_prescribed_speed`], which validates it).
+    pub fn with_prescribed_speed(&self, speed: Setpoint) -> Result<Self, ModelError> {
+        Ok(Self {
+            top_drive: self.top_drive.with_prescribed_speed(speed)?,
+            ..self.clone()
+        })
+    }
+
+    /// This model with another bit boundary, validated as [`Bit::new`] validates the
+    /// `[bit]` table (a [`Bit::ConstantTorque`] must be finite).
+    pub fn with_bit(&self, bit: Bit) -> Result<Self, ModelError> {
+        let sections = self.string.sections();
+        let impedance = sections[sections.len() - 1].impedance();
+        Ok(Self {
+            bit: bit.validated(impedance)?,
+            ..self.clone()
+        })
     }
 }
 
@@ -236,16 +313,14 @@ pub struct Numerics {
     pub scheme: Scheme,
 }
 
-/// What to run and what to record.
+/// What to run and what to record, validated against the controller period by
+/// [`RunSettings::new`] (which [`Case::new`] calls) and changed only through the
+/// checked `with_*` methods.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSettings {
-    /// Simulated time \[s\].
-    pub duration_s: f64,
-    /// Trend sample period \[s\], a whole multiple of the controller period.
-    pub output_period_s: f64,
-    /// Times \[s\] at which depth profiles are saved (rounded to the nearest
-    /// controller sample).
-    pub profile_times_s: Vec<f64>,
+    pub(crate) duration_s: f64,
+    pub(crate) output_period_s: f64,
+    pub(crate) profile_times_s: Vec<f64>,
 }
 
 /// Depth-profile snapshots taken when a case gives no `simulation.profile_times_s`:
@@ -253,6 +328,90 @@ pub struct RunSettings {
 pub const DEFAULT_SNAPSHOTS: usize = 6;
 
 impl RunSettings {
+    /// Validate the run of a case with controller period `controller_period_s`: a
+    /// positive duration of at least one controller sample, an output period that is
+    /// a whole multiple of the controller period and no longer than the run, profile
+    /// times within the run (errors name the `simulation` keys).
+    pub fn new(
+        duration_s: f64,
+        output_period_s: f64,
+        profile_times_s: &[f64],
+        controller_period_s: f64,
+    ) -> Result<Self, ModelError> {
+        let duration_s = positive("simulation.duration_s", duration_s)?;
+        let output_period_s = positive("simulation.output_period_s", output_period_s)?;
+        let ts = controller_period_s;
+        if duration_s < ts * (1.0 - 1e-9) {
+            return Err(ModelError::RunTooShort {
+                key: Path::of("simulation.duration_s"),
+                value: duration_s,
+                period_s: ts,
+            });
+        }
+        if output_period_s > duration_s * (1.0 + 1e-9) {
+            return Err(ModelError::OutputPeriodTooLong {
+                key: Path::of("simulation.output_period_s"),
+                value: output_period_s,
+                duration_s,
+            });
+        }
+        let ratio = output_period_s / ts;
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            return Err(ModelError::NotMultipleOfSample {
+                key: Path::of("simulation.output_period_s"),
+                value: output_period_s,
+                period_s: ts,
+            });
+        }
+        let mut times = Vec::with_capacity(profile_times_s.len());
+        for (i, &t) in profile_times_s.iter().enumerate() {
+            let key = Path::of("simulation.profile_times_s").index(i);
+            let t = crate::error::finite(key.clone(), t)?;
+            if !(0.0..=duration_s).contains(&t) {
+                return Err(ModelError::ProfileTimeOutsideRun {
+                    key,
+                    time_s: t,
+                    duration_s,
+                });
+            }
+            times.push(t);
+        }
+        Ok(Self {
+            duration_s,
+            output_period_s,
+            profile_times_s: times,
+        })
+    }
+
+    /// Simulated time \[s\].
+    pub fn duration_s(&self) -> f64 {
+        self.duration_s
+    }
+    /// Trend sample period \[s\], a whole multiple of the controller period.
+    pub fn output_period_s(&self) -> f64 {
+        self.output_period_s
+    }
+    /// Times \[s\] at which depth profiles are saved (rounded to the nearest
+    /// controller sample).
+    pub fn profile_times_s(&self) -> &[f64] {
+        &self.profile_times_s
+    }
+
+    /// These settings with the trend sampled every `output_period_s`, validated as
+    /// [`RunSettings::new`] validates them (the fit records every controller sample).
+    pub fn with_output_period_s(
+        &self,
+        output_period_s: f64,
+        controller_period_s: f64,
+    ) -> Result<Self, ModelError> {
+        Self::new(
+            self.duration_s,
+            output_period_s,
+            &self.profile_times_s,
+            controller_period_s,
+        )
+    }
+
     /// These settings with the [`DEFAULT_SNAPSHOTS`] snapshot times when none are
     /// given.
     pub fn with_default_snapshots(&self) -> Self {
@@ -349,44 +508,12 @@ impl Case {
                 min: min_cells,
             });
         }
-        let duration_s = positive("simulation.duration_s", sim.duration_s)?;
-        let output_period_s = positive("simulation.output_period_s", sim.output_period_s)?;
-        let ts = top_drive.controller_period_s;
-        if duration_s < ts * (1.0 - 1e-9) {
-            return Err(ModelError::RunTooShort {
-                key: Path::of("simulation.duration_s"),
-                value: duration_s,
-                period_s: ts,
-            });
-        }
-        if output_period_s > duration_s * (1.0 + 1e-9) {
-            return Err(ModelError::OutputPeriodTooLong {
-                key: Path::of("simulation.output_period_s"),
-                value: output_period_s,
-                duration_s,
-            });
-        }
-        let ratio = output_period_s / ts;
-        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
-            return Err(ModelError::NotMultipleOfSample {
-                key: Path::of("simulation.output_period_s"),
-                value: output_period_s,
-                period_s: ts,
-            });
-        }
-        let mut profile_times_s = Vec::with_capacity(sim.profile_times_s.len());
-        for (i, &t) in sim.profile_times_s.iter().enumerate() {
-            let key = Path::of("simulation.profile_times_s").index(i);
-            let t = crate::error::finite(key.clone(), t)?;
-            if !(0.0..=duration_s).contains(&t) {
-                return Err(ModelError::ProfileTimeOutsideRun {
-                    key,
-                    time_s: t,
-                    duration_s,
-                });
-            }
-            profile_times_s.push(t);
-        }
+        let run = RunSettings::new(
+            sim.duration_s,
+            sim.output_period_s,
+            &sim.profile_times_s,
+            top_drive.controller_period_s,
+        )?;
         Ok(Self {
             title: spec.title.clone(),
             model: Model {
@@ -401,11 +528,7 @@ impl Case {
                 cells: sim.cells,
                 scheme,
             },
-            run: RunSettings {
-                duration_s,
-                output_period_s,
-                profile_times_s,
-            },
+            run,
         })
     }
 }

@@ -11,33 +11,63 @@ use crate::key::Path;
 use crate::spec::SectionSpec;
 use std::f64::consts::PI;
 
-/// A validated string section.
+/// A validated string section, built by [`DrillString::new`] from a case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
-    /// Name from the case.
-    pub name: String,
-    /// Measured depth of the top of the section \[m\].
-    pub top_md_m: f64,
-    /// Length \[m\].
-    pub length_m: f64,
-    /// Outer diameter \[m\].
-    pub od_m: f64,
-    /// Polar moment J \[m⁴\].
-    pub polar_moment_m4: f64,
-    /// Steel area A \[m²\].
-    pub area_m2: f64,
-    /// Contact radius r_o \[m\].
-    pub outer_radius_m: f64,
-    /// Shear modulus G \[Pa\].
-    pub shear_modulus_pa: f64,
-    /// Density ρ [kg/m³].
-    pub density_kg_m3: f64,
-    /// Mass per metre for the weight m' [kg/m]: `linear_mass_kg_per_m` of the case,
-    /// or ρ A.
-    pub linear_mass_kg_per_m: f64,
+    pub(crate) name: String,
+    pub(crate) top_md_m: f64,
+    pub(crate) length_m: f64,
+    pub(crate) od_m: f64,
+    pub(crate) polar_moment_m4: f64,
+    pub(crate) area_m2: f64,
+    pub(crate) outer_radius_m: f64,
+    pub(crate) shear_modulus_pa: f64,
+    pub(crate) density_kg_m3: f64,
+    pub(crate) linear_mass_kg_per_m: f64,
 }
 
 impl Section {
+    /// Name from the case (or `section i`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Measured depth of the top of the section \[m\].
+    pub fn top_md_m(&self) -> f64 {
+        self.top_md_m
+    }
+    /// Length \[m\].
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+    /// Outer diameter \[m\].
+    pub fn od_m(&self) -> f64 {
+        self.od_m
+    }
+    /// Polar moment J \[m⁴\].
+    pub fn polar_moment_m4(&self) -> f64 {
+        self.polar_moment_m4
+    }
+    /// Steel area A \[m²\].
+    pub fn area_m2(&self) -> f64 {
+        self.area_m2
+    }
+    /// Contact radius r_o \[m\].
+    pub fn outer_radius_m(&self) -> f64 {
+        self.outer_radius_m
+    }
+    /// Shear modulus G \[Pa\].
+    pub fn shear_modulus_pa(&self) -> f64 {
+        self.shear_modulus_pa
+    }
+    /// Density ρ [kg/m³].
+    pub fn density_kg_m3(&self) -> f64 {
+        self.density_kg_m3
+    }
+    /// Mass per metre for the weight m' [kg/m]: `linear_mass_kg_per_m` of the case,
+    /// or ρ A.
+    pub fn linear_mass_kg_per_m(&self) -> f64 {
+        self.linear_mass_kg_per_m
+    }
     /// Measured depth of the bottom of the section \[m\].
     pub fn bottom_md_m(&self) -> f64 {
         self.top_md_m + self.length_m

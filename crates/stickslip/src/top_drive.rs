@@ -157,27 +157,58 @@ impl Controller {
     }
 }
 
-/// Validated top drive and controller.
+/// Validated top drive and controller: built by [`TopDrive::new`] from a case and
+/// changed only through [`TopDrive::with_prescribed_speed`], both of which validate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopDrive {
+    pub(crate) drive: Drive,
+    pub(crate) inertia_kg_m2: f64,
+    pub(crate) kp_nm_s_per_rad: f64,
+    pub(crate) ki_nm_per_rad: f64,
+    pub(crate) controller_period_s: f64,
+    pub(crate) setpoint: Setpoint,
+    pub(crate) setpoint_filter_s: Option<f64>,
+    pub(crate) max_torque_nm: Option<f64>,
+    pub(crate) controller: Controller,
+}
+
+impl TopDrive {
     /// What sets the speed: the controller (from a case file) or a prescribed speed.
-    pub drive: Drive,
+    pub fn drive(&self) -> &Drive {
+        &self.drive
+    }
     /// Inertia I_TD [kg m²].
-    pub inertia_kg_m2: f64,
+    pub fn inertia_kg_m2(&self) -> f64 {
+        self.inertia_kg_m2
+    }
     /// Proportional gain k_p [N m s/rad].
-    pub kp_nm_s_per_rad: f64,
+    pub fn kp_nm_s_per_rad(&self) -> f64 {
+        self.kp_nm_s_per_rad
+    }
     /// Integral gain k_i [N m/rad].
-    pub ki_nm_per_rad: f64,
+    pub fn ki_nm_per_rad(&self) -> f64 {
+        self.ki_nm_per_rad
+    }
     /// Controller sample period T_s \[s\].
-    pub controller_period_s: f64,
+    pub fn controller_period_s(&self) -> f64 {
+        self.controller_period_s
+    }
     /// Setpoint.
-    pub setpoint: Setpoint,
+    pub fn setpoint(&self) -> &Setpoint {
+        &self.setpoint
+    }
     /// First-order setpoint filter time constant T_f \[s\], if any.
-    pub setpoint_filter_s: Option<f64>,
+    pub fn setpoint_filter_s(&self) -> Option<f64> {
+        self.setpoint_filter_s
+    }
     /// Symmetric motor torque limit [N m], if any.
-    pub max_torque_nm: Option<f64>,
+    pub fn max_torque_nm(&self) -> Option<f64> {
+        self.max_torque_nm
+    }
     /// Which controller.
-    pub controller: Controller,
+    pub fn controller(&self) -> Controller {
+        self.controller
+    }
 }
 
 /// The controller's memory: filtered setpoint, integral of the error, held command.

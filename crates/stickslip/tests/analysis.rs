@@ -17,8 +17,12 @@ fn rel(a: f64, b: f64) -> f64 {
 
 /// F_c = μ sin(inc) ρ g A r_o of the first section of a straight hole (eq. 6).
 fn straight_fc(m: &stickslip::Model, section: usize, inc_deg: f64, mu: f64) -> f64 {
-    let s = &m.string.sections()[section];
-    mu * inc_deg.to_radians().sin() * s.density_kg_m3 * GRAVITY_M_S2 * s.area_m2 * s.outer_radius_m
+    let s = &m.string().sections()[section];
+    mu * inc_deg.to_radians().sin()
+        * s.density_kg_m3()
+        * GRAVITY_M_S2
+        * s.area_m2()
+        * s.outer_radius_m()
 }
 
 #[test]
@@ -26,7 +30,7 @@ fn straight_string_break_off_torque_and_twist_closed_form() {
     let (length, inc, mu) = (3000.0, 50.0, 0.3);
     let m = model(&samples::uniform(length, inc, mu));
     let fc = straight_fc(&m, 0, inc, mu);
-    let jg = m.string.sections()[0].torsional_stiffness();
+    let jg = m.string().sections()[0].torsional_stiffness();
     let a = Analysis::new(&m);
     // τ̄_m = F_c L, φ̄ = F_c L² / (2 J G).
     assert!(rel(a.break_off_torque_nm, fc * length) < 1e-12);
@@ -54,7 +58,7 @@ fn two_section_twist_uses_each_sections_stiffness() {
     });
     let m = model(&spec);
     let (f1, f2) = (straight_fc(&m, 0, inc, mu), straight_fc(&m, 1, inc, mu));
-    let [k1, k2] = [0, 1].map(|i| m.string.sections()[i].torsional_stiffness());
+    let [k1, k2] = [0, 1].map(|i| m.string().sections()[i].torsional_stiffness());
     let l1 = length - l2;
     // τ̄ = f2 (L − x) in the collar, f2 l2 + f1 (l1 − x) above it.
     let tau_m = f1 * l1 + f2 * l2;
@@ -83,7 +87,7 @@ fn depth_varying_dynamic_ratio_integrates_the_friction_drop() {
     spec.top_drive.setpoint_rpm = Some(60.0);
     let m = model(&spec);
     let fc = straight_fc(&m, 0, inc, mu);
-    let jg = m.string.sections()[0].torsional_stiffness();
+    let jg = m.string().sections()[0].torsional_stiffness();
     let a = Analysis::new(&m);
     assert!(rel(a.dynamic_ratio, 0.7) < 1e-12);
     assert!(rel(a.torque_amplitude_nm, 1800.0 * fc) < 1e-12);
@@ -100,8 +104,8 @@ fn depth_varying_dynamic_ratio_integrates_the_friction_drop() {
 fn twist_quadrature_equals_nested_form_on_curved_well() {
     let m = model(&samples::well_a());
     let breaks = m.friction_profile().breakpoints_m();
-    let nested = integrate_piecewise(&breaks, 0.0, m.string.length_m(), |x| {
-        analysis::break_off_torque_nm(&m, x) / m.string.section_at(x).torsional_stiffness()
+    let nested = integrate_piecewise(&breaks, 0.0, m.string().length_m(), |x| {
+        analysis::break_off_torque_nm(&m, x) / m.string().section_at(x).torsional_stiffness()
     });
     let swapped = analysis::break_off_twist_rad(&m);
     println!("Well A twist: swapped {swapped:.9} rad, nested {nested:.9} rad");
@@ -112,7 +116,7 @@ fn twist_quadrature_equals_nested_form_on_curved_well() {
 fn amplitude_minimum_buildup_and_regime_follow_the_equations() {
     let m = model(&samples::well_b_reference());
     let a = Analysis::new(&m);
-    let f = m.friction.dynamic_ratio();
+    let f = m.friction().dynamic_ratio();
     println!("{a:#?}");
     // The reference README: break-off torque ≈ 20.5 kN m for this case.
     assert!((a.break_off_torque_nm - 20.5e3).abs() < 0.05e3);

@@ -98,7 +98,7 @@ fn steady_on_bottom_torque_is_the_off_bottom_torque_plus_the_bit_torque() {
     spec.bit = on_bottom();
     let (on, bit_speed) = steady_torque(&spec);
     let case = Case::new(&spec).unwrap();
-    let law = case.model.bit.friction().unwrap();
+    let law = case.model.bit().friction().unwrap();
     let bit_nm = law.sliding_torque_nm(bit_speed);
     let dynamic_nm = 0.4 * 100e3 * 0.108;
     println!(

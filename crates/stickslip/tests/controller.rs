@@ -97,13 +97,16 @@ fn start_up_from_a_locked_in_torque_does_not_kick_with_or_without_an_integral() 
         spec.simulation.duration_s = 0.5;
         spec.simulation.cells = 500;
         let case = Case::new(&spec).unwrap();
-        (simulate(&case).unwrap().trend, case.model.top_drive)
+        (
+            simulate(&case).unwrap().trend,
+            case.model.top_drive().clone(),
+        )
     };
     for ki in [100e3, 0.0] {
         let (tr, td) = run(ki);
         let tau0 = tr.surface_torque_nm[0];
-        let e0 = 40.0 * RPM * td.controller_period_s / td.setpoint_filter_s.unwrap();
-        let first = tau0 + td.kp_nm_s_per_rad * e0;
+        let e0 = 40.0 * RPM * td.controller_period_s() / td.setpoint_filter_s().unwrap();
+        let first = tau0 + td.kp_nm_s_per_rad() * e0;
         assert!(
             (tr.motor_torque_nm[0] - first).abs() < 1e-9 * first,
             "k_i = {ki}: first command {} N m, expected τ_0 + k_p e_0 = {first} N m",
@@ -192,11 +195,11 @@ fn torque_limit_caps_the_motor_and_the_integrator_does_not_wind_up() {
         .bit_speed_rad_s
         .iter()
         .fold(0.0f64, |m, w| m.max(w.abs()));
-    assert!(bit < case.model.friction.threshold_speed_rad_s());
+    assert!(bit < case.model.friction().threshold_speed_rad_s());
     // Without windup the integral stays near what holds the limit: once the limit is
     // lifted the command returns below it within one sample of a speed error change.
     let state = out.final_state.controller;
-    assert!(state.integral_rad * case.model.top_drive.ki_nm_per_rad < 1.5 * 12_000.0);
+    assert!(state.integral_rad * case.model.top_drive().ki_nm_per_rad() < 1.5 * 12_000.0);
 }
 
 #[test]
@@ -251,15 +254,17 @@ fn prescribed_recorded_speed_reproduces_the_motor_torque() {
     let case = Case::new(&spec).unwrap();
     let recorded = simulate(&case).unwrap().trend;
     let mut replay = case.clone();
-    replay.model.top_drive.drive =
-        stickslip::top_drive::Drive::PrescribedSpeed(stickslip::top_drive::Setpoint::Schedule(
+    replay.model = replay
+        .model
+        .with_prescribed_speed(stickslip::top_drive::Setpoint::Schedule(
             recorded
                 .time_s
                 .iter()
                 .copied()
                 .zip(recorded.top_drive_speed_rad_s.iter().copied())
                 .collect(),
-        ));
+        ))
+        .unwrap();
     let out = simulate(&replay).unwrap().trend;
     let peak = recorded
         .motor_torque_nm

@@ -35,9 +35,9 @@ fn long_pipe(controller: ControllerSpec, period_s: f64) -> CaseSpec {
 /// |DFT α / DFT β| at each frequency.
 fn measured_reflection(case: &Case, frequencies_hz: &[f64]) -> Vec<f64> {
     let mut sim = Simulator::new(&case.model, &case.numerics);
-    let md = sim.grid().cell_md_m.clone();
-    let zeta = sim.grid().sections[0].impedance;
-    let c = sim.grid().sections[0].wave_speed_m_s;
+    let md = sim.grid().cell_md_m().to_vec();
+    let zeta = sim.grid().sections()[0].impedance();
+    let c = sim.grid().sections()[0].wave_speed_m_s();
     let (x0, width) = (2000.0, 0.1 * c);
     let beta: Vec<f64> = md
         .iter()
@@ -46,7 +46,7 @@ fn measured_reflection(case: &Case, frequencies_hz: &[f64]) -> Vec<f64> {
     let omega: Vec<f64> = beta.iter().map(|b| 0.5 * b).collect();
     let torque: Vec<f64> = beta.iter().map(|b| -0.5 * zeta * b).collect();
     sim.set_profiles(&omega, &torque);
-    let dt = sim.grid().dt_s;
+    let dt = sim.grid().dt_s();
     let length = md[md.len() - 1];
     let steps = ((2.0 * length - 2.0 * x0) / c / dt) as usize;
     let (mut up, mut down) = (vec![], vec![]);
@@ -107,17 +107,17 @@ fn tuned_pi_reflects_kp_minus_zeta_over_kp_plus_zeta_at_its_frequency() {
     // The notch is where the discrete controller departs most from the continuous
     // closed form: at 100 Hz the pulse finds 0.5925 (1.2 % low), at 500 Hz within 1 %.
     let case = Case::new(&long_pipe(ControllerSpec::SoftSpeed, 0.002)).unwrap();
-    let td = &case.model.top_drive;
-    let zeta = case.model.string.sections()[0].impedance();
+    let td = case.model.top_drive();
+    let zeta = case.model.string().sections()[0].impedance();
     assert_eq!(
-        td.controller,
+        td.controller(),
         Controller::SoftSpeed {
             absorb_frequency_hz: 0.2
         }
     );
-    assert!((td.kp_nm_s_per_rad / zeta - 4.0).abs() < 1e-12);
-    assert!((td.ki_nm_per_rad - (TAU * 0.2).powi(2) * td.inertia_kg_m2).abs() < 1e-9);
-    let expected = (td.kp_nm_s_per_rad - zeta) / (td.kp_nm_s_per_rad + zeta);
+    assert!((td.kp_nm_s_per_rad() / zeta - 4.0).abs() < 1e-12);
+    assert!((td.ki_nm_per_rad() - (TAU * 0.2).powi(2) * td.inertia_kg_m2()).abs() < 1e-9);
+    let expected = (td.kp_nm_s_per_rad() - zeta) / (td.kp_nm_s_per_rad() + zeta);
     let closed = Response::new(&case.model).reflection(0.2);
     let measured = measured_reflection(&case, &[0.2])[0];
     println!("R(f_c): expected {expected:.5}, closed form {closed:.5}, pulse {measured:.5}");
@@ -131,21 +131,21 @@ fn default_tuning_comes_from_the_string_itself() {
     let mut spec = samples::well_a();
     spec.top_drive.controller = ControllerSpec::SoftSpeed;
     let case = Case::new(&spec).unwrap();
-    let zeta = case.model.string.sections()[0].impedance();
+    let zeta = case.model.string().sections()[0].impedance();
     let f_c = Response::new(&case.model).first_resonance_hz().unwrap();
-    let td = &case.model.top_drive;
-    assert!((td.kp_nm_s_per_rad - 4.0 * zeta).abs() < 1e-9);
-    assert!((td.ki_nm_per_rad - (TAU * f_c).powi(2) * 2900.0).abs() < 1e-6);
+    let td = case.model.top_drive();
+    assert!((td.kp_nm_s_per_rad() - 4.0 * zeta).abs() < 1e-9);
+    assert!((td.ki_nm_per_rad() - (TAU * f_c).powi(2) * 2900.0).abs() < 1e-6);
     let (f_min, r_min) = Response::new(&case.model).least_reflection(2.0, 2000);
     println!("Well A soft-speed: f_c = {f_c:.4} Hz, least R {r_min:.4} at {f_min:.4} Hz");
     assert!((f_min / f_c - 1.0).abs() < 1e-4 && (r_min - 0.6).abs() < 1e-6);
 
     spec.top_drive.controller = ControllerSpec::ZTorque;
     let case = Case::new(&spec).unwrap();
-    let td = &case.model.top_drive;
-    assert!((td.kp_nm_s_per_rad - 100.0 * zeta).abs() < 1e-9);
-    assert!((td.ki_nm_per_rad - 5.0 * 2900.0).abs() < 1e-9);
-    let Controller::ZTorque(z) = td.controller else {
+    let td = case.model.top_drive();
+    assert!((td.kp_nm_s_per_rad() - 100.0 * zeta).abs() < 1e-9);
+    assert!((td.ki_nm_per_rad() - 5.0 * 2900.0).abs() < 1e-9);
+    let Controller::ZTorque(z) = td.controller() else {
         panic!("not z-torque")
     };
     assert!((z.gain_rad_per_nm_s * zeta - 1.0).abs() < 1e-12);

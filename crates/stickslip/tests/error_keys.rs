@@ -300,7 +300,7 @@ fn run_errors_name_no_key() {
 fn validated_changes_refuse_bad_values_with_their_keys() {
     use stickslip::top_drive::{Drive, Setpoint};
     let case = Case::new(&samples::well_a()).unwrap();
-    let friction = case.model.friction.clone();
+    let friction = case.model.friction().clone();
     let changed = friction.with_coefficients(0.4, 0.6, 2.0).unwrap();
     assert_eq!(
         (
@@ -332,7 +332,7 @@ fn validated_changes_refuse_bad_values_with_their_keys() {
     for (result, expected) in bad {
         assert_eq!(key(result.unwrap_err()).as_deref(), Some(expected));
     }
-    let top = &case.model.top_drive;
+    let top = case.model.top_drive();
     let rows = vec![(0.0, 0.0), (1.0, 2.0), (1.0, 3.0)];
     let e = top
         .with_prescribed_speed(Setpoint::Schedule(rows))
@@ -344,5 +344,5 @@ fn validated_changes_refuse_bad_values_with_their_keys() {
         .unwrap_err();
     assert_eq!(key(e).as_deref(), Some("top_drive.prescribed_speed[1]"));
     let ok = top.with_prescribed_speed(Setpoint::Constant(1.0)).unwrap();
-    assert_eq!(ok.drive, Drive::PrescribedSpeed(Setpoint::Constant(1.0)));
+    assert_eq!(*ok.drive(), Drive::PrescribedSpeed(Setpoint::Constant(1.0)));
 }

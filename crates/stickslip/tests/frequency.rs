@@ -19,7 +19,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn uniform_string_resonances_at_odd_quarter_waves() {
     let length = 2000.0;
     let (m, r) = response(&samples::uniform(length, 30.0, 0.0));
-    let c = m.string.sections()[0].wave_speed_m_s();
+    let c = m.string().sections()[0].wave_speed_m_s();
     let f1 = r.first_resonance_hz().unwrap();
     assert!(
         rel(f1, c / (4.0 * length)) < 1e-8,
@@ -60,7 +60,7 @@ fn damped_uniform_impedance_matches_closed_form_and_split() {
     split.string.push(split.string[0].clone());
     split.string[1].length_m = None;
     let (_, r2) = response(&split);
-    let s0 = &m.string.sections()[0];
+    let s0 = &m.string().sections()[0];
     let (c, zeta) = (s0.wave_speed_m_s(), s0.impedance());
     for f in [0.0, 0.013, 0.37, 0.5, 1.234, 1.9] {
         let z = r.impedance(f);
@@ -103,7 +103,7 @@ fn static_limits_of_speed_ratio_and_closed_loop() {
 #[test]
 fn well_a_matches_paper_fig_8() {
     let (m, r) = response(&samples::well_a());
-    assert_eq!(m.friction.viscous_damping_per_s(), 0.1);
+    assert_eq!(m.friction().viscous_damping_per_s(), 0.1);
     let f1 = r.first_resonance_hz().unwrap();
     let sweep = r.sweep(2.0, None);
     let peaks: Vec<f64> = sweep.resonances.iter().map(|e| e.frequency_hz).collect();

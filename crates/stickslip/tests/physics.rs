@@ -25,9 +25,9 @@ fn free_pipe(length_m: f64, cells: usize, scheme: SchemeSpec, courant: f64) -> C
 
 /// A smooth downgoing pulse ω = g(x), τ = ζ g(x) (α = 2g, β = 0) centred at `x0_m`.
 fn launch_pulse(sim: &mut Simulator, x0_m: f64, width_m: f64) {
-    let md = sim.grid().cell_md_m.clone();
+    let md = sim.grid().cell_md_m().to_vec();
     let z: Vec<f64> = (0..md.len())
-        .map(|j| sim.grid().section_of(j).impedance)
+        .map(|j| sim.grid().section_of(j).impedance())
         .collect();
     let g: Vec<f64> = md
         .iter()
@@ -45,7 +45,7 @@ fn pulse_returns_to_the_top_after_two_transit_times() {
         let mut sim = Simulator::new(&case.model, &case.numerics);
         let x0 = 150.0;
         launch_pulse(&mut sim, x0, 30.0);
-        let c = case.model.string.sections()[0].wave_speed_m_s();
+        let c = case.model.string().sections()[0].wave_speed_m_s();
         // Surface torque peaks when the reflected pulse arrives back at the top.
         let (mut t_peak, mut peak) = (0.0, 0.0);
         while sim.time_s() < 2.2 * length / c {
@@ -59,7 +59,7 @@ fn pulse_returns_to_the_top_after_two_transit_times() {
         let expected = (2.0 * length - x0) / c;
         println!("{scheme:?}: pulse back at the top at {t_peak:.5} s, expected {expected:.5} s");
         assert!(
-            (t_peak - expected).abs() < 3.0 * sim.grid().dt_s,
+            (t_peak - expected).abs() < 3.0 * sim.grid().dt_s(),
             "{scheme:?}: {t_peak} vs {expected}"
         );
     }
@@ -117,21 +117,21 @@ fn pipe_collar_interface_reflects_and_transmits_by_the_impedance_ratio() {
     spec.simulation.scheme = SchemeSpec::Characteristic;
     let case = Case::new(&spec).unwrap();
     let z_ratio = {
-        let s = case.model.string.sections();
+        let s = case.model.string().sections();
         s[1].impedance() / s[0].impedance()
     };
     let mut sim = Simulator::new(&case.model, &case.numerics);
     launch_pulse(&mut sim, 400.0, 30.0);
-    let c = case.model.string.sections()[0].wave_speed_m_s();
+    let c = case.model.string().sections()[0].wave_speed_m_s();
     // Run until the pulse has split at the interface (at 1000 m) and both parts are clear of it.
     while sim.time_s() < 850.0 / c {
         sim.step();
     }
     let (w, tau) = (sim.speed_profile(), sim.torque_profile());
-    let md = &sim.grid().cell_md_m;
+    let md = sim.grid().cell_md_m();
     let (mut reflected, mut transmitted) = (0.0f64, 0.0f64);
     for j in 0..md.len() {
-        let z = sim.grid().section_of(j).impedance;
+        let z = sim.grid().section_of(j).impedance();
         let (alpha, beta) = (w[j] + tau[j] / z, w[j] - tau[j] / z);
         if md[j] < 1000.0 {
             if beta.abs() > reflected.abs() {
@@ -206,7 +206,7 @@ fn slow_wind_up_breaks_off_at_the_break_off_torque() {
     let break_off = case
         .model
         .friction_profile()
-        .integral(0.0, case.model.string.length_m());
+        .integral(0.0, case.model.string().length_m());
     let out = simulate(&case).unwrap();
     let tr = &out.trend;
     let first_move = tr
@@ -233,13 +233,13 @@ fn slow_wind_up_breaks_off_at_the_break_off_torque() {
 fn bit_stays_stuck_until_the_surface_torque_nears_break_off() {
     let case = Case::new(&samples::well_b_reference()).unwrap();
     let profile = case.model.friction_profile();
-    let break_off = profile.integral(0.0, case.model.string.length_m());
+    let break_off = profile.integral(0.0, case.model.string().length_m());
     let out = simulate(&case).unwrap();
     let tr = &out.trend;
     // Broken free: the bit slides (faster than the threshold speed). Before that a
     // torque wave may make the lowest cells creep for a moment (the reference code
     // shows the same blip at 6.0 s), but friction holds them.
-    let threshold = case.model.friction.threshold_speed_rad_s();
+    let threshold = case.model.friction().threshold_speed_rad_s();
     let first_move = tr
         .bit_speed_rad_s
         .iter()
@@ -307,7 +307,7 @@ fn smooth_error(scheme: SchemeSpec, cells: usize, fine: &[f64]) -> (f64, Vec<f64
     for _ in 0..50 {
         sim.advance_sample().unwrap();
         // Torque at a fixed depth (2000 m), interpolated between cell centres.
-        let md = &sim.grid().cell_md_m;
+        let md = sim.grid().cell_md_m();
         let tau = sim.torque_profile();
         let j = md.partition_point(|x| *x < 2000.0);
         let f = (2000.0 - md[j - 1]) / (md[j] - md[j - 1]);
@@ -346,7 +346,7 @@ fn invariants(sim: &Simulator) -> Vec<(f64, f64)> {
     let (w, tau) = (sim.speed_profile(), sim.torque_profile());
     (0..w.len())
         .map(|j| {
-            let z = sim.grid().section_of(j).impedance;
+            let z = sim.grid().section_of(j).impedance();
             (w[j] + tau[j] / z, w[j] - tau[j] / z)
         })
         .collect()
@@ -413,13 +413,13 @@ fn echoes_of_three_and_four_sections_follow_the_impedance_formula_and_travel_tim
             spec.simulation.cells = 4000;
             spec.simulation.scheme = scheme;
             let case = Case::new(&spec).unwrap();
-            let sections = case.model.string.sections();
+            let sections = case.model.string().sections();
             assert_eq!(sections.len(), n_sections);
             let mut sim = Simulator::new(&case.model, &case.numerics);
             launch_pulse(&mut sim, x0, width);
             let grid = sim.grid().clone();
-            let dx1 = grid.sections[0].dx_m;
-            let top_cells = grid.sections[0].cells;
+            let dx1 = grid.sections()[0].dx_m();
+            let top_cells = grid.sections()[0].cells();
             let incident: f64 = invariants(&sim)[..top_cells]
                 .iter()
                 .map(|(a, _)| a * dx1)
@@ -438,7 +438,7 @@ fn echoes_of_three_and_four_sections_follow_the_impedance_formula_and_travel_tim
                 out.push(through);
                 out
             };
-            let grid_z: Vec<f64> = grid.sections.iter().map(|s| s.impedance).collect();
+            let grid_z: Vec<f64> = grid.sections().iter().map(|s| s.impedance()).collect();
             let phys_z: Vec<f64> = sections.iter().map(|s| s.impedance()).collect();
             let (exact, physical) = (coefficients(&grid_z), coefficients(&phys_z));
             // Arrival times at the top, physical wave speeds.
@@ -447,17 +447,17 @@ fn echoes_of_three_and_four_sections_follow_the_impedance_formula_and_travel_tim
             let mut t = (2.0 * top_length - x0) / c1;
             for s in &sections[1..] {
                 arrivals.push(t);
-                t += 2.0 * s.length_m / s.wave_speed_m_s();
+                t += 2.0 * s.length_m() / s.wave_speed_m_s();
             }
             arrivals.push(t);
             // Watch each echo halfway up the top section, in a window of ±0.025 s of
             // travel (no other arrival comes within 0.06 s of a primary one here).
             let mid = top_length / 2.0;
             let half = 0.025 * c1;
-            let md = grid.cell_md_m.clone();
+            let md = grid.cell_md_m().to_vec();
             for (k, t_arrival) in arrivals.iter().enumerate() {
                 let t_watch = t_arrival - mid / c1;
-                while sim.time_s() + 0.5 * grid.dt_s < t_watch {
+                while sim.time_s() + 0.5 * grid.dt_s() < t_watch {
                     sim.step();
                 }
                 let moved = c1 * (sim.time_s() - t_watch); // echo centre above `mid`
@@ -511,16 +511,19 @@ fn bit_torque_decelerates_the_bit_and_adds_itself_at_the_surface() {
     let tau_b = 1500.0;
     // From rest: exact for the characteristic scheme.
     let mut case = free_pipe(2000.0, 400, SchemeSpec::Characteristic, 1.0);
-    case.model.bit = stickslip::Bit::ConstantTorque(tau_b);
+    case.model = case
+        .model
+        .with_bit(stickslip::Bit::ConstantTorque(tau_b))
+        .unwrap();
     let mut sim = Simulator::new(&case.model, &case.numerics);
-    let z = sim.grid().sections[0].impedance;
-    let c = sim.grid().sections[0].wave_speed_m_s;
+    let z = sim.grid().sections()[0].impedance();
+    let c = sim.grid().sections()[0].wave_speed_m_s();
     for _ in 0..150 {
         sim.step();
     }
     let front = 2000.0 - c * sim.time_s();
     let (tau, w) = (sim.torque_profile(), sim.speed_profile());
-    let md = &sim.grid().cell_md_m;
+    let md = sim.grid().cell_md_m();
     println!(
         "bit speed {:.6e} rad/s (−τ_b/ζ = {:.6e}), bit torque {:.3} N m, front at {front:.1} m",
         sim.bit_speed(),
@@ -529,7 +532,7 @@ fn bit_torque_decelerates_the_bit_and_adds_itself_at_the_surface() {
     );
     // Exact (achieved 0, up to rounding).
     assert!((sim.bit_speed() + tau_b / z).abs() < 1e-12 * tau_b / z);
-    let dx = sim.grid().sections[0].dx_m;
+    let dx = sim.grid().sections()[0].dx_m();
     for j in 0..md.len() {
         let (want_tau, want_w) = if md[j] > front + dx {
             (tau_b, -tau_b / z)
@@ -564,7 +567,10 @@ fn bit_torque_decelerates_the_bit_and_adds_itself_at_the_surface() {
         spec.simulation.cells = 200;
         spec.simulation.duration_s = 40.0;
         let mut case = Case::new(&spec).unwrap();
-        case.model.bit = stickslip::Bit::ConstantTorque(tau_b);
+        case.model = case
+            .model
+            .with_bit(stickslip::Bit::ConstantTorque(tau_b))
+            .unwrap();
         let tr = simulate(&case).unwrap().trend;
         let i = tr.len() - 1;
         (
@@ -631,7 +637,7 @@ fn friction_never_exceeds_its_static_bound_in_a_stick_slip_run() {
         }
         let bound = sim
             .grid()
-            .static_accel
+            .static_accel()
             .iter()
             .fold(0.0f64, |m, a| m.max(*a));
         let excess = sim.ledger().unwrap().max_friction_excess;

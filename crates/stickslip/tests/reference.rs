@@ -94,7 +94,7 @@ fn other_runs_of_the_reference_code_match_to_their_own_tolerances() {
         spec.top_drive.setpoint_rpm = Some(rpm);
         let case = Case::new(&spec).unwrap();
         assert_eq!(
-            stickslip::Grid::new(&case.model, &case.numerics).substeps,
+            stickslip::Grid::new(&case.model, &case.numerics).substeps(),
             substeps
         );
         let name = format!("Well B at {depth} m, {rpm} rpm, mu {mu}, f_rat {f_rat}");

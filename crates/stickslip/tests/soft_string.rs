@@ -48,7 +48,7 @@ fn vertical_well_has_no_coulomb_friction() {
     }
     assert_eq!(profile.integral(0.0, 2000.0), 0.0);
     let sim = Simulator::new(&case.model, &case.numerics);
-    assert!(sim.grid().static_accel.iter().all(|&a| a == 0.0));
+    assert!(sim.grid().static_accel().iter().all(|&a| a == 0.0));
     // The hook load is the buoyed weight of the whole string.
     assert!(rel(profile.hook_load_n(), pipe_buoyed_weight() * 2000.0) < 1e-12);
     let figures = profile.figures();
@@ -66,7 +66,7 @@ fn vertical_well_has_no_coulomb_friction() {
 fn load_figures_of_the_3d_sample() {
     let case = Case::new(&samples::well_3d_soft_string()).unwrap();
     let profile = case.model.friction_profile();
-    let well = &case.model.well;
+    let well = case.model.well();
     let f = profile.figures();
     println!("{f:?}");
     assert_eq!(f.normal_force, stickslip::friction::NormalForce::SoftString);
@@ -81,11 +81,11 @@ fn load_figures_of_the_3d_sample() {
     );
     assert!((f.max_dogleg_severity_deg_per_30m - 2.6).abs() < 0.05);
     // The collars on the 65° tangent carry the largest normal force, W_b sin 65°.
-    let collars = &case.model.string.sections()[1];
+    let collars = &case.model.string().sections()[1];
     let w_b = collars.buoyed_weight_per_m(MUD);
-    assert!(f.max_normal_force_md_m >= collars.top_md_m);
+    assert!(f.max_normal_force_md_m >= collars.top_md_m());
     assert!(rel(f.max_normal_force_n_per_m, w_b * 65f64.to_radians().sin()) < 1e-9);
-    let l = case.model.string.length_m();
+    let l = case.model.string().length_m();
     assert_eq!(
         f.rotating_friction_torque_nm,
         profile.dynamic_integral(0.0, l)
@@ -142,8 +142,8 @@ fn linear_mass_scales_weight_not_inertia() {
         ) < 1e-12
     );
     let (sb, sh) = (
-        &base.model.string.sections()[0],
-        &heavy.model.string.sections()[0],
+        &base.model.string().sections()[0],
+        &heavy.model.string().sections()[0],
     );
     assert_eq!(sb.inertia_per_m(), sh.inertia_per_m());
 }
@@ -162,7 +162,7 @@ fn build_and_drop_of_same_curvature_move_the_normal_force_oppositely() {
         [3000.0, 30.0, 0.0],
     ]))
     .unwrap();
-    let well = &case.model.well;
+    let well = case.model.well();
     let profile = case.model.friction_profile();
     let kappa = 3f64.to_radians() / 30.0;
     let w_b = pipe_buoyed_weight();
@@ -217,7 +217,7 @@ fn hand_checked_3d_build_and_turn() {
         [1600.0, 60.0, 90.0],
     ]))
     .unwrap();
-    let well = &case.model.well;
+    let well = case.model.well();
     let profile = case.model.friction_profile();
     let w_b = pipe_buoyed_weight();
     assert!(rel(w_b, 324.62724) < 1e-7);
@@ -326,14 +326,14 @@ fn minimum_curvature_matches_iscwsa_test_well_1() {
 #[test]
 fn friction_coefficients_follow_the_depth_intervals() {
     let case = Case::new(&samples::well_3d_soft_string()).unwrap();
-    let friction = &case.model.friction;
+    let friction = case.model.friction();
     assert_eq!(friction.coefficients_at(0.0), (0.2, 0.75));
     assert_eq!(friction.coefficients_at(1499.9), (0.2, 0.75));
     assert_eq!(friction.coefficients_at(1500.0), (0.3, 0.65));
     let profile = case.model.friction_profile();
     for md in [1000.0, 1499.0, 1501.0, 2500.0] {
         let (mu, f_rat) = friction.coefficients_at(md);
-        let r_o = case.model.string.section_at(md).outer_radius_m;
+        let r_o = case.model.string().section_at(md).outer_radius_m();
         let f_c = profile.static_torque_per_m(md);
         assert!(rel(f_c, mu * r_o * profile.normal_force_per_m(md)) < 1e-15);
         assert!(rel(profile.dynamic_torque_per_m(md), f_rat * f_c) < 1e-15);
@@ -341,15 +341,15 @@ fn friction_coefficients_follow_the_depth_intervals() {
     // The grid samples both per cell.
     let sim = Simulator::new(&case.model, &case.numerics);
     let g = sim.grid();
-    for (j, &md) in g.cell_md_m.iter().enumerate() {
-        if g.static_accel[j] > 0.0 {
-            let ratio = g.dynamic_accel[j] / g.static_accel[j];
+    for (j, &md) in g.cell_md_m().iter().enumerate() {
+        if g.static_accel()[j] > 0.0 {
+            let ratio = g.dynamic_accel()[j] / g.static_accel()[j];
             let want = if md < 1500.0 { 0.75 } else { 0.65 };
             assert!((ratio - want).abs() < 1e-12, "cell {j} at {md} m");
         }
     }
     // The dynamic integral weights each interval with its own ratio.
-    let l = case.model.string.length_m();
+    let l = case.model.string().length_m();
     let expected = 0.75 * profile.integral(0.0, 1500.0) + 0.65 * profile.integral(1500.0, l);
     assert!(rel(profile.dynamic_integral(0.0, l), expected) < 1e-12);
 }
@@ -368,15 +368,15 @@ fn off_bottom_rotating_torque_is_dynamic_break_off_plus_viscous() {
     spec.friction.interval[0].dynamic_ratio = None;
     let case = Case::new(&spec).unwrap();
     let profile = case.model.friction_profile();
-    let l = case.model.string.length_m();
+    let l = case.model.string().length_m();
     let omega = 150.0 * RPM;
     let viscous: f64 = case
         .model
-        .string
+        .string()
         .sections()
         .iter()
         .map(|s| {
-            case.model.friction.viscous_damping_per_s() * s.inertia_per_m() * omega * s.length_m
+            case.model.friction().viscous_damping_per_s() * s.inertia_per_m() * omega * s.length_m()
         })
         .sum();
     let sliding = profile.dynamic_integral(0.0, l);
@@ -406,7 +406,7 @@ fn off_bottom_rotating_torque_is_dynamic_break_off_plus_viscous() {
 fn well_b_break_off_gravity_and_soft_string() {
     let gravity = Case::new(&samples::well_b_reference()).unwrap();
     let soft = Case::new(&soft_string(samples::well_b_reference(), MUD)).unwrap();
-    let l = gravity.model.string.length_m();
+    let l = gravity.model.string().length_m();
     let bg = gravity.model.friction_profile().integral(0.0, l);
     let ps = soft.model.friction_profile();
     let bs = ps.integral(0.0, l);

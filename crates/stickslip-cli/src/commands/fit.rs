@@ -13,6 +13,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
+use stickslip::RunSettings;
 use stickslip_case::output::OutputDir;
 use stickslip_case::record::{self, ExplicitUnits, RecordFormat, SpeedUnit, TorqueUnit};
 use stickslip_fit::report::{self, Report, Warning};
@@ -361,10 +362,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let out = OutputDir::create(&args.output.out, "fit", &inputs)?;
     let (pool, threads) = thread_pool(args.jobs).context("starting the simulation threads")?;
     // What the fit will cost: each trial simulates the record up to the end of its
-    // compared windows; a search takes a few hundred trials (at most about
+    // compared windows, recording every controller sample and no profiles
+    // (`Problem::simulate`); a search takes a few hundred trials (at most about
     // PLANNED_TRIALS), a map one per point.
     let mut trial = loaded.clone();
-    trial.case.run.duration_s = problem.duration_s();
+    let ts = trial.case.model.top_drive().controller_period_s();
+    trial.case.run = RunSettings::new(problem.duration_s(), ts, &[], ts)?;
     args.case.check(&trial, PLANNED_TRIALS, threads)?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },

@@ -50,7 +50,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
     let case = &loaded.case;
     let settings = case.run.with_default_snapshots();
-    let resolved = Resolved::of(case, &settings.profile_times_s);
+    let resolved = Resolved::of(case, settings.profile_times_s());
     let out = OutputDir::create(&args.output.out, "simulate", &loaded.input_files())?;
 
     let estimate = Estimate::of(&case.model, &case.numerics, &settings);
@@ -71,7 +71,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             action: "write trend.csv".into(),
             source,
         })?;
-    let decimals = output::time_decimals(settings.output_period_s);
+    let decimals = output::time_decimals(settings.output_period_s());
     let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
     let mut progress = Progress::new("simulating", args.output.quiet);
     let start = Instant::now();
@@ -109,7 +109,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .unwrap_or_default();
     let break_off = stickslip::analysis::break_off_torques_nm(&case.model, &md);
     // The static profiles at the top, the cell centres and the bit.
-    let length = case.model.string.length_m();
+    let length = case.model.string().length_m();
     let mut depths = vec![0.0];
     depths.extend_from_slice(&md);
     depths.push(length);
@@ -129,7 +129,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let setpoint_rpm: Vec<f64> = plotted
             .time_s
             .iter()
-            .map(|&t| units::rpm(case.model.top_drive.setpoint.at(t)))
+            .map(|&t| units::rpm(case.model.top_drive().setpoint().at(t)))
             .collect();
         let trend_plot = TrendPlot {
             title: &case.title,
@@ -162,8 +162,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let well_plot = WellPlot {
             title: &case.title,
             loads: &loads,
-            model: &case.model.friction.normal_force().to_string(),
-            mud_density_kg_m3: case.model.well.mud_density_kg_m3(),
+            model: &case.model.friction().normal_force().to_string(),
+            mud_density_kg_m3: case.model.well().mud_density_kg_m3(),
             gravity_normal_force_n_per_m: gravity.as_deref(),
         };
         plots::write_well(
@@ -247,11 +247,11 @@ fn limit_cycle_report(summary: &Summary) -> String {
 /// The normal force of paper eq. 6 at `md_m`, for comparison, when `model` uses
 /// another normal-force model.
 fn gravity_normal_force(model: &Model, md_m: &[f64]) -> Option<Vec<f64>> {
-    if model.friction.normal_force() == NormalForce::Gravity {
+    if model.friction().normal_force() == NormalForce::Gravity {
         return None;
     }
-    let friction = model.friction.with_normal_force(NormalForce::Gravity);
-    let profile = FrictionProfile::new(&model.string, &model.well, &friction);
+    let friction = model.friction().with_normal_force(NormalForce::Gravity);
+    let profile = FrictionProfile::new(model.string(), model.well(), &friction);
     Some(
         md_m.iter()
             .map(|&x| profile.normal_force_per_m(x))

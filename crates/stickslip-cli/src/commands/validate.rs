@@ -29,7 +29,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
     let case = &loaded.case;
-    let resolved = Resolved::of(case, &case.run.profile_times_s);
+    let resolved = Resolved::of(case, case.run.profile_times_s());
     if args.json {
         println!("{}", serde_json::to_string_pretty(&resolved)?);
     } else {
@@ -98,7 +98,7 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         r.string_length_m, r.travel_time_s
     );
     let _ = writeln!(s);
-    let f = &m.friction;
+    let f = m.friction();
     let _ = writeln!(
         s,
         "Friction: normal force {}, mu = {}, f_rat = {}, omega_c = {} rad/s, k_t = {} 1/s",
@@ -145,8 +145,8 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         l.max_dogleg_severity_md_m
     );
     let _ = writeln!(s);
-    let td = &m.top_drive;
-    let setpoint = match &td.setpoint {
+    let td = m.top_drive();
+    let setpoint = match td.setpoint() {
         Setpoint::Constant(w) => format!("{:.1} rpm", units::rpm(*w)),
         Setpoint::Schedule(rows) => format!(
             "schedule of {} rows: {}",
@@ -161,14 +161,14 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let _ = writeln!(
         s,
         "Top drive: I = {} kg m^2, controller {}: kp = {} N m s/rad, ki = {} N m/rad, period {} s\n  setpoint {setpoint}{}{}",
-        num(td.inertia_kg_m2),
+        num(td.inertia_kg_m2()),
         c.name,
-        num(td.kp_nm_s_per_rad),
-        num(td.ki_nm_per_rad),
-        num(td.controller_period_s),
-        td.setpoint_filter_s
+        num(td.kp_nm_s_per_rad()),
+        num(td.ki_nm_per_rad()),
+        num(td.controller_period_s()),
+        td.setpoint_filter_s()
             .map_or(String::new(), |t| format!(", filtered with {t} s")),
-        td.max_torque_nm
+        td.max_torque_nm()
             .map_or(String::new(), |t| format!(", torque limit {t} N m")),
     );
     let zeta = c.top_impedance_nm_s_per_rad;
@@ -179,16 +179,16 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         "soft-speed" => format!(
             "  tuned: kp = {:.2} zeta, ki = (2 pi {} Hz)^2 I = {:.4} (2 pi f_c)^2 I (published: 4 zeta, \
              f_c = first resonance)\n",
-            td.kp_nm_s_per_rad / zeta,
+            td.kp_nm_s_per_rad() / zeta,
             c.absorb_frequency_hz.map_or(String::new(), num),
-            c.first_resonance_hz.map_or(f64::NAN, |f| td.ki_nm_per_rad
-                / ((std::f64::consts::TAU * f).powi(2) * td.inertia_kg_m2)),
+            c.first_resonance_hz.map_or(f64::NAN, |f| td.ki_nm_per_rad()
+                / ((std::f64::consts::TAU * f).powi(2) * td.inertia_kg_m2())),
         ),
         "z-torque" => format!(
             "  tuned: kp = {:.2} zeta, ki = {:.3} I per s^2 (published: 100 zeta, 5 I); impedance \
              feedback Z = {} rad/s per N m = {:.3}/zeta, band-pass t_hp = {} s, t_lp = {} s\n",
-            td.kp_nm_s_per_rad / zeta,
-            td.ki_nm_per_rad / td.inertia_kg_m2,
+            td.kp_nm_s_per_rad() / zeta,
+            td.ki_nm_per_rad() / td.inertia_kg_m2(),
             c.feedback_rad_per_nm_s
                 .map_or(String::new(), |z| format!("{z:.4e}")),
             c.feedback_rad_per_nm_s.map_or(f64::NAN, |z| z * zeta),
@@ -206,7 +206,7 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
             .map_or("-".to_string(), |r| format!("{r:.3}")),
     );
     if let Some(b) = &r.bit {
-        let f = m.bit.friction().expect("on bottom");
+        let f = m.bit().friction().expect("on bottom");
         let _ = writeln!(
             s,
             "Bit on bottom: W = {} N, r = {} m, mu_s = {}, mu_d = {}, omega_v = {} rad/s\n  holds up \
@@ -249,7 +249,10 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
     let _ = writeln!(
         s,
         "Run: {} s simulated, trend every {} s, {} steps, {:.3e} cell updates",
-        case.run.duration_s, case.run.output_period_s, g.steps, g.cell_updates
+        case.run.duration_s(),
+        case.run.output_period_s(),
+        g.steps,
+        g.cell_updates
     );
     if !r.profile_times_s.is_empty() {
         let _ = writeln!(
