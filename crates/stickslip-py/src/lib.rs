@@ -660,6 +660,21 @@ fn machine_memory_bytes() -> Option<f64> {
     stickslip_case::machine_memory_bytes()
 }
 
+/// The limits of a run as the command line sets them
+/// ([`stickslip::resources::Limits::new`]): (memory bytes, where that limit comes
+/// from, seconds); `max_memory` None for half of this machine's memory.
+#[pyfunction]
+#[pyo3(signature = (max_memory, max_hours))]
+fn limits(max_memory: Option<f64>, max_hours: f64) -> (f64, String, f64) {
+    let l = stickslip::resources::Limits::new(
+        max_memory,
+        "max_memory=",
+        stickslip_case::machine_memory_bytes,
+        max_hours,
+    );
+    (l.max_memory_bytes, l.memory_source, l.max_time_s)
+}
+
 /// The library's version.
 #[pyfunction]
 fn version() -> &'static str {
@@ -675,6 +690,8 @@ fn _stickslip(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_record, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(machine_memory_bytes, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
+    m.add("DEFAULT_MAX_HOURS", stickslip::resources::DEFAULT_MAX_HOURS)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())
 }

@@ -170,6 +170,47 @@ pub struct Limits {
     pub max_time_s: f64,
 }
 
+/// Longest estimated computing time a command allows by default \[h\].
+pub const DEFAULT_MAX_HOURS: f64 = 24.0;
+
+/// The memory limit when none is given and the machine's memory is not known
+/// \[bytes\].
+pub const UNKNOWN_MACHINE_MAX_MEMORY_BYTES: f64 = 8e9;
+
+impl Limits {
+    /// The limits of a command (the CLI's `--max-memory` and `--max-hours`, the Python
+    /// package's `max_memory=` and `max_hours=`): `max_memory_bytes` where given,
+    /// its source named `given_as`; otherwise half of `machine_memory_bytes()` (the
+    /// machine's total memory, read only then), or
+    /// [`UNKNOWN_MACHINE_MAX_MEMORY_BYTES`] where that is not known; `max_hours`
+    /// \[h\] of estimated computing ([`DEFAULT_MAX_HOURS`] by default).
+    pub fn new(
+        max_memory_bytes: Option<f64>,
+        given_as: &str,
+        machine_memory_bytes: impl FnOnce() -> Option<f64>,
+        max_hours: f64,
+    ) -> Self {
+        let (max_memory_bytes, memory_source) = match max_memory_bytes {
+            Some(b) => (b, given_as.to_string()),
+            None => match machine_memory_bytes() {
+                Some(total) => (
+                    0.5 * total,
+                    format!("half of this machine's {}", bytes_text(total)),
+                ),
+                None => (
+                    UNKNOWN_MACHINE_MAX_MEMORY_BYTES,
+                    "a default; this machine's memory is not known".into(),
+                ),
+            },
+        };
+        Limits {
+            max_memory_bytes,
+            memory_source,
+            max_time_s: max_hours * 3600.0,
+        }
+    }
+}
+
 /// `bytes` as `12.3 GB` / `456 MB` / `789 kB` (SI units).
 pub fn bytes_text(bytes: f64) -> String {
     match bytes {
@@ -203,6 +244,24 @@ fn count_text(n: f64) -> String {
 mod tests {
     use super::*;
     use crate::samples;
+
+    #[test]
+    fn limits_default_to_half_the_machine_and_name_their_source() {
+        let given = Limits::new(Some(4e9), "--max-memory", || panic!("not read"), 2.0);
+        assert_eq!(given.max_memory_bytes, 4e9);
+        assert_eq!(given.memory_source, "--max-memory");
+        assert_eq!(given.max_time_s, 7200.0);
+        let half = Limits::new(None, "--max-memory", || Some(24e9), DEFAULT_MAX_HOURS);
+        assert_eq!(half.max_memory_bytes, 12e9);
+        assert_eq!(half.memory_source, "half of this machine's 24.0 GB");
+        assert_eq!(half.max_time_s, 86400.0);
+        let unknown = Limits::new(None, "max_memory=", || None, 1.0);
+        assert_eq!(unknown.max_memory_bytes, UNKNOWN_MACHINE_MAX_MEMORY_BYTES);
+        assert_eq!(
+            unknown.memory_source,
+            "a default; this machine's memory is not known"
+        );
+    }
 
     #[test]
     fn estimates_follow_the_grid_and_grow_with_cells_not_duration() {

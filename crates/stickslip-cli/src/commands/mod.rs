@@ -13,7 +13,7 @@ pub mod validation;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use stickslip::resources::{Estimate, Limits, bytes_text};
+use stickslip::resources::{DEFAULT_MAX_HOURS, Estimate, Limits};
 use stickslip_case::{CaseError, LoadedCase, Override};
 
 /// Exit code for bad input: a case file, a `--set`, an output folder (clap uses the
@@ -67,28 +67,19 @@ pub struct LimitArgs {
     /// Longest estimated computing time, in hours (default 24): a run (or sweep) that
     /// would take longer is refused with the figures. The estimate assumes 3e8
     /// cell-updates per second per core.
-    #[arg(long, value_name = "H", default_value_t = 24.0, value_parser = positive_number)]
+    #[arg(long, value_name = "H", default_value_t = DEFAULT_MAX_HOURS, value_parser = positive_number)]
     pub max_hours: f64,
 }
 
 impl LimitArgs {
-    /// The limits these options set.
+    /// The limits these options set ([`Limits::new`]).
     pub fn limits(&self) -> Limits {
-        let (max_memory_bytes, memory_source) = match self.max_memory {
-            Some(b) => (b, "--max-memory".to_string()),
-            None => match stickslip_case::machine_memory_bytes() {
-                Some(total) => (
-                    0.5 * total,
-                    format!("half of this machine's {}", bytes_text(total)),
-                ),
-                None => (8e9, "a default; this machine's memory is not known".into()),
-            },
-        };
-        Limits {
-            max_memory_bytes,
-            memory_source,
-            max_time_s: self.max_hours * 3600.0,
-        }
+        Limits::new(
+            self.max_memory,
+            "--max-memory",
+            stickslip_case::machine_memory_bytes,
+            self.max_hours,
+        )
     }
 }
 

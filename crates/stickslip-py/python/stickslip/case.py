@@ -28,7 +28,7 @@ Overrides = Optional[Mapping[str, Any]]
 PathLike = Union[str, "os.PathLike[str]"]
 
 #: Longest estimated computing time of a run by default [h], as the command line.
-DEFAULT_MAX_HOURS = 24.0
+DEFAULT_MAX_HOURS: float = _stickslip.DEFAULT_MAX_HOURS
 
 
 class _Raw(str):
@@ -75,23 +75,21 @@ def override_texts(set: Overrides) -> list:
 
 
 def _limits(max_memory: Optional[float], max_hours: float) -> tuple:
-    if max_memory is None:
-        total = _stickslip.machine_memory_bytes()
-        if total is None:
-            memory, source = 8e9, "a default; this machine's memory is not known"
-        else:
-            memory, source = 0.5 * total, f"half of this machine's {total / 1e9:.1f} GB"
+    """(memory bytes, where that limit comes from, seconds) of ``max_memory`` and
+    ``max_hours``, the defaults the command line has (``stickslip::resources::Limits``)."""
+    if max_memory is not None:
+        memory = float(max_memory)
+        if not (memory > 0 and math.isfinite(memory)):
+            err = OptionError(f"max_memory = {max_memory!r}: a number of bytes above 0")
+            err.key = "max_memory"
+            raise err
     else:
-        memory, source = float(max_memory), "max_memory="
-    if not (memory > 0 and math.isfinite(memory)):
-        err = OptionError(f"max_memory = {max_memory!r}: a number of bytes above 0")
-        err.key = "max_memory"
-        raise err
+        memory = None
     if not (max_hours > 0 and math.isfinite(max_hours)):
         err = OptionError(f"max_hours = {max_hours!r}: a number of hours above 0")
         err.key = "max_hours"
         raise err
-    return memory, source, max_hours * 3600.0
+    return _stickslip.limits(memory, float(max_hours))
 
 
 class Case:
