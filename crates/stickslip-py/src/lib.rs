@@ -24,6 +24,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use stickslip::frequency::Response;
 use stickslip::resources::{Estimate, Limits};
+use stickslip::view::{RunView, rpm};
 use stickslip::{Analysis, Metrics, RPM, Trend};
 use stickslip_case::record::RecordFormat;
 use stickslip_case::{CaseError, LoadedCase, Location, Override};
@@ -168,27 +169,22 @@ fn rows_2d<'py>(py: Python<'py>, rows: Vec<Vec<f64>>) -> PyResult<Bound<'py, PyA
     PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
-fn rpm(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|w| w / RPM).collect()
+/// Set each `(name, column)` of `columns` in `d` as a numpy array.
+fn set_arrays<'py>(
+    py: Python<'py>,
+    d: &Bound<'py, PyDict>,
+    columns: impl IntoIterator<Item = (&'static str, Vec<f64>)>,
+) -> PyResult<()> {
+    for (name, column) in columns {
+        d.set_item(name, column.into_pyarray(py))?;
+    }
+    Ok(())
 }
 
 /// The trend's columns, named and in the units of `trend.csv`.
 fn trend_dict<'py>(py: Python<'py>, t: &Trend) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("time_s", t.time_s.clone().into_pyarray(py))?;
-    d.set_item(
-        "top_drive_speed_rpm",
-        rpm(&t.top_drive_speed_rad_s).into_pyarray(py),
-    )?;
-    d.set_item(
-        "motor_torque_nm",
-        t.motor_torque_nm.clone().into_pyarray(py),
-    )?;
-    d.set_item(
-        "surface_torque_nm",
-        t.surface_torque_nm.clone().into_pyarray(py),
-    )?;
-    d.set_item("bit_speed_rpm", rpm(&t.bit_speed_rad_s).into_pyarray(py))?;
+    set_arrays(py, &d, stickslip::view::trend_columns(t))?;
     Ok(d)
 }
 
@@ -275,7 +271,7 @@ impl NativeCase {
             })?;
         let progress = progress.map(Bound::unbind);
         let result = py.detach(|| {
-            stickslip::run(&c.model, &c.numerics, &settings, |f| {
+            RunView::simulate(&c.model, &c.numerics, &settings, |f| {
                 if let Some(cb) = &progress {
                     Python::attach(|py| {
                         // A failing callback is reported, not fatal to the run.
@@ -286,7 +282,7 @@ impl NativeCase {
                 }
             })
         });
-        let out = result.map_err(|source| {
+        let view = result.map_err(|source| {
             case_error(
                 py,
                 &CaseError::Model {
@@ -295,7 +291,7 @@ impl NativeCase {
                 },
             )
         })?;
-        let metrics = py.detach(|| Metrics::new(&out.trend).ok());
+        let out = &view.output;
 
         let d = PyDict::new(py);
         d.set_item("trend", trend_dict(py, &out.trend)?)?;
@@ -303,44 +299,19 @@ impl NativeCase {
             Some(o) => d.set_item("overview", trend_dict(py, o)?)?,
             None => d.set_item("overview", py.None())?,
         }
-        let setpoint: Vec<f64> = out
-            .trend
-            .time_s
-            .iter()
-            .map(|&t| c.model.top_drive().setpoint().at(t) / RPM)
-            .collect();
-        d.set_item("setpoint_rpm", setpoint.into_pyarray(py))?;
+        d.set_item("setpoint_rpm", view.setpoint_rpm.clone().into_pyarray(py))?;
         let p = PyDict::new(py);
-        let md = out
-            .profiles
-            .first()
-            .map(|p| p.md_m.clone())
-            .unwrap_or_default();
-        let break_off = stickslip::analysis::break_off_torques_nm(&c.model, &md);
-        p.set_item(
-            "time_s",
-            out.profiles
-                .iter()
-                .map(|p| p.time_s)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
+        set_arrays(
+            py,
+            &p,
+            [
+                ("time_s", view.profile_times_s()),
+                ("md_m", view.profile_md_m.clone()),
+            ],
         )?;
-        p.set_item("md_m", md.into_pyarray(py))?;
-        p.set_item(
-            "torque_nm",
-            rows_2d(
-                py,
-                out.profiles.iter().map(|p| p.torque_nm.clone()).collect(),
-            )?,
-        )?;
-        p.set_item(
-            "speed_rpm",
-            rows_2d(
-                py,
-                out.profiles.iter().map(|p| rpm(&p.speed_rad_s)).collect(),
-            )?,
-        )?;
-        p.set_item("break_off_nm", break_off.into_pyarray(py))?;
+        p.set_item("torque_nm", rows_2d(py, view.profile_torques_nm())?)?;
+        p.set_item("speed_rpm", rows_2d(py, view.profile_speeds_rpm())?)?;
+        p.set_item("break_off_nm", view.break_off_nm.clone().into_pyarray(py))?;
         d.set_item("profiles", p)?;
         let s = PyDict::new(py);
         s.set_item("cells", out.stats.cells)?;
@@ -349,9 +320,9 @@ impl NativeCase {
         s.set_item("steps", out.stats.steps)?;
         s.set_item("max_courant", out.stats.max_courant)?;
         s.set_item("trend_rows", out.trend_rows)?;
-        s.set_item("output_period_s", settings.output_period_s())?;
+        s.set_item("output_period_s", view.output_period_s)?;
         d.set_item("stats", s)?;
-        match metrics {
+        match &view.metrics {
             Some(m) => d.set_item(
                 "metrics_json",
                 serde_json::to_string(&m).map_err(|e| PyValueError::new_err(e.to_string()))?,
@@ -401,32 +372,23 @@ impl NativeCase {
         }
         let sweep = py.detach(|| response.sweep(max_frequency_hz, points));
         let d = PyDict::new(py);
-        let col = |f: &dyn Fn(&stickslip::frequency::ResponsePoint) -> f64| {
+        let col = |f: fn(&stickslip::frequency::ResponsePoint) -> f64| {
             sweep.points.iter().map(f).collect::<Vec<f64>>()
         };
-        d.set_item("frequency_hz", col(&|p| p.frequency_hz).into_pyarray(py))?;
-        d.set_item("impedance_db", col(&|p| p.impedance.db()).into_pyarray(py))?;
-        d.set_item(
-            "impedance_phase_deg",
-            col(&|p| p.impedance.phase_deg()).into_pyarray(py),
+        set_arrays(
+            py,
+            &d,
+            [
+                ("frequency_hz", col(|p| p.frequency_hz)),
+                ("impedance_db", col(|p| p.impedance.db())),
+                ("impedance_phase_deg", col(|p| p.impedance.phase_deg())),
+                ("bit_to_top_db", col(|p| p.bit_to_top.db())),
+                ("bit_to_top_phase_deg", col(|p| p.bit_to_top.phase_deg())),
+                ("closed_loop_db", col(|p| p.closed_loop.db())),
+                ("closed_loop_phase_deg", col(|p| p.closed_loop.phase_deg())),
+                ("reflection", col(|p| p.reflection)),
+            ],
         )?;
-        d.set_item(
-            "bit_to_top_db",
-            col(&|p| p.bit_to_top.db()).into_pyarray(py),
-        )?;
-        d.set_item(
-            "bit_to_top_phase_deg",
-            col(&|p| p.bit_to_top.phase_deg()).into_pyarray(py),
-        )?;
-        d.set_item(
-            "closed_loop_db",
-            col(&|p| p.closed_loop.db()).into_pyarray(py),
-        )?;
-        d.set_item(
-            "closed_loop_phase_deg",
-            col(&|p| p.closed_loop.phase_deg()).into_pyarray(py),
-        )?;
-        d.set_item("reflection", col(&|p| p.reflection).into_pyarray(py))?;
         let extrema = |e: &[stickslip::frequency::Extremum]| {
             serde_json::to_string(e).map_err(|e| PyValueError::new_err(e.to_string()))
         };

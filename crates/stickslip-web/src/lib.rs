@@ -18,8 +18,8 @@
 use serde::Serialize;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use stickslip::analysis::break_off_torques_nm;
-use stickslip::{Analysis, CaseSpec, Metrics, RPM, RunOutput, RunStats};
+use stickslip::view::{RunView, rpm};
+use stickslip::{Analysis, CaseSpec, Metrics, RunStats};
 use stickslip_case::{LoadedCase, Override};
 use wasm_bindgen::prelude::wasm_bindgen;
 
@@ -162,17 +162,11 @@ impl RunFigures {
 pub struct Run {
     loaded: LoadedCase,
     sets: Vec<String>,
-    output: RunOutput,
-    output_period_s: f64,
+    view: RunView,
     analysis: Analysis,
-    metrics: Option<Metrics>,
     /// Depths of the break-off torque profile: top, cell centres, bit.
     break_off_md_m: Vec<f64>,
     break_off_nm: Vec<f64>,
-}
-
-fn rpm(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|w| w / RPM).collect()
 }
 
 #[wasm_bindgen]
@@ -189,30 +183,15 @@ impl Run {
     ) -> Result<Run, String> {
         let loaded = load(name, text, &sets, &file_names, &file_texts)?;
         let case = &loaded.case;
-        let settings = case.run.with_default_snapshots();
-        let output = stickslip::run(&case.model, &case.numerics, &settings, |_| {})
+        let view = RunView::simulate(&case.model, &case.numerics, &case.run, |_| {})
             .map_err(|e| e.to_string())?;
-        let metrics = Metrics::new(&output.trend).ok();
         let analysis = Analysis::new(&case.model);
-        let md: Vec<f64> = output
-            .profiles
-            .first()
-            .map(|p| p.md_m.clone())
-            .unwrap_or_default();
-        let length = case.model.string().length_m();
-        let mut break_off_md_m = vec![0.0];
-        break_off_md_m.extend_from_slice(&md);
-        break_off_md_m.push(length);
-        let mut break_off_nm = vec![analysis.break_off_torque_nm];
-        break_off_nm.extend(break_off_torques_nm(&case.model, &md));
-        break_off_nm.push(0.0);
+        let (break_off_md_m, break_off_nm) = view.break_off_profile(&case.model, &analysis);
         Ok(Run {
-            output_period_s: settings.output_period_s(),
             loaded,
             sets,
-            output,
+            view,
             analysis,
-            metrics,
             break_off_md_m,
             break_off_nm,
         })
@@ -222,70 +201,68 @@ impl Run {
     /// metrics (`null` when the trend is too short), as JSON; the analysis and metrics
     /// as in `summary.json` of `stickslip simulate`.
     pub fn summary_json(&self) -> String {
-        let t = &self.output.trend;
+        let t = &self.view.output.trend;
         let summary = Summary {
             title: &self.loaded.spec.title,
             case_file: &self.loaded.path.to_string_lossy(),
             overrides: &self.sets,
             case: &self.loaded.spec,
-            run: RunFigures::of(&self.output.stats, t.time_s.last().copied().unwrap_or(0.0)),
+            run: RunFigures::of(
+                &self.view.output.stats,
+                t.time_s.last().copied().unwrap_or(0.0),
+            ),
             break_off_torque_nm: self.analysis.break_off_torque_nm,
             analysis: &self.analysis,
-            metrics: &self.metrics,
+            metrics: &self.view.metrics,
         };
         serde_json::to_string(&summary).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
     }
 
     /// Trend times \[s\].
     pub fn time_s(&self) -> Vec<f64> {
-        self.output.trend.time_s.clone()
+        self.view.output.trend.time_s.clone()
     }
     /// Top-drive speed \[rpm\].
     pub fn top_drive_speed_rpm(&self) -> Vec<f64> {
-        rpm(&self.output.trend.top_drive_speed_rad_s)
+        rpm(&self.view.output.trend.top_drive_speed_rad_s)
     }
     /// Bit speed \[rpm\].
     pub fn bit_speed_rpm(&self) -> Vec<f64> {
-        rpm(&self.output.trend.bit_speed_rad_s)
+        rpm(&self.view.output.trend.bit_speed_rad_s)
     }
     /// Setpoint at the trend times \[rpm\].
     pub fn setpoint_rpm(&self) -> Vec<f64> {
-        let setpoint = self.loaded.case.model.top_drive().setpoint();
-        self.output
-            .trend
-            .time_s
-            .iter()
-            .map(|&t| setpoint.at(t) / RPM)
-            .collect()
+        self.view.setpoint_rpm.clone()
     }
     /// Motor torque \[N m\].
     pub fn motor_torque_nm(&self) -> Vec<f64> {
-        self.output.trend.motor_torque_nm.clone()
+        self.view.output.trend.motor_torque_nm.clone()
     }
     /// String torque at the surface \[N m\].
     pub fn surface_torque_nm(&self) -> Vec<f64> {
-        self.output.trend.surface_torque_nm.clone()
+        self.view.output.trend.surface_torque_nm.clone()
     }
 
     /// Number of depth profiles.
     pub fn profile_count(&self) -> usize {
-        self.output.profiles.len()
+        self.view.output.profiles.len()
     }
     /// Time of profile `i` \[s\].
     pub fn profile_time_s(&self, i: usize) -> f64 {
-        self.output.profiles.get(i).map_or(f64::NAN, |p| p.time_s)
+        self.view
+            .output
+            .profiles
+            .get(i)
+            .map_or(f64::NAN, |p| p.time_s)
     }
     /// Cell-centre measured depths of the profiles \[m\].
     pub fn profile_md_m(&self) -> Vec<f64> {
-        self.output
-            .profiles
-            .first()
-            .map(|p| p.md_m.clone())
-            .unwrap_or_default()
+        self.view.profile_md_m.clone()
     }
     /// Torque of profile `i` \[N m\].
     pub fn profile_torque_nm(&self, i: usize) -> Vec<f64> {
-        self.output
+        self.view
+            .output
             .profiles
             .get(i)
             .map(|p| p.torque_nm.clone())
@@ -293,7 +270,8 @@ impl Run {
     }
     /// Speed of profile `i` \[rpm\].
     pub fn profile_speed_rpm(&self, i: usize) -> Vec<f64> {
-        self.output
+        self.view
+            .output
             .profiles
             .get(i)
             .map(|p| rpm(&p.speed_rad_s))
@@ -313,8 +291,8 @@ impl Run {
         let mut buf = Vec::new();
         match stickslip_case::output::write_trend_csv(
             &mut buf,
-            &self.output.trend,
-            self.output_period_s,
+            &self.view.output.trend,
+            self.view.output_period_s,
         ) {
             Ok(()) => String::from_utf8_lossy(&buf).into_owned(),
             Err(e) => format!("error: {e}"),

@@ -25,6 +25,7 @@
 //! * [`observe`]: the one time loop, [`Simulator::run`], and the [`Observer`]s it shows
 //!   each controller sample to (progress, energy ledger, early stop);
 //! * [`output`]: the trend and profile observers, and [`simulate`];
+//! * [`view`]: a run as the Python package and the web page show it ([`view::RunView`]);
 //! * [`resolved`]: what a case resolves to before any step (sections, grid, gains);
 //! * [`units`]: the unit conversions at the edges (rpm, kN m, ft lbf);
 //! * [`analysis`], [`frequency`], [`metrics`]: the paper's predictions of the limit
@@ -52,6 +53,7 @@ pub mod spec;
 pub mod string;
 pub mod top_drive;
 pub mod units;
+pub mod view;
 pub mod well;
 
 pub use analysis::{Analysis, Regime};
