@@ -320,6 +320,8 @@ pub struct FrictionProfile<'a> {
     tension_below_n: Vec<f64>,
     /// TVD of the bottom of each section \[m\].
     bottom_tvd_m: Vec<f64>,
+    /// [`FrictionProfile::breakpoints_m`], computed once.
+    breakpoints_m: Vec<f64>,
 }
 
 impl<'a> FrictionProfile<'a> {
@@ -337,13 +339,16 @@ impl<'a> FrictionProfile<'a> {
             tension_below_n[k] = tension_below_n[k + 1]
                 + below.buoyed_weight_per_m(mud) * (bottom_tvd_m[k + 1] - bottom_tvd_m[k]);
         }
-        Self {
+        let mut profile = Self {
             string,
             well,
             friction,
             tension_below_n,
             bottom_tvd_m,
-        }
+            breakpoints_m: Vec::new(),
+        };
+        profile.breakpoints_m = profile.find_breakpoints_m();
+        profile
     }
 
     /// Effective tension σ_e(x) = ∫_x^L W_b cos(inc) dξ \[N\] of the string hanging with
@@ -401,8 +406,10 @@ impl<'a> FrictionProfile<'a> {
         let mut p = LoadProfile::default();
         for &md in md_m {
             let point = self.well.point_at(md);
-            let (_, f_rat) = self.friction.coefficients_at(md);
-            let f_c = self.static_torque_per_m(md);
+            let (mu, f_rat) = self.friction.coefficients_at(md);
+            // F_N once, F_c from it as static_torque_per_m computes it.
+            let f_n = self.normal_force_per_m(md);
+            let f_c = mu * self.string.section_at(md).outer_radius_m * f_n;
             p.md_m.push(md);
             p.north_m.push(point.north_m);
             p.east_m.push(point.east_m);
@@ -412,7 +419,7 @@ impl<'a> FrictionProfile<'a> {
             p.dogleg_severity_deg_per_30m
                 .push(self.well.dogleg_severity_deg_per_30m_at(md));
             p.tension_n.push(self.tension_n(md));
-            p.normal_force_n_per_m.push(self.normal_force_per_m(md));
+            p.normal_force_n_per_m.push(f_n);
             p.static_torque_nm_per_m.push(f_c);
             p.dynamic_torque_nm_per_m.push(f_rat * f_c);
         }
@@ -424,7 +431,7 @@ impl<'a> FrictionProfile<'a> {
     pub fn figures(&self) -> LoadFigures {
         let length = self.string.length_m();
         let mut max_fn = (0.0, 0.0);
-        for w in self.breakpoints_m().windows(2) {
+        for w in self.breakpoints_m.windows(2) {
             let pieces = (w[1] - w[0]).ceil().max(1.0) as usize;
             let inside = 1e-9 * length.max(1.0);
             for j in 0..=pieces {
@@ -464,6 +471,10 @@ impl<'a> FrictionProfile<'a> {
     /// survey stations and friction-interval edges inside the string, sorted, with 0
     /// and L at the ends.
     pub fn breakpoints_m(&self) -> Vec<f64> {
+        self.breakpoints_m.clone()
+    }
+
+    fn find_breakpoints_m(&self) -> Vec<f64> {
         let length = self.string.length_m();
         let mut b: Vec<f64> = std::iter::once(0.0)
             .chain(self.string.sections().iter().map(|s| s.bottom_md_m()))
@@ -485,14 +496,12 @@ impl<'a> FrictionProfile<'a> {
     /// ∫_a^b F_c dx by 4-point Gauss-Legendre on panels of at most 10 m between
     /// breakpoints (F_c is smooth on each): exact to rounding for these profiles.
     pub fn integral(&self, a: f64, b: f64) -> f64 {
-        integrate_piecewise(&self.breakpoints_m(), a, b, |x| self.static_torque_per_m(x))
+        integrate_piecewise(&self.breakpoints_m, a, b, |x| self.static_torque_per_m(x))
     }
 
     /// ∫_a^b f_rat F_c dx, the sliding friction torque of [a, b], as [`Self::integral`].
     pub fn dynamic_integral(&self, a: f64, b: f64) -> f64 {
-        integrate_piecewise(&self.breakpoints_m(), a, b, |x| {
-            self.dynamic_torque_per_m(x)
-        })
+        integrate_piecewise(&self.breakpoints_m, a, b, |x| self.dynamic_torque_per_m(x))
     }
 }
 

@@ -46,6 +46,11 @@ pub struct Well {
     stations: Vec<Station>,
     /// Positions (north, east, tvd) at the stations.
     positions: Vec<[f64; 3]>,
+    /// Unit tangents at the stations, computed once (every depth evaluation reads
+    /// the two of its interval).
+    tangents: Vec<[f64; 3]>,
+    /// Dogleg angle β of each interval \[rad\].
+    doglegs: Vec<f64>,
     bit_depth_m: f64,
     mud_density_kg_m3: f64,
 }
@@ -175,12 +180,16 @@ impl Well {
                 last_md_m,
             });
         }
+        let tangents: Vec<[f64; 3]> = stations
+            .iter()
+            .map(|s| tangent(s.inclination_rad, s.azimuth_rad))
+            .collect();
+        let doglegs: Vec<f64> = tangents.windows(2).map(|t| dogleg(t[0], t[1])).collect();
         let mut positions = vec![[0.0; 3]];
-        for w in stations.windows(2) {
+        for (i, w) in stations.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
-            let ta = tangent(a.inclination_rad, a.azimuth_rad);
-            let tb = tangent(b.inclination_rad, b.azimuth_rad);
-            let beta = dogleg(ta, tb);
+            let (ta, tb) = (tangents[i], tangents[i + 1]);
+            let beta = doglegs[i];
             let k = (b.md_m - a.md_m) / 2.0 * ratio_factor(beta);
             let p = positions.last().copied().unwrap_or([0.0; 3]);
             positions.push([
@@ -192,6 +201,8 @@ impl Well {
         Ok(Self {
             stations,
             positions,
+            tangents,
+            doglegs,
             bit_depth_m,
             mud_density_kg_m3: 0.0,
         })
@@ -218,16 +229,14 @@ impl Well {
         let i = self.interval(md_m);
         let (a, b) = (self.stations[i], self.stations[i + 1]);
         let md = md_m.clamp(a.md_m, b.md_m);
-        let ta = tangent(a.inclination_rad, a.azimuth_rad);
-        let tb = tangent(b.inclination_rad, b.azimuth_rad);
         Arc {
             interval: i,
             md_m: md,
             fraction: (md - a.md_m) / (b.md_m - a.md_m),
             length_m: b.md_m - a.md_m,
-            beta: dogleg(ta, tb),
-            ta,
-            tb,
+            beta: self.doglegs[i],
+            ta: self.tangents[i],
+            tb: self.tangents[i + 1],
         }
     }
 
@@ -285,7 +294,13 @@ impl Well {
 
     /// Inclination at `md_m` \[rad\].
     pub fn inclination_at(&self, md_m: f64) -> f64 {
-        self.point_at(md_m).inclination_rad
+        // As point_at, without the position.
+        let arc = self.arc_at(md_m);
+        if arc.beta < 1e-12 {
+            self.stations[arc.interval].inclination_rad
+        } else {
+            angles(slerp(arc.ta, arc.tb, arc.beta, arc.fraction)).0
+        }
     }
 
     /// Dogleg severity of the survey interval holding `md_m` [rad/m]: constant along
