@@ -260,6 +260,12 @@ pub enum ModelError {
         impedance_nm_s: f64,
         min: f64,
     },
+    /// The coupled axial-torsional model asked for with a scheme other than upwind.
+    #[error(
+        "{key} = \"characteristic\": the coupled axial-torsional model needs \"upwind\" \
+         (the axial wave is faster than the torsional one, so both Courant numbers cannot be 1)"
+    )]
+    CoupledNeedsUpwind { key: Path },
     /// A run whose state became NaN or infinite: not about one key.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \
@@ -289,6 +295,7 @@ impl ModelError {
             | SurveyNotFromSurface { key, .. }
             | BitBelowSurvey { key, .. }
             | CourantTooLarge { key, .. }
+            | CoupledNeedsUpwind { key }
             | TooFewCells { key, .. }
             | NotMultipleOfSample { key, .. }
             | BadSchedule { key, .. }

@@ -114,6 +114,172 @@ pub fn advance_section<const ENERGY: bool>(
     work
 }
 
+/// Parameters of one section's coupled axial-torsional step (docs/model.md §9),
+/// constant along the section.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoupledSectionStep {
+    /// The torsional part: ν_t, dt, k_t and the threshold ω_c [rad/s].
+    pub torsion: SectionStep,
+    /// Axial Courant number ν_a = c_a dt / dx, in (0, 1].
+    pub axial_courant: f64,
+    /// Axial viscous damping rate k_a [1/s].
+    pub axial_damping_per_s: f64,
+    /// 1 / r_o [1/m]: turns the axial speed v into the angular speed v / r_o whose
+    /// surface speed it equals.
+    pub inv_radius_per_m: f64,
+    /// κ = A r_o / J [1/m]: an axial friction force per metre f_a, as r_o f_a/(J ρ),
+    /// is κ f_a/(ρ A); the disc is drawn in these torsional units.
+    pub kappa_per_m: f64,
+}
+
+/// Invariants of one field in one section with a ghost value at each end (n + 2).
+#[derive(Debug, Clone, Copy)]
+pub struct Field<'a> {
+    /// Down-going invariant.
+    pub alpha: &'a [f64],
+    /// Up-going invariant.
+    pub beta: &'a [f64],
+}
+
+/// The new cell values of one field in one section (n).
+#[derive(Debug)]
+pub struct FieldOut<'a> {
+    /// Down-going invariant.
+    pub alpha: &'a mut [f64],
+    /// Up-going invariant.
+    pub beta: &'a mut [f64],
+}
+
+/// Work done by the sources of the coupled step in one section over one step: the
+/// torsional sums per unit J ρ dx, the axial ones per unit ρ A dx.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoupledSourceWork {
+    /// Σ F_t/(Jρ) ω̄ dt: Coulomb dissipation of the torque component.
+    pub coulomb_torsion: f64,
+    /// Σ f_a/(ρA) v̄ dt: Coulomb dissipation of the axial component.
+    pub coulomb_axial: f64,
+    /// Σ k_t ω ω̄ dt.
+    pub viscous_torsion: f64,
+    /// Σ k_a v v̄ dt.
+    pub viscous_axial: f64,
+    /// Largest |(q_a, q_t)| − F_c/(Jρ) over the cells, in torsional units [rad/s²]
+    /// (−∞ for no cells): at most 0 up to rounding, the radius of the disc.
+    pub max_friction_excess: f64,
+}
+
+/// Advance the cells of one section by one coupled step: both fields are transported
+/// as in [`advance_section`], and the wall friction is the disc inclusion
+/// (docs/model.md §9).
+///
+/// Axial invariants are α_a = v − F'/ζ_a (down) and β_a = v + F'/ζ_a (up), with v the
+/// downward speed and F' the tension less the static hanging tension. In torsional
+/// units (r_o × force per metre / (J ρ)), with u = v / r_o:
+///
+/// ```text
+/// stuck, √(u² + ω²) < ω_c:  q = (κ (v*/dt − k_a v), ω*/dt − k_t ω)   friction that stops the cell
+///                           q ← q                 if |q| ≤ F_c/(Jρ)
+///                           q ← F_c/(Jρ) q/|q|    otherwise          (onto the disc)
+/// sliding:                  q = f_rat F_c/(Jρ) (u, ω)/√(u² + ω²)     against the motion
+/// s_t = −k_t ω − q_t,   s_a = −k_a v − q_a/κ
+/// ```
+///
+/// With v = 0 and F' = 0 in every cell q_a = 0, |q| = |q_t| and q_t/|q| = ±1
+/// exactly, so the torsional values are those of [`advance_section`] bit for bit and
+/// the axial field stays at rest.
+#[inline]
+pub fn advance_section_coupled<const ENERGY: bool>(
+    torsion: Field<'_>,
+    axial: Field<'_>,
+    torsion_out: FieldOut<'_>,
+    axial_out: FieldOut<'_>,
+    static_accel: &[f64],
+    dynamic_accel: &[f64],
+    p: CoupledSectionStep,
+) -> CoupledSourceWork {
+    let n = torsion_out.alpha.len();
+    let (at, bt) = (&torsion.alpha[..n + 2], &torsion.beta[..n + 2]);
+    let (aa, ba) = (&axial.alpha[..n + 2], &axial.beta[..n + 2]);
+    let (at_out, bt_out) = (torsion_out.alpha, &mut torsion_out.beta[..n]);
+    let (aa_out, ba_out) = (&mut axial_out.alpha[..n], &mut axial_out.beta[..n]);
+    let static_accel = &static_accel[..n];
+    let dynamic_accel = &dynamic_accel[..n];
+    let SectionStep {
+        courant: nu,
+        dt_s: dt,
+        damping_per_s: kt,
+        threshold_rad_s: wc,
+    } = p.torsion;
+    let (nua, ka, inv_r, kappa) = (
+        p.axial_courant,
+        p.axial_damping_per_s,
+        p.inv_radius_per_m,
+        p.kappa_per_m,
+    );
+    let inv_kappa = 1.0 / kappa;
+    let inv_dt = 1.0 / dt;
+    let mut work = CoupledSourceWork {
+        max_friction_excess: f64::NEG_INFINITY,
+        ..CoupledSourceWork::default()
+    };
+    for j in 0..n {
+        let a = at[j + 1];
+        let b = bt[j + 1];
+        let a_star = a - nu * (a - at[j]);
+        let b_star = b + nu * (bt[j + 2] - b);
+        let w = 0.5 * (a + b);
+        let w_star = 0.5 * (a_star + b_star);
+        let pa = aa[j + 1];
+        let pb = ba[j + 1];
+        let pa_star = pa - nua * (pa - aa[j]);
+        let pb_star = pb + nua * (ba[j + 2] - pb);
+        let v = 0.5 * (pa + pb);
+        let v_star = 0.5 * (pa_star + pb_star);
+        let u = v * inv_r;
+        let speed = (u * u + w * w).sqrt();
+        let fs = static_accel[j];
+        // One projection for both branches: the vector x, the disc radius r, and
+        // whether x is always scaled to r (sliding) or only when outside (stuck).
+        let stuck = speed < wc;
+        let (xa, xt, r) = if stuck {
+            (
+                kappa * (v_star * inv_dt - ka * v),
+                w_star * inv_dt - kt * w,
+                fs,
+            )
+        } else {
+            (u, w, dynamic_accel[j])
+        };
+        let norm = if stuck {
+            (xa * xa + xt * xt).sqrt()
+        } else {
+            speed
+        };
+        let scale = !stuck || norm > r;
+        // r (x/|x|): exactly ±r when the other component is 0.
+        let qt = if scale { r * (xt / norm) } else { xt };
+        let qa = if scale { r * (xa / norm) } else { xa };
+        let st = -kt * w - qt;
+        let sa = -ka * v - qa * inv_kappa;
+        at_out[j] = a_star + dt * st;
+        bt_out[j] = b_star + dt * st;
+        aa_out[j] = pa_star + dt * sa;
+        ba_out[j] = pb_star + dt * sa;
+        if ENERGY {
+            let w_bar = w_star + 0.5 * dt * st;
+            let v_bar = v_star + 0.5 * dt * sa;
+            work.coulomb_torsion += qt * w_bar * dt;
+            work.coulomb_axial += qa * inv_kappa * v_bar * dt;
+            work.viscous_torsion += kt * w * w_bar * dt;
+            work.viscous_axial += ka * v * v_bar * dt;
+            let excess = (qa * qa + qt * qt).sqrt() - fs;
+            if excess > work.max_friction_excess {
+                work.max_friction_excess = excess;
+            }
+        }
+    }
+    work
+}
+
 /// Top boundary, ω(0) = ω_TD: the invariant entering the string, α(0) = 2 ω_TD − β(0).
 #[inline]
 pub fn top_inflow(omega_td: f64, beta_top: f64) -> f64 {
@@ -220,5 +386,141 @@ mod tests {
             assert!(work.coulomb > 0.0 && work.viscous > 0.0);
             assert_eq!(work.max_friction_excess, -300.0);
         }
+    }
+
+    fn coupled_step(wc: f64) -> CoupledSectionStep {
+        CoupledSectionStep {
+            torsion: SectionStep {
+                courant: 0.5,
+                dt_s: 1e-3,
+                damping_per_s: 0.3,
+                threshold_rad_s: wc,
+            },
+            axial_courant: 0.9,
+            axial_damping_per_s: 0.2,
+            inv_radius_per_m: 1.0 / 0.07,
+            kappa_per_m: 250.0,
+        }
+    }
+
+    /// One cell of the coupled kernel: (ω, τ/ζ_t) and (v, F'/ζ_a) from ghosts equal to
+    /// the cell, so transport leaves it; returns (ω, v) after the step and the work.
+    fn coupled_cell(
+        w: f64,
+        v: f64,
+        fs: f64,
+        fd: f64,
+        p: CoupledSectionStep,
+    ) -> (f64, f64, CoupledSourceWork) {
+        let (at, bt) = ([w; 3], [w; 3]);
+        let (aa, ba) = ([v; 3], [v; 3]);
+        let (mut a, mut b, mut c, mut d) = ([0.0], [0.0], [0.0], [0.0]);
+        let work = advance_section_coupled::<true>(
+            Field {
+                alpha: &at,
+                beta: &bt,
+            },
+            Field {
+                alpha: &aa,
+                beta: &ba,
+            },
+            FieldOut {
+                alpha: &mut a,
+                beta: &mut b,
+            },
+            FieldOut {
+                alpha: &mut c,
+                beta: &mut d,
+            },
+            &[fs],
+            &[fd],
+            p,
+        );
+        ((a[0] + b[0]) / 2.0, (c[0] + d[0]) / 2.0, work)
+    }
+
+    #[test]
+    fn coupled_kernel_without_axial_motion_is_the_torsional_kernel_bit_for_bit() {
+        // Cells stuck and sliding, friction holding and saturated, with the axial
+        // field at rest: the same torsional values as advance_section, exactly.
+        let p = coupled_step(1.0);
+        let alpha = [0.5, 0.4, -0.2, 3.0, 2.9, -1.1, 0.01, 0.0];
+        let beta = [0.0, 0.2, 0.1, 2.5, 3.3, -0.9, 0.02, 0.0];
+        let fs = [1e4, 0.5, 300.0, 40.0, 1e3, 0.0];
+        let fd = [1e3, 0.3, 200.0, 30.0, 700.0, 0.0];
+        let (mut a1, mut b1) = ([0.0; 6], [0.0; 6]);
+        let (mut a2, mut b2) = ([0.0; 6], [0.0; 6]);
+        let (mut a3, mut b3) = ([0.0; 6], [0.0; 6]);
+        let plain = advance_section::<true>(&alpha, &beta, &mut a1, &mut b1, &fs, &fd, p.torsion);
+        let zero = [0.0; 8];
+        let coupled = advance_section_coupled::<true>(
+            Field {
+                alpha: &alpha,
+                beta: &beta,
+            },
+            Field {
+                alpha: &zero,
+                beta: &zero,
+            },
+            FieldOut {
+                alpha: &mut a2,
+                beta: &mut b2,
+            },
+            FieldOut {
+                alpha: &mut a3,
+                beta: &mut b3,
+            },
+            &fs,
+            &fd,
+            p,
+        );
+        assert_eq!((a1, b1), (a2, b2));
+        assert_eq!((a3, b3), ([0.0; 6], [0.0; 6]));
+        assert_eq!(plain.coulomb, coupled.coulomb_torsion);
+        assert_eq!(plain.viscous, coupled.viscous_torsion);
+        assert_eq!(coupled.coulomb_axial, 0.0);
+    }
+
+    #[test]
+    fn a_stuck_cell_that_the_disc_cannot_hold_gets_the_full_static_friction_against_the_push() {
+        // Below the threshold, the friction that would stop the cell is projected onto
+        // the disc: its magnitude is F_c (torsional units) and it points along the
+        // stopping force, so both components keep their ratio.
+        let p = coupled_step(10.0);
+        let (w, v) = (0.2, 0.01);
+        let fs = 50.0;
+        let (w1, v1, work) = coupled_cell(w, v, fs, 0.5 * fs, p);
+        let dt = p.torsion.dt_s;
+        let qt = w / dt - p.torsion.damping_per_s * w;
+        let qa = p.kappa_per_m * (v / dt - p.axial_damping_per_s * v);
+        let norm = (qt * qt + qa * qa).sqrt();
+        assert!(norm > fs);
+        let (ft, fa) = (fs * qt / norm, fs * qa / norm);
+        let w_expected = w - dt * (p.torsion.damping_per_s * w + ft);
+        let v_expected = v - dt * (p.axial_damping_per_s * v + fa / p.kappa_per_m);
+        assert!((w1 - w_expected).abs() < 1e-15 && (v1 - v_expected).abs() < 1e-16);
+        assert!(w1 > 0.0 && v1 > 0.0 && work.max_friction_excess.abs() < 1e-12);
+        // A strong disc holds it: both speeds exactly 0.
+        let (w2, v2, work) = coupled_cell(w, v, 1e6, 0.5e6, p);
+        assert_eq!((w2, v2), (0.0, 0.0));
+        assert!(work.max_friction_excess < 0.0);
+    }
+
+    #[test]
+    fn sliding_friction_on_the_disc_opposes_the_sliding_velocity() {
+        // Above the threshold: friction f_rat F_c along (v/r_o, ω), so the axial drag
+        // falls with rotation by |v|/|(v, r_o ω)| and the torque by r_o ω/|(v, r_o ω)|.
+        let p = coupled_step(0.1);
+        let (w, v) = (3.0, -0.3);
+        let fd = 100.0;
+        let (w1, v1, work) = coupled_cell(w, v, 2.0 * fd, fd, p);
+        let u = v * p.inv_radius_per_m;
+        let speed = (u * u + w * w).sqrt();
+        let dt = p.torsion.dt_s;
+        let w_expected = w - dt * (p.torsion.damping_per_s * w + fd * w / speed);
+        let v_expected = v - dt * (p.axial_damping_per_s * v + fd * u / speed / p.kappa_per_m);
+        assert!((w1 - w_expected).abs() < 1e-14 && (v1 - v_expected).abs() < 1e-16);
+        assert!(work.coulomb_torsion > 0.0 && work.coulomb_axial > 0.0);
+        assert!((work.max_friction_excess + fd).abs() < 1e-12);
     }
 }

@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod coupled;
 pub mod error;
 pub mod frequency;
 pub mod friction;
@@ -55,6 +56,7 @@ pub mod units;
 pub mod well;
 
 pub use analysis::{Analysis, Regime};
+pub use coupled::{Axial, CoupledSimulator};
 pub use error::ModelError;
 pub use frequency::Response;
 pub use grid::Grid;

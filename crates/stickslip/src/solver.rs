@@ -32,9 +32,9 @@ pub struct State {
     /// half a cell above it).
     pub bit_boundary_speed_rad_s: f64,
     /// α per section with one ghost at each end (see [`Simulator`]).
-    alpha: Vec<f64>,
+    pub(crate) alpha: Vec<f64>,
     /// β, same layout.
-    beta: Vec<f64>,
+    pub(crate) beta: Vec<f64>,
 }
 
 /// Energy bookkeeping over a run \[J\]: what the motor put in and where it went.
@@ -97,15 +97,15 @@ impl Energy {
 #[derive(Debug, Clone)]
 pub struct Simulator<'m> {
     model: &'m Model,
-    grid: Grid,
+    pub(crate) grid: Grid,
     /// Storage offset of each section in `alpha` / `beta` (n_s + 2 values each).
-    offsets: Vec<usize>,
-    steps: Vec<SectionStep>,
+    pub(crate) offsets: Vec<usize>,
+    pub(crate) steps: Vec<SectionStep>,
     /// Impedance ratios ζ_{s+1}/ζ_s at each interface.
     z_ratios: Vec<f64>,
-    state: State,
-    scratch_alpha: Vec<f64>,
-    scratch_beta: Vec<f64>,
+    pub(crate) state: State,
+    pub(crate) scratch_alpha: Vec<f64>,
+    pub(crate) scratch_beta: Vec<f64>,
     ledger: Option<EnergyLedger>,
 }
 
@@ -318,6 +318,16 @@ impl<'m> Simulator<'m> {
 
     /// Advance one time step.
     pub fn step(&mut self) {
+        self.fill_ghosts();
+        self.advance_sections();
+        self.advance_top_drive();
+    }
+
+    /// The first part of [`Simulator::step`]: the ghost values of the top drive, the
+    /// interfaces and the bit, from the state at the start of the step (the coupled
+    /// solver, [`crate::coupled`], calls it too).
+    #[inline]
+    pub(crate) fn fill_ghosts(&mut self) {
         let n_sec = self.grid.sections.len();
         let st = &mut self.state;
         // Ghost values: top drive, interfaces, bit.
@@ -339,8 +349,13 @@ impl<'m> Simulator<'m> {
         if let Some(ledger) = self.ledger.as_mut() {
             ledger.bit_j += bit_torque * bit_speed * self.grid.dt_s;
         }
+    }
 
-        // Transport and source, section by section.
+    /// Transport and source, section by section, into the scratch arrays, then swapped
+    /// into the state.
+    #[inline]
+    fn advance_sections(&mut self) {
+        let st = &mut self.state;
         for (s, sec) in self.grid.sections.iter().enumerate() {
             let off = self.offsets[s];
             let n = sec.cells;
@@ -362,10 +377,22 @@ impl<'m> Simulator<'m> {
                 advance_section::<false>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
             }
         }
-        std::mem::swap(&mut st.alpha, &mut self.scratch_alpha);
-        std::mem::swap(&mut st.beta, &mut self.scratch_beta);
+        self.swap_scratch();
+    }
 
-        // Top drive, explicit Euler with the torque of the first cell after the update.
+    /// Make the scratch arrays the state (after every cell has been advanced).
+    #[inline]
+    pub(crate) fn swap_scratch(&mut self) {
+        std::mem::swap(&mut self.state.alpha, &mut self.scratch_alpha);
+        std::mem::swap(&mut self.state.beta, &mut self.scratch_beta);
+    }
+
+    /// The last part of [`Simulator::step`]: the top drive, explicit Euler with the
+    /// torque of the first cell after the update, the clock, and the controller on a
+    /// sample.
+    #[inline]
+    pub(crate) fn advance_top_drive(&mut self) {
+        let st = &mut self.state;
         let dt = self.grid.dt_s;
         let tau0 = 0.5 * self.grid.sections[0].impedance * (st.alpha[1] - st.beta[1]);
         let tau_m = st.controller.motor_torque_nm;

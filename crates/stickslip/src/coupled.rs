@@ -1,0 +1,468 @@
+//! The coupled axial-torsional model (docs/model.md §9): axial waves beside the
+//! torsional ones, on the same cells, with the wall friction a Coulomb law on a disc.
+//!
+//! Per section (E, ρ, A, J, r_o), with v the downward axial speed and F the tension:
+//!
+//! ```text
+//! ∂F/∂t − E A ∂v/∂x = 0
+//! ρ A ∂v/∂t − ∂F/∂x = w_x − k_a ρ A v − f_a          w_x = W_b cos(inc)
+//! c_a = √(E/ρ),   ζ_a = A √(E ρ)
+//! ```
+//!
+//! The tension is carried as F = F_s(x) + F', with F_s the static tension of the
+//! string hanging from the hook with the bit off bottom
+//! ([`crate::friction::FrictionProfile::tension_n`], the one the analysis reports as
+//! the hook load): F_s is an exact equilibrium of the gravity term, so F' obeys the
+//! same equations without w_x, and a string started at v = 0, F' = 0 stays there
+//! exactly. Its invariants α_a = v − F'/ζ_a, β_a = v + F'/ζ_a have the form of the
+//! torsional ones (α = ω + τ/ζ with τ the torque the string above applies to the
+//! string below, like the compression −F), so the boundaries and interfaces are the
+//! functions of [`crate::kernel`]: v = V_block at the top, F' = 0 at a free bit,
+//! v and F continuous across interfaces.
+//!
+//! The wall friction per metre (f_a, F_t / r_o) opposes the sliding velocity
+//! (v, r_o ω): f_rat μ F_N along it when sliding, any force in the disc of radius
+//! μ F_N when |(v, r_o ω)| < r_o ω_c (the torsional threshold's surface speed); the
+//! kernel is [`crate::kernel::advance_section_coupled`]. The normal force F_N is the
+//! static one of the case's normal-force model.
+//!
+//! **Time step.** Both Courant numbers must be ≤ the requested ν. The torsional grid
+//! is built as for the torsion alone at ν r with r = min_i c_t,i / max(c_t,i, c_a,i),
+//! so c_a,i dt/dx_i ≤ ν and c_t,i dt/dx_i ≤ ν in every section; for a string with one
+//! ratio E/G (all steel) this is the largest such step. Only the upwind scheme: the
+//! characteristic one needs ν = 1 for the torsion, which the faster axial wave exceeds.
+
+use crate::error::{ModelError, positive};
+use crate::kernel::{
+    CoupledSectionStep, Field, FieldOut, advance_section_coupled, interface, top_inflow,
+};
+use crate::key::Path;
+use crate::model::{Model, Numerics, Scheme};
+use crate::solver::{Energy, Simulator};
+
+/// Young's modulus of drill-string steel \[Pa\]: 30 × 10⁶ psi = 206.8 GPa, the value
+/// used for drill pipe and collars in Bourgoyne et al., *Applied Drilling
+/// Engineering* (SPE Textbook Series 2, 1986), rounded.
+pub const STEEL_YOUNGS_MODULUS_PA: f64 = 207e9;
+
+/// The axial part of a coupled run: material, damping and the top boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axial {
+    /// Young's modulus E per string section, top to bit \[Pa\].
+    pub youngs_modulus_pa: Vec<f64>,
+    /// Axial viscous damping rate k_a [1/s]: ρ A ∂v/∂t gets −k_a ρ A v.
+    pub damping_per_s: f64,
+    /// Block speed, downward positive [m/s]: v(t, 0) (negative pulls out of hole).
+    pub block_speed_m_s: f64,
+}
+
+impl Axial {
+    /// Steel sections ([`STEEL_YOUNGS_MODULUS_PA`]), no axial damping, the block at
+    /// `block_speed_m_s` (downward positive).
+    pub fn steel(model: &Model, block_speed_m_s: f64) -> Self {
+        Self {
+            youngs_modulus_pa: vec![STEEL_YOUNGS_MODULUS_PA; model.string.sections().len()],
+            damping_per_s: 0.0,
+            block_speed_m_s,
+        }
+    }
+}
+
+/// One section's axial properties on the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxialSection {
+    /// Axial wave speed c_a = √(E/ρ) [m/s].
+    pub wave_speed_m_s: f64,
+    /// Axial impedance ζ_a = A √(E ρ) [N s/m].
+    pub impedance_n_s_per_m: f64,
+    /// Axial stiffness E A \[N\].
+    pub stiffness_n: f64,
+    /// Mass per metre of the axial inertia ρ A [kg/m].
+    pub mass_per_m: f64,
+    /// Axial Courant number c_a dt / dx.
+    pub courant: f64,
+}
+
+/// Energy bookkeeping of a coupled run \[J\], from when it was switched on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoupledLedger {
+    /// Motor work ∫ τ_m ω_TD dt.
+    pub motor_work_j: f64,
+    /// Work of the hook on the string, −∫ F(0) V_block dt (the hook pulls up with
+    /// the hook load F(0), the block moves down at V_block).
+    pub hook_work_j: f64,
+    /// Work of gravity Σ w_x dx ∫ v dt (buoyed, along the string).
+    pub gravity_work_j: f64,
+    /// Coulomb dissipation, both components of the disc.
+    pub coulomb_j: f64,
+    /// Viscous dissipation, torsional and axial.
+    pub viscous_j: f64,
+    /// Work of the bit (0 off bottom).
+    pub bit_j: f64,
+    /// Largest |friction| − F_c in torsional units [rad/s²] (at most 0 up to rounding).
+    pub max_friction_excess: f64,
+}
+
+impl CoupledLedger {
+    /// Work not accounted for \[J\] given the change `stored_j` of the stored energy
+    /// ([`CoupledEnergy::total_j`]).
+    pub fn residual_j(&self, stored_j: f64) -> f64 {
+        self.motor_work_j + self.hook_work_j + self.gravity_work_j
+            - stored_j
+            - self.coulomb_j
+            - self.viscous_j
+            - self.bit_j
+    }
+}
+
+/// Stored energy of a coupled state \[J\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoupledEnergy {
+    /// The torsional part (top drive, string kinetic, torsional strain).
+    pub torsion: Energy,
+    /// Σ ½ ρ A v² dx.
+    pub axial_kinetic_j: f64,
+    /// Σ ½ F² / (E A) dx with the whole tension F = F_s + F'.
+    pub axial_strain_j: f64,
+}
+
+impl CoupledEnergy {
+    /// All stored energy.
+    pub fn total_j(&self) -> f64 {
+        self.torsion.total_j() + self.axial_kinetic_j + self.axial_strain_j
+    }
+}
+
+/// The time stepper of the coupled model: the torsional [`Simulator`] (top drive,
+/// controller, bit, torsional invariants) and the axial invariants on the same cells.
+#[derive(Debug, Clone)]
+pub struct CoupledSimulator<'m> {
+    torsion: Simulator<'m>,
+    axial: Axial,
+    sections: Vec<AxialSection>,
+    steps: Vec<CoupledSectionStep>,
+    /// Axial impedance ratios at each interface.
+    z_ratios: Vec<f64>,
+    /// α_a, β_a in the torsion's layout (one ghost at each end of each section).
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    scratch_alpha: Vec<f64>,
+    scratch_beta: Vec<f64>,
+    /// Static tension F_s at each cell centre \[N\].
+    static_tension_n: Vec<f64>,
+    /// w_x dx per cell \[N\]: the buoyed weight along the string.
+    weight_n: Vec<f64>,
+    /// F_s(0) \[N\].
+    static_hook_load_n: f64,
+    ledger: Option<CoupledLedger>,
+}
+
+impl<'m> CoupledSimulator<'m> {
+    /// A coupled simulator at t = 0: the torsion as [`Simulator::new`] makes it, the
+    /// string at rest axially, hanging from the hook in static equilibrium.
+    pub fn new(model: &'m Model, numerics: &Numerics, axial: Axial) -> Result<Self, ModelError> {
+        let courant = match numerics.scheme {
+            Scheme::Upwind { courant } => courant,
+            Scheme::Characteristic => {
+                return Err(ModelError::CoupledNeedsUpwind {
+                    key: Path::of("simulation.scheme"),
+                });
+            }
+        };
+        let string = model.string.sections();
+        assert_eq!(
+            axial.youngs_modulus_pa.len(),
+            string.len(),
+            "one Young's modulus per section"
+        );
+        for (i, &e) in axial.youngs_modulus_pa.iter().enumerate() {
+            positive(Path::of("string").index(i).key("youngs_modulus_pa"), e)?;
+        }
+        crate::error::non_negative("axial.damping_per_s", axial.damping_per_s)?;
+        crate::error::finite("hoist.block_speed_m_s", axial.block_speed_m_s)?;
+        let ratio = string
+            .iter()
+            .zip(&axial.youngs_modulus_pa)
+            .map(|(s, &e)| {
+                let c_t = s.wave_speed_m_s();
+                c_t / c_t.max((e / s.density_kg_m3).sqrt())
+            })
+            .fold(1.0, f64::min);
+        let torsion_numerics = Numerics {
+            cells: numerics.cells,
+            scheme: Scheme::Upwind {
+                courant: courant * ratio,
+            },
+        };
+        let torsion = Simulator::new(model, &torsion_numerics);
+        let grid = &torsion.grid;
+        let dt = grid.dt_s;
+        let mut sections = Vec::with_capacity(string.len());
+        let mut steps = Vec::with_capacity(string.len());
+        for ((s, sg), (&e, ts)) in string
+            .iter()
+            .zip(&grid.sections)
+            .zip(axial.youngs_modulus_pa.iter().zip(&torsion.steps))
+        {
+            let c = (e / s.density_kg_m3).sqrt();
+            let a = AxialSection {
+                wave_speed_m_s: c,
+                impedance_n_s_per_m: s.area_m2 * (e * s.density_kg_m3).sqrt(),
+                stiffness_n: e * s.area_m2,
+                mass_per_m: s.density_kg_m3 * s.area_m2,
+                courant: c * dt / sg.dx_m,
+            };
+            steps.push(CoupledSectionStep {
+                torsion: *ts,
+                axial_courant: a.courant,
+                axial_damping_per_s: axial.damping_per_s,
+                inv_radius_per_m: 1.0 / s.outer_radius_m,
+                kappa_per_m: s.area_m2 * s.outer_radius_m / s.polar_moment_m4,
+            });
+            sections.push(a);
+        }
+        let z_ratios = sections
+            .windows(2)
+            .map(|w| w[1].impedance_n_s_per_m / w[0].impedance_n_s_per_m)
+            .collect();
+        let profile = model.friction_profile();
+        let mud = model.well.mud_density_kg_m3();
+        let mut static_tension_n = Vec::with_capacity(grid.cells());
+        let mut weight_n = Vec::with_capacity(grid.cells());
+        for (s, sg) in string.iter().zip(&grid.sections) {
+            for &md in &grid.cell_md_m[sg.first_cell..sg.first_cell + sg.cells] {
+                static_tension_n.push(profile.tension_n(md));
+                weight_n.push(
+                    s.buoyed_weight_per_m(mud) * model.well.inclination_at(md).cos() * sg.dx_m,
+                );
+            }
+        }
+        let total = torsion.state.alpha.len();
+        Ok(Self {
+            static_hook_load_n: profile.hook_load_n(),
+            torsion,
+            axial,
+            sections,
+            steps,
+            z_ratios,
+            alpha: vec![0.0; total],
+            beta: vec![0.0; total],
+            scratch_alpha: vec![0.0; total],
+            scratch_beta: vec![0.0; total],
+            static_tension_n,
+            weight_n,
+            ledger: None,
+        })
+    }
+
+    /// The torsional part (top drive, controller, torque and speed).
+    pub fn torsion(&self) -> &Simulator<'m> {
+        &self.torsion
+    }
+    /// The axial settings.
+    pub fn axial(&self) -> &Axial {
+        &self.axial
+    }
+    /// The axial properties per section.
+    pub fn axial_sections(&self) -> &[AxialSection] {
+        &self.sections
+    }
+    /// Current time \[s\].
+    pub fn time_s(&self) -> f64 {
+        self.torsion.time_s()
+    }
+    /// Surface torque of the string [N m] (first cell).
+    pub fn surface_torque_nm(&self) -> f64 {
+        self.torsion.surface_torque_nm()
+    }
+
+    /// Start keeping a [`CoupledLedger`] from now on.
+    pub fn track_energy(&mut self) {
+        self.torsion.track_energy();
+        self.ledger = Some(CoupledLedger {
+            motor_work_j: 0.0,
+            hook_work_j: 0.0,
+            gravity_work_j: 0.0,
+            coulomb_j: 0.0,
+            viscous_j: 0.0,
+            bit_j: 0.0,
+            max_friction_excess: f64::NEG_INFINITY,
+        });
+    }
+
+    /// The ledger, if kept.
+    pub fn ledger(&self) -> Option<CoupledLedger> {
+        let torsion = self.torsion.ledger()?;
+        self.ledger.map(|l| CoupledLedger {
+            motor_work_j: torsion.motor_work_j,
+            bit_j: torsion.bit_j,
+            ..l
+        })
+    }
+
+    /// Axial (v, F') of every cell, top to bit, with the section of each.
+    fn axial_cells(&self) -> impl Iterator<Item = (&AxialSection, f64, f64)> + '_ {
+        let grid = &self.torsion.grid;
+        grid.sections.iter().enumerate().flat_map(move |(s, sg)| {
+            let off = self.torsion.offsets[s] + 1;
+            let sec = &self.sections[s];
+            (off..off + sg.cells).map(move |i| {
+                let (a, b) = (self.alpha[i], self.beta[i]);
+                (sec, 0.5 * (a + b), 0.5 * sec.impedance_n_s_per_m * (b - a))
+            })
+        })
+    }
+
+    /// Axial speed per cell, downward positive [m/s], top to bit.
+    pub fn axial_speed_profile(&self) -> Vec<f64> {
+        self.axial_cells().map(|(_, v, _)| v).collect()
+    }
+    /// Tension per cell F = F_s + F' \[N\], top to bit (positive in tension).
+    pub fn axial_force_profile(&self) -> Vec<f64> {
+        self.axial_cells()
+            .zip(&self.static_tension_n)
+            .map(|((_, _, f), fs)| fs + f)
+            .collect()
+    }
+    /// Hook load F_s(0) + F' of the first cell \[N\]: the static off-bottom hook load
+    /// of the analysis plus the dynamic tension at the top.
+    pub fn hook_load_n(&self) -> f64 {
+        let (a, b) = (self.alpha[1], self.beta[1]);
+        self.static_hook_load_n + 0.5 * self.sections[0].impedance_n_s_per_m * (b - a)
+    }
+    /// Axial speed of the lowest cell [m/s].
+    pub fn bit_axial_speed_m_s(&self) -> f64 {
+        let i = self.alpha.len() - 2;
+        0.5 * (self.alpha[i] + self.beta[i])
+    }
+
+    /// Stored energy of the current state.
+    pub fn energy(&self) -> CoupledEnergy {
+        let (mut kinetic, mut strain) = (0.0, 0.0);
+        let dx = self
+            .torsion
+            .grid
+            .sections
+            .iter()
+            .flat_map(|s| std::iter::repeat_n(s.dx_m, s.cells));
+        for (((sec, v, f), fs), dx) in self.axial_cells().zip(&self.static_tension_n).zip(dx) {
+            kinetic += 0.5 * sec.mass_per_m * dx * v * v;
+            strain += 0.5 * dx * (fs + f) * (fs + f) / sec.stiffness_n;
+        }
+        CoupledEnergy {
+            torsion: self.torsion.energy(),
+            axial_kinetic_j: kinetic,
+            axial_strain_j: strain,
+        }
+    }
+
+    /// Σ w_x dx v over the cells \[W\]: the power of gravity.
+    fn gravity_power_w(&self) -> f64 {
+        self.axial_cells()
+            .zip(&self.weight_n)
+            .map(|((_, v, _), w)| w * v)
+            .sum()
+    }
+
+    /// Advance one time step: the torsion's ghosts, the axial ghosts (block speed at
+    /// the top, interfaces, F' = 0 at the free bit), the coupled kernel on every
+    /// section, then the top drive and controller as in [`Simulator::step`].
+    pub fn step(&mut self) {
+        self.torsion.fill_ghosts();
+        let n_sec = self.sections.len();
+        let offsets = &self.torsion.offsets;
+        let grid = &self.torsion.grid;
+        self.alpha[0] = top_inflow(self.axial.block_speed_m_s, self.beta[1]);
+        for s in 0..n_sec - 1 {
+            let last_above = offsets[s] + grid.sections[s].cells;
+            let first_below = offsets[s + 1] + 1;
+            let (a_in, b_in) = interface(
+                self.alpha[last_above],
+                self.beta[first_below],
+                self.z_ratios[s],
+            );
+            self.alpha[first_below - 1] = a_in;
+            self.beta[last_above + 1] = b_in;
+        }
+        let last = self.alpha.len() - 2;
+        self.beta[last + 1] = self.alpha[last];
+
+        let before = self
+            .ledger
+            .map(|_| (self.gravity_power_w(), self.hook_load_n()));
+        let dt = grid.dt_s;
+        let torsion = &mut self.torsion;
+        for (s, sg) in torsion.grid.sections.iter().enumerate() {
+            let off = torsion.offsets[s];
+            let n = sg.cells;
+            let cells = sg.first_cell..sg.first_cell + n;
+            let t_in = Field {
+                alpha: &torsion.state.alpha[off..off + n + 2],
+                beta: &torsion.state.beta[off..off + n + 2],
+            };
+            let a_in = Field {
+                alpha: &self.alpha[off..off + n + 2],
+                beta: &self.beta[off..off + n + 2],
+            };
+            let t_out = FieldOut {
+                alpha: &mut torsion.scratch_alpha[off + 1..off + n + 1],
+                beta: &mut torsion.scratch_beta[off + 1..off + n + 1],
+            };
+            let a_out = FieldOut {
+                alpha: &mut self.scratch_alpha[off + 1..off + n + 1],
+                beta: &mut self.scratch_beta[off + 1..off + n + 1],
+            };
+            let fs = &torsion.grid.static_accel[cells.clone()];
+            let fd = &torsion.grid.dynamic_accel[cells];
+            if let Some(ledger) = self.ledger.as_mut() {
+                let w = advance_section_coupled::<true>(
+                    t_in,
+                    a_in,
+                    t_out,
+                    a_out,
+                    fs,
+                    fd,
+                    self.steps[s],
+                );
+                let m_t = sg.inertia_per_m * sg.dx_m;
+                let m_a = self.sections[s].mass_per_m * sg.dx_m;
+                ledger.coulomb_j += m_t * w.coulomb_torsion + m_a * w.coulomb_axial;
+                ledger.viscous_j += m_t * w.viscous_torsion + m_a * w.viscous_axial;
+                ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
+            } else {
+                advance_section_coupled::<false>(t_in, a_in, t_out, a_out, fs, fd, self.steps[s]);
+            }
+        }
+        self.torsion.swap_scratch();
+        std::mem::swap(&mut self.alpha, &mut self.scratch_alpha);
+        std::mem::swap(&mut self.beta, &mut self.scratch_beta);
+        if let Some((gravity, hook)) = before {
+            // Trapezoidal in time: the mean of the powers before and after the step.
+            let (gravity_after, hook_after) = (self.gravity_power_w(), self.hook_load_n());
+            if let Some(ledger) = self.ledger.as_mut() {
+                ledger.gravity_work_j += 0.5 * (gravity + gravity_after) * dt;
+                ledger.hook_work_j -= 0.5 * (hook + hook_after) * self.axial.block_speed_m_s * dt;
+            }
+        }
+        self.torsion.advance_top_drive();
+    }
+
+    /// Advance one controller sample period, then check the top drive, the surface
+    /// torque and the hook load are finite.
+    pub fn advance_sample(&mut self) -> Result<(), ModelError> {
+        for _ in 0..self.torsion.grid.substeps {
+            self.step();
+        }
+        if self.torsion.top_drive_speed().is_finite()
+            && self.surface_torque_nm().is_finite()
+            && self.hook_load_n().is_finite()
+        {
+            Ok(())
+        } else {
+            Err(ModelError::NonFiniteState {
+                time_s: self.time_s(),
+                depth_m: 0.0,
+            })
+        }
+    }
+}

@@ -1,0 +1,344 @@
+//! The coupled axial-torsional model (docs/model.md §9): axial waves against closed
+//! forms, the static hook load, the reduction to the torsional model, the energy
+//! balance with both fields and the wall friction on a disc.
+//!
+//! Limits sit at a few times the error each test achieves (in the comments).
+
+use std::f64::consts::TAU;
+use stickslip::coupled::{Axial, CoupledSimulator};
+use stickslip::spec::{CaseSpec, SectionSpec};
+use stickslip::top_drive::{Drive, Setpoint};
+use stickslip::{Case, Numerics, Scheme, Simulator, samples};
+
+fn case(spec: &CaseSpec) -> Case {
+    Case::new(spec).expect("valid case")
+}
+
+/// A uniform pipe hanging in a vertical hole (no wall friction under eq. 6).
+fn vertical(length_m: f64, cells: usize) -> CaseSpec {
+    let mut spec = samples::uniform(length_m, 0.0, 0.0);
+    spec.simulation.cells = cells;
+    spec
+}
+
+fn collars(length_m: f64) -> SectionSpec {
+    SectionSpec {
+        name: "collars".into(),
+        length_m: Some(length_m),
+        od_m: 0.1651,
+        id_m: Some(0.0714375),
+        ..samples::uniform(1.0, 0.0, 0.0).string[0].clone()
+    }
+}
+
+#[test]
+fn axial_wave_returns_to_the_top_after_2l_over_c() {
+    // Pulling at the block sends a tension step down; the free bit reflects it with
+    // the speed doubled and F' = 0; back at the top (v = V) the hook load drops from
+    // F_s − ζ V to F_s + ζ V. Its mid-crossing is at 2L/c_a (less the half cell
+    // between the boundary and the first cell's centre).
+    let c = case(&vertical(2000.0, 1000));
+    let v_block = -0.1;
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, v_block)).unwrap();
+    let a = sim.axial_sections()[0];
+    let static_hook = sim.hook_load_n();
+    let jump = -a.impedance_n_s_per_m * v_block;
+    let dt = sim.torsion().grid().dt_s;
+    let dx = 2000.0 / 1000.0;
+    let mut crossing = None;
+    let mut first = None;
+    let mut prev = (0.0, static_hook);
+    while sim.time_s() < 1.2 {
+        sim.step();
+        let (t, h) = (sim.time_s(), sim.hook_load_n());
+        if first.is_none() && t > 0.01 {
+            first = Some(h - static_hook);
+        }
+        if t > 0.1 && prev.1 > static_hook && h <= static_hook {
+            // Linear interpolation between the two steps.
+            crossing = Some(prev.0 + (t - prev.0) * (prev.1 - static_hook) / (prev.1 - h));
+            break;
+        }
+        prev = (t, h);
+    }
+    let expected = (2.0 * 2000.0 - dx / 2.0) / a.wave_speed_m_s;
+    let crossing = crossing.expect("the reflection arrives");
+    let first = first.unwrap();
+    println!(
+        "c_a {:.1} m/s, 2L/c_a {:.6} s, hook-load mid-crossing at {crossing:.6} s \
+         (expected {expected:.6} s, error {:.2e} s = {:.3} dt); first jump {first:.2} N vs ζV {jump:.2} N",
+        a.wave_speed_m_s,
+        2.0 * 2000.0 / a.wave_speed_m_s,
+        crossing - expected,
+        (crossing - expected) / dt
+    );
+    assert!(((a.wave_speed_m_s / (207e9f64 / 7850.0).sqrt()) - 1.0).abs() < 1e-15);
+    // Achieved: 0.34 dt.
+    assert!((crossing - expected).abs() < 1.0 * dt);
+    // Achieved: to rounding.
+    assert!((first / jump - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn axial_step_is_transmitted_and_reflected_at_an_interface_as_the_impedances_say() {
+    // 1000 m of pipe over 1000 m of collars; a speed step V from the block. Between the
+    // interface's reflection and the bit's echo, both sides move at 2V/(1 + Z) and the
+    // upper side carries the reflected (1 − Z)/(1 + Z) V, Z = ζ_collars/ζ_pipe.
+    let mut spec = vertical(2000.0, 1000);
+    spec.string[0].length_m = None;
+    spec.string.push(collars(1000.0));
+    let c = case(&spec);
+    let v_block = 0.2;
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, v_block)).unwrap();
+    let z =
+        sim.axial_sections()[1].impedance_n_s_per_m / sim.axial_sections()[0].impedance_n_s_per_m;
+    while sim.time_s() < 0.40 {
+        sim.step();
+    }
+    let v = sim.axial_speed_profile();
+    let f = sim.axial_force_profile();
+    let static_f: Vec<f64> = {
+        let fresh =
+            CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap();
+        fresh.axial_force_profile()
+    };
+    let (upper, lower) = (250, 750); // cells at 500 m and 1500 m
+    let transmitted = 2.0 / (1.0 + z);
+    let reflected = (1.0 - z) / (1.0 + z);
+    let za = sim.axial_sections()[0].impedance_n_s_per_m;
+    let zb = sim.axial_sections()[1].impedance_n_s_per_m;
+    let errors = [
+        v[lower] / v_block / transmitted - 1.0,
+        (v[upper] / v_block - 1.0) / reflected - 1.0,
+        (f[lower] - static_f[lower]) / (-zb * transmitted * v_block) - 1.0,
+        (f[upper] - static_f[upper]) / (-za * v_block * (1.0 - reflected)) - 1.0,
+    ];
+    println!(
+        "Z = {z:.4}: transmitted {:.6} (closed form {transmitted:.6}), reflected {:.6} \
+         ({reflected:.6}); relative errors {errors:?}",
+        v[lower] / v_block,
+        v[upper] / v_block - 1.0
+    );
+    // Achieved: 4.4e-16 (rounding: the plateaus are reached exactly).
+    for e in errors {
+        assert!(e.abs() < 1e-14, "{errors:?}");
+    }
+}
+
+#[test]
+fn hangs_from_the_hook_with_the_analysis_hook_load_and_does_not_drift() {
+    // The 3-D soft-string well (mud, tool-joint mass, a cased interval): the coupled
+    // string starts at the analysis' off-bottom hook load and stays at rest axially,
+    // also while the top drive starts it rotating.
+    let mut spec = samples::well_3d_soft_string();
+    spec.simulation.cells = 600;
+    let c = case(&spec);
+    let analysis_hook = c.model.friction_profile().figures().hook_load_n;
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap();
+    let start = sim.hook_load_n();
+    let forces = sim.axial_force_profile();
+    for _ in 0..500 {
+        sim.advance_sample().unwrap();
+    }
+    let drift = sim
+        .axial_speed_profile()
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let moved = sim
+        .axial_force_profile()
+        .iter()
+        .zip(&forces)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    println!(
+        "hook load {start:.3} N, analysis {analysis_hook:.3} N; after 5 s rotating: hook {:.3} N, \
+         largest |v| {drift:e} m/s, largest tension change {moved:e} N, surface torque {:.0} N m",
+        sim.hook_load_n(),
+        sim.surface_torque_nm()
+    );
+    assert_eq!(start, analysis_hook);
+    assert_eq!(drift, 0.0);
+    assert_eq!(moved, 0.0);
+    assert!(sim.surface_torque_nm() > 1e3, "the string is rotating");
+}
+
+#[test]
+fn with_the_axial_field_at_rest_it_is_the_torsional_model_bit_for_bit() {
+    // The reference Well B and the paper's Well A, start-ups through the coupled path
+    // with the block still, against the torsional simulator on the same grid (upwind
+    // at the torsional Courant number the coupled step uses).
+    for (name, spec) in [
+        ("Well B reference", samples::well_b_reference()),
+        ("Well A", samples::well_a()),
+    ] {
+        let c = case(&spec);
+        let mut coupled =
+            CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap();
+        let ratio = coupled.torsion().grid().max_courant() / 0.99;
+        let torsional = Numerics {
+            cells: c.numerics.cells,
+            scheme: Scheme::Upwind {
+                courant: 0.99 * (61e9f64 / 207e9).sqrt(),
+            },
+        };
+        let mut plain = Simulator::new(&c.model, &torsional);
+        assert_eq!(plain.grid(), coupled.torsion().grid(), "{name}: same grid");
+        let mut worst = 0.0f64;
+        let mut samples = 0;
+        while coupled.time_s() < 30.0 {
+            coupled.advance_sample().unwrap();
+            plain.advance_sample().unwrap();
+            let t = coupled.torsion();
+            for (a, b) in [
+                (t.surface_torque_nm(), plain.surface_torque_nm()),
+                (t.top_drive_speed(), plain.top_drive_speed()),
+                (t.bit_speed(), plain.bit_speed()),
+                (t.motor_torque_nm(), plain.motor_torque_nm()),
+            ] {
+                worst = worst.max((a - b).abs());
+            }
+            samples += 1;
+        }
+        let profiles_equal = coupled.torsion().speed_profile() == plain.speed_profile()
+            && coupled.torsion().torque_profile() == plain.torque_profile();
+        println!(
+            "{name}: {samples} samples over 30 s, torsional Courant {:.4} (ratio {ratio:.4}), \
+             largest difference in torque, speeds, motor torque: {worst:e}; profiles equal: \
+             {profiles_equal}; largest |v| {:e}",
+            coupled.torsion().grid().max_courant(),
+            coupled
+                .axial_speed_profile()
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()))
+        );
+        assert_eq!(worst, 0.0, "{name}");
+        assert!(profiles_equal, "{name}");
+        assert!(coupled.axial_speed_profile().iter().all(|&v| v == 0.0));
+    }
+}
+
+/// A uniform pipe in a straight hole at 60°, μ = 0.3 (f_rat 1), the top drive at a
+/// prescribed `rpm`, the block at `block_m_s`; mean hook load and surface torque over
+/// the last `window_s` of `duration_s`.
+fn pull_and_rotate(block_m_s: f64, rpm: f64, duration_s: f64, window_s: f64) -> (f64, f64, f64) {
+    let mut spec = samples::uniform(3000.0, 60.0, 0.3);
+    spec.simulation.cells = 600;
+    let mut c = case(&spec);
+    c.model.top_drive.drive = Drive::PrescribedSpeed(Setpoint::Constant(rpm * TAU / 60.0));
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, block_m_s)).unwrap();
+    let static_hook = sim.hook_load_n();
+    let (mut hook, mut torque, mut n) = (0.0, 0.0, 0.0);
+    while sim.time_s() < duration_s - 1e-9 {
+        sim.advance_sample().unwrap();
+        if sim.time_s() > duration_s - window_s {
+            hook += sim.hook_load_n();
+            torque += sim.surface_torque_nm();
+            n += 1.0;
+        }
+    }
+    (hook / n - static_hook, torque / n, static_hook)
+}
+
+#[test]
+fn rotating_while_pulling_out_lowers_the_drag_and_pulling_lowers_the_torque() {
+    // The driller's facts, with the closed forms of sliding on a disc: friction μ F_N
+    // along the sliding velocity (v, r_o ω), so the axial drag is μ F_N L times
+    // |v|/|(v, r_o ω)| and the torque μ r_o F_N L times r_o ω/|(v, r_o ω)|.
+    let (v, rpm): (f64, f64) = (-0.5, 60.0);
+    let spec = samples::uniform(3000.0, 60.0, 0.3);
+    let c = case(&spec);
+    let s = &c.model.string.sections()[0];
+    let normal = s.mass_per_m() * 9.81 * 60f64.to_radians().sin();
+    let drag_closed = 0.3 * normal * 3000.0;
+    let torque_closed = drag_closed * s.outer_radius_m;
+    let surface = s.outer_radius_m * rpm * TAU / 60.0;
+    let share_axial = v.abs() / (v * v + surface * surface).sqrt();
+    let share_torsion = surface / (v * v + surface * surface).sqrt();
+    let (drag_still, _, static_hook) = pull_and_rotate(v, 0.0, 20.0, 10.0);
+    let (drag_rotating, torque_pulling, _) = pull_and_rotate(v, rpm, 20.0, 10.0);
+    let (_, torque_still, _) = pull_and_rotate(0.0, rpm, 20.0, 10.0);
+    println!(
+        "static hook load {:.1} kN; pulling out at {:.2} m/s: drag {:.1} kN without rotation \
+         (closed form {:.1}), {:.1} kN rotating at {rpm} rpm (closed form {:.1}, ratio {:.3} vs {:.3}); \
+         surface torque rotating {:.2} kN m (closed form {:.2}), {:.2} kN m while pulling \
+         (closed form {:.2}, ratio {:.3} vs {:.3})",
+        static_hook / 1e3,
+        -v,
+        drag_still / 1e3,
+        drag_closed / 1e3,
+        drag_rotating / 1e3,
+        drag_closed * share_axial / 1e3,
+        drag_rotating / drag_still,
+        share_axial,
+        torque_still / 1e3,
+        torque_closed / 1e3,
+        torque_pulling / 1e3,
+        torque_closed * share_torsion / 1e3,
+        torque_pulling / torque_still,
+        share_torsion
+    );
+    assert!(drag_rotating < 0.8 * drag_still);
+    assert!(torque_pulling < 0.8 * torque_still);
+    // Achieved: +0.47 % and −0.64 % on the drag, −0.96 % and −0.34 % on the torque
+    // (the means of the waves left in an undamped string over 10 s).
+    for (got, want) in [
+        (drag_still, drag_closed),
+        (drag_rotating, drag_closed * share_axial),
+        (torque_still, torque_closed),
+        (torque_pulling, torque_closed * share_torsion),
+    ] {
+        assert!((got / want - 1.0).abs() < 0.025, "{got} vs {want}");
+    }
+}
+
+#[test]
+fn energy_balance_closes_with_both_fields() {
+    // The 3-D soft-string well, PI start-up to 60 rpm while the block pulls out at
+    // 0.3 m/s from 0 s: motor, hook and gravity work against the stored energy of
+    // both fields and the disc's Coulomb and the viscous dissipation.
+    let mut spec = samples::well_3d_soft_string();
+    spec.simulation.cells = 600;
+    let c = case(&spec);
+    let mut axial = Axial::steel(&c.model, -0.3);
+    axial.damping_per_s = 0.2;
+    let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial).unwrap();
+    sim.track_energy();
+    let e0 = sim.energy().total_j();
+    for _ in 0..2000 {
+        sim.advance_sample().unwrap();
+    }
+    let l = sim.ledger().unwrap();
+    let stored = sim.energy().total_j() - e0;
+    let residual = l.residual_j(stored);
+    let scale = l.motor_work_j.abs() + l.hook_work_j.abs() + l.gravity_work_j.abs();
+    println!(
+        "20 s: motor {:.1} kJ, hook {:.1} kJ, gravity {:.1} kJ, stored {:.1} kJ, Coulomb {:.1} kJ, \
+         viscous {:.1} kJ; residual {:.2} kJ = {:.3e} of the work in; largest friction excess {:e}",
+        l.motor_work_j / 1e3,
+        l.hook_work_j / 1e3,
+        l.gravity_work_j / 1e3,
+        stored / 1e3,
+        l.coulomb_j / 1e3,
+        l.viscous_j / 1e3,
+        residual / 1e3,
+        residual / scale,
+        l.max_friction_excess
+    );
+    assert!(l.coulomb_j > 0.0 && l.viscous_j > 0.0);
+    // Achieved: 1.4e-14 (rounding of the projection) and 7.4e-4.
+    assert!(l.max_friction_excess <= 1e-12);
+    assert!((residual / scale).abs() < 3e-3);
+}
+
+#[test]
+fn characteristic_scheme_is_refused() {
+    let mut spec = vertical(1000.0, 100);
+    spec.simulation.scheme = stickslip::spec::SchemeSpec::Characteristic;
+    let c = case(&spec);
+    let err =
+        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap_err();
+    assert_eq!(err.key().unwrap().to_string(), "simulation.scheme");
+}
