@@ -183,9 +183,11 @@ pub struct CoupledSourceWork {
 /// s_t = −k_t ω − q_t,   s_a = −k_a v − q_a/κ
 /// ```
 ///
-/// With v = 0 and F' = 0 in every cell q_a = 0, |q| = |q_t| and q_t/|q| = ±1
-/// exactly, so the torsional values are those of [`advance_section`] bit for bit and
-/// the axial field stays at rest.
+/// With v = 0 and F' = 0 in every cell, u = 0 and q_a = 0: the stuck test is
+/// |ω| < ω_c and the projection r q_t/|q| is taken as ±r, so the torsional values
+/// are those of [`advance_section`] bit for bit and the axial field stays at rest.
+/// (Elsewhere the stuck test compares u² + ω² with ω_c², and the projection
+/// multiplies by one reciprocal 1/|x|: one square root and one division per cell.)
 #[inline]
 pub fn advance_section_coupled<const ENERGY: bool>(
     torsion: Field<'_>,
@@ -235,11 +237,17 @@ pub fn advance_section_coupled<const ENERGY: bool>(
         let v = 0.5 * (pa + pb);
         let v_star = 0.5 * (pa_star + pb_star);
         let u = v * inv_r;
-        let speed = (u * u + w * w).sqrt();
         let fs = static_accel[j];
+        // |(u, ω)| < ω_c compared squared, except without axial motion, where |ω| < ω_c
+        // is the torsional kernel's test exactly.
+        let speed2 = u * u + w * w;
+        let stuck = if u == 0.0 {
+            w.abs() < wc
+        } else {
+            speed2 < wc * wc
+        };
         // One projection for both branches: the vector x, the disc radius r, and
         // whether x is always scaled to r (sliding) or only when outside (stuck).
-        let stuck = speed < wc;
         let (xa, xt, r) = if stuck {
             (
                 kappa * (v_star * inv_dt - ka * v),
@@ -249,15 +257,18 @@ pub fn advance_section_coupled<const ENERGY: bool>(
         } else {
             (u, w, dynamic_accel[j])
         };
-        let norm = if stuck {
-            (xa * xa + xt * xt).sqrt()
-        } else {
-            speed
-        };
+        let norm = if stuck { xa * xa + xt * xt } else { speed2 }.sqrt();
         let scale = !stuck || norm > r;
-        // r (x/|x|): exactly ±r when the other component is 0.
-        let qt = if scale { r * (xt / norm) } else { xt };
-        let qa = if scale { r * (xa / norm) } else { xa };
+        let inv_norm = 1.0 / norm;
+        // r x/|x|, and exactly ±r when the axial component is 0 (the torsional clip).
+        let qt = if !scale {
+            xt
+        } else if xa == 0.0 {
+            r.copysign(xt)
+        } else {
+            r * xt * inv_norm
+        };
+        let qa = if scale { r * xa * inv_norm } else { xa };
         let st = -kt * w - qt;
         let sa = -ka * v - qa * inv_kappa;
         at_out[j] = a_star + dt * st;
