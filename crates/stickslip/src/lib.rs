@@ -35,6 +35,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod coupled;
 pub mod error;
 pub mod frequency;
 pub mod friction;
@@ -57,6 +58,7 @@ pub mod view;
 pub mod well;
 
 pub use analysis::{Analysis, Regime};
+pub use coupled::{Axial, CoupledSimulator};
 pub use error::ModelError;
 pub use frequency::Response;
 pub use grid::Grid;
