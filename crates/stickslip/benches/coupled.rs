@@ -17,7 +17,7 @@ fn median(mut times: Vec<f64>) -> f64 {
 }
 
 fn coupled(label: &str, case: &Case, block_m_s: f64) {
-    let samples = (case.run.duration_s / 0.01).round() as u64;
+    let samples = (case.run.duration_s() / 0.01).round() as u64;
     let mut times = Vec::new();
     let mut updates = 0.0;
     for _ in 0..7 {

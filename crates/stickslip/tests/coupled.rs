@@ -7,7 +7,7 @@
 use std::f64::consts::TAU;
 use stickslip::coupled::{Axial, CoupledSimulator};
 use stickslip::spec::{CaseSpec, SectionSpec};
-use stickslip::top_drive::{Drive, Setpoint};
+use stickslip::top_drive::Setpoint;
 use stickslip::{Case, Numerics, Scheme, Simulator, samples};
 
 fn case(spec: &CaseSpec) -> Case {
@@ -44,7 +44,7 @@ fn axial_wave_returns_to_the_top_after_2l_over_c() {
     let a = sim.axial_sections()[0];
     let static_hook = sim.hook_load_n();
     let jump = -a.impedance_n_s_per_m * v_block;
-    let dt = sim.torsion().grid().dt_s;
+    let dt = sim.torsion().grid().dt_s();
     let dx = 2000.0 / 1000.0;
     let mut crossing = None;
     let mut first = None;
@@ -225,10 +225,13 @@ fn with_the_axial_field_at_rest_it_is_the_torsional_model_bit_for_bit() {
 fn pull_and_rotate(block_m_s: f64, rpm: f64, duration_s: f64, window_s: f64) -> (f64, f64, f64) {
     let mut spec = samples::uniform(3000.0, 60.0, 0.3);
     spec.simulation.cells = 600;
-    let mut c = case(&spec);
-    c.model.top_drive.drive = Drive::PrescribedSpeed(Setpoint::Constant(rpm * TAU / 60.0));
+    let c = case(&spec);
+    let model = c
+        .model
+        .with_prescribed_speed(Setpoint::Constant(rpm * TAU / 60.0))
+        .unwrap();
     let mut sim =
-        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, block_m_s)).unwrap();
+        CoupledSimulator::new(&model, &c.numerics, Axial::steel(&model, block_m_s)).unwrap();
     let static_hook = sim.hook_load_n();
     let (mut hook, mut torque, mut n) = (0.0, 0.0, 0.0);
     while sim.time_s() < duration_s - 1e-9 {
@@ -250,11 +253,11 @@ fn rotating_while_pulling_out_lowers_the_drag_and_pulling_lowers_the_torque() {
     let (v, rpm): (f64, f64) = (-0.5, 60.0);
     let spec = samples::uniform(3000.0, 60.0, 0.3);
     let c = case(&spec);
-    let s = &c.model.string.sections()[0];
+    let s = &c.model.string().sections()[0];
     let normal = s.mass_per_m() * 9.81 * 60f64.to_radians().sin();
     let drag_closed = 0.3 * normal * 3000.0;
-    let torque_closed = drag_closed * s.outer_radius_m;
-    let surface = s.outer_radius_m * rpm * TAU / 60.0;
+    let torque_closed = drag_closed * s.outer_radius_m();
+    let surface = s.outer_radius_m() * rpm * TAU / 60.0;
     let share_axial = v.abs() / (v * v + surface * surface).sqrt();
     let share_torsion = surface / (v * v + surface * surface).sqrt();
     let (drag_still, _, static_hook) = pull_and_rotate(v, 0.0, 20.0, 10.0);
