@@ -50,7 +50,7 @@ fn main() {
             Ok(p) => p,
             Err(e) => {
                 println!(
-                    "| {i} | {} | {} | {} | {} | {} | {} | refused: {e} |",
+                    "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | refused: {e} |",
                     sc.well,
                     sc.bit_depth_m,
                     sc.rpm,
