@@ -290,9 +290,10 @@ struct FitJson<'a> {
 }
 
 /// Trials at the case's cells a fit is planned for, when checking its cost before it
-/// starts: the default search runs about 30-60 simulations at the case's cells and
-/// 300-500 on the coarse model of 200 cells, which cost about 1/25 each; a map at
-/// most a few hundred points.
+/// starts: the default search runs about 80-110 simulations at the case's cells (the
+/// polish, the refinement, the uncertainty) and 300-450 on the coarse model of 200
+/// cells, which cost about 1/25 each, about 130 full-size simulations in all; a map
+/// at most a few hundred points.
 pub(crate) const PLANNED_TRIALS: usize = 300;
 
 /// Run the command.

@@ -471,9 +471,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .sum::<f64>()
                 / accepted.len().max(1) as f64;
             println!(
-                "  up to {} simulations ({PLANNED_TRIALS} per start-up, {} cells, records of \
-                 {mean_s:.0} s on average, each trial simulating up to the end of its error \
-                 windows): at most {:.1e} cell-updates",
+                "  at most the work of {} simulations at {} cells ({PLANNED_TRIALS} per \
+                 start-up, most of them run on a coarse model at a fraction of the cost; \
+                 records of {mean_s:.0} s on average, each trial simulating up to the end of \
+                 its error windows): at most {:.1e} cell-updates",
                 estimates.len() * PLANNED_TRIALS,
                 e.cells,
                 e.cell_updates * (estimates.len() * PLANNED_TRIALS) as f64

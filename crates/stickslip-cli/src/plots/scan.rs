@@ -42,7 +42,13 @@ pub fn write_friction_trend(
 impl Figure for FrictionTrendPlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
         root.fill(&WHITE)?;
-        let root = root.titled(self.title, super::text(24))?;
+        let hollow = self.points.iter().any(|p| !p.mu.2 || !p.ratio.2);
+        let title = if hollow {
+            format!("{} (hollow: not pinned by its start-up)", self.title)
+        } else {
+            self.title.to_string()
+        };
+        let root = root.titled(&title, super::text(24))?;
         let (left, right) = root.split_horizontally(super::SIZE.0 as i32 / 2);
         let depths = padded_range(self.points.iter().map(|p| p.depth_m), &[]);
         type Pick = fn(&TrendPoint) -> (f64, Option<f64>, bool);
@@ -103,13 +109,48 @@ impl Figure for FrictionTrendPlot<'_> {
                     .map(|p| Circle::new((p.depth_m, pick(p).0), 6, POINT.stroke_width(2))),
             )?;
         }
-        if self.points.iter().any(|p| !p.mu.2 || !p.ratio.2) {
-            root.draw_text(
-                "hollow: not pinned by its start-up (standard error above a quarter of the value)",
-                &super::text(16),
-                (20, super::SIZE.1 as i32 - 60),
-            )?;
-        }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pixels of `friction-trend.png` for two start-ups, the second pinned or not.
+    fn pixels(dir: &Path, second_pinned: bool) -> Vec<u8> {
+        let points = [
+            TrendPoint {
+                depth_m: 1800.0,
+                mu: (0.25, Some(0.01), true),
+                ratio: (0.7, Some(0.02), true),
+            },
+            TrendPoint {
+                depth_m: 2600.0,
+                mu: (0.35, None, second_pinned),
+                ratio: (0.6, None, true),
+            },
+        ];
+        let png = dir.join(format!("trend-{second_pinned}.png"));
+        let plot = FrictionTrendPlot {
+            title: "test",
+            points: &points,
+        };
+        write_friction_trend(&plot, &png, &dir.join("trend.svg")).unwrap();
+        std::fs::read(png).unwrap()
+    }
+
+    #[test]
+    fn an_estimate_its_start_up_does_not_pin_is_drawn_hollow_and_explained() {
+        let dir = std::env::temp_dir().join(format!("stickslip-trend-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (pinned, hollow) = (pixels(&dir, true), pixels(&dir, false));
+        let svg = std::fs::read_to_string(dir.join("trend.svg")).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert_ne!(pinned, hollow, "a point not pinned looks like a pinned one");
+        assert!(
+            svg.contains("hollow: not pinned"),
+            "no legend for the hollow point"
+        );
     }
 }
