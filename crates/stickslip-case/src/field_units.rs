@@ -111,6 +111,20 @@ pub const FIELD_KEYS: &[FieldKey] = &[
         "klbf",
     ),
     fk(
+        "string",
+        "youngs_modulus_psi",
+        "youngs_modulus_pa",
+        PSI_PA,
+        "psi",
+    ),
+    fk(
+        "hoist",
+        "block_speed_ft_per_h",
+        "block_speed_m_per_h",
+        FOOT_M,
+        "ft/h",
+    ),
+    fk(
         "top_drive",
         "max_torque_ft_lbf",
         "max_torque_nm",

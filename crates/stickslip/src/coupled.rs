@@ -32,39 +32,99 @@
 //! ratio E/G (all steel) this is the largest such step. Only the upwind scheme: the
 //! characteristic one needs ν = 1 for the torsion, which the faster axial wave exceeds.
 
-use crate::error::{ModelError, positive};
+use crate::error::{ModelError, finite, non_negative, positive};
 use crate::kernel::{
     CoupledSectionStep, Field, FieldOut, advance_section_coupled, interface, top_inflow,
 };
 use crate::key::Path;
 use crate::model::{Model, Numerics, Scheme};
 use crate::solver::{Energy, Simulator};
+use crate::top_drive::Setpoint;
 
 /// Young's modulus of drill-string steel \[Pa\]: 30 × 10⁶ psi = 206.8 GPa, the value
 /// used for drill pipe and collars in Bourgoyne et al., *Applied Drilling
 /// Engineering* (SPE Textbook Series 2, 1986), rounded.
 pub const STEEL_YOUNGS_MODULUS_PA: f64 = 207e9;
 
-/// The axial part of a coupled run: material, damping and the top boundary.
+/// The axial part of a coupled run: material, damping and the top boundary,
+/// validated (built by [`Axial::new`] from code or by [`crate::Case::new`] from a
+/// `[hoist]` table).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axial {
-    /// Young's modulus E per string section, top to bit \[Pa\].
-    pub youngs_modulus_pa: Vec<f64>,
-    /// Axial viscous damping rate k_a [1/s]: ρ A ∂v/∂t gets −k_a ρ A v.
-    pub damping_per_s: f64,
-    /// Block speed, downward positive [m/s]: v(t, 0) (negative pulls out of hole).
-    pub block_speed_m_s: f64,
+    youngs_modulus_pa: Vec<f64>,
+    damping_per_s: f64,
+    block_speed: Setpoint,
 }
 
 impl Axial {
-    /// Steel sections ([`STEEL_YOUNGS_MODULUS_PA`]), no axial damping, the block at
-    /// `block_speed_m_s` (downward positive).
-    pub fn steel(model: &Model, block_speed_m_s: f64) -> Self {
-        Self {
-            youngs_modulus_pa: vec![STEEL_YOUNGS_MODULUS_PA; model.string.sections().len()],
-            damping_per_s: 0.0,
-            block_speed_m_s,
+    /// Validate the axial part of `model`: Young's modulus E per string section, top
+    /// to bit \[Pa\] (positive, one per section), the axial damping rate k_a \[1/s\]
+    /// (0 or more) and the block speed, downward positive \[m/s\] (finite, a schedule
+    /// as [`Setpoint::Schedule`] with increasing times). Errors name the case keys
+    /// (`string[i].youngs_modulus_pa`, `hoist.axial_damping_per_s`,
+    /// `hoist.block_speed_schedule[row]`).
+    pub fn new(
+        model: &Model,
+        youngs_modulus_pa: Vec<f64>,
+        damping_per_s: f64,
+        block_speed: Setpoint,
+    ) -> Result<Self, ModelError> {
+        let sections = model.string.sections().len();
+        if youngs_modulus_pa.len() != sections {
+            return Err(ModelError::OnePerSection {
+                key: Path::of("string"),
+                what: "Young's modulus",
+                given: youngs_modulus_pa.len(),
+                sections,
+            });
         }
+        for (i, &e) in youngs_modulus_pa.iter().enumerate() {
+            positive(Path::of("string").index(i).key("youngs_modulus_pa"), e)?;
+        }
+        non_negative("hoist.axial_damping_per_s", damping_per_s)?;
+        let block_speed = match block_speed {
+            Setpoint::Constant(v) => Setpoint::Constant(finite("hoist.block_speed_m_per_h", v)?),
+            Setpoint::Schedule(rows) => Setpoint::schedule(
+                &Path::of("hoist.block_speed_schedule"),
+                rows.into_iter(),
+                ["time", "speed"],
+                "m/s",
+                finite,
+            )?,
+        };
+        Ok(Self {
+            youngs_modulus_pa,
+            damping_per_s,
+            block_speed,
+        })
+    }
+
+    /// Steel sections ([`STEEL_YOUNGS_MODULUS_PA`]), no axial damping, the block at
+    /// the constant `block_speed_m_s` (downward positive; panics if not finite).
+    pub fn steel(model: &Model, block_speed_m_s: f64) -> Self {
+        let e = vec![STEEL_YOUNGS_MODULUS_PA; model.string.sections().len()];
+        Self::new(model, e, 0.0, Setpoint::Constant(block_speed_m_s)).expect("a finite block speed")
+    }
+
+    /// This axial part with the axial damping rate `damping_per_s` [1/s] (0 or more).
+    pub fn with_damping_per_s(&self, damping_per_s: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            damping_per_s: non_negative("hoist.axial_damping_per_s", damping_per_s)?,
+            ..self.clone()
+        })
+    }
+
+    /// Young's modulus E per string section, top to bit \[Pa\].
+    pub fn youngs_modulus_pa(&self) -> &[f64] {
+        &self.youngs_modulus_pa
+    }
+    /// Axial viscous damping rate k_a [1/s]: ρ A ∂v/∂t gets −k_a ρ A v.
+    pub fn damping_per_s(&self) -> f64 {
+        self.damping_per_s
+    }
+    /// Block speed, downward positive [m/s], constant or a schedule in time.
+    pub fn block_speed(&self) -> &Setpoint {
+        &self.block_speed
     }
 }
 
@@ -173,13 +233,8 @@ impl<'m> CoupledSimulator<'m> {
         assert_eq!(
             axial.youngs_modulus_pa.len(),
             string.len(),
-            "one Young's modulus per section"
+            "an Axial of another model"
         );
-        for (i, &e) in axial.youngs_modulus_pa.iter().enumerate() {
-            positive(Path::of("string").index(i).key("youngs_modulus_pa"), e)?;
-        }
-        crate::error::non_negative("axial.damping_per_s", axial.damping_per_s)?;
-        crate::error::finite("hoist.block_speed_m_s", axial.block_speed_m_s)?;
         let ratio = string
             .iter()
             .zip(&axial.youngs_modulus_pa)
@@ -259,6 +314,10 @@ impl<'m> CoupledSimulator<'m> {
     pub fn torsion(&self) -> &Simulator<'m> {
         &self.torsion
     }
+    /// The torsional part, to change (an observer's start switching on a ledger).
+    pub(crate) fn torsion_mut(&mut self) -> &mut Simulator<'m> {
+        &mut self.torsion
+    }
     /// The axial settings.
     pub fn axial(&self) -> &Axial {
         &self.axial
@@ -330,6 +389,39 @@ impl<'m> CoupledSimulator<'m> {
         let (a, b) = (self.alpha[1], self.beta[1]);
         self.static_hook_load_n + 0.5 * self.sections[0].impedance_n_s_per_m * (b - a)
     }
+    /// Weight on bit \[N\], the compression at the bit boundary: the bit of this
+    /// model is free (off bottom, F(L) = 0), so it carries none. A bit-rock law on
+    /// bottom will give its own.
+    pub fn weight_on_bit_n(&self) -> f64 {
+        0.0
+    }
+    /// Check every cell of both fields; the error names the time and the
+    /// shallowest bad depth of the torsion, or the surface for the axial field.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        self.torsion.check_finite()?;
+        let bad = self
+            .alpha
+            .iter()
+            .zip(&self.beta)
+            .any(|(a, b)| !(a.is_finite() && b.is_finite()));
+        if bad {
+            let md = self.torsion.grid.cell_md_m.iter();
+            let depth_m = self
+                .axial_cells()
+                .zip(md)
+                .find(|((_, v, f), _)| !(v.is_finite() && f.is_finite()))
+                .map_or(0.0, |(_, md)| *md);
+            return Err(ModelError::NonFiniteState {
+                time_s: self.time_s(),
+                depth_m,
+            });
+        }
+        Ok(())
+    }
+    /// The block speed now, downward positive [m/s].
+    pub fn block_speed_m_s(&self) -> f64 {
+        self.axial.block_speed.at(self.time_s())
+    }
     /// Axial speed of the lowest cell [m/s].
     pub fn bit_axial_speed_m_s(&self) -> f64 {
         let i = self.alpha.len() - 2;
@@ -372,7 +464,9 @@ impl<'m> CoupledSimulator<'m> {
         let n_sec = self.sections.len();
         let offsets = &self.torsion.offsets;
         let grid = &self.torsion.grid;
-        self.alpha[0] = top_inflow(self.axial.block_speed_m_s, self.beta[1]);
+        // The block speed of this step: at its start (a schedule is piecewise linear).
+        let v_block = self.block_speed_m_s();
+        self.alpha[0] = top_inflow(v_block, self.beta[1]);
         for s in 0..n_sec - 1 {
             let last_above = offsets[s] + grid.sections[s].cells;
             let first_below = offsets[s + 1] + 1;
@@ -441,7 +535,7 @@ impl<'m> CoupledSimulator<'m> {
             let (gravity_after, hook_after) = (self.gravity_power_w(), self.hook_load_n());
             if let Some(ledger) = self.ledger.as_mut() {
                 ledger.gravity_work_j += 0.5 * (gravity + gravity_after) * dt;
-                ledger.hook_work_j -= 0.5 * (hook + hook_after) * self.axial.block_speed_m_s * dt;
+                ledger.hook_work_j -= 0.5 * (hook + hook_after) * v_block * dt;
             }
         }
         self.torsion.advance_top_drive();

@@ -266,6 +266,17 @@ pub enum ModelError {
          (the axial wave is faster than the torsional one, so both Courant numbers cannot be 1)"
     )]
     CoupledNeedsUpwind { key: Path },
+    /// A key of the axial model in a case without `[hoist]`.
+    #[error("{key}: read only by the axial model; add a [hoist] table, or remove the key")]
+    AxialKeyWithoutHoist { key: Path },
+    /// A list of per-section values of the wrong length.
+    #[error("{key}: {given} values of {what} for {sections} sections; give one per section")]
+    OnePerSection {
+        key: Path,
+        what: &'static str,
+        given: usize,
+        sections: usize,
+    },
     /// A run whose state became NaN or infinite: not about one key.
     #[error(
         "the simulation became non-finite at t = {time_s} s, measured depth {depth_m} m; \
@@ -296,6 +307,8 @@ impl ModelError {
             | BitBelowSurvey { key, .. }
             | CourantTooLarge { key, .. }
             | CoupledNeedsUpwind { key }
+            | OnePerSection { key, .. }
+            | AxialKeyWithoutHoist { key }
             | TooFewCells { key, .. }
             | NotMultipleOfSample { key, .. }
             | BadSchedule { key, .. }

@@ -2,10 +2,11 @@
 //! drive, bit and initial state ([`Model`]), with the numerics ([`Numerics`]) and the
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
-use crate::error::{ModelError, in_range, non_negative, positive};
+use crate::coupled::{Axial, STEEL_YOUNGS_MODULUS_PA};
+use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::key::Path;
-use crate::spec::{BitSpec, BitStateSpec, CaseSpec, SchemeSpec};
+use crate::spec::{BitSpec, BitStateSpec, CaseSpec, HoistSpec, SchemeSpec, SectionSpec};
 use crate::string::DrillString;
 use crate::top_drive::{Setpoint, TopDrive, Tuning};
 use crate::well::Well;
@@ -238,6 +239,7 @@ pub struct Model {
     pub(crate) top_drive: TopDrive,
     pub(crate) bit: Bit,
     pub(crate) locked_torque_fraction: f64,
+    pub(crate) axial: Option<Axial>,
 }
 
 impl Model {
@@ -264,6 +266,31 @@ impl Model {
     /// Locked-in torque at t = 0 as a fraction of the break-off profile, in [−1, 1].
     pub fn locked_torque_fraction(&self) -> f64 {
         self.locked_torque_fraction
+    }
+
+    /// The axial model of a case with `[hoist]` (the coupled axial-torsional run,
+    /// [`crate::coupled`]); `None` for torsion alone.
+    pub fn axial(&self) -> Option<&Axial> {
+        self.axial.as_ref()
+    }
+
+    /// This model with the axial model on (`Some`, an [`Axial`] of this model, which
+    /// [`Axial::new`] validated) or off (`None`).
+    pub fn with_axial(&self, axial: Option<Axial>) -> Result<Self, ModelError> {
+        if let Some(a) = &axial
+            && a.youngs_modulus_pa().len() != self.string.sections().len()
+        {
+            return Err(ModelError::OnePerSection {
+                key: Path::of("string"),
+                what: "Young's modulus",
+                given: a.youngs_modulus_pa().len(),
+                sections: self.string.sections().len(),
+            });
+        }
+        Ok(Self {
+            axial,
+            ..self.clone()
+        })
     }
 
     /// The exact static friction profile F_c(x) of this model.
@@ -514,16 +541,39 @@ impl Case {
             &sim.profile_times_s,
             top_drive.controller_period_s,
         )?;
+        let mut model = Model {
+            well,
+            string,
+            friction,
+            top_drive,
+            bit,
+            locked_torque_fraction,
+            axial: None,
+        };
+        match &spec.hoist {
+            None => {
+                if let Some(i) = spec
+                    .string
+                    .iter()
+                    .position(|s| s.youngs_modulus_pa.is_some())
+                {
+                    return Err(ModelError::AxialKeyWithoutHoist {
+                        key: Path::of("string").index(i).key("youngs_modulus_pa"),
+                    });
+                }
+            }
+            Some(hoist) => {
+                if scheme == Scheme::Characteristic {
+                    return Err(ModelError::CoupledNeedsUpwind {
+                        key: Path::of("simulation.scheme"),
+                    });
+                }
+                model.axial = Some(axial_of(&model, hoist, &spec.string)?);
+            }
+        }
         Ok(Self {
             title: spec.title.clone(),
-            model: Model {
-                well,
-                string,
-                friction,
-                top_drive,
-                bit,
-                locked_torque_fraction,
-            },
+            model,
             numerics: Numerics {
                 cells: sim.cells,
                 scheme,
@@ -531,4 +581,55 @@ impl Case {
             run,
         })
     }
+}
+
+/// Metres per hour in metres per second.
+const M_PER_H: f64 = 1.0 / 3600.0;
+
+/// Validate `[hoist]` and the sections' Young's moduli into the [`Axial`] of `model`
+/// (errors name the keys of the case file, values in its units).
+fn axial_of(
+    model: &Model,
+    hoist: &HoistSpec,
+    sections: &[SectionSpec],
+) -> Result<Axial, ModelError> {
+    let block_speed = match (&hoist.block_speed_m_per_h, &hoist.block_speed_schedule) {
+        (Some(v), None) => Setpoint::Constant(finite("hoist.block_speed_m_per_h", *v)? * M_PER_H),
+        (None, Some(rows)) => {
+            // Checked in the file's units (m/h), so that a message shows the value
+            // written; the same check as every schedule.
+            let checked = Setpoint::schedule(
+                &Path::of("hoist.block_speed_schedule"),
+                rows.iter().map(|r| (r[0], r[1])),
+                ["time", "m/h"],
+                "m/h",
+                non_negative,
+            )?;
+            match checked {
+                Setpoint::Schedule(rows) => {
+                    Setpoint::Schedule(rows.into_iter().map(|(t, v)| (t, v * M_PER_H)).collect())
+                }
+                constant => constant,
+            }
+        }
+        (Some(_), Some(_)) => {
+            return Err(ModelError::BadSchedule {
+                key: Path::of("hoist"),
+                reason: "give block_speed_m_per_h or block_speed_schedule, not both".into(),
+            });
+        }
+        (None, None) => {
+            return Err(ModelError::BadSchedule {
+                key: Path::of("hoist"),
+                reason: "no block speed: give block_speed_m_per_h (0 to hold the block) \
+                         or block_speed_schedule"
+                    .into(),
+            });
+        }
+    };
+    let youngs = sections
+        .iter()
+        .map(|s| s.youngs_modulus_pa.unwrap_or(STEEL_YOUNGS_MODULUS_PA))
+        .collect();
+    Axial::new(model, youngs, hoist.axial_damping_per_s, block_speed)
 }

@@ -54,6 +54,7 @@ fn pipe(name: &str, length_m: Option<f64>) -> SectionSpec {
         area_m2: None,
         outer_radius_m: None,
         linear_mass_kg_per_m: None,
+        youngs_modulus_pa: None,
     }
 }
 
@@ -80,6 +81,7 @@ pub fn averaged_bha(name: &str, parts: &[(f64, f64, f64)], g_collar_pa: f64) -> 
         area_m2: Some(a * g_collar_pa / g_pipe),
         outer_radius_m: Some(r),
         linear_mass_kg_per_m: None,
+        youngs_modulus_pa: None,
     }
 }
 
@@ -111,6 +113,7 @@ pub fn well_b_reference() -> CaseSpec {
                 area_m2: Some(0.02511532174851608),
                 outer_radius_m: Some(0.09712894106067624),
                 linear_mass_kg_per_m: None,
+                youngs_modulus_pa: None,
             },
         ],
         friction: FrictionSpec {
@@ -123,6 +126,7 @@ pub fn well_b_reference() -> CaseSpec {
         },
         top_drive: start_up(40.0),
         bit: BitSpec::default(),
+        hoist: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -167,6 +171,7 @@ pub fn well_a() -> CaseSpec {
         },
         top_drive: start_up(60.0),
         bit: BitSpec::default(),
+        hoist: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -200,6 +205,7 @@ pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
             ..TopDriveSpec::default()
         },
         bit: BitSpec::default(),
+        hoist: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(10.0, 500),
     }
@@ -244,6 +250,7 @@ pub fn well_3d_soft_string() -> CaseSpec {
                 area_m2: None,
                 outer_radius_m: None,
                 linear_mass_kg_per_m: None,
+                youngs_modulus_pa: None,
             },
         ],
         friction: FrictionSpec {
@@ -261,6 +268,7 @@ pub fn well_3d_soft_string() -> CaseSpec {
         },
         top_drive: start_up(60.0),
         bit: BitSpec::default(),
+        hoist: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }

@@ -26,6 +26,11 @@ pub struct CaseSpec {
     /// on bit and a bit-rock friction law.
     #[serde(default, skip_serializing_if = "BitSpec::is_off_bottom")]
     pub bit: BitSpec,
+    /// The hoist (travelling block): when given, the axial motion of the string is
+    /// simulated with the torsion (the coupled model, docs/model.md §9); when omitted
+    /// the string moves only in rotation (the paper's model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist: Option<HoistSpec>,
     /// The state at t = 0.
     #[serde(default)]
     pub initial: InitialSpec,
@@ -91,6 +96,11 @@ pub struct SectionSpec {
     /// g m' (1 − ρ_mud/ρ) (docs/model.md §3): the extra mass is steel of density ρ.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub linear_mass_kg_per_m: Option<f64>,
+    /// Young's modulus E \[Pa\] of the axial waves, read only with `[hoist]`;
+    /// default 207e9, drill-string steel (30 × 10⁶ psi, Bourgoyne et al., *Applied
+    /// Drilling Engineering*, 1986).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_pa: Option<f64>,
 }
 
 /// How the normal force between string and borehole wall is computed.
@@ -338,6 +348,33 @@ impl Default for TopDriveSpec {
             z_torque: None,
         }
     }
+}
+
+/// `[hoist]`: the travelling block, which moves the top of the string axially. The
+/// block speed is downward positive (slacking off, running in, drilling ahead);
+/// negative picks the string up (pulling out of hole). Exactly one of
+/// `block_speed_m_per_h` and `block_speed_schedule`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoistSpec {
+    /// Constant block speed, downward positive [m/h] (the nominal rate of
+    /// penetration of drilling ahead is some 10 to 50 m/h; a pick-up at 0.1 m/s is
+    /// −360 m/h).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_speed_m_per_h: Option<f64>,
+    /// Piecewise-linear block speed, rows `[time s, m/h]` downward positive, held
+    /// before the first and after the last row (as `top_drive.setpoint_schedule`):
+    /// a sequence of operations, e.g. at rest, pick up, stop, slack off.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block_speed_schedule: Option<Vec<[f64; 2]>>,
+    /// Axial viscous damping rate k_a [1/s]: the axial speed decays as exp(−k_a t)
+    /// with nothing else acting; default 0 (none; the wall friction still acts).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub axial_damping_per_s: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// The state at t = 0: at rest, with an optional locked-in torque.

@@ -77,6 +77,44 @@ impl Setpoint {
         }
     }
 
+    /// A validated schedule from rows `(time s, value)` of the key `key`: at least one
+    /// row, finite values, times that pass `check_time` (finite, or 0 or more) and
+    /// increase. `columns` names the two columns in errors, `unit` the value's unit in
+    /// the message of an empty schedule. The one check of every schedule (the
+    /// top-drive setpoint, a prescribed speed, the hoist's block speed).
+    pub(crate) fn schedule(
+        key: &Path,
+        rows: impl Iterator<Item = (f64, f64)>,
+        columns: [&'static str; 2],
+        unit: &str,
+        check_time: fn(At, f64) -> Result<f64, ModelError>,
+    ) -> Result<Self, ModelError> {
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (i, (t, w)) in rows.enumerate() {
+            let row = key.clone().index(i);
+            let t = check_time(At::column(row.clone(), columns[0]), t)?;
+            let w = finite(At::column(row, columns[1]), w)?;
+            if let Some(&(tp, _)) = out.last()
+                && t <= tp
+            {
+                return Err(ModelError::BadSchedule {
+                    key: key.clone(),
+                    reason: format!(
+                        "row {i}: time {t} s is not after the row before ({tp} s); times must increase"
+                    ),
+                });
+            }
+            out.push((t, w));
+        }
+        if out.is_empty() {
+            return Err(ModelError::BadSchedule {
+                key: key.clone(),
+                reason: format!("needs at least one row [time s, {unit}]"),
+            });
+        }
+        Ok(Setpoint::Schedule(out))
+    }
+
     /// The target speed of largest magnitude, with its sign [rad/s].
     pub fn largest_magnitude(&self) -> f64 {
         match self {
@@ -239,31 +277,19 @@ impl TopDrive {
     /// schedule of at least one row with finite values and increasing times (errors
     /// name `top_drive.prescribed_speed[row]`).
     pub fn with_prescribed_speed(&self, speed: Setpoint) -> Result<Self, ModelError> {
-        let key = || Path::of("top_drive.prescribed_speed");
+        let key = Path::of("top_drive.prescribed_speed");
         match &speed {
             Setpoint::Constant(w) => {
-                finite(key(), *w)?;
+                finite(key, *w)?;
             }
             Setpoint::Schedule(rows) => {
-                if rows.is_empty() {
-                    return Err(ModelError::BadSchedule {
-                        key: key(),
-                        reason: "needs at least one row [time s, rad/s]".into(),
-                    });
-                }
-                for (i, &(t, w)) in rows.iter().enumerate() {
-                    finite(At::column(key().index(i), "time"), t)?;
-                    finite(At::column(key().index(i), "speed"), w)?;
-                    if i > 0 && t <= rows[i - 1].0 {
-                        return Err(ModelError::BadSchedule {
-                            key: key(),
-                            reason: format!(
-                                "row {i}: time {t} s is not after the row before ({} s); times must increase",
-                                rows[i - 1].0
-                            ),
-                        });
-                    }
-                }
+                Setpoint::schedule(
+                    &key,
+                    rows.iter().copied(),
+                    ["time", "speed"],
+                    "rad/s",
+                    finite,
+                )?;
             }
         }
         Ok(Self {
@@ -276,33 +302,13 @@ impl TopDrive {
     pub fn new(spec: &TopDriveSpec, tuning: Tuning) -> Result<Self, ModelError> {
         let setpoint = match (&spec.setpoint_rpm, &spec.setpoint_schedule) {
             (Some(rpm), None) => Setpoint::Constant(finite("top_drive.setpoint_rpm", *rpm)? * RPM),
-            (None, Some(rows)) => {
-                let key = "top_drive.setpoint_schedule";
-                if rows.is_empty() {
-                    return Err(ModelError::BadSchedule {
-                        key: Path::of(key),
-                        reason: "needs at least one row [time s, rpm]".into(),
-                    });
-                }
-                let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.len());
-                for (i, r) in rows.iter().enumerate() {
-                    let row = Path::of(key).index(i);
-                    let t = non_negative(At::column(row.clone(), "time"), r[0])?;
-                    let w = finite(At::column(row, "rpm"), r[1])?;
-                    if let Some(&(tp, _)) = out.last()
-                        && t <= tp
-                    {
-                        return Err(ModelError::BadSchedule {
-                            key: Path::of(key),
-                            reason: format!(
-                                "row {i}: time {t} s is not after the row before ({tp} s); times must increase"
-                            ),
-                        });
-                    }
-                    out.push((t, w * RPM));
-                }
-                Setpoint::Schedule(out)
-            }
+            (None, Some(rows)) => Setpoint::schedule(
+                &Path::of("top_drive.setpoint_schedule"),
+                rows.iter().map(|r| (r[0], r[1] * RPM)),
+                ["time", "rpm"],
+                "rpm",
+                non_negative,
+            )?,
             (Some(_), Some(_)) => {
                 return Err(ModelError::BadSchedule {
                     key: Path::of("top_drive"),

@@ -305,8 +305,9 @@ fn energy_balance_closes_with_both_fields() {
     let mut spec = samples::well_3d_soft_string();
     spec.simulation.cells = 600;
     let c = case(&spec);
-    let mut axial = Axial::steel(&c.model, -0.3);
-    axial.damping_per_s = 0.2;
+    let axial = Axial::steel(&c.model, -0.3)
+        .with_damping_per_s(0.2)
+        .unwrap();
     let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial).unwrap();
     sim.track_energy();
     let e0 = sim.energy().total_j();

@@ -365,6 +365,7 @@ fn section(name: &str, length_m: Option<f64>, g_pa: f64, rho: f64, j_m4: f64) ->
         area_m2: Some(0.01),
         outer_radius_m: Some(0.1),
         linear_mass_kg_per_m: None,
+        youngs_modulus_pa: None,
     }
 }
 
