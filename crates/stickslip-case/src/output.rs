@@ -1,10 +1,13 @@
 //! Result files: their formats, and an output folder written whole or not at all.
 //!
 //! * `trend.csv`: one row per output period, header [`TREND_HEADER`]; speeds in rpm,
-//!   torques in N m.
+//!   torques in N m. With the axial model on (`[hoist]`) the columns of
+//!   [`AXIAL_TREND_COLUMNS`] follow: bit axial speed in m/s, hook load, weight and
+//!   torque on bit.
 //! * `profiles.csv`: one row per cell per snapshot, header [`PROFILES_HEADER`]: the
 //!   snapshot time, cell-centre measured depth, torque and speed there, and the
-//!   break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at that depth.
+//!   break-off torque τ̄(x) = ∫ₓᴸ F_c dξ (paper eq. 26) at that depth; with the axial
+//!   model on, [`AXIAL_PROFILE_COLUMNS`] follow (tension in N, axial speed in m/s).
 //! * `well.csv`: the well path and the static loads along the string, bit off bottom,
 //!   one row per depth, header [`WELL_HEADER`]: position (north, east, TVD),
 //!   inclination and azimuth in degrees, dogleg severity in deg/30 m, effective
@@ -23,8 +26,25 @@ use stickslip::{Profile, RPM, Trend};
 pub const TREND_HEADER: &str =
     "time_s,top_drive_speed_rpm,motor_torque_nm,surface_torque_nm,bit_speed_rpm";
 
+/// The columns `trend.csv` gains with the axial model on, after [`TREND_HEADER`].
+pub const AXIAL_TREND_COLUMNS: &str =
+    "bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm";
+
+/// The header of `trend.csv`: [`TREND_HEADER`], then [`AXIAL_TREND_COLUMNS`] when
+/// `axial`.
+pub fn trend_header(axial: bool) -> String {
+    if axial {
+        format!("{TREND_HEADER},{AXIAL_TREND_COLUMNS}")
+    } else {
+        TREND_HEADER.to_string()
+    }
+}
+
 /// Header of `profiles.csv`.
 pub const PROFILES_HEADER: &str = "time_s,md_m,torque_nm,speed_rpm,break_off_torque_nm";
+
+/// The columns `profiles.csv` gains with the axial model on.
+pub const AXIAL_PROFILE_COLUMNS: &str = "axial_force_n,axial_speed_m_s";
 
 /// Header of `well.csv`.
 pub const WELL_HEADER: &str = "md_m,north_m,east_m,tvd_m,inclination_deg,azimuth_deg,\
@@ -54,6 +74,7 @@ pub fn write_trend_csv(mut w: impl Write, trend: &Trend, output_period_s: f64) -
                 motor_torque_nm: trend.motor_torque_nm[i],
                 surface_torque_nm: trend.surface_torque_nm[i],
                 bit_speed_rad_s: trend.bit_speed_rad_s[i],
+                axial: None,
             },
             d,
         )?;
@@ -134,9 +155,10 @@ impl std::fmt::Display for Fixed {
 }
 
 /// Write one row of `trend.csv` (after [`TREND_HEADER`]) with `decimals` for the time
-/// (see [`time_decimals`]); for streaming a long run's rows as they come.
+/// (see [`time_decimals`]), and the axial columns of a row that has them; for
+/// streaming a long run's rows as they come.
 pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::Result<()> {
-    writeln!(
+    write!(
         w,
         "{},{},{},{},{}",
         Fixed(r.time_s, decimals),
@@ -144,7 +166,18 @@ pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::
         Fixed(r.motor_torque_nm, 3),
         Fixed(r.surface_torque_nm, 3),
         Fixed(r.bit_speed_rad_s / RPM, 6),
-    )
+    )?;
+    if let Some(a) = &r.axial {
+        write!(
+            w,
+            ",{},{},{},{}",
+            Fixed(a.bit_axial_speed_m_s, 6),
+            Fixed(a.hook_load_n, 1),
+            Fixed(a.weight_on_bit_n, 1),
+            Fixed(a.torque_on_bit_nm, 3),
+        )?;
+    }
+    writeln!(w)
 }
 
 /// Write `profiles` as CSV. `break_off_nm[j]` is the break-off torque at the depth
@@ -154,10 +187,14 @@ pub fn write_profiles_csv(
     profiles: &[Profile],
     break_off_nm: &[f64],
 ) -> io::Result<()> {
-    writeln!(w, "{PROFILES_HEADER}")?;
+    if profiles.iter().any(|p| p.axial.is_some()) {
+        writeln!(w, "{PROFILES_HEADER},{AXIAL_PROFILE_COLUMNS}")?;
+    } else {
+        writeln!(w, "{PROFILES_HEADER}")?;
+    }
     for p in profiles {
         for j in 0..p.md_m.len() {
-            writeln!(
+            write!(
                 w,
                 "{},{},{},{},{}",
                 Fixed(p.time_s, 6),
@@ -166,6 +203,15 @@ pub fn write_profiles_csv(
                 Fixed(p.speed_rad_s[j] / RPM, 6),
                 Fixed(break_off_nm.get(j).copied().unwrap_or(f64::NAN), 3),
             )?;
+            if let Some(a) = &p.axial {
+                write!(
+                    w,
+                    ",{},{}",
+                    Fixed(a.force_n[j], 1),
+                    Fixed(a.speed_m_s[j], 6)
+                )?;
+            }
+            writeln!(w)?;
         }
     }
     w.flush()

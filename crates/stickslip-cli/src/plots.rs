@@ -1,7 +1,8 @@
 //! The plots, after the paper's Figs. 5-7: `trend.png` (speeds; motor torque with the
 //! break-off torque dashed) and `profiles.png` (torque and speed against measured
 //! depth, depth downwards, at the snapshot times, with the break-off torque
-//! profile), and `well.png` (the well path coloured by normal force, with tension,
+//! profile; with the axial model on, a panel of hook load and bit axial speed in the
+//! trend and one of the axial force along the string in the profiles), and `well.png` (the well path coloured by normal force, with tension,
 //! normal force and dogleg severity along the string; [`well`]). Each is drawn once
 //! for any plotters backend and written as PNG and SVG. The font is embedded in the binary, so no system fonts are needed.
 
@@ -14,6 +15,7 @@ use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::OnceLock;
+use stickslip::output::AxialTrend;
 use stickslip::{Profile, Trend, units};
 
 mod bode;
@@ -40,6 +42,7 @@ const MOTOR: RGBColor = RGBColor(31, 119, 180);
 const BREAK_OFF: RGBColor = RGBColor(214, 39, 40);
 const SETPOINT: RGBColor = RGBColor(120, 120, 120);
 const GRID: RGBColor = RGBColor(225, 225, 225);
+const HOOK: RGBColor = RGBColor(44, 160, 44);
 
 /// What `trend.png` shows.
 pub struct TrendPlot<'a> {
@@ -51,6 +54,11 @@ pub struct TrendPlot<'a> {
     pub setpoint_rpm: &'a [f64],
     /// Break-off torque [N m].
     pub break_off_torque_nm: f64,
+    /// With the axial model on, its columns beside `trend`: a third row of panels
+    /// (hook load, bit axial speed).
+    pub axial: Option<&'a AxialTrend>,
+    /// The static off-bottom hook load [N], drawn dashed with the hook load.
+    pub static_hook_load_n: f64,
 }
 
 /// What `profiles.png` shows.
@@ -275,7 +283,18 @@ impl Figure for TrendPlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
         root.fill(&WHITE)?;
         let root = root.titled(self.title, text(26))?;
-        let (upper, lower) = root.split_vertically(SIZE.1 as i32 / 2 - 20);
+        let (upper, lower, axial) = match self.axial {
+            None => {
+                let (upper, lower) = root.split_vertically(SIZE.1 as i32 / 2 - 20);
+                (upper, lower, None)
+            }
+            Some(a) => {
+                let mut rows = root.split_evenly((3, 1)).into_iter();
+                let mut next = || rows.next().expect("three rows");
+                let (upper, lower, axial) = (next(), next(), next());
+                (upper, lower, Some((axial, a)))
+            }
+        };
         let t = &self.trend.time_s;
         let t_end = t.last().copied().unwrap_or(1.0).max(1e-6);
         let rpm = |v: &[f64]| v.iter().map(|&w| units::rpm(w)).collect::<Vec<f64>>();
@@ -363,6 +382,76 @@ impl Figure for TrendPlot<'_> {
                 (&bo_label, BREAK_OFF, Stroke::Dashed),
             ],
         )?;
+        if let Some((area, a)) = axial {
+            self.draw_axial(&area, a, t_end)?;
+        }
+        Ok(())
+    }
+}
+
+impl TrendPlot<'_> {
+    /// The axial row: hook load (with the static one dashed) and bit axial speed.
+    fn draw_axial<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        a: &AxialTrend,
+        t_end: f64,
+    ) -> DrawResult<DB::ErrorType> {
+        let t = &self.trend.time_s;
+        let (left, right) = area.split_horizontally(SIZE.0 as i32 / 2);
+        let hook: Vec<f64> = a.hook_load_n.iter().map(|&f| units::kilo(f)).collect();
+        let hook_static = units::kilo(self.static_hook_load_n);
+        let mut chart = panel(
+            &left,
+            Axes {
+                caption: "Hook load",
+                x: 0.0..t_end,
+                y: padded_range(hook.iter().copied(), &[hook_static]),
+                x_desc: "time (s)",
+                y_desc: "hook load (kN)",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            [(0.0, hook_static), (t_end, hook_static)],
+            SETPOINT,
+            Stroke::Dashed,
+            "static",
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(hook.iter().copied()),
+            HOOK,
+            Stroke::Solid,
+            "hook load",
+        )?;
+        let static_label = format!("hanging {hook_static:.0} kN");
+        legend_row(
+            &left,
+            &[
+                ("hook load", HOOK, Stroke::Solid),
+                (&static_label, SETPOINT, Stroke::Dashed),
+            ],
+        )?;
+        let mut chart = panel(
+            &right,
+            Axes {
+                caption: "Bit axial speed (down +)",
+                x: 0.0..t_end,
+                y: padded_range(a.bit_axial_speed_m_s.iter().copied(), &[0.0]),
+                x_desc: "time (s)",
+                y_desc: "speed (m/s)",
+                y_is_depth: false,
+            },
+        )?;
+        series(
+            &mut chart,
+            t.iter().copied().zip(a.bit_axial_speed_m_s.iter().copied()),
+            BIT,
+            Stroke::Solid,
+            "bit",
+        )?;
         Ok(())
     }
 }
@@ -429,7 +518,16 @@ impl Figure for ProfilesPlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
         root.fill(&WHITE)?;
         let root = root.titled(self.title, text(26))?;
-        let (left, right) = root.split_horizontally(SIZE.0 as i32 / 2);
+        let axial = self.profiles.iter().any(|p| p.axial.is_some());
+        let (left, right, force) = if axial {
+            let mut columns = root.split_evenly((1, 3)).into_iter();
+            let mut next = || columns.next().expect("three columns");
+            let (left, right, force) = (next(), next(), next());
+            (left, right, Some(force))
+        } else {
+            let (left, right) = root.split_horizontally(SIZE.0 as i32 / 2);
+            (left, right, None)
+        };
         let depth_end = self
             .break_off_md_m
             .last()
@@ -516,6 +614,40 @@ impl Figure for ProfilesPlot<'_> {
             )?;
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+        if let Some(area) = force {
+            let forces = padded_range(
+                self.profiles
+                    .iter()
+                    .filter_map(|p| p.axial.as_ref())
+                    .flat_map(|a| a.force_n.iter().map(|&f| units::kilo(f))),
+                &[0.0],
+            );
+            let mut chart = panel(
+                &area,
+                Axes {
+                    caption: "Axial force (tension +)",
+                    x: forces,
+                    y: -depth_end..0.0,
+                    x_desc: "tension (kN)",
+                    y_desc: "measured depth (m)",
+                    y_is_depth: true,
+                },
+            )?;
+            for (i, p) in self.profiles.iter().enumerate() {
+                if let Some(a) = &p.axial {
+                    series(
+                        &mut chart,
+                        p.md_m
+                            .iter()
+                            .zip(&a.force_n)
+                            .map(|(x, f)| (units::kilo(*f), -x)),
+                        snapshot_color(i, n),
+                        Stroke::Solid,
+                        format!("t = {:.1} s", p.time_s),
+                    )?;
+                }
+            }
+        }
         Ok(())
     }
 }

@@ -19,9 +19,16 @@
 //! observer.finish(sim, end)?
 //! ```
 //!
+//! The coupled axial-torsional model ([`CoupledSimulator`]) runs in the same loop
+//! ([`CoupledSimulator::run`]): an observer sees it through the `*_coupled` methods,
+//! which by default show it the torsional part ([`CoupledSimulator::torsion`]), so
+//! that every observer works on both; the trend and the snapshots override them to
+//! record the axial quantities too.
+//!
 //! The loop allocates nothing itself (`tests/no_alloc.rs`); an observer that does not
 //! allocate per sample keeps the whole run allocation-free.
 
+use crate::coupled::CoupledSimulator;
 use crate::error::ModelError;
 use crate::solver::{Energy, EnergyLedger, Simulator};
 
@@ -76,6 +83,24 @@ pub trait Observer {
         let _ = (sim, end);
         Ok(())
     }
+
+    /// [`Observer::start`] of a coupled run; by default `start` with its torsional
+    /// part.
+    fn start_coupled(&mut self, sim: &mut CoupledSimulator, samples: u64) {
+        self.start(sim.torsion_mut(), samples);
+    }
+
+    /// [`Observer::observe`] of a coupled run; by default `observe` of its torsional
+    /// part.
+    fn observe_coupled(&mut self, sim: &CoupledSimulator, sample: u64) -> Result<Flow, ModelError> {
+        self.observe(sim.torsion(), sample)
+    }
+
+    /// [`Observer::finish`] of a coupled run; by default `finish` with its torsional
+    /// part.
+    fn finish_coupled(&mut self, sim: &CoupledSimulator, end: End) -> Result<(), ModelError> {
+        self.finish(sim.torsion(), end)
+    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
@@ -87,6 +112,15 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     }
     fn finish(&mut self, sim: &Simulator, end: End) -> Result<(), ModelError> {
         (**self).finish(sim, end)
+    }
+    fn start_coupled(&mut self, sim: &mut CoupledSimulator, samples: u64) {
+        (**self).start_coupled(sim, samples);
+    }
+    fn observe_coupled(&mut self, sim: &CoupledSimulator, sample: u64) -> Result<Flow, ModelError> {
+        (**self).observe_coupled(sim, sample)
+    }
+    fn finish_coupled(&mut self, sim: &CoupledSimulator, end: End) -> Result<(), ModelError> {
+        (**self).finish_coupled(sim, end)
     }
 }
 
@@ -114,6 +148,22 @@ macro_rules! tuple_observer {
                 $(self.$index.finish(sim, end)?;)+
                 Ok(())
             }
+            fn start_coupled(&mut self, sim: &mut CoupledSimulator, samples: u64) {
+                $(self.$index.start_coupled(sim, samples);)+
+            }
+            fn observe_coupled(
+                &mut self,
+                sim: &CoupledSimulator,
+                sample: u64,
+            ) -> Result<Flow, ModelError> {
+                let flow = Flow::Continue;
+                $(let flow = flow.and(self.$index.observe_coupled(sim, sample)?);)+
+                Ok(flow)
+            }
+            fn finish_coupled(&mut self, sim: &CoupledSimulator, end: End) -> Result<(), ModelError> {
+                $(self.$index.finish_coupled(sim, end)?;)+
+                Ok(())
+            }
         }
     };
 }
@@ -124,24 +174,102 @@ tuple_observer!(A.0, B.1, C.2);
 tuple_observer!(A.0, B.1, C.2, D.3);
 tuple_observer!(A.0, B.1, C.2, D.3, E.4);
 
+/// What the one time loop advances: the torsional [`Simulator`] or the coupled
+/// [`CoupledSimulator`], each showing itself to an observer through the methods
+/// meant for it.
+pub(crate) trait Stepper {
+    fn start_observer<O: Observer + ?Sized>(&mut self, observer: &mut O, samples: u64);
+    fn show<O: Observer + ?Sized>(&self, observer: &mut O, sample: u64)
+    -> Result<Flow, ModelError>;
+    fn finish_observer<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        end: End,
+    ) -> Result<(), ModelError>;
+    fn advance_sample(&mut self) -> Result<(), ModelError>;
+}
+
+impl Stepper for Simulator<'_> {
+    fn start_observer<O: Observer + ?Sized>(&mut self, observer: &mut O, samples: u64) {
+        observer.start(self, samples);
+    }
+    fn show<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        sample: u64,
+    ) -> Result<Flow, ModelError> {
+        observer.observe(self, sample)
+    }
+    fn finish_observer<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        end: End,
+    ) -> Result<(), ModelError> {
+        observer.finish(self, end)
+    }
+    fn advance_sample(&mut self) -> Result<(), ModelError> {
+        Simulator::advance_sample(self)
+    }
+}
+
+impl Stepper for CoupledSimulator<'_> {
+    fn start_observer<O: Observer + ?Sized>(&mut self, observer: &mut O, samples: u64) {
+        observer.start_coupled(self, samples);
+    }
+    fn show<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        sample: u64,
+    ) -> Result<Flow, ModelError> {
+        observer.observe_coupled(self, sample)
+    }
+    fn finish_observer<O: Observer + ?Sized>(
+        &self,
+        observer: &mut O,
+        end: End,
+    ) -> Result<(), ModelError> {
+        observer.finish_coupled(self, end)
+    }
+    fn advance_sample(&mut self) -> Result<(), ModelError> {
+        CoupledSimulator::advance_sample(self)
+    }
+}
+
+/// The time loop (module docs), of either simulator.
+fn run_loop<S: Stepper>(
+    sim: &mut S,
+    samples: u64,
+    observer: &mut impl Observer,
+) -> Result<End, ModelError> {
+    sim.start_observer(observer, samples);
+    let mut end = End::Completed;
+    for k in 0..=samples {
+        if sim.show(observer, k)? == Flow::Stop {
+            end = End::Stopped { sample: k };
+            break;
+        }
+        if k == samples {
+            break;
+        }
+        sim.advance_sample()?;
+    }
+    sim.finish_observer(observer, end)?;
+    Ok(end)
+}
+
 impl Simulator<'_> {
     /// The time loop (module docs): observe sample 0, then advance and observe
     /// `samples` controller samples, or fewer if an observer stops the run.
     pub fn run(&mut self, samples: u64, observer: &mut impl Observer) -> Result<End, ModelError> {
-        observer.start(self, samples);
-        let mut end = End::Completed;
-        for k in 0..=samples {
-            if observer.observe(self, k)? == Flow::Stop {
-                end = End::Stopped { sample: k };
-                break;
-            }
-            if k == samples {
-                break;
-            }
-            self.advance_sample()?;
-        }
-        observer.finish(self, end)?;
-        Ok(end)
+        run_loop(self, samples, observer)
+    }
+}
+
+impl CoupledSimulator<'_> {
+    /// The same time loop as [`Simulator::run`], for the coupled model: observers
+    /// see each sample through [`Observer::observe_coupled`].
+    pub fn run(&mut self, samples: u64, observer: &mut impl Observer) -> Result<End, ModelError> {
+        run_loop(self, samples, observer)
     }
 }
 
@@ -220,6 +348,13 @@ impl Observer for EnergyWatch {
     fn finish(&mut self, sim: &Simulator, _: End) -> Result<(), ModelError> {
         self.end = Some(sim.energy());
         self.ledger = sim.ledger();
+        Ok(())
+    }
+    /// The torsional ledger does not balance a coupled run (the axial fields store
+    /// and dissipate energy too; its own ledger is [`CoupledSimulator::ledger`]):
+    /// the watch stays empty and [`EnergyWatch::residual_j`] is `None`.
+    fn start_coupled(&mut self, _: &mut CoupledSimulator, _: u64) {}
+    fn finish_coupled(&mut self, _: &CoupledSimulator, _: End) -> Result<(), ModelError> {
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! requested times, the final state: the observers [`TrendObserver`] and
 //! [`Snapshots`] in the one time loop ([`Simulator::run`], [`crate::observe`]).
 
+use crate::coupled::CoupledSimulator;
 use crate::error::ModelError;
 use crate::model::{Case, Model, Numerics, RunSettings};
 use crate::observe::{End, Flow, Observer, Progress};
@@ -55,6 +56,100 @@ pub struct Profile {
     pub torque_nm: Vec<f64>,
     /// Speed [rad/s].
     pub speed_rad_s: Vec<f64>,
+    /// With the axial model on: the tension F along the string \[N\] (positive in
+    /// tension) and the axial speed [m/s] (downward positive), per cell.
+    pub axial: Option<AxialProfile>,
+}
+
+/// The axial part of a [`Profile`], per cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxialProfile {
+    /// Tension F = F_s + F' \[N\], positive in tension.
+    pub force_n: Vec<f64>,
+    /// Axial speed, downward positive [m/s].
+    pub speed_m_s: Vec<f64>,
+}
+
+/// The axial columns of a trend, present when the axial model is on: a row for
+/// each row of the [`Trend`] beside them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AxialTrend {
+    /// Axial speed of the lowest cell, downward positive [m/s].
+    pub bit_axial_speed_m_s: Vec<f64>,
+    /// Hook load F(0) \[N\].
+    pub hook_load_n: Vec<f64>,
+    /// Weight on bit \[N\].
+    pub weight_on_bit_n: Vec<f64>,
+    /// Torque on bit [N m].
+    pub torque_on_bit_nm: Vec<f64>,
+}
+
+impl AxialTrend {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.hook_load_n.len()
+    }
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.hook_load_n.is_empty()
+    }
+    /// Append one row.
+    pub fn push_row(&mut self, r: &AxialRow) {
+        self.bit_axial_speed_m_s.push(r.bit_axial_speed_m_s);
+        self.hook_load_n.push(r.hook_load_n);
+        self.weight_on_bit_n.push(r.weight_on_bit_n);
+        self.torque_on_bit_nm.push(r.torque_on_bit_nm);
+    }
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> AxialRow {
+        AxialRow {
+            bit_axial_speed_m_s: self.bit_axial_speed_m_s[i],
+            hook_load_n: self.hook_load_n[i],
+            weight_on_bit_n: self.weight_on_bit_n[i],
+            torque_on_bit_nm: self.torque_on_bit_nm[i],
+        }
+    }
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 4] {
+        [
+            &mut self.bit_axial_speed_m_s,
+            &mut self.hook_load_n,
+            &mut self.weight_on_bit_n,
+            &mut self.torque_on_bit_nm,
+        ]
+    }
+}
+
+/// The axial quantities of one trend row.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxialRow {
+    /// Axial speed of the lowest cell, downward positive [m/s].
+    pub bit_axial_speed_m_s: f64,
+    /// Hook load F(0) \[N\].
+    pub hook_load_n: f64,
+    /// Weight on bit \[N\].
+    pub weight_on_bit_n: f64,
+    /// Torque on bit [N m].
+    pub torque_on_bit_nm: f64,
+}
+
+impl AxialRow {
+    fn of(sim: &CoupledSimulator) -> Self {
+        Self {
+            bit_axial_speed_m_s: sim.bit_axial_speed_m_s(),
+            hook_load_n: sim.hook_load_n(),
+            weight_on_bit_n: sim.weight_on_bit_n(),
+            torque_on_bit_nm: sim.torsion().state().bit_torque_nm,
+        }
+    }
+
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Self {
+            bit_axial_speed_m_s: f(self.bit_axial_speed_m_s, other.bit_axial_speed_m_s),
+            hook_load_n: f(self.hook_load_n, other.hook_load_n),
+            weight_on_bit_n: f(self.weight_on_bit_n, other.weight_on_bit_n),
+            torque_on_bit_nm: f(self.torque_on_bit_nm, other.torque_on_bit_nm),
+        }
+    }
 }
 
 /// Figures of a run.
@@ -91,6 +186,8 @@ pub struct TrendRow {
     pub surface_torque_nm: f64,
     /// Bit speed [rad/s].
     pub bit_speed_rad_s: f64,
+    /// The axial quantities, when the axial model is on.
+    pub axial: Option<AxialRow>,
 }
 
 impl TrendRow {
@@ -101,6 +198,14 @@ impl TrendRow {
             motor_torque_nm: sim.motor_torque_nm(),
             surface_torque_nm: sim.surface_torque_nm(),
             bit_speed_rad_s: sim.bit_speed(),
+            axial: None,
+        }
+    }
+
+    fn of_coupled(sim: &CoupledSimulator) -> Self {
+        Self {
+            axial: Some(AxialRow::of(sim)),
+            ..Self::of(sim.torsion())
         }
     }
 
@@ -111,6 +216,10 @@ impl TrendRow {
             motor_torque_nm: f(self.motor_torque_nm, other.motor_torque_nm),
             surface_torque_nm: f(self.surface_torque_nm, other.surface_torque_nm),
             bit_speed_rad_s: f(self.bit_speed_rad_s, other.bit_speed_rad_s),
+            axial: match (self.axial, other.axial) {
+                (Some(a), Some(b)) => Some(a.zip(b, f)),
+                (a, b) => a.or(b),
+            },
         }
     }
 }
@@ -132,6 +241,7 @@ impl TrendExtremes {
             motor_torque_nm: v,
             surface_torque_nm: v,
             bit_speed_rad_s: v,
+            axial: None,
         };
         Self {
             min: fill(f64::INFINITY),
@@ -184,13 +294,56 @@ impl Trend {
     /// Keep every other row, from the first.
     fn thin(&mut self) {
         for c in self.columns_mut() {
-            let mut i = 0;
-            c.retain(|_| {
-                i += 1;
-                i % 2 == 1
-            });
+            thin(c);
         }
     }
+}
+
+/// The rows a [`TrendKeeper`] holds: the trend and its axial columns (empty when the
+/// axial model is off), changed alike.
+#[derive(Debug, Clone, Default)]
+struct Rows {
+    trend: Trend,
+    axial: AxialTrend,
+}
+
+impl Rows {
+    fn with_capacity(rows: usize) -> Self {
+        Self {
+            trend: Trend::with_capacity(rows),
+            axial: AxialTrend::default(),
+        }
+    }
+    fn len(&self) -> usize {
+        self.trend.len()
+    }
+    fn push_row(&mut self, r: &TrendRow) {
+        self.trend.push_row(r);
+        if let Some(a) = &r.axial {
+            self.axial.push_row(a);
+        }
+    }
+    fn drop_front(&mut self, n: usize) {
+        self.trend.drop_front(n);
+        for c in self.axial.columns_mut() {
+            c.drain(..n.min(c.len()));
+        }
+    }
+    fn thin(&mut self) {
+        self.trend.thin();
+        for c in self.axial.columns_mut() {
+            thin(c);
+        }
+    }
+}
+
+/// Keep every other value, from the first.
+fn thin(c: &mut Vec<f64>) {
+    let mut i = 0;
+    c.retain(|_| {
+        i += 1;
+        i % 2 == 1
+    });
 }
 
 /// The trend of a run in bounded memory: all of it while it fits in `max_rows`, then
@@ -199,8 +352,8 @@ impl Trend {
 #[derive(Debug)]
 struct TrendKeeper {
     max_rows: usize,
-    tail: Trend,
-    overview: Trend,
+    tail: Rows,
+    overview: Rows,
     stride: u64,
     rows: u64,
     extremes: TrendExtremes,
@@ -212,8 +365,8 @@ impl TrendKeeper {
         let capacity = (expected_rows as usize).min(2 * max_rows);
         Self {
             max_rows,
-            tail: Trend::with_capacity(capacity),
-            overview: Trend::default(),
+            tail: Rows::with_capacity(capacity),
+            overview: Rows::default(),
             stride: 1,
             rows: 0,
             extremes: TrendExtremes::new(),
@@ -245,7 +398,7 @@ impl TrendKeeper {
     }
 
     /// The kept trend and, when it is not the whole run, the overview.
-    fn finish(mut self) -> (Trend, Option<Trend>, TrendExtremes, u64) {
+    fn finish(mut self) -> (Rows, Option<Rows>, TrendExtremes, u64) {
         if self.rows <= self.max_rows as u64 {
             return (self.tail, None, self.extremes, self.rows);
         }
@@ -268,6 +421,9 @@ pub struct RunOutput {
     pub extremes: TrendExtremes,
     /// Trend rows of the whole run (all passed to the sink of [`run_streaming`]).
     pub trend_rows: u64,
+    /// With the axial model on, the axial columns beside `trend` (and beside
+    /// `overview`, the second); `None` for torsion alone.
+    pub axial: Option<(AxialTrend, Option<AxialTrend>)>,
     /// Profiles at the requested times, in time order.
     pub profiles: Vec<Profile>,
     /// State at the end.
@@ -302,7 +458,48 @@ impl<S: FnMut(&TrendRow)> TrendObserver<S> {
     /// The kept trend, the overview of a long run (or `None`), the extremes of every
     /// column and the number of rows sampled.
     pub fn into_parts(self) -> (Trend, Option<Trend>, TrendExtremes, u64) {
-        self.keeper.finish()
+        let (tail, overview, extremes, rows) = self.keeper.finish();
+        (tail.trend, overview.map(|o| o.trend), extremes, rows)
+    }
+
+    /// As [`TrendObserver::into_parts`], with the axial columns of the kept trend
+    /// and of the overview (empty for torsion alone).
+    pub fn into_parts_with_axial(
+        self,
+    ) -> (
+        Trend,
+        Option<Trend>,
+        AxialTrend,
+        Option<AxialTrend>,
+        TrendExtremes,
+        u64,
+    ) {
+        let (tail, overview, extremes, rows) = self.keeper.finish();
+        let (overview, axial_overview) = match overview {
+            Some(o) => (Some(o.trend), Some(o.axial)),
+            None => (None, None),
+        };
+        (
+            tail.trend,
+            overview,
+            tail.axial,
+            axial_overview,
+            extremes,
+            rows,
+        )
+    }
+
+    fn sample(
+        &mut self,
+        sample: u64,
+        row: impl FnOnce() -> Result<TrendRow, ModelError>,
+    ) -> Result<Flow, ModelError> {
+        if sample.is_multiple_of(self.every) {
+            let row = row()?;
+            (self.sink)(&row);
+            self.keeper.push(row);
+        }
+        Ok(Flow::Continue)
     }
 }
 
@@ -313,13 +510,16 @@ impl<S: FnMut(&TrendRow)> Observer for TrendObserver<S> {
         }
     }
     fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
-        if sample.is_multiple_of(self.every) {
+        self.sample(sample, || {
             sim.check_finite()?;
-            let row = TrendRow::of(sim);
-            (self.sink)(&row);
-            self.keeper.push(row);
-        }
-        Ok(Flow::Continue)
+            Ok(TrendRow::of(sim))
+        })
+    }
+    fn observe_coupled(&mut self, sim: &CoupledSimulator, sample: u64) -> Result<Flow, ModelError> {
+        self.sample(sample, || {
+            sim.check_finite()?;
+            Ok(TrendRow::of_coupled(sim))
+        })
     }
 }
 
@@ -355,17 +555,33 @@ impl Snapshots {
     }
 }
 
-impl Observer for Snapshots {
-    fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
+impl Snapshots {
+    fn take(&mut self, sim: &Simulator, sample: u64, axial: impl Fn() -> Option<AxialProfile>) {
         while self.next < self.schedule.len() && self.schedule[self.next].0 == sample {
             self.profiles.push(Profile {
                 time_s: sim.time_s(),
                 md_m: sim.grid().cell_md_m.clone(),
                 torque_nm: sim.torque_profile(),
                 speed_rad_s: sim.speed_profile(),
+                axial: axial(),
             });
             self.next += 1;
         }
+    }
+}
+
+impl Observer for Snapshots {
+    fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
+        self.take(sim, sample, || None);
+        Ok(Flow::Continue)
+    }
+    fn observe_coupled(&mut self, sim: &CoupledSimulator, sample: u64) -> Result<Flow, ModelError> {
+        self.take(sim.torsion(), sample, || {
+            Some(AxialProfile {
+                force_n: sim.axial_force_profile(),
+                speed_m_s: sim.axial_speed_profile(),
+            })
+        });
         Ok(Flow::Continue)
     }
 }
@@ -432,7 +648,6 @@ pub fn run_observed(
     sink: impl FnMut(&TrendRow),
     observer: &mut impl Observer,
 ) -> Result<RunOutput, ModelError> {
-    let mut sim = Simulator::new(model, numerics);
     let ts = model.top_drive.controller_period_s;
     let samples = (settings.duration_s / ts).round() as u64;
     let every = ((settings.output_period_s / ts).round() as u64).max(1);
@@ -441,27 +656,52 @@ pub fn run_observed(
         Snapshots::at_times(&settings.profile_times_s, ts),
         observer,
     );
-    let end = sim.run(samples, &mut observers)?;
-    let (trend, snapshots, _) = observers;
-    let (trend, overview, extremes, trend_rows) = trend.into_parts();
-    let grid = sim.grid();
-    let stats = RunStats {
-        cells: grid.cells(),
-        dt_s: grid.dt_s,
-        substeps: grid.substeps,
-        steps: sim.state().steps,
-        max_courant: grid.max_courant(),
+    // Torsion alone, or the coupled model when the case has a `[hoist]`: the same
+    // loop and observers, and the torsional part gives the run's figures.
+    let (end, final_state, stats) = match model.axial() {
+        None => {
+            let mut sim = Simulator::new(model, numerics);
+            let end = sim.run(samples, &mut observers)?;
+            (end, sim.state().clone(), RunStats::of(&sim))
+        }
+        Some(axial) => {
+            let mut sim = CoupledSimulator::new(model, numerics, axial.clone())?;
+            let end = sim.run(samples, &mut observers)?;
+            let torsion = sim.torsion();
+            let mut stats = RunStats::of(torsion);
+            stats.max_courant = (sim.axial_sections().iter())
+                .map(|a| a.courant)
+                .fold(stats.max_courant, f64::max);
+            (end, torsion.state().clone(), stats)
+        }
     };
+    let (trend, snapshots, _) = observers;
+    let (trend, overview, axial_trend, axial_overview, extremes, trend_rows) =
+        trend.into_parts_with_axial();
     Ok(RunOutput {
         trend,
         overview,
+        axial: model.axial().map(|_| (axial_trend, axial_overview)),
         extremes,
         trend_rows,
         profiles: snapshots.into_profiles(),
-        final_state: sim.state().clone(),
+        final_state,
         stats,
         end,
     })
+}
+
+impl RunStats {
+    fn of(sim: &Simulator) -> Self {
+        let grid = sim.grid();
+        Self {
+            cells: grid.cells(),
+            dt_s: grid.dt_s,
+            substeps: grid.substeps,
+            steps: sim.state().steps,
+            max_courant: grid.max_courant(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -72,7 +72,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             source,
         })?;
     let decimals = output::time_decimals(settings.output_period_s());
-    let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
+    let header = output::trend_header(case.model.axial().is_some());
+    let mut trend_error = writeln!(trend_csv, "{header}").err();
     let mut progress = Progress::new("simulating", args.output.quiet);
     let start = Instant::now();
     // The one time loop: the trend (each row written as it is sampled) and the
@@ -126,6 +127,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !args.no_plots {
         // A long run plots its thinned overview (the whole run), a short one all rows.
         let plotted = result.overview.as_ref().unwrap_or(&result.trend);
+        let plotted_axial = result
+            .axial
+            .as_ref()
+            .map(|(trend, overview)| overview.as_ref().unwrap_or(trend));
         let setpoint_rpm: Vec<f64> = plotted
             .time_s
             .iter()
@@ -136,6 +141,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             trend: plotted,
             setpoint_rpm: &setpoint_rpm,
             break_off_torque_nm: summary.resolved.break_off_torque_nm,
+            axial: plotted_axial,
+            static_hook_load_n: case.model.friction_profile().hook_load_n(),
         };
         plots::write_trend(
             &trend_plot,
