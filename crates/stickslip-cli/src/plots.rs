@@ -71,6 +71,9 @@ pub struct ProfilesPlot<'a> {
     pub break_off_md_m: &'a [f64],
     /// Break-off torque τ̄ at those depths [N m].
     pub break_off_nm: &'a [f64],
+    /// The tension of the string hanging off bottom at those depths \[N\], drawn
+    /// dashed in the axial-force panel of a coupled run.
+    pub hanging_tension_n: &'a [f64],
 }
 
 type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
@@ -615,11 +618,13 @@ impl Figure for ProfilesPlot<'_> {
         }
         legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         if let Some(area) = force {
+            let mega = |f: f64| f * 1e-6;
             let forces = padded_range(
                 self.profiles
                     .iter()
                     .filter_map(|p| p.axial.as_ref())
-                    .flat_map(|a| a.force_n.iter().map(|&f| units::kilo(f))),
+                    .flat_map(|a| a.force_n.iter().map(|&f| mega(f)))
+                    .chain(self.hanging_tension_n.iter().map(|&f| mega(f))),
                 &[0.0],
             );
             let mut chart = panel(
@@ -628,25 +633,34 @@ impl Figure for ProfilesPlot<'_> {
                     caption: "Axial force (tension +)",
                     x: forces,
                     y: -depth_end..0.0,
-                    x_desc: "tension (kN)",
+                    x_desc: "tension (MN)",
                     y_desc: "measured depth (m)",
                     y_is_depth: true,
                 },
+            )?;
+            series(
+                &mut chart,
+                self.break_off_md_m
+                    .iter()
+                    .zip(self.hanging_tension_n)
+                    .map(|(x, f)| (mega(*f), -x)),
+                SETPOINT,
+                Stroke::Dashed,
+                "hanging",
             )?;
             for (i, p) in self.profiles.iter().enumerate() {
                 if let Some(a) = &p.axial {
                     series(
                         &mut chart,
-                        p.md_m
-                            .iter()
-                            .zip(&a.force_n)
-                            .map(|(x, f)| (units::kilo(*f), -x)),
+                        p.md_m.iter().zip(&a.force_n).map(|(x, f)| (mega(*f), -x)),
                         snapshot_color(i, n),
                         Stroke::Solid,
                         format!("t = {:.1} s", p.time_s),
                     )?;
                 }
             }
+            // The tension grows upwards: the upper left is clear.
+            legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
     }

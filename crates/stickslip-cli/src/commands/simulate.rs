@@ -158,6 +158,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             profiles: &result.profiles,
             break_off_md_m: &depths,
             break_off_nm: &bo,
+            hanging_tension_n: &loads.tension_n,
         };
         plots::write_profiles(
             &profiles_plot,
