@@ -1,0 +1,357 @@
+//! The axial model through the command line: `[hoist]` switches it on, `trend.csv`
+//! and `profiles.csv` gain the axial columns, the string starts hanging as `analyze`
+//! says, and picking up while rotating shows the two effects drillers know (rotation
+//! lowers the axial drag, axial motion lowers the torque). Bad `[hoist]` values exit
+//! with code 2 naming the key.
+
+mod common;
+
+use common::{example, ok, scratch, stickslip};
+use std::path::Path;
+
+/// The columns of a CSV file by name.
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Csv {
+    fn read(path: &Path) -> Self {
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        Self { header, rows }
+    }
+    fn col(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header))
+    }
+    /// Mean of column `name` over the rows with `t_from <= time_s <= t_to`.
+    fn mean(&self, name: &str, t_from: f64, t_to: f64) -> f64 {
+        let (t, c) = (self.col("time_s"), self.col(name));
+        let v: Vec<f64> = self
+            .rows
+            .iter()
+            .filter(|r| r[t] >= t_from && r[t] <= t_to)
+            .map(|r| r[c])
+            .collect();
+        assert!(!v.is_empty());
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+    /// Fraction of the rows in the window with |column| below `below`.
+    fn fraction_below(&self, name: &str, below: f64, t_from: f64, t_to: f64) -> f64 {
+        let (t, c) = (self.col("time_s"), self.col(name));
+        let w: Vec<&Vec<f64>> = self
+            .rows
+            .iter()
+            .filter(|r| r[t] >= t_from && r[t] <= t_to)
+            .collect();
+        w.iter().filter(|r| r[c].abs() < below).count() as f64 / w.len() as f64
+    }
+}
+
+/// The pick-up window of examples/pick-up.toml: the block moves up at 0.1 m/s from
+/// 6 s to 45 s; from 15 s on the start-up transient is over.
+const WINDOW: (f64, f64) = (15.0, 45.0);
+
+/// `simulate CASE --out OUT` without plots, on `cells` cells for `duration` s, with
+/// `extra` overrides.
+fn simulate(case: &str, out: &Path, cells: usize, duration: f64, extra: &[&str]) {
+    let cells = format!("simulation.cells={cells}");
+    let duration = format!("simulation.duration_s={duration}");
+    let mut args = vec![
+        "simulate",
+        case,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+        "--set",
+        &cells,
+        "--set",
+        &duration,
+    ];
+    args.extend_from_slice(extra);
+    ok(&args);
+}
+
+/// Run examples/pick-up.toml on 300 cells for 45 s with `extra` overrides; the
+/// trend and profiles.
+fn pick_up(name: &str, extra: &[&str]) -> (Csv, Csv) {
+    let dir = scratch("axial", name);
+    let out = dir.join("out");
+    simulate(&example("pick-up.toml"), &out, 300, 45.0, extra);
+    let csvs = (
+        Csv::read(&out.join("trend.csv")),
+        Csv::read(&out.join("profiles.csv")),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    csvs
+}
+
+/// `analyze --json`'s off-bottom hook load of the pick-up case \[N\].
+fn analyzed_hook_load_n() -> f64 {
+    let text = ok(&["analyze", &example("pick-up.toml"), "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["loads"]["hook_load_n"].as_f64().unwrap()
+}
+
+#[test]
+fn the_string_starts_hanging_with_analyzes_hook_load_and_the_files_have_the_axial_columns() {
+    let (trend, profiles) = pick_up("hanging", &[]);
+    let hook = analyzed_hook_load_n();
+    for c in [
+        "bit_axial_speed_m_s",
+        "hook_load_n",
+        "weight_on_bit_n",
+        "torque_on_bit_nm",
+    ] {
+        trend.col(c);
+    }
+    // At rest for the first 5 s (the block holds): the hook load of the static
+    // equilibrium, to the 0.1 N trend.csv prints, and no axial motion.
+    let (h, v) = (trend.col("hook_load_n"), trend.col("bit_axial_speed_m_s"));
+    assert!(
+        (trend.rows[0][h] - hook).abs() <= 0.06,
+        "{} vs {hook}",
+        trend.rows[0][h]
+    );
+    assert!(
+        (trend.rows[400][h] - hook).abs() <= 0.06,
+        "at 4 s: {}",
+        trend.rows[400][h]
+    );
+    assert_eq!(trend.rows[400][v], 0.0);
+    // Picking up: the bit comes up at the block speed on average (−0.1 m/s, the
+    // string stretched but not growing), and the hook carries more than the weight.
+    let vb = trend.mean("bit_axial_speed_m_s", WINDOW.0, WINDOW.1);
+    assert!((vb + 0.1).abs() < 0.01, "mean bit axial speed {vb} m/s");
+    assert!(trend.mean("hook_load_n", WINDOW.0, WINDOW.1) > hook + 10e3);
+    // Off bottom: no weight or torque on bit.
+    assert!(
+        trend
+            .rows
+            .iter()
+            .all(|r| r[trend.col("weight_on_bit_n")] == 0.0)
+    );
+    // Profiles: the tension at the top cell is near the hook load, and it falls to
+    // near 0 at the bit (the string hangs, bit off bottom).
+    let (t, md, f) = (
+        profiles.col("time_s"),
+        profiles.col("md_m"),
+        profiles.col("axial_force_n"),
+    );
+    profiles.col("axial_speed_m_s");
+    let first_time = profiles.rows[0][t];
+    let first: Vec<&Vec<f64>> = profiles
+        .rows
+        .iter()
+        .filter(|r| r[t] == first_time)
+        .collect();
+    assert_eq!(first.len(), 300);
+    let (top, bottom) = (first[0], first[299]);
+    assert!(top[md] < 5.0 && bottom[md] > 2495.0);
+    assert!(
+        top[f] > 0.9 * hook && top[f] < 1.3 * hook,
+        "top {} hook {hook}",
+        top[f]
+    );
+    assert!(bottom[f].abs() < 0.05 * hook, "bit {}", bottom[f]);
+}
+
+#[test]
+fn rotation_lowers_the_axial_drag_and_axial_motion_lowers_the_torque() {
+    let hook = analyzed_hook_load_n();
+    let (rotating, _) = pick_up("rotating", &[]);
+    let (still, _) = pick_up("still", &["--set", "top_drive.setpoint_rpm=0"]);
+    let (held, _) = pick_up(
+        "held",
+        &["--set", "hoist.block_speed_schedule=[[0.0, 0.0]]"],
+    );
+    let (a, b) = WINDOW;
+    // The drag of the pick-up: the hook load above the hanging weight. Without
+    // rotation the whole friction acts along the string (about 150 kN on Well A at
+    // μ = 0.5, f_rat = 0.7); rotating at 60 rpm most of it turns with the surface
+    // speed r_o ω (about 40 kN).
+    let drag_rotating = rotating.mean("hook_load_n", a, b) - hook;
+    let drag_still = still.mean("hook_load_n", a, b) - hook;
+    assert!(drag_rotating > 0.0 && drag_still > 0.0);
+    assert!(
+        drag_rotating < 0.5 * drag_still,
+        "drag rotating {drag_rotating} N, not rotating {drag_still} N"
+    );
+    // The same friction turned along the string leaves less to resist rotation:
+    // the mean surface torque while picking up is below that of the block held, on
+    // the same grid, and the bit sticks less (an element sliding axially cannot
+    // stick in rotation).
+    let torque_moving = rotating.mean("surface_torque_nm", a, b);
+    let torque_held = held.mean("surface_torque_nm", a, b);
+    assert!(
+        torque_moving < 0.99 * torque_held,
+        "torque picking up {torque_moving} N m, held {torque_held} N m"
+    );
+    let stuck_moving = rotating.fraction_below("bit_speed_rpm", 1.0, a, b);
+    let stuck_held = held.fraction_below("bit_speed_rpm", 1.0, a, b);
+    assert!(
+        stuck_moving < 0.75 * stuck_held,
+        "stuck {stuck_moving} picking up, {stuck_held} held"
+    );
+    // The block held is the torsion on the coupled grid: the hook load does not move.
+    let h = held.col("hook_load_n");
+    assert!(held.rows.iter().all(|r| (r[h] - hook).abs() <= 0.06));
+}
+
+#[test]
+fn a_case_without_hoist_has_the_torsional_columns_only() {
+    let dir = scratch("axial", "torsion");
+    let out = dir.join("out");
+    simulate(&example("well-a.toml"), &out, 100, 1.0, &[]);
+    let trend = std::fs::read_to_string(out.join("trend.csv")).unwrap();
+    assert_eq!(
+        trend.lines().next().unwrap(),
+        "time_s,top_drive_speed_rpm,motor_torque_nm,surface_torque_nm,bit_speed_rpm"
+    );
+    let profiles = std::fs::read_to_string(out.join("profiles.csv")).unwrap();
+    assert_eq!(
+        profiles.lines().next().unwrap(),
+        "time_s,md_m,torque_nm,speed_rpm,break_off_torque_nm"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `simulate` of the pick-up case with `extra` overrides (or a case text) exits with
+/// code 2 and a message holding every one of `expected`, writing nothing.
+fn refused(name: &str, case_text: Option<String>, extra: &[&str], expected: &[&str]) {
+    let dir = scratch("axial-bad", name);
+    let case = match case_text {
+        Some(text) => {
+            let p = dir.join("case.toml");
+            std::fs::write(&p, text).unwrap();
+            p.display().to_string()
+        }
+        None => example("pick-up.toml"),
+    };
+    let out = dir.join("out");
+    let mut args = vec![
+        "simulate",
+        case.as_str(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    let o = stickslip(&args);
+    let message = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{name}: exit code for\n{message}");
+    assert!(!message.contains("panicked"), "{message}");
+    for e in expected {
+        assert!(message.contains(e), "{name}: no {e:?} in\n{message}");
+    }
+    assert!(!out.exists(), "{name}: output left behind");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_hoist_values_exit_2_naming_the_key() {
+    let text = std::fs::read_to_string(example("pick-up.toml")).unwrap();
+    refused(
+        "backwards",
+        None,
+        &[
+            "--set",
+            "hoist.block_speed_schedule=[[0.0, 0.0], [5.0, 1.0], [4.0, 2.0]]",
+        ],
+        &["hoist.block_speed_schedule", "row 2", "times must increase"],
+    );
+    refused(
+        "negative-time",
+        None,
+        &["--set", "hoist.block_speed_schedule=[[-1.0, 0.0]]"],
+        &["hoist.block_speed_schedule row 0", "time", "0 or more"],
+    );
+    refused(
+        "both",
+        None,
+        &["--set", "hoist.block_speed_m_per_h=-360"],
+        &["hoist", "not both"],
+    );
+    refused(
+        "damping",
+        None,
+        &["--set", "hoist.axial_damping_per_s=-0.1"],
+        &["hoist.axial_damping_per_s = -0.1", "0 or more"],
+    );
+    refused(
+        "modulus",
+        None,
+        &["--set", "string[1].youngs_modulus_pa=0"],
+        &["string[1].youngs_modulus_pa = 0", "greater than 0"],
+    );
+    refused(
+        "unknown",
+        Some(text.replace("\n[hoist]\n", "\n[hoist]\nblock_sped_m_per_h = 3\n")),
+        &[],
+        &[
+            "case.toml, line ",
+            "hoist.block_sped_m_per_h",
+            "unknown key",
+        ],
+    );
+    refused(
+        "characteristic",
+        None,
+        &["--set", "simulation.scheme=\"characteristic\""],
+        &["simulation.scheme", "upwind"],
+    );
+    let well_a = std::fs::read_to_string(example("well-a.toml")).unwrap();
+    refused(
+        "no-hoist",
+        Some(well_a.replace(
+            "density_kg_m3 = 7850.0\n",
+            "density_kg_m3 = 7850.0\nyoungs_modulus_pa = 2.1e11\n",
+        )),
+        &[],
+        &["string[0].youngs_modulus_pa", "[hoist]"],
+    );
+}
+
+#[test]
+fn field_units_give_the_block_speed_in_feet_per_hour() {
+    // −1181.1 ft/h is −360 m/h: the same run as the SI key to the digit.
+    let text = std::fs::read_to_string(example("pick-up.toml")).unwrap();
+    let start = text.find("block_speed_schedule").unwrap();
+    let end = start + text[start..].find("\n]\n").unwrap() + 2;
+    let si = text.replace(&text[start..end], "block_speed_m_per_h = -360.0");
+    let field = text.replace(
+        &text[start..end],
+        &format!("block_speed_ft_per_h = {}", -360.0 / 0.3048),
+    );
+    let dir = scratch("axial", "field");
+    let mut trends = Vec::new();
+    for (name, case) in [("si", si), ("field", field)] {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(&p, case).unwrap();
+        let out = dir.join(name);
+        simulate(p.to_str().unwrap(), &out, 100, 2.0, &[]);
+        trends.push(std::fs::read_to_string(out.join("trend.csv")).unwrap());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(trends[0], trends[1]);
+    // And the block moved: the hook load changed from the first row.
+    let hook: Vec<&str> = trends[0]
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(6).unwrap())
+        .collect();
+    assert_ne!(hook[0], hook[hook.len() - 1]);
+}
