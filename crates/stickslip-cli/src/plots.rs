@@ -363,27 +363,11 @@ impl Figure for TrendPlot<'_> {
                 y_is_depth: false,
             },
         )?;
-        series(
-            &mut chart,
-            t.iter().copied().zip(motor.iter().copied()),
-            MOTOR,
-            Stroke::Solid,
-            "motor torque",
-        )?;
-        series(
-            &mut chart,
-            [(0.0, bo), (t_end, bo)],
-            BREAK_OFF,
-            Stroke::Dashed,
-            format!("break-off torque {bo:.1} kN m"),
-        )?;
-        let bo_label = format!("break-off torque {bo:.1} kN m");
-        legend_row(
+        with_level(
             &lower,
-            &[
-                ("motor torque", MOTOR, Stroke::Solid),
-                (&bo_label, BREAK_OFF, Stroke::Dashed),
-            ],
+            &mut chart,
+            (t, &motor, MOTOR, "motor torque"),
+            (bo, BREAK_OFF, &format!("break-off torque {bo:.1} kN m")),
         )?;
         if let Some((area, a)) = axial {
             self.draw_axial(&area, a, t_end)?;
@@ -415,27 +399,15 @@ impl TrendPlot<'_> {
                 y_is_depth: false,
             },
         )?;
-        series(
-            &mut chart,
-            [(0.0, hook_static), (t_end, hook_static)],
-            SETPOINT,
-            Stroke::Dashed,
-            "static",
-        )?;
-        series(
-            &mut chart,
-            t.iter().copied().zip(hook.iter().copied()),
-            HOOK,
-            Stroke::Solid,
-            "hook load",
-        )?;
-        let static_label = format!("hanging {hook_static:.0} kN");
-        legend_row(
+        with_level(
             &left,
-            &[
-                ("hook load", HOOK, Stroke::Solid),
-                (&static_label, SETPOINT, Stroke::Dashed),
-            ],
+            &mut chart,
+            (t, &hook, HOOK, "hook load"),
+            (
+                hook_static,
+                SETPOINT,
+                &format!("hanging {hook_static:.0} kN"),
+            ),
         )?;
         let mut chart = panel(
             &right,
@@ -457,6 +429,38 @@ impl TrendPlot<'_> {
         )?;
         Ok(())
     }
+}
+
+/// A series against time `(t, values, colour, label)` and a constant level dashed
+/// across the panel `(level, colour, label)`, with their legend row on `area`.
+fn with_level<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<'_, DB>,
+    (t, values, color, label): (&[f64], &[f64], RGBColor, &str),
+    (level, level_color, level_label): (f64, RGBColor, &str),
+) -> DrawResult<DB::ErrorType> {
+    let t_end = chart.x_range().end;
+    series(
+        chart,
+        t.iter().copied().zip(values.iter().copied()),
+        color,
+        Stroke::Solid,
+        label,
+    )?;
+    series(
+        chart,
+        [(0.0, level), (t_end, level)],
+        level_color,
+        Stroke::Dashed,
+        level_label,
+    )?;
+    legend_row(
+        area,
+        &[
+            (label, color, Stroke::Solid),
+            (level_label, level_color, Stroke::Dashed),
+        ],
+    )
 }
 
 /// A legend in one row at the top right of `area`, beside the panel's caption and
@@ -517,6 +521,73 @@ fn snapshot_color(i: usize, n: usize) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
+/// What one depth panel of `profiles.png` shows.
+struct DepthPanel<'f> {
+    caption: &'f str,
+    x: std::ops::Range<f64>,
+    x_desc: &'f str,
+    /// A profile at the break-off depths drawn dashed first: values, colour, label.
+    reference: Option<(&'f [f64], RGBColor, &'f str)>,
+    /// The values of a snapshot along its cells, if it has them.
+    value: fn(&Profile) -> Option<&[f64]>,
+    /// From SI to the axis unit.
+    scale: fn(f64) -> f64,
+    legend: SeriesLabelPosition,
+}
+
+impl ProfilesPlot<'_> {
+    /// One panel against measured depth (downwards): the dashed reference, then one
+    /// line per snapshot in the snapshot colours, with the legend.
+    fn depth_panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        depth_end: f64,
+        p: DepthPanel<'_>,
+    ) -> DrawResult<DB::ErrorType> {
+        let mut chart = panel(
+            area,
+            Axes {
+                caption: p.caption,
+                x: p.x,
+                // Depth increases downwards: plot −MD and label it as MD.
+                y: -depth_end..0.0,
+                x_desc: p.x_desc,
+                y_desc: "measured depth (m)",
+                y_is_depth: true,
+            },
+        )?;
+        if let Some((values, color, label)) = p.reference {
+            series(
+                &mut chart,
+                self.break_off_md_m
+                    .iter()
+                    .zip(values)
+                    .map(|(x, v)| ((p.scale)(*v), -x)),
+                color,
+                Stroke::Dashed,
+                label,
+            )?;
+        }
+        let n = self.profiles.len();
+        for (i, snapshot) in self.profiles.iter().enumerate() {
+            if let Some(values) = (p.value)(snapshot) {
+                series(
+                    &mut chart,
+                    snapshot
+                        .md_m
+                        .iter()
+                        .zip(values)
+                        .map(|(x, v)| ((p.scale)(*v), -x)),
+                    snapshot_color(i, n),
+                    Stroke::Solid,
+                    format!("t = {:.1} s", snapshot.time_s),
+                )?;
+            }
+        }
+        legend(&mut chart, p.legend)
+    }
+}
+
 impl Figure for ProfilesPlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB::ErrorType> {
         root.fill(&WHITE)?;
@@ -537,9 +608,6 @@ impl Figure for ProfilesPlot<'_> {
             .copied()
             .or_else(|| self.profiles.first().and_then(|p| p.md_m.last().copied()))
             .unwrap_or(1.0);
-        // Depth increases downwards: plot −MD and label it as MD.
-        let depth = -depth_end..0.0;
-        let n = self.profiles.len();
 
         let torques = padded_range(
             self.profiles
@@ -550,41 +618,19 @@ impl Figure for ProfilesPlot<'_> {
         );
         // Room on the right, where torque is largest only near the surface, for the legend.
         let torques = torques.start..torques.end + 0.35 * (torques.end - torques.start);
-        let mut chart = panel(
+        self.depth_panel(
             &left,
-            Axes {
+            depth_end,
+            DepthPanel {
                 caption: "Torque along the string",
                 x: torques,
-                y: depth.clone(),
                 x_desc: "torque (kN m)",
-                y_desc: "measured depth (m)",
-                y_is_depth: true,
+                reference: Some((self.break_off_nm, BREAK_OFF, "break-off torque")),
+                value: |p| Some(&p.torque_nm),
+                scale: units::kilo,
+                legend: SeriesLabelPosition::LowerRight,
             },
         )?;
-        series(
-            &mut chart,
-            self.break_off_md_m
-                .iter()
-                .zip(self.break_off_nm)
-                .map(|(x, t)| (units::kilo(*t), -x)),
-            BREAK_OFF,
-            Stroke::Dashed,
-            "break-off torque",
-        )?;
-        for (i, p) in self.profiles.iter().enumerate() {
-            let color = snapshot_color(i, n);
-            series(
-                &mut chart,
-                p.md_m
-                    .iter()
-                    .zip(&p.torque_nm)
-                    .map(|(x, t)| (units::kilo(*t), -x)),
-                color,
-                Stroke::Solid,
-                format!("t = {:.1} s", p.time_s),
-            )?;
-        }
-        legend(&mut chart, SeriesLabelPosition::LowerRight)?;
 
         let speeds = padded_range(
             self.profiles
@@ -592,33 +638,23 @@ impl Figure for ProfilesPlot<'_> {
                 .flat_map(|p| p.speed_rad_s.iter().map(|&w| units::rpm(w))),
             &[0.0],
         );
-        let mut chart = panel(
+        self.depth_panel(
             &right,
-            Axes {
+            depth_end,
+            DepthPanel {
                 caption: "Speed along the string",
                 x: speeds,
-                y: depth,
                 x_desc: "speed (rpm)",
-                y_desc: "measured depth (m)",
-                y_is_depth: true,
+                reference: None,
+                value: |p| Some(&p.speed_rad_s),
+                scale: units::rpm,
+                legend: SeriesLabelPosition::UpperRight,
             },
         )?;
-        for (i, p) in self.profiles.iter().enumerate() {
-            let color = snapshot_color(i, n);
-            series(
-                &mut chart,
-                p.md_m
-                    .iter()
-                    .zip(&p.speed_rad_s)
-                    .map(|(x, w)| (units::rpm(*w), -x)),
-                color,
-                Stroke::Solid,
-                format!("t = {:.1} s", p.time_s),
-            )?;
-        }
-        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         if let Some(area) = force {
-            let mega = |f: f64| f * 1e-6;
+            fn mega(f: f64) -> f64 {
+                f * 1e-6
+            }
             let forces = padded_range(
                 self.profiles
                     .iter()
@@ -627,40 +663,20 @@ impl Figure for ProfilesPlot<'_> {
                     .chain(self.hanging_tension_n.iter().map(|&f| mega(f))),
                 &[0.0],
             );
-            let mut chart = panel(
+            self.depth_panel(
                 &area,
-                Axes {
+                depth_end,
+                DepthPanel {
                     caption: "Axial force (tension +)",
                     x: forces,
-                    y: -depth_end..0.0,
                     x_desc: "tension (MN)",
-                    y_desc: "measured depth (m)",
-                    y_is_depth: true,
+                    reference: Some((self.hanging_tension_n, SETPOINT, "hanging")),
+                    value: |p| p.axial.as_ref().map(|a| &a.force_n[..]),
+                    scale: mega,
+                    // The tension grows upwards: the upper left is clear.
+                    legend: SeriesLabelPosition::UpperLeft,
                 },
             )?;
-            series(
-                &mut chart,
-                self.break_off_md_m
-                    .iter()
-                    .zip(self.hanging_tension_n)
-                    .map(|(x, f)| (mega(*f), -x)),
-                SETPOINT,
-                Stroke::Dashed,
-                "hanging",
-            )?;
-            for (i, p) in self.profiles.iter().enumerate() {
-                if let Some(a) = &p.axial {
-                    series(
-                        &mut chart,
-                        p.md_m.iter().zip(&a.force_n).map(|(x, f)| (mega(*f), -x)),
-                        snapshot_color(i, n),
-                        Stroke::Solid,
-                        format!("t = {:.1} s", p.time_s),
-                    )?;
-                }
-            }
-            // The tension grows upwards: the upper left is clear.
-            legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
     }
