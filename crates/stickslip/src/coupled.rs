@@ -128,6 +128,40 @@ impl Axial {
     }
 }
 
+/// The numerics of the torsional grid of a coupled run: upwind at ν r with
+/// r = min_i c_t,i / max(c_t,i, c_a,i), so that both Courant numbers stay ≤ ν (module
+/// docs, "Time step"); the characteristic scheme is refused.
+pub(crate) fn torsion_numerics(
+    model: &Model,
+    numerics: &Numerics,
+    axial: &Axial,
+) -> Result<Numerics, ModelError> {
+    let courant = match numerics.scheme {
+        Scheme::Upwind { courant } => courant,
+        Scheme::Characteristic => {
+            return Err(ModelError::CoupledNeedsUpwind {
+                key: Path::of("simulation.scheme"),
+            });
+        }
+    };
+    let ratio = model
+        .string
+        .sections()
+        .iter()
+        .zip(&axial.youngs_modulus_pa)
+        .map(|(s, &e)| {
+            let c_t = s.wave_speed_m_s();
+            c_t / c_t.max((e / s.density_kg_m3).sqrt())
+        })
+        .fold(1.0, f64::min);
+    Ok(Numerics {
+        cells: numerics.cells,
+        scheme: Scheme::Upwind {
+            courant: courant * ratio,
+        },
+    })
+}
+
 /// One section's axial properties on the grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxialSection {
@@ -221,34 +255,13 @@ impl<'m> CoupledSimulator<'m> {
     /// A coupled simulator at t = 0: the torsion as [`Simulator::new`] makes it, the
     /// string at rest axially, hanging from the hook in static equilibrium.
     pub fn new(model: &'m Model, numerics: &Numerics, axial: Axial) -> Result<Self, ModelError> {
-        let courant = match numerics.scheme {
-            Scheme::Upwind { courant } => courant,
-            Scheme::Characteristic => {
-                return Err(ModelError::CoupledNeedsUpwind {
-                    key: Path::of("simulation.scheme"),
-                });
-            }
-        };
         let string = model.string.sections();
         assert_eq!(
             axial.youngs_modulus_pa.len(),
             string.len(),
             "an Axial of another model"
         );
-        let ratio = string
-            .iter()
-            .zip(&axial.youngs_modulus_pa)
-            .map(|(s, &e)| {
-                let c_t = s.wave_speed_m_s();
-                c_t / c_t.max((e / s.density_kg_m3).sqrt())
-            })
-            .fold(1.0, f64::min);
-        let torsion_numerics = Numerics {
-            cells: numerics.cells,
-            scheme: Scheme::Upwind {
-                courant: courant * ratio,
-            },
-        };
+        let torsion_numerics = torsion_numerics(model, numerics, &axial)?;
         let torsion = Simulator::new(model, &torsion_numerics);
         let grid = &torsion.grid;
         let dt = grid.dt_s;

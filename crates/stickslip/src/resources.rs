@@ -19,7 +19,11 @@ use crate::output::MAX_TREND_ROWS;
 /// `f64` per cell while a run steps: α, β, their scratch copies (with ghosts),
 /// F_c/(Jρ), f_rat F_c/(Jρ), cell depth.
 const F64_PER_CELL: f64 = 7.0;
-/// `f64` per cell per profile snapshot: depth, torque, speed.
+/// `f64` per cell more with the axial model: α_a, β_a and their scratch copies, the
+/// static tension and the weight per cell.
+const F64_PER_CELL_AXIAL: f64 = 6.0;
+/// `f64` per cell per profile snapshot: depth, torque, speed (and the axial force
+/// and speed with the axial model).
 const F64_PER_CELL_SNAPSHOT: f64 = 3.0;
 /// `f64` per cell for the static loads sampled along the string for the output.
 const F64_PER_CELL_LOADS: f64 = 14.0;
@@ -52,8 +56,18 @@ pub struct Estimate {
 
 impl Estimate {
     /// Estimate a run of `model` with `numerics` and `settings`, without building it.
+    /// With the axial model on (`[hoist]`) the grid is the coupled one (its smaller
+    /// time step) and a cell-update counts both fields, as the coupled benchmark does.
     pub fn of(model: &Model, numerics: &Numerics, settings: &RunSettings) -> Self {
-        let layout = Layout::of(model, numerics);
+        let (numerics, fields) = match model.axial() {
+            // A case's numerics with [hoist] are upwind (Case::new checks it).
+            Some(axial) => (
+                crate::coupled::torsion_numerics(model, numerics, axial).unwrap_or(*numerics),
+                2.0,
+            ),
+            None => (*numerics, 1.0),
+        };
+        let layout = Layout::of(model, &numerics);
         let cells = layout.total_cells();
         let ts = model.top_drive.controller_period_s;
         let samples = (settings.duration_s / ts).round();
@@ -65,9 +79,12 @@ impl Estimate {
             .profile_times_s
             .len()
             .max(crate::model::DEFAULT_SNAPSHOTS) as f64;
-        let per_cell = F64_PER_CELL + F64_PER_CELL_LOADS + F64_PER_CELL_SNAPSHOT * snapshots;
+        let per_cell = F64_PER_CELL
+            + F64_PER_CELL_LOADS
+            + F64_PER_CELL_SNAPSHOT * fields * snapshots
+            + F64_PER_CELL_AXIAL * (fields - 1.0);
         let memory_bytes = SLACK * 8.0 * (per_cell * cells as f64 + F64_PER_ROW * kept_rows);
-        let cell_updates = cells as f64 * steps;
+        let cell_updates = fields * cells as f64 * steps;
         Self {
             cells,
             steps,

@@ -346,3 +346,94 @@ fn characteristic_scheme_is_refused() {
         CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap_err();
     assert_eq!(err.key().unwrap().to_string(), "simulation.scheme");
 }
+
+/// A case with `[hoist]`: the 3-D soft-string well, 200 cells, pulling out at
+/// 0.3 m/s (−1080 m/h) after 1 s while starting up to 60 rpm.
+fn hoisted(duration_s: f64) -> Case {
+    let mut spec = samples::well_3d_soft_string();
+    spec.simulation.cells = 200;
+    spec.simulation.duration_s = duration_s;
+    spec.simulation.profile_times_s = vec![0.0, duration_s];
+    spec.hoist = Some(stickslip::spec::HoistSpec {
+        block_speed_schedule: Some(vec![[0.0, 0.0], [1.0, 0.0], [2.0, -1080.0]]),
+        ..Default::default()
+    });
+    case(&spec)
+}
+
+#[test]
+fn a_case_with_hoist_runs_the_coupled_model_in_the_one_loop_with_its_observers() {
+    use stickslip::observe::{End, StopWhen};
+    use stickslip::output::{MAX_TREND_ROWS, run, run_observed};
+    let c = hoisted(4.0);
+    let axial = c
+        .model
+        .axial()
+        .expect("[hoist] switches the axial model on");
+    assert_eq!(axial.youngs_modulus_pa(), &[207e9, 207e9]);
+    assert_eq!(axial.block_speed().at(1.5), -1080.0 / 3600.0 / 2.0);
+    let out = run(&c.model, &c.numerics, &c.run, |_| {}).unwrap();
+    let (axial_trend, overview) = out.axial.as_ref().expect("axial columns");
+    assert!(overview.is_none());
+    assert_eq!(axial_trend.len(), out.trend.len());
+    // The same run stepped by hand: every trend row is the simulator's state at that
+    // sample (the loop drives the coupled simulator, not the torsional one).
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, axial.clone()).expect("coupled simulator");
+    let static_hook = sim.hook_load_n();
+    for k in 0..out.trend.len() {
+        assert_eq!(out.trend.time_s[k], sim.time_s());
+        assert_eq!(out.trend.surface_torque_nm[k], sim.surface_torque_nm());
+        assert_eq!(axial_trend.hook_load_n[k], sim.hook_load_n());
+        assert_eq!(
+            axial_trend.bit_axial_speed_m_s[k],
+            sim.bit_axial_speed_m_s()
+        );
+        if k + 1 < out.trend.len() {
+            sim.advance_sample().unwrap();
+        }
+    }
+    assert_eq!(out.stats.dt_s, sim.torsion().grid().dt_s());
+    // The cost estimate knows the coupled grid: its steps, and both fields per cell.
+    let estimate = stickslip::resources::Estimate::of(&c.model, &c.numerics, &c.run);
+    assert_eq!(estimate.steps, out.stats.steps as f64);
+    assert_eq!(
+        estimate.cell_updates,
+        2.0 * out.stats.cells as f64 * out.stats.steps as f64
+    );
+    // The largest Courant number is the faster, axial wave's, within the ν asked.
+    let axial_courant = (sim.axial_sections().iter())
+        .map(|a| a.courant)
+        .fold(0.0, f64::max);
+    assert_eq!(out.stats.max_courant, axial_courant);
+    assert!(axial_courant > sim.torsion().grid().max_courant() && axial_courant <= 0.99);
+    // The block pulls the string up: the hook load rises above the hanging load, and
+    // the profiles carry the tension: at t = 0 the analysis' hanging tension at each
+    // cell centre, exactly.
+    assert!(axial_trend.hook_load_n.last().unwrap() > &(static_hook + 10e3));
+    let first = out.profiles[0].axial.as_ref().expect("axial profile");
+    let profile = c.model.friction_profile();
+    for (f, &md) in first.force_n.iter().zip(&out.profiles[0].md_m) {
+        assert_eq!(*f, profile.tension_n(md));
+    }
+    assert!(first.speed_m_s.iter().all(|&v| v == 0.0));
+    let last = out.profiles[1].axial.as_ref().unwrap();
+    assert!(last.speed_m_s[0] < -0.29 && last.speed_m_s[0] > -0.31);
+    // An early stop ends the coupled run where it asked, with what was recorded.
+    let mut stop = StopWhen(|_: &Simulator, k| k == 150);
+    let stopped = run_observed(
+        &c.model,
+        &c.numerics,
+        &c.run,
+        MAX_TREND_ROWS,
+        |_| {},
+        &mut stop,
+    )
+    .unwrap();
+    assert_eq!(stopped.end, End::Stopped { sample: 150 });
+    assert_eq!(stopped.trend.len(), 151);
+    assert_eq!(
+        stopped.axial.unwrap().0.hook_load_n[..],
+        axial_trend.hook_load_n[..151]
+    );
+}
