@@ -32,6 +32,7 @@ area_in2 = 29.0
 polar_moment_in4 = 180.0
 shear_modulus_pa = 61e9
 density_kg_m3 = 7850.0
+youngs_modulus_psi = 30e6
 
 [friction]
 normal_force = "soft-string"
@@ -60,6 +61,9 @@ decay_speed_rad_s = 100.0
 [simulation]
 duration_s = 10.0
 cells = 200
+
+[hoist]
+block_speed_ft_per_h = 100
 "#;
 
 /// The same case in SI, each value the field value times its exact factor (ft =
@@ -90,6 +94,7 @@ area_m2 = 0.018709640
 polar_moment_m4 = 7.4921656608e-5
 shear_modulus_pa = 61e9
 density_kg_m3 = 7850.0
+youngs_modulus_pa = 206842718795.051
 
 [friction]
 normal_force = "soft-string"
@@ -118,6 +123,9 @@ decay_speed_rad_s = 100.0
 [simulation]
 duration_s = 10.0
 cells = 200
+
+[hoist]
+block_speed_m_per_h = 30.48
 "#;
 
 /// Every number of `a` and `b` equal to `rel`, every other value equal.
@@ -214,8 +222,8 @@ fn both_spellings_name_both_lines_and_keys() {
     let e = load(&text, &[]).unwrap_err();
     assert!(
         e.starts_with(
-            "case.toml, line 46: bit.weight_on_bit_lbf: `weight_on_bit_klbf` (line 45) and \
-             `weight_on_bit_lbf` (line 46) both give bit.weight_on_bit_n; keep one"
+            "case.toml, line 47: bit.weight_on_bit_lbf: `weight_on_bit_klbf` (line 46) and \
+             `weight_on_bit_lbf` (line 47) both give bit.weight_on_bit_n; keep one"
         ),
         "{e}"
     );

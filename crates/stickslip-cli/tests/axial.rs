@@ -355,3 +355,38 @@ fn field_units_give_the_block_speed_in_feet_per_hour() {
         .collect();
     assert_ne!(hook[0], hook[hook.len() - 1]);
 }
+
+#[test]
+fn validate_and_the_summary_describe_the_coupled_grid() {
+    let text = ok(&["validate", &example("pick-up.toml")]);
+    assert!(
+        text.contains("Hoist (axial model on): block speed, downward positive, piecewise linear [0 s, 0], [5 s, 0], [6 s, -360]"),
+        "{text}"
+    );
+    assert!(text.contains("axial wave speed 5135.1 m/s"), "{text}");
+    // The summary's resolved grid is the grid the run used (both Courant numbers
+    // within 0.99, the axial one the largest).
+    let dir = scratch("axial", "summary");
+    let out = dir.join("out");
+    simulate(&example("pick-up.toml"), &out, 300, 1.0, &[]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let grid = &summary["resolved"]["grid"];
+    assert_eq!(grid["dt_s"], summary["run"]["dt_s"]);
+    let axial = summary["resolved"]["axial"]["sections"][0]["courant"]
+        .as_f64()
+        .unwrap();
+    let torsional = summary["resolved"]["sections"][0]["courant"]
+        .as_f64()
+        .unwrap();
+    assert!(torsional < 0.6 && axial > torsional && axial <= 0.99);
+    assert_eq!(
+        grid["max_courant"].as_f64().unwrap(),
+        axial.max(
+            summary["resolved"]["axial"]["sections"][1]["courant"]
+                .as_f64()
+                .unwrap()
+        )
+    );
+}

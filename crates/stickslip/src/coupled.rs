@@ -177,6 +177,21 @@ pub struct AxialSection {
     pub courant: f64,
 }
 
+impl AxialSection {
+    /// The axial figures of string section `s` of Young's modulus `e` \[Pa\] on cells
+    /// of `dx_m` at the time step `dt_s`.
+    pub(crate) fn new(s: &crate::string::Section, e: f64, dt_s: f64, dx_m: f64) -> Self {
+        let c = (e / s.density_kg_m3).sqrt();
+        Self {
+            wave_speed_m_s: c,
+            impedance_n_s_per_m: s.area_m2 * (e * s.density_kg_m3).sqrt(),
+            stiffness_n: e * s.area_m2,
+            mass_per_m: s.density_kg_m3 * s.area_m2,
+            courant: c * dt_s / dx_m,
+        }
+    }
+}
+
 /// Energy bookkeeping of a coupled run \[J\], from when it was switched on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoupledLedger {
@@ -272,14 +287,7 @@ impl<'m> CoupledSimulator<'m> {
             .zip(&grid.sections)
             .zip(axial.youngs_modulus_pa.iter().zip(&torsion.steps))
         {
-            let c = (e / s.density_kg_m3).sqrt();
-            let a = AxialSection {
-                wave_speed_m_s: c,
-                impedance_n_s_per_m: s.area_m2 * (e * s.density_kg_m3).sqrt(),
-                stiffness_n: e * s.area_m2,
-                mass_per_m: s.density_kg_m3 * s.area_m2,
-                courant: c * dt / sg.dx_m,
-            };
+            let a = AxialSection::new(s, e, dt, sg.dx_m);
             steps.push(CoupledSectionStep {
                 torsion: *ts,
                 axial_courant: a.courant,

@@ -31,7 +31,12 @@ pub struct Resolved {
     /// The bit on bottom, if it is: its static and dynamic torque.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bit: Option<BitInfo>,
-    /// The computational grid.
+    /// The axial model of a case with `[hoist]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axial: Option<AxialInfo>,
+    /// The computational grid (with `[hoist]` the coupled one: its time step keeps
+    /// both Courant numbers within the one asked, and a cell-update counts both
+    /// fields).
     pub grid: GridInfo,
     /// Times of the saved depth profiles \[s\].
     pub profile_times_s: Vec<f64>,
@@ -158,6 +163,31 @@ impl ControllerInfo {
     }
 }
 
+/// The axial model as resolved (docs/model.md §9).
+#[derive(Debug, Clone, Serialize)]
+pub struct AxialInfo {
+    /// Block speed, downward positive: the constant one, or the schedule's rows
+    /// `[time s, m/h]`.
+    pub block_speed_m_per_h: Vec<[f64; 2]>,
+    /// Axial damping rate k_a \[1/s\].
+    pub damping_per_s: f64,
+    /// Per section, top to bit.
+    pub sections: Vec<AxialSectionInfo>,
+}
+
+/// One section's axial figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct AxialSectionInfo {
+    /// Young's modulus E \[Pa\].
+    pub youngs_modulus_pa: f64,
+    /// Axial wave speed √(E/ρ) \[m/s\].
+    pub wave_speed_m_s: f64,
+    /// Axial impedance A √(E ρ) \[N s/m\].
+    pub impedance_n_s_per_m: f64,
+    /// Axial Courant number c_a dt / dx on the coupled grid.
+    pub courant: f64,
+}
+
 /// Grid figures.
 #[derive(Debug, Clone, Serialize)]
 pub struct GridInfo {
@@ -179,7 +209,14 @@ impl Resolved {
     /// Resolve `case` with the profile times `profile_times_s`.
     pub fn of(case: &Case, profile_times_s: &[f64]) -> Self {
         let model = &case.model;
-        let grid = Grid::new(model, &case.numerics);
+        // With [hoist] the coupled grid (Case::new has checked the scheme).
+        let numerics = model
+            .axial()
+            .and_then(|a| crate::coupled::torsion_numerics(model, &case.numerics, a).ok())
+            .unwrap_or(case.numerics);
+        let grid = Grid::new(model, &numerics);
+        let axial = model.axial().map(|a| AxialInfo::of(model, a, &grid));
+        let fields = if axial.is_some() { 2.0 } else { 1.0 };
         let well = &model.well;
         let length = model.string.length_m();
         let profile = model.friction_profile();
@@ -245,11 +282,46 @@ impl Resolved {
                 cells: grid.cells(),
                 dt_s: grid.dt_s,
                 steps_per_controller_sample: grid.substeps,
-                max_courant: grid.max_courant(),
+                max_courant: (axial.iter().flat_map(|a| &a.sections))
+                    .map(|a| a.courant)
+                    .fold(grid.max_courant(), f64::max),
                 steps,
-                cell_updates: grid.cells() as f64 * steps as f64,
+                cell_updates: fields * grid.cells() as f64 * steps as f64,
             },
+            axial,
             profile_times_s: profile_times_s.to_vec(),
+        }
+    }
+}
+
+impl AxialInfo {
+    fn of(model: &crate::Model, axial: &crate::Axial, grid: &Grid) -> Self {
+        use crate::top_drive::Setpoint;
+        let m_per_h = |v: f64| v * 3600.0;
+        let block_speed_m_per_h = match axial.block_speed() {
+            Setpoint::Constant(v) => vec![[0.0, m_per_h(*v)]],
+            Setpoint::Schedule(rows) => rows.iter().map(|&(t, v)| [t, m_per_h(v)]).collect(),
+        };
+        let sections = model
+            .string
+            .sections()
+            .iter()
+            .zip(axial.youngs_modulus_pa())
+            .zip(&grid.sections)
+            .map(|((s, &e), g)| {
+                let a = crate::coupled::AxialSection::new(s, e, grid.dt_s, g.dx_m);
+                AxialSectionInfo {
+                    youngs_modulus_pa: e,
+                    wave_speed_m_s: a.wave_speed_m_s,
+                    impedance_n_s_per_m: a.impedance_n_s_per_m,
+                    courant: a.courant,
+                }
+            })
+            .collect();
+        Self {
+            block_speed_m_per_h,
+            damping_per_s: axial.damping_per_s(),
+            sections,
         }
     }
 }

@@ -223,6 +223,32 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
             b.bottom_impedance_nm_s_per_rad
         );
     }
+    if let Some(a) = &r.axial {
+        let speed = match &a.block_speed_m_per_h[..] {
+            [[_, v]] => format!("{} m/h", num(*v)),
+            rows => {
+                let rows: Vec<String> = rows
+                    .iter()
+                    .map(|[t, v]| format!("[{} s, {}]", num(*t), num(*v)))
+                    .collect();
+                format!("piecewise linear {} m/h", rows.join(", "))
+            }
+        };
+        let _ = writeln!(
+            s,
+            "\nHoist (axial model on): block speed, downward positive, {speed}; axial damping {} 1/s",
+            num(a.damping_per_s)
+        );
+        for (i, x) in a.sections.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "  section {i}: E = {} Pa, axial wave speed {:.1} m/s, impedance {:.4e} N s/m",
+                num(x.youngs_modulus_pa),
+                x.wave_speed_m_s,
+                x.impedance_n_s_per_m
+            );
+        }
+    }
     let _ = writeln!(s);
     let g = &r.grid;
     let scheme = match case.numerics.scheme {
@@ -240,11 +266,19 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         scheme, g.cells, g.dt_s, g.steps_per_controller_sample, g.max_courant
     );
     for (i, x) in r.sections.iter().enumerate() {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "  section {i}: {} cells of {:.3} m, Courant {:.4}",
             x.cells, x.dx_m, x.courant
         );
+        match r.axial.as_ref().map(|a| &a.sections[i]) {
+            Some(a) => {
+                let _ = writeln!(s, " (torsional), {:.4} (axial)", a.courant);
+            }
+            None => {
+                let _ = writeln!(s);
+            }
+        }
     }
     let _ = writeln!(
         s,
