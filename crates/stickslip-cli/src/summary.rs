@@ -79,6 +79,7 @@ impl Summary {
         loaded: &LoadedCase,
         overrides: Vec<String>,
         resolved: Resolved,
+        analysis: Analysis,
         output: &RunOutput,
         wall: Duration,
     ) -> Self {
@@ -120,7 +121,7 @@ impl Summary {
                 ],
                 rows: output.trend_rows,
             },
-            analysis: Analysis::new(&loaded.case.model),
+            analysis,
             metrics: Metrics::new(t).ok(),
         }
     }

@@ -428,14 +428,16 @@ impl<'m> Simulator<'m> {
 
     /// Check every cell; the error names the time and the shallowest bad depth.
     pub fn check_finite(&self) -> Result<(), ModelError> {
-        let sum: f64 = self
-            .state
-            .alpha
-            .chunks(8)
-            .zip(self.state.beta.chunks(8))
-            .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x * 0.0 + y * 0.0).sum::<f64>())
-            .sum();
-        if sum == 0.0 && self.state.omega_td_rad_s.is_finite() {
+        // x · 0 is ±0 for a finite x and NaN otherwise: OR-ing its bits without the
+        // sign is zero exactly when every value is finite. Integer ORs reassociate,
+        // so the loop vectorises (a sum of floats would not).
+        let non_zero = |v: &[f64]| {
+            v.iter()
+                .fold(0u64, |acc, x| acc | ((x * 0.0).to_bits() << 1))
+        };
+        if non_zero(&self.state.alpha) | non_zero(&self.state.beta) == 0
+            && self.state.omega_td_rad_s.is_finite()
+        {
             Ok(())
         } else {
             Err(self.non_finite_error())
@@ -454,6 +456,49 @@ impl<'m> Simulator<'m> {
         ModelError::NonFiniteState {
             time_s: self.time_s(),
             depth_m,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Case, samples};
+
+    /// One bad value in one cell of either invariant is found, with its depth; large
+    /// finite values and signed zeros are not mistaken for it.
+    #[test]
+    fn check_finite_finds_one_bad_value_anywhere() {
+        let case = Case::new(&samples::well_b_reference()).unwrap();
+        let mut sim = Simulator::new(&case.model, &case.numerics);
+        for _ in 0..100 {
+            sim.step();
+        }
+        let good = sim.state().clone();
+        let mut large = good.clone();
+        large.alpha[7] = f64::MAX;
+        large.beta[900] = -f64::MAX;
+        large.beta[901] = -0.0;
+        sim.set_state(large);
+        assert!(sim.check_finite().is_ok());
+        // Index i of the state is cell i − 1 of the first section's ghosted layout;
+        // take cells well inside the string and at its end.
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for (in_alpha, i) in [(true, 600), (false, 600), (false, good.beta.len() - 2)] {
+                let mut s = good.clone();
+                if in_alpha {
+                    s.alpha[i] = bad;
+                } else {
+                    s.beta[i] = bad;
+                }
+                sim.set_state(s);
+                match sim.check_finite() {
+                    Err(ModelError::NonFiniteState { depth_m, .. }) => {
+                        assert!(depth_m > 0.0, "{bad} at {i}: depth {depth_m}")
+                    }
+                    other => panic!("{bad} at index {i} not found: {other:?}"),
+                }
+            }
         }
     }
 }

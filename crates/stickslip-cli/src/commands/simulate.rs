@@ -8,10 +8,11 @@ use crate::summary::Summary;
 use anyhow::Context;
 use std::io::Write;
 use std::time::Instant;
-use stickslip::friction::{FrictionProfile, NormalForce};
+use stickslip::friction::{FrictionProfile, LoadProfile, NormalForce};
+use stickslip::grid::Grid;
 use stickslip::resolved::Resolved;
 use stickslip::resources::{Estimate, duration_text};
-use stickslip::{Model, units};
+use stickslip::{Analysis, Model, RunOutput, units};
 use stickslip_case::CaseError;
 use stickslip_case::output::{self, OutputDir};
 
@@ -50,7 +51,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load()?;
     let case = &loaded.case;
     let settings = case.run.with_default_snapshots();
-    let resolved = Resolved::of(case, settings.profile_times_s());
     let out = OutputDir::create(&args.output.out, "simulate", &loaded.input_files())?;
 
     let estimate = Estimate::of(&case.model, &case.numerics, &settings);
@@ -62,67 +62,51 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             estimate.cell_updates
         );
     }
-    // The trend is written as it is sampled, so that a long run does not hold it.
-    let trend_path = out.path_of("trend.csv");
-    let mut trend_csv = std::fs::File::create(&trend_path)
-        .map(std::io::BufWriter::new)
-        .map_err(|source| CaseError::Output {
-            path: args.output.out.join("trend.csv"),
-            action: "write trend.csv".into(),
-            source,
-        })?;
-    let decimals = output::time_decimals(settings.output_period_s());
-    let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
-    let mut progress = Progress::new("simulating", args.output.quiet);
-    let start = Instant::now();
-    // The one time loop: the trend (each row written as it is sampled) and the
-    // snapshots, with the progress bar as a further observer.
-    let result = stickslip::output::run_observed(
-        &case.model,
-        &case.numerics,
-        &settings,
-        stickslip::output::MAX_TREND_ROWS,
-        |row| {
-            if trend_error.is_none() {
-                trend_error = output::write_trend_row(&mut trend_csv, row, decimals).err();
-            }
-        },
-        &mut stickslip::observe::Progress::new(|f| progress.update(f)),
-    );
-    let wall = start.elapsed();
-    progress.finish();
-    let result = result?;
-    if let Some(source) = trend_error.or_else(|| trend_csv.flush().err()) {
-        return Err(CaseError::Output {
-            path: args.output.out.join("trend.csv"),
-            action: "write trend.csv".into(),
-            source,
-        }
-        .into());
-    }
-    drop(trend_csv);
+    // What does not depend on the run (the case as resolved, the analysis, the static
+    // loads and well.csv) is prepared on a second thread while the time loop runs: on
+    // a machine with a free core it adds nothing to the wall time.
+    let (prepared, run) = std::thread::scope(|scope| {
+        let prepared = scope.spawn(|| Prepared::of(case, &settings, &out));
+        let run = run_loop(args, case, &settings, &out);
+        let prepared = prepared
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (prepared, run)
+    });
+    let (result, wall) = run?;
+    let Prepared {
+        resolved,
+        analysis,
+        depths,
+        loads,
+        break_off_nm: break_off,
+    } = prepared?;
 
-    let md: Vec<f64> = result
-        .profiles
-        .first()
-        .map(|p| p.md_m.clone())
-        .unwrap_or_default();
-    let break_off = stickslip::analysis::break_off_torques_nm(&case.model, &md);
-    // The static profiles at the top, the cell centres and the bit.
-    let length = case.model.string().length_m();
-    let mut depths = vec![0.0];
-    depths.extend_from_slice(&md);
-    depths.push(length);
-    let loads = case.model.friction_profile().sample(&depths);
-    out.write("well.csv", |w| output::write_well_csv(w, &loads))?;
-    out.write("profiles.csv", |w| {
-        output::write_profiles_csv(w, &result.profiles, &break_off)
-    })?;
-    let summary = Summary::new(&loaded, args.case.override_args(), resolved, &result, wall);
-    out.write("summary.json", |w| {
-        serde_json::to_writer_pretty(&mut *w, &summary)?;
-        writeln!(w)
-    })?;
+    // profiles.csv is written beside the metrics and the summary.
+    let (profiles, summary) = std::thread::scope(|scope| {
+        let profiles = scope.spawn(|| {
+            out.write("profiles.csv", |w| {
+                output::write_profiles_csv(w, &result.profiles, &break_off)
+            })
+        });
+        let summary = Summary::new(
+            &loaded,
+            args.case.override_args(),
+            resolved,
+            analysis,
+            &result,
+            wall,
+        );
+        let written = out.write("summary.json", |w| {
+            serde_json::to_writer_pretty(&mut *w, &summary)?;
+            writeln!(w)
+        });
+        let profiles = profiles
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (profiles.and(written), summary)
+    });
+    profiles?;
     if !args.no_plots {
         // A long run plots its thinned overview (the whole run), a short one all rows.
         let plotted = result.overview.as_ref().unwrap_or(&result.trend);
@@ -196,6 +180,95 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("wrote {}/: {files}", dir.display());
     }
     Ok(())
+}
+
+/// What the output needs of the case alone, not of the run.
+struct Prepared {
+    resolved: Resolved,
+    analysis: Analysis,
+    /// The top, the cell centres and the bit [m].
+    depths: Vec<f64>,
+    /// The static loads at `depths`.
+    loads: LoadProfile,
+    /// The break-off torque at the cell centres [N m].
+    break_off_nm: Vec<f64>,
+}
+
+impl Prepared {
+    /// Resolve the case, analyse it and write well.csv.
+    fn of(
+        case: &stickslip::Case,
+        settings: &stickslip::RunSettings,
+        out: &OutputDir,
+    ) -> Result<Self, CaseError> {
+        let resolved = Resolved::of(case, settings.profile_times_s());
+        let analysis = Analysis::new(&case.model);
+        let grid = Grid::new(&case.model, &case.numerics);
+        let md = grid.cell_md_m();
+        let break_off_nm = stickslip::analysis::break_off_torques_nm(&case.model, md);
+        let mut depths = Vec::with_capacity(md.len() + 2);
+        depths.push(0.0);
+        depths.extend_from_slice(md);
+        depths.push(case.model.string().length_m());
+        let loads = case.model.friction_profile().sample(&depths);
+        out.write("well.csv", |w| output::write_well_csv(w, &loads))?;
+        Ok(Self {
+            resolved,
+            analysis,
+            depths,
+            loads,
+            break_off_nm,
+        })
+    }
+}
+
+/// The one time loop with the trend streamed to trend.csv and the progress bar;
+/// returns the run and the loop's wall time.
+fn run_loop(
+    args: &Args,
+    case: &stickslip::Case,
+    settings: &stickslip::RunSettings,
+    out: &OutputDir,
+) -> anyhow::Result<(RunOutput, std::time::Duration)> {
+    // The trend is written as it is sampled, so that a long run does not hold it.
+    let trend_path = out.path_of("trend.csv");
+    let mut trend_csv = std::fs::File::create(&trend_path)
+        .map(std::io::BufWriter::new)
+        .map_err(|source| CaseError::Output {
+            path: args.output.out.join("trend.csv"),
+            action: "write trend.csv".into(),
+            source,
+        })?;
+    let decimals = output::time_decimals(settings.output_period_s());
+    let mut trend_error = writeln!(trend_csv, "{}", output::TREND_HEADER).err();
+    let mut progress = Progress::new("simulating", args.output.quiet);
+    let start = Instant::now();
+    // The one time loop: the trend (each row written as it is sampled) and the
+    // snapshots, with the progress bar as a further observer.
+    let result = stickslip::output::run_observed(
+        &case.model,
+        &case.numerics,
+        settings,
+        stickslip::output::MAX_TREND_ROWS,
+        |row| {
+            if trend_error.is_none() {
+                trend_error = output::write_trend_row(&mut trend_csv, row, decimals).err();
+            }
+        },
+        &mut stickslip::observe::Progress::new(|f| progress.update(f)),
+    );
+    let wall = start.elapsed();
+    progress.finish();
+    let result = result?;
+    if let Some(source) = trend_error.or_else(|| trend_csv.flush().err()) {
+        return Err(CaseError::Output {
+            path: args.output.out.join("trend.csv"),
+            action: "write trend.csv".into(),
+            source,
+        }
+        .into());
+    }
+    Ok((result, wall))
 }
 
 /// The observed limit cycle against the paper's predictions, a few lines.
