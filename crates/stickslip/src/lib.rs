@@ -35,6 +35,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod bit_rock;
 pub mod coupled;
 pub mod error;
 pub mod frequency;
