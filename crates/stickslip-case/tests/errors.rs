@@ -208,6 +208,32 @@ fn survey_file_is_read_relative_to_the_case() {
     assert_eq!(loaded.spec.well, stickslip::samples::well_a().well);
 }
 
+/// A survey file in feet gives Well A's stations in metres.
+#[test]
+fn survey_file_in_feet_is_converted() {
+    let dir = Scratch::new("survey-ft");
+    let ft = |m: f64| m / 0.3048;
+    let csv = format!(
+        "MD (ft),Inc (deg),Azi (deg)\n0,0,0\n{},0,0\n{},60,0\n{},60,0\n",
+        ft(1500.0),
+        ft(2100.0),
+        ft(2500.0)
+    );
+    let loaded = with_survey_file(&dir.0, &csv).unwrap();
+    let want = stickslip::samples::well_a().well.survey;
+    let got = loaded.spec.well.survey;
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(&want) {
+        assert!(
+            (g[0] - w[0]).abs() < 1e-9 && g[1] == w[1] && g[2] == w[2],
+            "{g:?} {w:?}"
+        );
+    }
+    // The same numbers read as metres: the kick-off 3.28 times deeper.
+    let metres = with_survey_file(&dir.0, &csv.replace("MD (ft)", "MD (m)")).unwrap();
+    assert!((metres.spec.well.survey[1][0] - 1500.0 / 0.3048).abs() < 1e-9);
+}
+
 #[test]
 fn survey_file_errors_name_file_line_and_column() {
     let dir = Scratch::new("survey-bad");
