@@ -14,7 +14,7 @@
 //! else the format's default unit (by default the SI name's: rpm, N m, m, N, s).
 
 use crate::csv;
-use crate::datetime::{parse_clock, parse_date, parse_date_time};
+use crate::datetime::{parse_clock, parse_date, parse_date_time, parse_hhmmss, parse_yymmdd};
 use crate::error::{CaseError, Location};
 use crate::source::SourceText;
 use std::fmt;
@@ -662,6 +662,16 @@ enum TimeMode {
     DateTime,
     /// Clock times, with the date from another column if any.
     Clock(Option<usize>),
+    /// WITS-style numeric clock times `hhmmss(.fff)` (`143015` is 14:30:15), with the
+    /// date from another column (`YYYY-MM-DD` or numeric WITS `yymmdd`) if any.
+    Hhmmss(Option<usize>),
+}
+
+/// Whether a column's unit says it holds numeric `hhmmss` clock times.
+fn is_hhmmss_unit(table: &Table<'_>, c: usize) -> bool {
+    table.units[c]
+        .as_ref()
+        .is_some_and(|u| unit_key(&u.text) == "hhmmss")
 }
 
 /// What to do with a LAS row holding the NULL value.
@@ -783,7 +793,14 @@ pub(crate) fn read(
         let m = match mode {
             Some(m) => m,
             None => {
-                let m = if text.parse::<f64>().is_ok() {
+                let date = date_c.filter(|&d| d != time_c);
+                let wits = is_hhmmss_unit(table, time_c)
+                    || (date.is_some() && table.units[time_c].is_none() && time.explicit.is_none());
+                let m = if text.parse::<f64>().is_ok() && wits {
+                    // A number in hhmmss, or without a unit beside a DATE column: a WITS
+                    // clock time.
+                    TimeMode::Hhmmss(date)
+                } else if text.parse::<f64>().is_ok() {
                     TimeMode::Seconds(factor(table, time_c, time)?)
                 } else if parse_date_time(text).is_some() {
                     TimeMode::DateTime
@@ -801,33 +818,39 @@ pub(crate) fn read(
                 Ok(v) if v.is_finite() => v * f,
                 _ => return Err(not_a_time(table, line, cell, &table.names[time_c])),
             },
-            TimeMode::DateTime | TimeMode::Clock(_) => {
+            TimeMode::DateTime | TimeMode::Clock(_) | TimeMode::Hhmmss(_) => {
+                let clock = |text: &str| match m {
+                    TimeMode::Hhmmss(_) => parse_hhmmss(text),
+                    _ => parse_clock(text),
+                };
                 let abs = match m {
                     TimeMode::DateTime => parse_date_time(text),
-                    TimeMode::Clock(Some(d)) => {
+                    TimeMode::Clock(Some(d)) | TimeMode::Hhmmss(Some(d)) => {
                         let date = cells[d].text.trim();
-                        match parse_date(date) {
-                            Some(day) => parse_clock(text).map(|s| day + s),
+                        match parse_date(date).or_else(|| parse_yymmdd(date)) {
+                            Some(day) => clock(text).map(|s| day + s),
                             None => {
                                 return Err(table.fail(
                                     table.at(line, cells[d].column),
                                     format!(
                                         "column {}: `{date}` is not a date; expected \
-                                         YYYY-MM-DD",
+                                         YYYY-MM-DD or WITS yymmdd",
                                         table.names[d]
                                     ),
                                 ));
                             }
                         }
                     }
-                    _ => parse_clock(text),
+                    _ => clock(text),
                 };
                 let Some(abs) = abs else {
                     return Err(not_a_time(table, line, cell, &table.names[time_c]));
                 };
                 if first_abs.is_none() {
                     out.origin = Some(match m {
-                        TimeMode::Clock(Some(d)) => format!("{} {text}", cells[d].text.trim()),
+                        TimeMode::Clock(Some(d)) | TimeMode::Hhmmss(Some(d)) => {
+                            format!("{} {text}", cells[d].text.trim())
+                        }
                         _ => text.to_string(),
                     });
                 }

@@ -71,6 +71,44 @@ pub fn parse_clock(text: &str) -> Option<f64> {
     Some(f64::from(h * 3600 + m * 60) + s)
 }
 
+/// Seconds since midnight of a WITS numeric clock time `hhmmss` or `hhmmss.fff`
+/// (`143015` is 14:30:15, `93000` is 09:30:00): up to six digits before the point.
+pub fn parse_hhmmss(text: &str) -> Option<f64> {
+    let text = text.trim();
+    let (whole, frac) = text.split_once('.').unwrap_or((text, ""));
+    if whole.is_empty() || whole.len() > 6 || !frac.chars().all(|c| c.is_ascii_digit()) {
+        return None;
+    }
+    let n: u32 = digits(whole)?;
+    let (h, m, sec) = (n / 10_000, n / 100 % 100, n % 100);
+    if h > 23 || m > 59 || sec > 60 {
+        return None;
+    }
+    let frac = if frac.is_empty() {
+        0.0
+    } else {
+        format!("0.{frac}").parse::<f64>().ok()?
+    };
+    Some(f64::from(h * 3600 + m * 60 + sec) + frac)
+}
+
+/// Seconds since 1970-01-01 of a WITS numeric date `yymmdd` (`241231` is
+/// 2024-12-31; years 70-99 are 1970-1999, 00-69 are 2000-2069).
+pub fn parse_yymmdd(text: &str) -> Option<f64> {
+    let text = text.trim();
+    let text = text.strip_suffix(".0").unwrap_or(text);
+    if text.is_empty() || text.len() > 6 {
+        return None;
+    }
+    let n: u32 = digits(text)?;
+    let (yy, m, d) = (i64::from(n / 10_000), n / 100 % 100, n % 100);
+    let y = if yy >= 70 { 1900 + yy } else { 2000 + yy };
+    if !(1..=12).contains(&m) || d < 1 || d > days_in_month(y, m) {
+        return None;
+    }
+    Some(days_from_civil(y, m, d) as f64 * 86_400.0)
+}
+
 /// A clock time with an optional `Z` or `±hh:mm` / `±hhmm` offset, as seconds since
 /// midnight UTC (the offset subtracted).
 fn parse_clock_with_offset(text: &str) -> Option<f64> {
@@ -140,6 +178,26 @@ fn days_from_civil(y: i64, m: u32, d: u32) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wits_numeric_clock_and_date() {
+        assert_eq!(
+            parse_hhmmss("143015"),
+            Some(14.0 * 3600.0 + 30.0 * 60.0 + 15.0)
+        );
+        assert_eq!(parse_hhmmss("93000"), Some(9.5 * 3600.0));
+        assert_eq!(parse_hhmmss("0"), Some(0.0));
+        assert_eq!(parse_hhmmss("235959.25"), Some(86_399.25));
+        for bad in ["246000", "126100", "1200000", "12:00:00", "", "-1", "1.2.3"] {
+            assert_eq!(parse_hhmmss(bad), None, "{bad}");
+        }
+        assert_eq!(parse_yymmdd("241231"), parse_date("2024-12-31"));
+        assert_eq!(parse_yymmdd("991231"), parse_date("1999-12-31"));
+        assert_eq!(parse_yymmdd("240229"), parse_date("2024-02-29"));
+        for bad in ["230229", "241301", "240100", "20241231"] {
+            assert_eq!(parse_yymmdd(bad), None, "{bad}");
+        }
+    }
 
     #[test]
     fn dates_count_days_from_1970() {

@@ -160,6 +160,78 @@ fn a_rig_csv_with_mnemonics_a_units_row_and_date_times_is_the_si_record() {
     }
 }
 
+/// The same start-up as a WITS feed logs it: numeric DATE `yymmdd` and TIME
+/// `hhmmss.fff` across midnight; and TIME alone, numeric, with the unit `hhmmss`.
+#[test]
+fn a_wits_numeric_date_and_time_is_the_si_record() {
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/well-b-startup-record.csv");
+    let si = record::read(&example, &RecordFormat::default()).unwrap();
+    let t = &si.trend;
+    let mut with_date = String::from("DATE,TIME,RPMA,TQA\n,,rpm,kN.m\n");
+    let mut time_only = String::from("TIME,RPMA,TQA\nHHMMSS,rpm,kN.m\n");
+    for i in 0..t.len() {
+        let ms = (t.time_s[i] * 1000.0).round() as u64 + 23 * 3_600_000 + 59 * 60_000;
+        let day = if ms >= 86_400_000 { 240302 } else { 240301 };
+        let ms = ms % 86_400_000;
+        let clock = format!(
+            "{}{:02}{:02}.{:03}",
+            ms / 3_600_000,
+            ms / 60_000 % 60,
+            ms / 1000 % 60,
+            ms % 1000
+        );
+        let (rpm, knm) = (
+            t.top_drive_speed_rad_s[i] / RPM,
+            t.motor_torque_nm[i] / 1000.0,
+        );
+        with_date.push_str(&format!("{day},{clock},{rpm},{knm}\n"));
+        // Shifted to the morning, so that it does not cross midnight without a date.
+        let morning = (ms + 10 * 3_600_000) % 86_400_000;
+        time_only.push_str(&format!(
+            "{}{:02}{:02}.{:03},{rpm},{knm}\n",
+            morning / 3_600_000,
+            morning / 60_000 % 60,
+            morning / 1000 % 60,
+            morning % 1000
+        ));
+    }
+    for rig in [with_date, time_only] {
+        let rec = record::parse(Path::new("wits.csv"), rig, &RecordFormat::default()).unwrap();
+        assert_eq!(rec.trend.len(), t.len());
+        for i in 0..t.len() {
+            assert!(
+                (rec.trend.time_s[i] - (t.time_s[i] - t.time_s[0])).abs() < 1e-6,
+                "{i}: {} against {}",
+                rec.trend.time_s[i],
+                t.time_s[i] - t.time_s[0]
+            );
+            assert!(close(rec.trend.motor_torque_nm[i], t.motor_torque_nm[i]));
+        }
+    }
+    // Beside a DATE, a TIME with a unit of time is seconds, not a clock.
+    let rows: String = (0..25).map(|i| format!("240301,{i}.5,60,10\n")).collect();
+    let rec = record::parse(
+        Path::new("wits.csv"),
+        format!("DATE,TIME (s),RPMA,TQA\n{rows}"),
+        &RecordFormat::default(),
+    )
+    .unwrap();
+    assert_eq!(rec.trend.time_s[3], 3.5);
+    // A bad numeric date is named with its column.
+    let e = record::parse(
+        Path::new("wits.csv"),
+        "DATE,TIME,RPMA,TQA\n241301,120000,0,0\n".into(),
+        &RecordFormat::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("column DATE: `241301` is not a date; expected YYYY-MM-DD or WITS yymmdd"),
+        "{e}"
+    );
+}
+
 #[test]
 fn units_in_the_header_and_the_units_row_and_the_users_unit_wins() {
     let rows: String = (0..25).map(|i| format!("{}.0,60,10,100\n", i)).collect();
