@@ -40,6 +40,16 @@ impl Location {
         }
     }
 
+    /// A line of a file (1-based), no column.
+    pub fn file_line(path: impl Into<PathBuf>, line: usize) -> Self {
+        Location::File {
+            path: path.into(),
+            line: Some(line),
+            column: None,
+            text: None,
+        }
+    }
+
     /// The same place with `column` (none to point at the whole line).
     pub fn with_column(self, column: Option<usize>) -> Self {
         match self {

@@ -87,14 +87,18 @@ pub fn machine_memory_bytes() -> Option<f64> {
     Some(kb * 1024.0)
 }
 
+/// The text of the file at `path`, `what` naming it in the error ("the case file").
+pub fn read_text(path: &Path, what: &'static str) -> Result<String, CaseError> {
+    std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+        path: path.to_path_buf(),
+        what,
+        source,
+    })
+}
+
 /// Read, override, resolve and validate the case file at `path`.
 pub fn load(path: &Path, overrides: &[Override]) -> Result<LoadedCase, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-        path: path.to_path_buf(),
-        what: "the case file",
-        source,
-    })?;
-    load_str(path, text, overrides)
+    load_str(path, read_text(path, "the case file")?, overrides)
 }
 
 /// As [`load`], with the file's text given; `path` names it in messages and its

@@ -129,12 +129,7 @@ impl Default for LogFormat {
 
 /// Read the log CSV at `path`.
 pub fn read(path: &Path, format: &LogFormat) -> Result<RigLog, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-        path: path.to_path_buf(),
-        what: "the log file",
-        source,
-    })?;
-    parse(path, text, format)
+    parse(path, crate::read_text(path, "the log file")?, format)
 }
 
 /// Parse the text of a log (CSV or LAS); `path` names it in messages.

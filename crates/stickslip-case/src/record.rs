@@ -87,12 +87,7 @@ pub const MIN_ROWS: usize = 20;
 
 /// Read the record CSV at `path`.
 pub fn read(path: &Path, format: &RecordFormat) -> Result<Record, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-        path: path.to_path_buf(),
-        what: "the record file",
-        source,
-    })?;
-    parse(path, text, format)
+    parse(path, crate::read_text(path, "the record file")?, format)
 }
 
 /// Parse the text of a record (CSV or LAS); `path` names it in messages.

@@ -157,12 +157,10 @@ pub struct CaseSource {
 impl CaseSource {
     /// The case in the file `path`.
     pub fn read(path: &Path) -> Result<Self, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-            path: path.to_path_buf(),
-            what: "the case file",
-            source,
-        })?;
-        Ok(Self::text(path, text))
+        Ok(Self::text(
+            path,
+            stickslip_case::read_text(path, "the case file")?,
+        ))
     }
 
     /// A case given as text; `path` names it in messages.

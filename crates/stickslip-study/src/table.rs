@@ -64,12 +64,7 @@ impl Table {
             }
             _ => {
                 return Err(CaseError::Record {
-                    at: Box::new(Location::File {
-                        path: path.to_path_buf(),
-                        line: Some(1),
-                        column: None,
-                        text: None,
-                    }),
+                    at: Box::new(Location::file_line(path.to_path_buf(), 1)),
                     message: format!(
                         "not a sweep table: the header must be run, the varied keys, then {}",
                         COLUMNS.join(",")

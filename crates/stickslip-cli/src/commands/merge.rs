@@ -122,12 +122,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if let Some(d) = table.defects.first() {
             // A corrupt row is never taken as done, nor silently left out.
             return Err(CaseError::Record {
-                at: Box::new(stickslip_case::Location::File {
-                    path: file.clone(),
-                    line: Some(d.line),
-                    column: None,
-                    text: None,
-                }),
+                at: Box::new(stickslip_case::Location::file_line(file.clone(), d.line)),
                 message: format!(
                     "{}{}; not a finished run ({} such rows in this table): rerun the \
                      shard's `stickslip sweep` command, which does such runs again",
@@ -196,12 +191,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             if let Some(d) = old.defects.first() {
                 return Err(CaseError::Record {
-                    at: Box::new(stickslip_case::Location::File {
-                        path: existing.clone(),
-                        line: Some(d.line),
-                        column: None,
-                        text: None,
-                    }),
+                    at: Box::new(stickslip_case::Location::file_line(
+                        existing.clone(),
+                        d.line,
+                    )),
                     message: format!("{}; not a finished run: not merged over", d.why),
                 }
                 .into());

@@ -396,12 +396,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if args.depth_column.is_some() {
             let (line, names) = header_of(&args.data).unwrap_or((1, vec![]));
             return Err(CaseError::Record {
-                at: Box::new(Location::File {
-                    path: args.data.clone(),
-                    line: Some(line),
-                    column: None,
-                    text: None,
-                }),
+                at: Box::new(Location::file_line(args.data.clone(), line)),
                 message: format!(
                     "no column `{depth_column}` (the header has {}); --depth-column names the \
                      bit depth column (m)",

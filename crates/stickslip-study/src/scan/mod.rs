@@ -563,12 +563,7 @@ impl<'a> Scan<'a> {
             Some((_, header)) if header == fits_header() => {}
             Some(_) => {
                 return Err(CaseError::Record {
-                    at: Box::new(Location::File {
-                        path: path.to_path_buf(),
-                        line: Some(1),
-                        column: None,
-                        text: None,
-                    }),
+                    at: Box::new(Location::file_line(path.to_path_buf(), 1)),
                     message: format!(
                         "not a table of scan fits: the header must be {}",
                         fits_header()
