@@ -32,6 +32,7 @@
 //! ratio E/G (all steel) this is the largest such step. Only the upwind scheme: the
 //! characteristic one needs ν = 1 for the torsion, which the faster axial wave exceeds.
 
+use crate::bit_rock::{BitRock, BitState, DepthOfCut};
 use crate::error::{ModelError, finite, non_negative, positive};
 use crate::kernel::{
     CoupledSectionStep, Field, FieldOut, advance_section_coupled, interface, top_inflow,
@@ -263,7 +264,24 @@ pub struct CoupledSimulator<'m> {
     weight_n: Vec<f64>,
     /// F_s(0) \[N\].
     static_hook_load_n: f64,
+    /// The bit on bottom with Detournay's law, or `None` for the free bit.
+    on_bottom: Option<OnBottom>,
     ledger: Option<CoupledLedger>,
+}
+
+/// A bit on bottom: Detournay's law ([`crate::bit_rock`]), the rock under the bit,
+/// and where the bit is.
+#[derive(Debug, Clone)]
+struct OnBottom {
+    law: BitRock,
+    rock: DepthOfCut,
+    /// Bit angle Θ_b \[rad\] and depth X_b below where it started \[m\]: the integrals
+    /// of the bit speeds.
+    angle_rad: f64,
+    depth_m: f64,
+    /// The depth of cut and the bit's state of the last step.
+    depth_of_cut_m: f64,
+    state: BitState,
 }
 
 impl<'m> CoupledSimulator<'m> {
@@ -327,8 +345,36 @@ impl<'m> CoupledSimulator<'m> {
             scratch_beta: vec![0.0; total],
             static_tension_n,
             weight_n,
+            on_bottom: None,
             ledger: None,
         })
+    }
+
+    /// This simulator with the bit on bottom under Detournay's law `law` (docs/model.md
+    /// §10), on a flat bottom it just touches: the string hangs with no weight on
+    /// bit at t = 0, and the bit cuts from the rock surface its own blades leave
+    /// ([`DepthOfCut`]). The bit boundary of both fields is then [`BitRock::boundary`];
+    /// the model's own bit must be off bottom (panics otherwise), since this law
+    /// replaces it.
+    pub fn with_bit_rock(mut self, law: BitRock) -> Self {
+        assert!(
+            self.torsion.model().bit().friction().is_none(),
+            "the model's bit must be off bottom: the bit-rock law replaces it"
+        );
+        self.on_bottom = Some(OnBottom {
+            law,
+            rock: DepthOfCut::new(law.blades(), 0.0, 0.0, 0.0),
+            angle_rad: 0.0,
+            depth_m: 0.0,
+            depth_of_cut_m: 0.0,
+            state: law.boundary(0.0, 0.0, 1.0, 1.0, 0.0),
+        });
+        self
+    }
+
+    /// Depth of cut per revolution of the last step \[m\] (0 for the free bit).
+    pub fn depth_of_cut_m(&self) -> f64 {
+        self.on_bottom.as_ref().map_or(0.0, |b| b.depth_of_cut_m)
     }
 
     /// The torsional part (top drive, controller, torque and speed).
@@ -375,7 +421,7 @@ impl<'m> CoupledSimulator<'m> {
         let torsion = self.torsion.ledger()?;
         self.ledger.map(|l| CoupledLedger {
             motor_work_j: torsion.motor_work_j,
-            bit_j: torsion.bit_j,
+            bit_j: torsion.bit_j + l.bit_j,
             ..l
         })
     }
@@ -410,11 +456,13 @@ impl<'m> CoupledSimulator<'m> {
         let (a, b) = (self.alpha[1], self.beta[1]);
         self.static_hook_load_n + 0.5 * self.sections[0].impedance_n_s_per_m * (b - a)
     }
-    /// Weight on bit \[N\], the compression at the bit boundary: the bit of this
-    /// model is free (off bottom, F(L) = 0), so it carries none. A bit-rock law on
-    /// bottom will give its own.
+    /// Weight on bit \[N\], the compression at the bit boundary in the last step:
+    /// that of the bit-rock law on bottom ([`CoupledSimulator::with_bit_rock`]), 0 for
+    /// the free bit (F(L) = 0).
     pub fn weight_on_bit_n(&self) -> f64 {
-        0.0
+        self.on_bottom
+            .as_ref()
+            .map_or(0.0, |b| b.state.weight_on_bit_n)
     }
     /// Check every cell of both fields; the error names the time and the
     /// shallowest bad depth of the torsion, or the surface for the axial field.
@@ -500,7 +548,30 @@ impl<'m> CoupledSimulator<'m> {
             self.beta[last_above + 1] = b_in;
         }
         let last = self.alpha.len() - 2;
-        self.beta[last + 1] = self.alpha[last];
+        match self.on_bottom.as_mut() {
+            None => self.beta[last + 1] = self.alpha[last],
+            Some(b) => {
+                // Both fields' bit boundary from the law, replacing the torsion's
+                // free bit of `fill_ghosts`.
+                let z_a = self.sections[n_sec - 1].impedance_n_s_per_m;
+                let z_t = grid.sections[n_sec - 1].impedance;
+                let d = b.rock.depth_of_cut_m(b.angle_rad, b.depth_m);
+                let st = b.law.boundary(
+                    self.alpha[last],
+                    self.torsion.state.alpha[last],
+                    z_a,
+                    z_t,
+                    d,
+                );
+                self.beta[last + 1] = st.beta_axial;
+                let ts = &mut self.torsion.state;
+                ts.beta[last + 1] = st.beta_torsion;
+                ts.bit_torque_nm = st.torque_on_bit_nm;
+                ts.bit_boundary_speed_rad_s = st.speed_rad_s;
+                b.depth_of_cut_m = d;
+                b.state = st;
+            }
+        }
 
         let before = self
             .ledger
@@ -546,6 +617,17 @@ impl<'m> CoupledSimulator<'m> {
                 ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
             } else {
                 advance_section_coupled::<false>(t_in, a_in, t_out, a_out, fs, fd, self.steps[s]);
+            }
+        }
+        if let Some(b) = self.on_bottom.as_mut() {
+            let st = b.state;
+            b.angle_rad += st.speed_rad_s * dt;
+            b.depth_m += st.axial_speed_m_s * dt;
+            b.rock.record(b.angle_rad, b.depth_m);
+            if let Some(ledger) = self.ledger.as_mut() {
+                ledger.bit_j += (st.weight_on_bit_n * st.axial_speed_m_s
+                    + st.torque_on_bit_nm * st.speed_rad_s)
+                    * dt;
             }
         }
         self.torsion.swap_scratch();

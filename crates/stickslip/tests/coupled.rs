@@ -437,3 +437,102 @@ fn a_case_with_hoist_runs_the_coupled_model_in_the_one_loop_with_its_observers()
         axial_trend.hook_load_n[..151]
     );
 }
+
+/// Drilling on bottom with Detournay's law (docs/model.md §10) at the bit of the
+/// coupled model: 1000 m of pipe in a vertical hole (no wall friction), the top turned
+/// at 60 rpm and the block lowered at 30 m/h, the public JSV19 code's bit. With the
+/// axial damping at 10 1/s the regenerative vibration of the depth of cut dies out
+/// (at 0-1 1/s it keeps the weight on bit oscillating some 5 % about the steady value).
+fn drilling(track_energy: bool) -> (CoupledSimulator<'static>, f64, f64) {
+    use stickslip::bit_rock::BitRock;
+    let mut spec = samples::uniform(1000.0, 0.0, 0.0);
+    spec.simulation.cells = 200;
+    spec.friction.viscous_damping_per_s = 1.0;
+    let c = Box::leak(Box::new(case(&spec)));
+    let omega = 60.0 * TAU / 60.0;
+    let rop = 30.0 / 3600.0;
+    let model = Box::leak(Box::new(
+        c.model
+            .with_prescribed_speed(Setpoint::Constant(omega))
+            .unwrap(),
+    ));
+    let axial = Axial::steel(model, rop).with_damping_per_s(10.0).unwrap();
+    let mut sim = CoupledSimulator::new(model, &c.numerics, axial)
+        .unwrap()
+        .with_bit_rock(BitRock::jsv19_default());
+    if track_energy {
+        sim.track_energy();
+    }
+    (sim, omega, rop)
+}
+
+#[test]
+fn drilling_on_bottom_settles_to_detournays_steady_weight_and_torque_on_bit() {
+    use stickslip::bit_rock::BitRock;
+    let (mut sim, omega, rop) = drilling(false);
+    let law = BitRock::jsv19_default();
+    let (d0, w0, t0) = law.steady(rop, omega);
+    // At t = 0 the string hangs on a flat bottom it just touches: no weight on bit.
+    let hanging = sim.hook_load_n();
+    assert_eq!(sim.weight_on_bit_n(), 0.0);
+    while sim.time_s() < 60.0 - 1e-9 {
+        sim.advance_sample().unwrap();
+    }
+    let (w, t, d) = (
+        sim.weight_on_bit_n(),
+        sim.torsion().state().bit_torque_nm,
+        sim.depth_of_cut_m(),
+    );
+    let err = |x: f64, y: f64| (x - y).abs() / y;
+    eprintln!(
+        "steady: wob {w} ({w0}) {:.2e}, tob {t} ({t0}) {:.2e}, d {d} ({d0}) {:.2e}",
+        err(w, w0),
+        err(t, t0),
+        err(d, d0)
+    );
+    // The closed form W = K_a d₀ + W̄_f, T = K_t d₀ + A_f W̄_f, d₀ = 2π V/ω.
+    // Achieved after 60 s: 9.2e-7, 2.9e-7, 5.1e-7 (the last of the transient).
+    assert!(err(d, d0) < 5e-6, "depth of cut {d} against {d0}");
+    assert!(err(w, w0) < 5e-6, "weight on bit {w} against {w0}");
+    assert!(err(t, t0) < 5e-6, "torque on bit {t} against {t0}");
+    // The bit follows the block and the top: ω_b = ω at the boundary (and v_b/ω_b =
+    // V/ω, which the depth of cut above checks). The lowest cell, half a cell above,
+    // is within 0.5 % (axial) and 0.09 % (torsion) of them: the damping's gradient
+    // of the load along the string under the upwind scheme.
+    let omega_b = sim.torsion().state().bit_boundary_speed_rad_s;
+    assert!((omega_b - omega).abs() < 1e-5 * omega, "{omega_b}");
+    assert!((sim.bit_axial_speed_m_s() - rop).abs() < 0.015 * rop);
+    assert!((sim.torsion().bit_speed() - omega).abs() < 0.003 * omega);
+    // The hook carries the hanging weight less the weight on bit and the axial
+    // damping of the string moving down at V: k_a ρ A V L.
+    let s = &sim.torsion().model().string().sections()[0];
+    let damping = 10.0 * s.density_kg_m3() * s.area_m2() * rop * 1000.0;
+    let hook = hanging - w0 - damping;
+    // Achieved: 2.3e-4 of the weight on bit (the first cell is half a cell down).
+    assert!(
+        (sim.hook_load_n() - hook).abs() < 1e-3 * w0,
+        "hook load {} against {hook}",
+        sim.hook_load_n()
+    );
+}
+
+#[test]
+fn energy_balance_closes_with_the_bit_cutting_rock() {
+    let (mut sim, ..) = drilling(true);
+    let start = sim.energy();
+    while sim.time_s() < 20.0 - 1e-9 {
+        sim.advance_sample().unwrap();
+    }
+    let ledger = sim.ledger().unwrap();
+    let residual = ledger.residual_j(sim.energy().total_j() - start.total_j());
+    let scale = ledger.motor_work_j.abs() + ledger.hook_work_j.abs() + ledger.gravity_work_j.abs();
+    eprintln!(
+        "bit work {} J of {scale} J in; residual {residual} J ({:.2e})",
+        ledger.bit_j,
+        residual / scale
+    );
+    assert!(ledger.bit_j > 0.1 * ledger.motor_work_j);
+    // 8.4e-4 of the work put in (the transport's numerical dissipation, as in
+    // `energy_balance_closes_with_both_fields`).
+    assert!(residual.abs() < 3e-3 * scale, "{residual} J of {scale} J");
+}
