@@ -28,7 +28,7 @@ pub const TREND_HEADER: &str =
 
 /// The columns `trend.csv` gains with the axial model on, after [`TREND_HEADER`].
 pub const AXIAL_TREND_COLUMNS: &str =
-    "bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm";
+    "bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m";
 
 /// The header of `trend.csv`: [`TREND_HEADER`], then [`AXIAL_TREND_COLUMNS`] when
 /// `axial`.
@@ -170,11 +170,12 @@ pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::
     if let Some(a) = &r.axial {
         write!(
             w,
-            ",{},{},{},{}",
+            ",{},{},{},{},{}",
             Fixed(a.bit_axial_speed_m_s, 6),
             Fixed(a.hook_load_n, 1),
             Fixed(a.weight_on_bit_n, 1),
             Fixed(a.torque_on_bit_nm, 3),
+            Fixed(a.depth_of_cut_m, 7),
         )?;
     }
     writeln!(w)

@@ -115,6 +115,7 @@ fn the_string_starts_hanging_with_analyzes_hook_load_and_the_files_have_the_axia
         "hook_load_n",
         "weight_on_bit_n",
         "torque_on_bit_nm",
+        "depth_of_cut_m",
     ] {
         trend.col(c);
     }
@@ -388,5 +389,92 @@ fn validate_and_the_summary_describe_the_coupled_grid() {
                 .as_f64()
                 .unwrap()
         )
+    );
+}
+
+/// examples/drilling.toml: the bit drills on bottom under Detournay's law and settles
+/// where it drills at the block's speed, the closed form of docs/model.md §10:
+/// d₀ = 2π V/ω, W = K_a d₀ + W̄_f, T = K_t d₀ + A_f W̄_f; the hook carries the hanging
+/// weight less the weight on bit and the axial damping k_a ρ A V L.
+#[test]
+fn drilling_on_bottom_settles_to_the_closed_form_of_detournays_law() {
+    let dir = scratch("axial", "drilling");
+    let out = dir.join("out");
+    simulate(&example("drilling.toml"), &out, 200, 60.0, &[]);
+    let trend = Csv::read(&out.join("trend.csv"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let last = trend.rows.last().unwrap();
+    let (v, omega) = (30.0 / 3600.0, std::f64::consts::TAU);
+    let d0 = std::f64::consts::TAU * v / omega;
+    let (a, eps, zeta, sigma, l, mu, gamma) = (0.108, 60e6, 0.6, 60e6, 0.011, 0.6, 1.0);
+    let wf = a * l * sigma;
+    let w0 = a * zeta * eps * d0 + wf;
+    let t0 = 0.5 * a * a * eps * d0 + 0.5 * mu * gamma * a * wf;
+    let rel = |name: &str, want: f64| (last[trend.col(name)] - want).abs() / want;
+    // Achieved on 200 cells after 60 s: 8.8e-5 (the printed 0.1 µm is 1.2e-5 of it),
+    // 2.9e-5, 5.2e-5; then 4.8e-3, 7.8e-4 and 1.2e-4.
+    assert!(
+        rel("depth_of_cut_m", d0) < 5e-4,
+        "{}",
+        rel("depth_of_cut_m", d0)
+    );
+    assert!(
+        rel("weight_on_bit_n", w0) < 2e-4,
+        "{}",
+        rel("weight_on_bit_n", w0)
+    );
+    assert!(
+        rel("torque_on_bit_nm", t0) < 2e-4,
+        "{}",
+        rel("torque_on_bit_nm", t0)
+    );
+    // The bit advances at the block's speed and turns at the top drive's.
+    assert!(rel("bit_axial_speed_m_s", v) < 0.02);
+    assert!(rel("bit_speed_rpm", 60.0) < 4e-3);
+    // At t = 0 the bit just touches the bottom: no weight on it.
+    assert_eq!(trend.rows[0][trend.col("weight_on_bit_n")], 0.0);
+    let hanging = trend.rows[0][trend.col("hook_load_n")];
+    let (od, id) = (0.127_f64, 0.108_f64);
+    let rho_a = 7850.0 * std::f64::consts::FRAC_PI_4 * (od * od - id * id);
+    let hook = hanging - w0 - 10.0 * rho_a * v * 1000.0;
+    assert!(
+        rel("hook_load_n", hook) < 1e-3,
+        "{}",
+        rel("hook_load_n", hook)
+    );
+}
+
+#[test]
+fn a_bit_rock_law_needs_the_hoist_and_the_bit_off_bottom() {
+    let drilling = std::fs::read_to_string(example("drilling.toml")).unwrap();
+    let start = drilling.find("\n[hoist]\n").unwrap();
+    let end = drilling.find("\n[bit_rock]").unwrap();
+    refused(
+        "bit-rock-no-hoist",
+        Some(format!("{}{}", &drilling[..start], &drilling[end..])),
+        &[],
+        &["bit_rock", "add a [hoist] table"],
+    );
+    refused(
+        "two-bit-laws",
+        Some(drilling.replace(
+            "\n[hoist]\n",
+            "\n[bit]\nstate = \"on-bottom\"\nweight_on_bit_n = 1e5\nradius_m = 0.1\n\
+             static_coefficient = 0.5\ndynamic_coefficient = 0.4\ndecay_speed_rad_s = 10.0\n\n[hoist]\n",
+        )),
+        &[],
+        &["bit_rock", "two", "off-bottom"],
+    );
+    refused(
+        "no-blades",
+        Some(drilling.replace("blades = 4", "blades = 0")),
+        &[],
+        &["bit_rock.blades"],
+    );
+    refused(
+        "bad-arm",
+        Some(drilling.replace("contact_arm = \"detournay\"", "contact_arm = \"half\"")),
+        &[],
+        &["bit_rock.contact_arm", "detournay", "jsv19"],
     );
 }

@@ -55,6 +55,7 @@ pub struct Axial {
     youngs_modulus_pa: Vec<f64>,
     damping_per_s: f64,
     block_speed: Setpoint,
+    bit_rock: Option<BitRock>,
 }
 
 impl Axial {
@@ -97,7 +98,22 @@ impl Axial {
             youngs_modulus_pa,
             damping_per_s,
             block_speed,
+            bit_rock: None,
         })
+    }
+
+    /// This axial part with the bit drilling on bottom under Detournay's law `law`
+    /// (`[bit_rock]`; [`CoupledSimulator::with_bit_rock`]).
+    pub fn with_bit_rock(&self, law: BitRock) -> Self {
+        Self {
+            bit_rock: Some(law),
+            ..self.clone()
+        }
+    }
+
+    /// The bit-rock law of a bit drilling on bottom, if any.
+    pub fn bit_rock(&self) -> Option<&BitRock> {
+        self.bit_rock.as_ref()
     }
 
     /// Steel sections ([`STEEL_YOUNGS_MODULUS_PA`]), no axial damping, the block at
@@ -332,7 +348,7 @@ impl<'m> CoupledSimulator<'m> {
             }
         }
         let total = torsion.state.alpha.len();
-        Ok(Self {
+        let sim = Self {
             static_hook_load_n: profile.hook_load_n(),
             torsion,
             axial,
@@ -347,6 +363,17 @@ impl<'m> CoupledSimulator<'m> {
             weight_n,
             on_bottom: None,
             ledger: None,
+        };
+        // A bit drilling on bottom ([`Axial::with_bit_rock`]), which replaces the
+        // model's bit: that must be off bottom.
+        if sim.axial.bit_rock.is_some() && model.bit().friction().is_some() {
+            return Err(ModelError::TwoBitLaws {
+                key: Path::of("bit_rock"),
+            });
+        }
+        Ok(match sim.axial.bit_rock {
+            Some(law) => sim.with_bit_rock(law),
+            None => sim,
         })
     }
 

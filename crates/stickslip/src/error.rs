@@ -269,6 +269,13 @@ pub enum ModelError {
     /// A key of the axial model in a case without `[hoist]`.
     #[error("{key}: read only by the axial model; add a [hoist] table, or remove the key")]
     AxialKeyWithoutHoist { key: Path },
+    /// Both a bit-rock law and an on-bottom bit friction for the one bit.
+    #[error(
+        "{key}: the bit drills under Detournay's law here, and bit.state = \"on-bottom\" \
+         gives it a second, torsional friction law; keep one (remove [bit_rock], or set \
+         bit.state = \"off-bottom\")"
+    )]
+    TwoBitLaws { key: Path },
     /// A list of per-section values of the wrong length.
     #[error("{key}: {given} values of {what} for {sections} sections; give one per section")]
     OnePerSection {
@@ -309,6 +316,7 @@ impl ModelError {
             | CoupledNeedsUpwind { key }
             | OnePerSection { key, .. }
             | AxialKeyWithoutHoist { key }
+            | TwoBitLaws { key }
             | TooFewCells { key, .. }
             | NotMultipleOfSample { key, .. }
             | BadSchedule { key, .. }

@@ -2,6 +2,7 @@
 //! drive, bit and initial state ([`Model`]), with the numerics ([`Numerics`]) and the
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
+use crate::bit_rock::{BitRock, BitRockParameters, ContactArm};
 use crate::coupled::{Axial, STEEL_YOUNGS_MODULUS_PA};
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
@@ -550,6 +551,11 @@ impl Case {
             locked_torque_fraction,
             axial: None,
         };
+        if spec.bit_rock.is_some() && spec.hoist.is_none() {
+            return Err(ModelError::AxialKeyWithoutHoist {
+                key: Path::of("bit_rock"),
+            });
+        }
         match &spec.hoist {
             None => {
                 if let Some(i) = spec
@@ -568,7 +574,18 @@ impl Case {
                         key: Path::of("simulation.scheme"),
                     });
                 }
-                model.axial = Some(axial_of(&model, hoist, &spec.string)?);
+                let axial = axial_of(&model, hoist, &spec.string)?;
+                model.axial = Some(match &spec.bit_rock {
+                    None => axial,
+                    Some(b) => {
+                        if model.bit.friction().is_some() {
+                            return Err(ModelError::TwoBitLaws {
+                                key: Path::of("bit_rock"),
+                            });
+                        }
+                        axial.with_bit_rock(bit_rock_of(b)?)
+                    }
+                });
             }
         }
         Ok(Self {
@@ -632,4 +649,26 @@ fn axial_of(
         .map(|s| s.youngs_modulus_pa.unwrap_or(STEEL_YOUNGS_MODULUS_PA))
         .collect();
     Axial::new(model, youngs, hoist.axial_damping_per_s, block_speed)
+}
+
+/// The bit-rock law of `[bit_rock]`, its defaults those of [`BitRockParameters`].
+fn bit_rock_of(spec: &crate::spec::BitRockSpec) -> Result<BitRock, ModelError> {
+    let d = BitRockParameters::default();
+    BitRock::new(BitRockParameters {
+        radius_m: spec.radius_m.unwrap_or(d.radius_m),
+        intrinsic_specific_energy_pa: spec
+            .intrinsic_specific_energy_pa
+            .unwrap_or(d.intrinsic_specific_energy_pa),
+        cutting_force_ratio: spec.cutting_force_ratio.unwrap_or(d.cutting_force_ratio),
+        contact_stress_pa: spec.contact_stress_pa.unwrap_or(d.contact_stress_pa),
+        wear_flat_length_m: spec.wear_flat_length_m.unwrap_or(d.wear_flat_length_m),
+        geometry_factor: spec.geometry_factor.unwrap_or(d.geometry_factor),
+        friction_coefficient: spec.friction_coefficient.unwrap_or(d.friction_coefficient),
+        blades: spec.blades.unwrap_or(d.blades),
+        arm: match spec.contact_arm {
+            None => d.arm,
+            Some(crate::spec::ContactArmSpec::Detournay) => ContactArm::Detournay,
+            Some(crate::spec::ContactArmSpec::Jsv19) => ContactArm::Jsv19,
+        },
+    })
 }

@@ -82,6 +82,8 @@ pub struct AxialTrend {
     pub weight_on_bit_n: Vec<f64>,
     /// Torque on bit [N m].
     pub torque_on_bit_nm: Vec<f64>,
+    /// Depth of cut per revolution of a bit drilling on bottom \[m\] (0 off bottom).
+    pub depth_of_cut_m: Vec<f64>,
 }
 
 impl AxialTrend {
@@ -99,6 +101,7 @@ impl AxialTrend {
         self.hook_load_n.push(r.hook_load_n);
         self.weight_on_bit_n.push(r.weight_on_bit_n);
         self.torque_on_bit_nm.push(r.torque_on_bit_nm);
+        self.depth_of_cut_m.push(r.depth_of_cut_m);
     }
     /// Row `i`.
     pub fn row(&self, i: usize) -> AxialRow {
@@ -107,14 +110,16 @@ impl AxialTrend {
             hook_load_n: self.hook_load_n[i],
             weight_on_bit_n: self.weight_on_bit_n[i],
             torque_on_bit_nm: self.torque_on_bit_nm[i],
+            depth_of_cut_m: self.depth_of_cut_m[i],
         }
     }
-    fn columns_mut(&mut self) -> [&mut Vec<f64>; 4] {
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 5] {
         [
             &mut self.bit_axial_speed_m_s,
             &mut self.hook_load_n,
             &mut self.weight_on_bit_n,
             &mut self.torque_on_bit_nm,
+            &mut self.depth_of_cut_m,
         ]
     }
 }
@@ -130,6 +135,8 @@ pub struct AxialRow {
     pub weight_on_bit_n: f64,
     /// Torque on bit [N m].
     pub torque_on_bit_nm: f64,
+    /// Depth of cut per revolution \[m\] (0 off bottom).
+    pub depth_of_cut_m: f64,
 }
 
 impl AxialRow {
@@ -139,6 +146,7 @@ impl AxialRow {
             hook_load_n: sim.hook_load_n(),
             weight_on_bit_n: sim.weight_on_bit_n(),
             torque_on_bit_nm: sim.torsion().state().bit_torque_nm,
+            depth_of_cut_m: sim.depth_of_cut_m(),
         }
     }
 
@@ -148,6 +156,7 @@ impl AxialRow {
             hook_load_n: f(self.hook_load_n, other.hook_load_n),
             weight_on_bit_n: f(self.weight_on_bit_n, other.weight_on_bit_n),
             torque_on_bit_nm: f(self.torque_on_bit_nm, other.torque_on_bit_nm),
+            depth_of_cut_m: f(self.depth_of_cut_m, other.depth_of_cut_m),
         }
     }
 }

@@ -127,6 +127,7 @@ pub fn well_b_reference() -> CaseSpec {
         top_drive: start_up(40.0),
         bit: BitSpec::default(),
         hoist: None,
+        bit_rock: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -172,6 +173,7 @@ pub fn well_a() -> CaseSpec {
         top_drive: start_up(60.0),
         bit: BitSpec::default(),
         hoist: None,
+        bit_rock: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -206,6 +208,7 @@ pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
         },
         bit: BitSpec::default(),
         hoist: None,
+        bit_rock: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(10.0, 500),
     }
@@ -269,6 +272,7 @@ pub fn well_3d_soft_string() -> CaseSpec {
         top_drive: start_up(60.0),
         bit: BitSpec::default(),
         hoist: None,
+        bit_rock: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }

@@ -31,6 +31,10 @@ pub struct CaseSpec {
     /// the string moves only in rotation (the paper's model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hoist: Option<HoistSpec>,
+    /// A bit drilling on bottom under Detournay's bit-rock law (docs/model.md §10);
+    /// needs `[hoist]`, whose block then lowers the string onto the rock.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bit_rock: Option<BitRockSpec>,
     /// The state at t = 0.
     #[serde(default)]
     pub initial: InitialSpec,
@@ -371,6 +375,52 @@ pub struct HoistSpec {
     /// with nothing else acting; default 0 (none; the wall friction still acts).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub axial_damping_per_s: f64,
+}
+
+/// `[bit_rock]`: a PDC bit drilling on bottom under Detournay's law (docs/model.md
+/// §10). Every key defaults to the bit of the public code of Aarsnes & van de Wouw
+/// (J. Sound Vib. 2019), after Richard, Germay & Detournay (J. Sound Vib. 2007).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BitRockSpec {
+    /// Bit radius a \[m\]; default 0.108.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_m: Option<f64>,
+    /// Intrinsic specific energy ε of the rock \[Pa\]; default 60e6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intrinsic_specific_energy_pa: Option<f64>,
+    /// Ratio ζ of the vertical to the horizontal cutting force \[-\]; default 0.6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cutting_force_ratio: Option<f64>,
+    /// Contact stress σ on the wear flats \[Pa\]; default 60e6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_stress_pa: Option<f64>,
+    /// Wear-flat length l \[m\]; default 0.011.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear_flat_length_m: Option<f64>,
+    /// Bit geometry factor γ \[-\]; default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry_factor: Option<f64>,
+    /// Friction coefficient μ of the wear-flat contact \[-\]; default 0.6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction_coefficient: Option<f64>,
+    /// Number of blades N; default 4.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blades: Option<u32>,
+    /// Torque arm of the wear-flat contact: `"detournay"` (½ μ γ a, the default) or
+    /// `"jsv19"` (μ γ a, the public code's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_arm: Option<ContactArmSpec>,
+}
+
+/// `bit_rock.contact_arm`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactArmSpec {
+    /// ½ μ γ a (Detournay's E–S diagram).
+    Detournay,
+    /// μ γ a (the public JSV19 code).
+    Jsv19,
 }
 
 fn is_zero(v: &f64) -> bool {
