@@ -57,7 +57,7 @@ pub struct TrendPlot<'a> {
     /// With the axial model on, its columns beside `trend`: a third row of panels
     /// (hook load, bit axial speed).
     pub axial: Option<&'a AxialTrend>,
-    /// The static off-bottom hook load [N], drawn dashed with the hook load.
+    /// The static off-bottom hook load \[N\], drawn dashed with the hook load.
     pub static_hook_load_n: f64,
 }
 

@@ -402,6 +402,8 @@ fn drilling_on_bottom_settles_to_the_closed_form_of_detournays_law() {
     let out = dir.join("out");
     simulate(&example("drilling.toml"), &out, 200, 60.0, &[]);
     let trend = Csv::read(&out.join("trend.csv"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     let last = trend.rows.last().unwrap();
     let (v, omega) = (30.0 / 3600.0, std::f64::consts::TAU);
@@ -410,6 +412,19 @@ fn drilling_on_bottom_settles_to_the_closed_form_of_detournays_law() {
     let wf = a * l * sigma;
     let w0 = a * zeta * eps * d0 + wf;
     let t0 = 0.5 * a * a * eps * d0 + 0.5 * mu * gamma * a * wf;
+    // The closed form summary.json (and validate) state is the one written out here.
+    let steady = &summary["resolved"]["axial"]["bit_rock"]["steady"];
+    for (key, want) in [
+        ("depth_of_cut_m", d0),
+        ("weight_on_bit_n", w0),
+        ("torque_on_bit_nm", t0),
+    ] {
+        let got = steady[key].as_f64().unwrap();
+        assert!(
+            (got - want).abs() < 1e-12 * want,
+            "{key}: {got} against {want}"
+        );
+    }
     let rel = |name: &str, want: f64| (last[trend.col(name)] - want).abs() / want;
     // Achieved on 200 cells after 60 s: 8.8e-5 (the printed 0.1 µm is 1.2e-5 of it),
     // 2.9e-5, 5.2e-5; then 4.8e-3, 7.8e-4 and 1.2e-4.

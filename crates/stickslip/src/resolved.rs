@@ -173,6 +173,43 @@ pub struct AxialInfo {
     pub damping_per_s: f64,
     /// Per section, top to bit.
     pub sections: Vec<AxialSectionInfo>,
+    /// The bit drilling on bottom (`[bit_rock]`), if it does.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bit_rock: Option<BitRockInfo>,
+}
+
+/// What Detournay's law of a drilling bit resolves to (docs/model.md §10).
+#[derive(Debug, Clone, Serialize)]
+pub struct BitRockInfo {
+    /// Cutting weight per metre of depth of cut K_a = a ζ ε \[N/m\].
+    pub cutting_weight_n_per_m: f64,
+    /// Cutting torque per metre of depth of cut K_t = ½ a² ε \[N m/m\].
+    pub cutting_torque_nm_per_m: f64,
+    /// Full wear-flat contact force W̄_f = a l σ \[N\].
+    pub full_contact_force_n: f64,
+    /// Torque arm of the contact force A_f \[m\].
+    pub contact_arm_m: f64,
+    /// Blades N.
+    pub blades: u32,
+    /// Steady drilling at the block speed and the setpoint of the end of the run
+    /// (when both are positive): depth of cut per revolution \[m\], weight on bit \[N\]
+    /// and torque on bit \[N m\], the closed form.
+    pub steady: Option<SteadyDrilling>,
+}
+
+/// Steady drilling (docs/model.md §10).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SteadyDrilling {
+    /// Rate of penetration, the block speed \[m/h\].
+    pub rop_m_per_h: f64,
+    /// Rotary speed \[rpm\].
+    pub rpm: f64,
+    /// Depth of cut per revolution d₀ = 2π V/ω \[m\].
+    pub depth_of_cut_m: f64,
+    /// Weight on bit K_a d₀ + W̄_f \[N\].
+    pub weight_on_bit_n: f64,
+    /// Torque on bit K_t d₀ + A_f W̄_f \[N m\].
+    pub torque_on_bit_nm: f64,
 }
 
 /// One section's axial figures.
@@ -215,7 +252,9 @@ impl Resolved {
             .and_then(|a| crate::coupled::torsion_numerics(model, &case.numerics, a).ok())
             .unwrap_or(case.numerics);
         let grid = Grid::new(model, &numerics);
-        let axial = model.axial().map(|a| AxialInfo::of(model, a, &grid));
+        let axial = model
+            .axial()
+            .map(|a| AxialInfo::of(model, a, &grid, case.run.duration_s()));
         let fields = if axial.is_some() { 2.0 } else { 1.0 };
         let well = &model.well;
         let length = model.string.length_m();
@@ -295,7 +334,7 @@ impl Resolved {
 }
 
 impl AxialInfo {
-    fn of(model: &crate::Model, axial: &crate::Axial, grid: &Grid) -> Self {
+    fn of(model: &crate::Model, axial: &crate::Axial, grid: &Grid, run_s: f64) -> Self {
         use crate::top_drive::Setpoint;
         let m_per_h = |v: f64| v * 3600.0;
         let block_speed_m_per_h = match axial.block_speed() {
@@ -318,10 +357,33 @@ impl AxialInfo {
                 }
             })
             .collect();
+        let end_s = run_s;
+        let bit_rock = axial.bit_rock().map(|law| {
+            let v = axial.block_speed().at(end_s);
+            let w = model.top_drive.setpoint.at(end_s);
+            BitRockInfo {
+                cutting_weight_n_per_m: law.cutting_weight_per_m(),
+                cutting_torque_nm_per_m: law.cutting_torque_per_m(),
+                full_contact_force_n: law.full_contact_force_n(),
+                contact_arm_m: law.contact_arm_m(),
+                blades: law.blades(),
+                steady: (v > 0.0 && w > 0.0).then(|| {
+                    let (d, wob, tob) = law.steady(v, w);
+                    SteadyDrilling {
+                        rop_m_per_h: m_per_h(v),
+                        rpm: crate::units::rpm(w),
+                        depth_of_cut_m: d,
+                        weight_on_bit_n: wob,
+                        torque_on_bit_nm: tob,
+                    }
+                }),
+            }
+        });
         Self {
             block_speed_m_per_h,
             damping_per_s: axial.damping_per_s(),
             sections,
+            bit_rock,
         }
     }
 }

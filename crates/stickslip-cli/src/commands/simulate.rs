@@ -193,11 +193,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 struct Prepared {
     resolved: Resolved,
     analysis: Analysis,
-    /// The top, the cell centres and the bit [m].
+    /// The top, the cell centres and the bit \[m\].
     depths: Vec<f64>,
     /// The static loads at `depths`.
     loads: LoadProfile,
-    /// The break-off torque at the cell centres [N m].
+    /// The break-off torque at the cell centres \[N m\].
     break_off_nm: Vec<f64>,
 }
 

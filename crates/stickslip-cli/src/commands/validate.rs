@@ -248,6 +248,30 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
                 x.impedance_n_s_per_m
             );
         }
+        if let Some(b) = &a.bit_rock {
+            let _ = writeln!(
+                s,
+                "Bit drilling on bottom (Detournay): cutting {:.4e} N/m and {:.4e} N m/m of depth \
+                 of cut, full wear-flat contact {:.1} kN at an arm of {:.4} m, {} blades",
+                b.cutting_weight_n_per_m,
+                b.cutting_torque_nm_per_m,
+                b.full_contact_force_n / 1e3,
+                b.contact_arm_m,
+                b.blades
+            );
+            if let Some(d) = &b.steady {
+                let _ = writeln!(
+                    s,
+                    "  steady at {} m/h and {} rpm: depth of cut {:.3} mm per revolution, \
+                     weight on bit {:.2} kN, torque on bit {:.3} kN m",
+                    num(d.rop_m_per_h),
+                    num(d.rpm),
+                    d.depth_of_cut_m * 1e3,
+                    d.weight_on_bit_n / 1e3,
+                    d.torque_on_bit_nm / 1e3
+                );
+            }
+        }
     }
     let _ = writeln!(s);
     let g = &r.grid;
