@@ -67,7 +67,11 @@ def test_metrics_and_analysis_equal_summary_json(example):
     # rounding of the speeds' rpm -> rad/s round trip).
     for again in (stickslip.metrics(run.trend), stickslip.metrics(run.to_dataframe())):
         for key in ["period_s", "severity", "motor_torque_amplitude_nm", "stuck_fraction"]:
-            assert again[key] == pytest.approx(run.metrics[key], rel=1e-12), key
+            if run.metrics[key] is None:
+                # No stick-slip (examples/drilling.toml): no period, no severity.
+                assert again[key] is None, key
+            else:
+                assert again[key] == pytest.approx(run.metrics[key], rel=1e-12), key
 
 
 def test_profiles_have_one_row_per_snapshot(example):
