@@ -35,7 +35,8 @@
 use crate::bit_rock::{BitRock, BitState, DepthOfCut};
 use crate::error::{ModelError, finite, non_negative, positive};
 use crate::kernel::{
-    CoupledSectionStep, Field, FieldOut, advance_section_coupled, interface, top_inflow,
+    CoupledSectionStep, CoupledSourceWork, Field, FieldOut, advance_section_coupled,
+    advance_section_coupled_frictionless, interface, top_inflow,
 };
 use crate::key::Path;
 use crate::model::{Model, Numerics, Scheme};
@@ -267,6 +268,9 @@ pub struct CoupledSimulator<'m> {
     axial: Axial,
     sections: Vec<AxialSection>,
     steps: Vec<CoupledSectionStep>,
+    /// Per section: no wall friction in any cell (F_c = 0), so the kernel skips the
+    /// disc ([`advance_section_coupled_frictionless`]).
+    frictionless: Vec<bool>,
     /// Axial impedance ratios at each interface.
     z_ratios: Vec<f64>,
     /// α_a, β_a in the torsion's layout (one ghost at each end of each section).
@@ -335,6 +339,15 @@ impl<'m> CoupledSimulator<'m> {
             .windows(2)
             .map(|w| w[1].impedance_n_s_per_m / w[0].impedance_n_s_per_m)
             .collect();
+        let frictionless = grid
+            .sections
+            .iter()
+            .map(|sg| {
+                let cells = sg.first_cell..sg.first_cell + sg.cells;
+                grid.static_accel[cells.clone()].iter().all(|&f| f == 0.0)
+                    && grid.dynamic_accel[cells].iter().all(|&f| f == 0.0)
+            })
+            .collect();
         let profile = model.friction_profile();
         let mud = model.well.mud_density_kg_m3();
         let mut static_tension_n = Vec::with_capacity(grid.cells());
@@ -353,6 +366,7 @@ impl<'m> CoupledSimulator<'m> {
             torsion,
             axial,
             sections,
+            frictionless,
             steps,
             z_ratios,
             alpha: vec![0.0; total],
@@ -627,23 +641,16 @@ impl<'m> CoupledSimulator<'m> {
             };
             let fs = &torsion.grid.static_accel[cells.clone()];
             let fd = &torsion.grid.dynamic_accel[cells];
+            let (frictionless, step) = (self.frictionless[s], self.steps[s]);
             if let Some(ledger) = self.ledger.as_mut() {
-                let w = advance_section_coupled::<true>(
-                    t_in,
-                    a_in,
-                    t_out,
-                    a_out,
-                    fs,
-                    fd,
-                    self.steps[s],
-                );
+                let w = section_step::<true>(frictionless, t_in, a_in, t_out, a_out, fs, fd, step);
                 let m_t = sg.inertia_per_m * sg.dx_m;
                 let m_a = self.sections[s].mass_per_m * sg.dx_m;
                 ledger.coulomb_j += m_t * w.coulomb_torsion + m_a * w.coulomb_axial;
                 ledger.viscous_j += m_t * w.viscous_torsion + m_a * w.viscous_axial;
                 ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
             } else {
-                advance_section_coupled::<false>(t_in, a_in, t_out, a_out, fs, fd, self.steps[s]);
+                section_step::<false>(frictionless, t_in, a_in, t_out, a_out, fs, fd, step);
             }
         }
         if let Some(b) = self.on_bottom.as_mut() {
@@ -688,5 +695,34 @@ impl<'m> CoupledSimulator<'m> {
                 depth_m: 0.0,
             })
         }
+    }
+}
+
+/// One section's coupled step: the kernel without the disc where the section has no
+/// wall friction, the general one elsewhere.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn section_step<const ENERGY: bool>(
+    frictionless: bool,
+    torsion: Field<'_>,
+    axial: Field<'_>,
+    torsion_out: FieldOut<'_>,
+    axial_out: FieldOut<'_>,
+    static_accel: &[f64],
+    dynamic_accel: &[f64],
+    step: CoupledSectionStep,
+) -> CoupledSourceWork {
+    if frictionless {
+        advance_section_coupled_frictionless::<ENERGY>(torsion, axial, torsion_out, axial_out, step)
+    } else {
+        advance_section_coupled::<ENERGY>(
+            torsion,
+            axial,
+            torsion_out,
+            axial_out,
+            static_accel,
+            dynamic_accel,
+            step,
+        )
     }
 }

@@ -291,6 +291,64 @@ pub fn advance_section_coupled<const ENERGY: bool>(
     work
 }
 
+/// [`advance_section_coupled`] for a section without wall friction (F_c = 0 in every
+/// cell: a vertical hole under the gravity normal force, or μ = 0): both fields'
+/// transport and viscous damping, no disc. The same cell values as the general kernel
+/// with `static_accel` and `dynamic_accel` all 0 (up to the sign of a zero), without
+/// its square root and division per cell.
+#[inline]
+pub fn advance_section_coupled_frictionless<const ENERGY: bool>(
+    torsion: Field<'_>,
+    axial: Field<'_>,
+    torsion_out: FieldOut<'_>,
+    axial_out: FieldOut<'_>,
+    p: CoupledSectionStep,
+) -> CoupledSourceWork {
+    let n = torsion_out.alpha.len();
+    let (at, bt) = (&torsion.alpha[..n + 2], &torsion.beta[..n + 2]);
+    let (aa, ba) = (&axial.alpha[..n + 2], &axial.beta[..n + 2]);
+    let (at_out, bt_out) = (torsion_out.alpha, &mut torsion_out.beta[..n]);
+    let (aa_out, ba_out) = (&mut axial_out.alpha[..n], &mut axial_out.beta[..n]);
+    let SectionStep {
+        courant: nu,
+        dt_s: dt,
+        damping_per_s: kt,
+        ..
+    } = p.torsion;
+    let (nua, ka) = (p.axial_courant, p.axial_damping_per_s);
+    let mut work = CoupledSourceWork {
+        max_friction_excess: f64::NEG_INFINITY,
+        ..CoupledSourceWork::default()
+    };
+    for j in 0..n {
+        let a = at[j + 1];
+        let b = bt[j + 1];
+        let a_star = a - nu * (a - at[j]);
+        let b_star = b + nu * (bt[j + 2] - b);
+        let w = 0.5 * (a + b);
+        let pa = aa[j + 1];
+        let pb = ba[j + 1];
+        let pa_star = pa - nua * (pa - aa[j]);
+        let pb_star = pb + nua * (ba[j + 2] - pb);
+        let v = 0.5 * (pa + pb);
+        let st = -kt * w;
+        let sa = -ka * v;
+        at_out[j] = a_star + dt * st;
+        bt_out[j] = b_star + dt * st;
+        aa_out[j] = pa_star + dt * sa;
+        ba_out[j] = pb_star + dt * sa;
+        if ENERGY {
+            let w_bar = 0.5 * (a_star + b_star) + 0.5 * dt * st;
+            let v_bar = 0.5 * (pa_star + pb_star) + 0.5 * dt * sa;
+            work.viscous_torsion += kt * w * w_bar * dt;
+            work.viscous_axial += ka * v * v_bar * dt;
+            // No friction: |q| − F_c = 0 − 0.
+            work.max_friction_excess = 0.0;
+        }
+    }
+    work
+}
+
 /// Top boundary, ω(0) = ω_TD: the invariant entering the string, α(0) = 2 ω_TD − β(0).
 #[inline]
 pub fn top_inflow(omega_td: f64, beta_top: f64) -> f64 {
@@ -448,6 +506,70 @@ mod tests {
             p,
         );
         ((a[0] + b[0]) / 2.0, (c[0] + d[0]) / 2.0, work)
+    }
+
+    #[test]
+    fn frictionless_coupled_kernel_is_the_general_one_without_friction() {
+        // Both fields moving, stuck and sliding speeds alike: with F_c = 0 the general
+        // kernel's disc has radius 0, and the fast kernel gives its values and work.
+        let p = coupled_step(1.0);
+        let alpha_t = [0.5, 0.4, -0.2, 3.0, 2.9, -1.1, 0.01, 0.0, 0.3];
+        let beta_t = [0.0, 0.2, 0.1, 2.5, 3.3, -0.9, 0.02, 0.0, -0.4];
+        let alpha_a = [0.01, -0.02, 0.0, 0.3, -0.1, 0.05, 0.0, 1e-3, 0.2];
+        let beta_a = [0.0, 0.03, -0.01, 0.2, 0.1, -0.05, 0.0, 2e-3, 0.1];
+        let zero = [0.0; 7];
+        let mut out = [[0.0; 7]; 8];
+        let [o0, o1, o2, o3, o4, o5, o6, o7] = &mut out;
+        let general = advance_section_coupled::<true>(
+            Field {
+                alpha: &alpha_t,
+                beta: &beta_t,
+            },
+            Field {
+                alpha: &alpha_a,
+                beta: &beta_a,
+            },
+            FieldOut {
+                alpha: o0,
+                beta: o1,
+            },
+            FieldOut {
+                alpha: o2,
+                beta: o3,
+            },
+            &zero,
+            &zero,
+            p,
+        );
+        let fast = advance_section_coupled_frictionless::<true>(
+            Field {
+                alpha: &alpha_t,
+                beta: &beta_t,
+            },
+            Field {
+                alpha: &alpha_a,
+                beta: &beta_a,
+            },
+            FieldOut {
+                alpha: o4,
+                beta: o5,
+            },
+            FieldOut {
+                alpha: o6,
+                beta: o7,
+            },
+            p,
+        );
+        for k in 0..4 {
+            // Arrays compare as their cells: −0 equals +0.
+            assert_eq!(out[k], out[k + 4], "field {k}");
+        }
+        assert_eq!(general.coulomb_torsion, 0.0);
+        assert_eq!(general.coulomb_axial, 0.0);
+        assert_eq!(fast.viscous_torsion, general.viscous_torsion);
+        assert_eq!(fast.viscous_axial, general.viscous_axial);
+        assert_eq!(fast.max_friction_excess, general.max_friction_excess);
+        assert!(general.viscous_torsion > 0.0 && general.viscous_axial > 0.0);
     }
 
     #[test]
