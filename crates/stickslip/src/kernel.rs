@@ -46,6 +46,15 @@ pub struct SourceWork {
     pub max_friction_excess: f64,
 }
 
+/// The upwind transport of one field at cell `j` of a ghosted section (module docs):
+/// (α_j, β_j, α*, β*), with α* from above and β* from below at Courant number `nu`.
+#[inline(always)]
+fn transported(alpha: &[f64], beta: &[f64], j: usize, nu: f64) -> (f64, f64, f64, f64) {
+    let a = alpha[j + 1];
+    let b = beta[j + 1];
+    (a, b, a - nu * (a - alpha[j]), b + nu * (beta[j + 2] - b))
+}
+
 /// Advance the cells of one section by one step.
 ///
 /// `alpha`, `beta` hold the section's cells with one ghost value at each end
@@ -84,10 +93,7 @@ pub fn advance_section<const ENERGY: bool>(
         ..SourceWork::default()
     };
     for j in 0..n {
-        let a = alpha[j + 1];
-        let b = beta[j + 1];
-        let a_star = a - nu * (a - alpha[j]);
-        let b_star = b + nu * (beta[j + 2] - b);
+        let (a, b, a_star, b_star) = transported(alpha, beta, j, nu);
         let w = 0.5 * (a + b);
         let w_star = 0.5 * (a_star + b_star);
         let fs = static_accel[j];
@@ -224,16 +230,10 @@ pub fn advance_section_coupled<const ENERGY: bool>(
         ..CoupledSourceWork::default()
     };
     for j in 0..n {
-        let a = at[j + 1];
-        let b = bt[j + 1];
-        let a_star = a - nu * (a - at[j]);
-        let b_star = b + nu * (bt[j + 2] - b);
+        let (a, b, a_star, b_star) = transported(at, bt, j, nu);
         let w = 0.5 * (a + b);
         let w_star = 0.5 * (a_star + b_star);
-        let pa = aa[j + 1];
-        let pb = ba[j + 1];
-        let pa_star = pa - nua * (pa - aa[j]);
-        let pb_star = pb + nua * (ba[j + 2] - pb);
+        let (pa, pb, pa_star, pb_star) = transported(aa, ba, j, nua);
         let v = 0.5 * (pa + pb);
         let v_star = 0.5 * (pa_star + pb_star);
         let u = v * inv_r;
@@ -321,15 +321,9 @@ pub fn advance_section_coupled_frictionless<const ENERGY: bool>(
         ..CoupledSourceWork::default()
     };
     for j in 0..n {
-        let a = at[j + 1];
-        let b = bt[j + 1];
-        let a_star = a - nu * (a - at[j]);
-        let b_star = b + nu * (bt[j + 2] - b);
+        let (a, b, a_star, b_star) = transported(at, bt, j, nu);
         let w = 0.5 * (a + b);
-        let pa = aa[j + 1];
-        let pb = ba[j + 1];
-        let pa_star = pa - nua * (pa - aa[j]);
-        let pb_star = pb + nua * (ba[j + 2] - pb);
+        let (pa, pb, pa_star, pb_star) = transported(aa, ba, j, nua);
         let v = 0.5 * (pa + pb);
         let st = -kt * w;
         let sa = -ka * v;
