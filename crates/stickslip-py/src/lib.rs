@@ -181,10 +181,18 @@ fn set_arrays<'py>(
     Ok(())
 }
 
-/// The trend's columns, named and in the units of `trend.csv`.
-fn trend_dict<'py>(py: Python<'py>, t: &Trend) -> PyResult<Bound<'py, PyDict>> {
+/// The trend's columns, named and in the units of `trend.csv`, with the axial ones of
+/// a coupled run.
+fn trend_dict<'py>(
+    py: Python<'py>,
+    t: &Trend,
+    axial: Option<&stickslip::output::AxialTrend>,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     set_arrays(py, &d, stickslip::view::trend_columns(t))?;
+    if let Some(a) = axial {
+        set_arrays(py, &d, stickslip::view::axial_columns(a))?;
+    }
     Ok(d)
 }
 
@@ -294,9 +302,13 @@ impl NativeCase {
         let out = &view.output;
 
         let d = PyDict::new(py);
-        d.set_item("trend", trend_dict(py, &out.trend)?)?;
+        let axial = out.axial.as_ref();
+        d.set_item("trend", trend_dict(py, &out.trend, axial.map(|a| &a.0))?)?;
         match &out.overview {
-            Some(o) => d.set_item("overview", trend_dict(py, o)?)?,
+            Some(o) => d.set_item(
+                "overview",
+                trend_dict(py, o, axial.and_then(|a| a.1.as_ref()))?,
+            )?,
             None => d.set_item("overview", py.None())?,
         }
         d.set_item("setpoint_rpm", view.setpoint_rpm.clone().into_pyarray(py))?;

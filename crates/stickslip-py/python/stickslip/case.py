@@ -214,7 +214,9 @@ class Run:
     ``trend``
         dict of numpy arrays, the columns of ``trend.csv``: ``time_s``,
         ``top_drive_speed_rpm``, ``motor_torque_nm``, ``surface_torque_nm``,
-        ``bit_speed_rpm``;
+        ``bit_speed_rpm``, and with the axial model on (``[hoist]``)
+        ``bit_axial_speed_m_s``, ``hook_load_n``, ``weight_on_bit_n``,
+        ``torque_on_bit_nm``, ``depth_of_cut_m``;
     ``setpoint_rpm``
         the top drive's setpoint at the trend times;
     ``overview``
