@@ -146,6 +146,17 @@ impl Axial {
     }
 }
 
+/// The numerics of the grid a run of `model` takes: with the axial model on
+/// (`[hoist]`) the coupled one (`torsion_numerics`; a case's scheme is upwind, which
+/// `Case::new` checks), else `numerics` as given. The run, its cost estimate and its
+/// resolved figures all read the grid of these.
+pub fn run_numerics(model: &Model, numerics: &Numerics) -> Numerics {
+    model
+        .axial()
+        .and_then(|a| torsion_numerics(model, numerics, a).ok())
+        .unwrap_or(*numerics)
+}
+
 /// The numerics of the torsional grid of a coupled run: upwind at ν r with
 /// r = min_i c_t,i / max(c_t,i, c_a,i), so that both Courant numbers stay ≤ ν (module
 /// docs, "Time step"); the characteristic scheme is refused.

@@ -246,12 +246,8 @@ impl Resolved {
     /// Resolve `case` with the profile times `profile_times_s`.
     pub fn of(case: &Case, profile_times_s: &[f64]) -> Self {
         let model = &case.model;
-        // With [hoist] the coupled grid (Case::new has checked the scheme).
-        let numerics = model
-            .axial()
-            .and_then(|a| crate::coupled::torsion_numerics(model, &case.numerics, a).ok())
-            .unwrap_or(case.numerics);
-        let grid = Grid::new(model, &numerics);
+        // With [hoist] the coupled grid.
+        let grid = Grid::new(model, &crate::coupled::run_numerics(model, &case.numerics));
         let axial = model
             .axial()
             .map(|a| AxialInfo::of(model, a, &grid, case.run.duration_s()));

@@ -59,14 +59,8 @@ impl Estimate {
     /// With the axial model on (`[hoist]`) the grid is the coupled one (its smaller
     /// time step) and a cell-update counts both fields, as the coupled benchmark does.
     pub fn of(model: &Model, numerics: &Numerics, settings: &RunSettings) -> Self {
-        let (numerics, fields) = match model.axial() {
-            // A case's numerics with [hoist] are upwind (Case::new checks it).
-            Some(axial) => (
-                crate::coupled::torsion_numerics(model, numerics, axial).unwrap_or(*numerics),
-                2.0,
-            ),
-            None => (*numerics, 1.0),
-        };
+        let fields = if model.axial().is_some() { 2.0 } else { 1.0 };
+        let numerics = crate::coupled::run_numerics(model, numerics);
         let layout = Layout::of(model, &numerics);
         let cells = layout.total_cells();
         let ts = model.top_drive.controller_period_s;

@@ -210,7 +210,12 @@ impl Prepared {
     ) -> Result<Self, CaseError> {
         let resolved = Resolved::of(case, settings.profile_times_s());
         let analysis = Analysis::new(&case.model);
-        let grid = Grid::new(&case.model, &case.numerics);
+        // The grid of the run (with [hoist] the coupled one): its cell centres are the
+        // profiles' depths.
+        let grid = Grid::new(
+            &case.model,
+            &stickslip::coupled::run_numerics(&case.model, &case.numerics),
+        );
         let md = grid.cell_md_m();
         let break_off_nm = stickslip::analysis::break_off_torques_nm(&case.model, md);
         let mut depths = Vec::with_capacity(md.len() + 2);
