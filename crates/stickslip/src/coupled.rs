@@ -34,6 +34,7 @@
 
 use crate::bit_rock::{BitRock, BitState, DepthOfCut};
 use crate::error::{ModelError, finite, non_negative, positive};
+use crate::jsv19::{Jsv19Bit, Jsv19Run};
 use crate::kernel::{
     CoupledSectionStep, CoupledSourceWork, Field, FieldOut, advance_section_coupled,
     advance_section_coupled_frictionless, interface, top_inflow,
@@ -48,6 +49,18 @@ use crate::top_drive::Setpoint;
 /// Engineering* (SPE Textbook Series 2, 1986), rounded.
 pub const STEEL_YOUNGS_MODULUS_PA: f64 = 207e9;
 
+/// Which equations a coupled run solves where the public JSV19 code and the
+/// consistent model differ ([`crate::jsv19`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Compatibility {
+    /// The consistent model of docs/model.md §9–§10.
+    #[default]
+    Consistent,
+    /// The public code of Aarsnes & van de Wouw (J. Sound Vib. 2019), quirks
+    /// included: its bit, depth of cut and state at t = 0 ([`crate::jsv19`]).
+    Jsv19,
+}
+
 /// The axial part of a coupled run: material, damping and the top boundary,
 /// validated (built by [`Axial::new`] from code or by [`crate::Case::new`] from a
 /// `[hoist]` table).
@@ -57,6 +70,7 @@ pub struct Axial {
     damping_per_s: f64,
     block_speed: Setpoint,
     bit_rock: Option<BitRock>,
+    compatibility: Compatibility,
 }
 
 impl Axial {
@@ -100,6 +114,7 @@ impl Axial {
             damping_per_s,
             block_speed,
             bit_rock: None,
+            compatibility: Compatibility::Consistent,
         })
     }
 
@@ -110,6 +125,20 @@ impl Axial {
             bit_rock: Some(law),
             ..self.clone()
         }
+    }
+
+    /// This axial part solving the equations of `compatibility`; a run checks that
+    /// the model suits it ([`crate::jsv19::requirements`]).
+    pub fn with_compatibility(&self, compatibility: Compatibility) -> Self {
+        Self {
+            compatibility,
+            ..self.clone()
+        }
+    }
+
+    /// Which equations the run solves.
+    pub fn compatibility(&self) -> Compatibility {
+        self.compatibility
     }
 
     /// The bit-rock law of a bit drilling on bottom, if any.
@@ -305,7 +334,7 @@ pub struct CoupledSimulator<'m> {
 #[derive(Debug, Clone)]
 struct OnBottom {
     law: BitRock,
-    rock: DepthOfCut,
+    rock: Rock,
     /// Bit angle Θ_b \[rad\] and depth X_b below where it started \[m\]: the integrals
     /// of the bit speeds.
     angle_rad: f64,
@@ -313,6 +342,16 @@ struct OnBottom {
     /// The depth of cut and the bit's state of the last step.
     depth_of_cut_m: f64,
     state: BitState,
+}
+
+/// How the depth of cut is found, and with it the bit's law.
+#[derive(Debug, Clone)]
+enum Rock {
+    /// The rock surface the blades leave, the inclusion solved at the bit.
+    Surface(DepthOfCut),
+    /// The JSV19 code's transport of the depth of cut and its switching law; the
+    /// lowest cell's speeds at the step's start, which advance the transport.
+    Jsv19 { bit: Jsv19Bit, speeds: (f64, f64) },
 }
 
 impl<'m> CoupledSimulator<'m> {
@@ -396,10 +435,70 @@ impl<'m> CoupledSimulator<'m> {
                 key: Path::of("bit_rock"),
             });
         }
-        Ok(match sim.axial.bit_rock {
-            Some(law) => sim.with_bit_rock(law),
-            None => sim,
-        })
+        match (sim.axial.compatibility, sim.axial.bit_rock) {
+            (Compatibility::Jsv19, _) => {
+                let run = crate::jsv19::requirements(model, &sim.axial)?;
+                Ok(sim.with_jsv19(run))
+            }
+            (Compatibility::Consistent, Some(law)) => Ok(sim.with_bit_rock(law)),
+            (Compatibility::Consistent, None) => Ok(sim),
+        }
+    }
+
+    /// This simulator in the JSV19 code's state at t = 0 with its bit
+    /// ([`crate::jsv19`]): one uniform section, as [`crate::jsv19::requirements`]
+    /// checked.
+    fn with_jsv19(mut self, run: Jsv19Run) -> Self {
+        let sg = self.torsion.grid.sections[0].clone();
+        let (n, length) = (sg.cells, sg.dx_m * sg.cells as f64);
+        let inertia = (sg.inertia_per_m, self.steps[0].torsion.damping_per_s);
+        let a = self.sections[0];
+        let start = crate::jsv19::initial_state(
+            &run.law,
+            n,
+            length,
+            run.rop_m_s,
+            run.omega0_rad_s,
+            (a.mass_per_m, self.axial.damping_per_s),
+            inertia,
+        );
+        let z = a.impedance_n_s_per_m;
+        for (j, ((v, f), _)) in start.iter().enumerate() {
+            self.alpha[j + 1] = v - f / z;
+            self.beta[j + 1] = v + f / z;
+        }
+        let (omega, torque): (Vec<f64>, Vec<f64>) = start.iter().map(|(_, t)| *t).unzip();
+        self.torsion.set_profiles(&omega, &torque);
+        self.torsion.sample_controller();
+        let bit = Jsv19Bit::new(
+            run.law.blades(),
+            self.torsion.grid.dt_s,
+            run.omega0_rad_s,
+            run.rop_m_s,
+        );
+        let last = self.alpha.len() - 2;
+        let state = bit.boundary(
+            &run.law,
+            (self.alpha[last], self.beta[last]),
+            (
+                self.torsion.state.alpha[last],
+                self.torsion.state.beta[last],
+            ),
+            z,
+            sg.impedance,
+        );
+        self.on_bottom = Some(OnBottom {
+            law: run.law,
+            depth_of_cut_m: bit.depth_of_cut_m(),
+            rock: Rock::Jsv19 {
+                bit,
+                speeds: (0.0, 0.0),
+            },
+            angle_rad: 0.0,
+            depth_m: 0.0,
+            state,
+        });
+        self
     }
 
     /// This simulator with the bit on bottom under Detournay's law `law` (docs/model.md
@@ -415,7 +514,7 @@ impl<'m> CoupledSimulator<'m> {
         );
         self.on_bottom = Some(OnBottom {
             law,
-            rock: DepthOfCut::new(law.blades(), 0.0, 0.0, 0.0),
+            rock: Rock::Surface(DepthOfCut::new(law.blades(), 0.0, 0.0, 0.0)),
             angle_rad: 0.0,
             depth_m: 0.0,
             depth_of_cut_m: 0.0,
@@ -520,12 +619,7 @@ impl<'m> CoupledSimulator<'m> {
     /// shallowest bad depth of the torsion, or the surface for the axial field.
     pub fn check_finite(&self) -> Result<(), ModelError> {
         self.torsion.check_finite()?;
-        let bad = self
-            .alpha
-            .iter()
-            .zip(&self.beta)
-            .any(|(a, b)| !(a.is_finite() && b.is_finite()));
-        if bad {
+        if !(crate::solver::all_finite(&self.alpha) && crate::solver::all_finite(&self.beta)) {
             let md = self.torsion.grid.cell_md_m.iter();
             let depth_m = self
                 .axial_cells()
@@ -607,14 +701,23 @@ impl<'m> CoupledSimulator<'m> {
                 // free bit of `fill_ghosts`.
                 let z_a = self.sections[n_sec - 1].impedance_n_s_per_m;
                 let z_t = grid.sections[n_sec - 1].impedance;
-                let d = b.rock.depth_of_cut_m(b.angle_rad, b.depth_m);
-                let st = b.law.boundary(
-                    self.alpha[last],
-                    self.torsion.state.alpha[last],
-                    z_a,
-                    z_t,
-                    d,
-                );
+                let ts = &self.torsion.state;
+                let (st, d) = match &mut b.rock {
+                    Rock::Surface(rock) => {
+                        let d = rock.depth_of_cut_m(b.angle_rad, b.depth_m);
+                        let st = b
+                            .law
+                            .boundary(self.alpha[last], ts.alpha[last], z_a, z_t, d);
+                        (st, d)
+                    }
+                    Rock::Jsv19 { bit, speeds } => {
+                        let axial = (self.alpha[last], self.beta[last]);
+                        let torsion = (ts.alpha[last], ts.beta[last]);
+                        *speeds = (0.5 * (axial.0 + axial.1), 0.5 * (torsion.0 + torsion.1));
+                        let d = bit.depth_of_cut_m();
+                        (bit.boundary(&b.law, axial, torsion, z_a, z_t), d)
+                    }
+                };
                 self.beta[last + 1] = st.beta_axial;
                 let ts = &mut self.torsion.state;
                 ts.beta[last + 1] = st.beta_torsion;
@@ -668,7 +771,10 @@ impl<'m> CoupledSimulator<'m> {
             let st = b.state;
             b.angle_rad += st.speed_rad_s * dt;
             b.depth_m += st.axial_speed_m_s * dt;
-            b.rock.record(b.angle_rad, b.depth_m);
+            match &mut b.rock {
+                Rock::Surface(rock) => rock.record(b.angle_rad, b.depth_m),
+                Rock::Jsv19 { bit, speeds } => bit.advance(dt, speeds.0, speeds.1),
+            }
             if let Some(ledger) = self.ledger.as_mut() {
                 ledger.bit_j += (st.weight_on_bit_n * st.axial_speed_m_s
                     + st.torque_on_bit_nm * st.speed_rad_s)

@@ -276,6 +276,12 @@ pub enum ModelError {
          bit.state = \"off-bottom\")"
     )]
     TwoBitLaws { key: Path },
+    /// A case in the JSV19 compatibility mode that the public code could not run.
+    #[error(
+        "{key}: hoist.compatibility = \"jsv19\" reproduces the public code of Aarsnes & \
+         van de Wouw (2019), which needs {what}"
+    )]
+    Jsv19Needs { key: Path, what: &'static str },
     /// A list of per-section values of the wrong length.
     #[error("{key}: {given} values of {what} for {sections} sections; give one per section")]
     OnePerSection {
@@ -317,6 +323,7 @@ impl ModelError {
             | OnePerSection { key, .. }
             | AxialKeyWithoutHoist { key }
             | TwoBitLaws { key }
+            | Jsv19Needs { key, .. }
             | TooFewCells { key, .. }
             | NotMultipleOfSample { key, .. }
             | BadSchedule { key, .. }

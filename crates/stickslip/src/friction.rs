@@ -200,6 +200,15 @@ impl Friction {
         self.viscous_damping_per_s
     }
 
+    /// These parameters with the viscous damping rate `per_s` (already validated as
+    /// 0 or more: the JSV19 compatibility mode doubles the case's rate).
+    pub(crate) fn with_viscous_damping_per_s(&self, per_s: f64) -> Self {
+        Self {
+            viscous_damping_per_s: per_s,
+            ..self.clone()
+        }
+    }
+
     /// These parameters with another normal-force model (for comparing the models on
     /// one string; a case checks that the soft-string model has its mud density).
     pub fn with_normal_force(&self, normal_force: NormalForce) -> Self {

@@ -41,6 +41,7 @@ pub mod error;
 pub mod frequency;
 pub mod friction;
 pub mod grid;
+pub mod jsv19;
 pub mod kernel;
 pub mod key;
 pub mod metrics;

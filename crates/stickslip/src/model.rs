@@ -3,11 +3,13 @@
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
 use crate::bit_rock::{BitRock, BitRockParameters, ContactArm};
-use crate::coupled::{Axial, STEEL_YOUNGS_MODULUS_PA};
+use crate::coupled::{Axial, Compatibility, STEEL_YOUNGS_MODULUS_PA};
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::key::Path;
-use crate::spec::{BitSpec, BitStateSpec, CaseSpec, HoistSpec, SchemeSpec, SectionSpec};
+use crate::spec::{
+    BitSpec, BitStateSpec, CaseSpec, CompatibilitySpec, HoistSpec, SchemeSpec, SectionSpec,
+};
 use crate::string::DrillString;
 use crate::top_drive::{Setpoint, TopDrive, Tuning};
 use crate::well::Well;
@@ -574,7 +576,21 @@ impl Case {
                         key: Path::of("simulation.scheme"),
                     });
                 }
-                let axial = axial_of(&model, hoist, &spec.string)?;
+                let mut axial = axial_of(&model, hoist, &spec.string)?;
+                let jsv19 = hoist.compatibility == Some(CompatibilitySpec::Jsv19);
+                if jsv19 {
+                    // The code's velocity equations damp at twice its rates k_a,
+                    // k_t, and its top turns at the prescribed speed.
+                    axial = axial
+                        .with_damping_per_s(2.0 * axial.damping_per_s())?
+                        .with_compatibility(Compatibility::Jsv19);
+                    model.friction = model
+                        .friction
+                        .with_viscous_damping_per_s(2.0 * model.friction.viscous_damping_per_s());
+                    model.top_drive = model
+                        .top_drive
+                        .with_prescribed_speed(model.top_drive.setpoint().clone())?;
+                }
                 model.axial = Some(match &spec.bit_rock {
                     None => axial,
                     Some(b) => {
@@ -586,6 +602,10 @@ impl Case {
                         axial.with_bit_rock(bit_rock_of(b)?)
                     }
                 });
+                if jsv19 {
+                    let axial = model.axial.as_ref().expect("set above");
+                    crate::jsv19::requirements(&model, axial)?;
+                }
             }
         }
         Ok(Self {

@@ -176,6 +176,22 @@ pub struct AxialInfo {
     /// The bit drilling on bottom (`[bit_rock]`), if it does.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bit_rock: Option<BitRockInfo>,
+    /// The JSV19 compatibility mode (`hoist.compatibility = "jsv19"`), if on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jsv19: Option<Jsv19Info>,
+}
+
+/// What the JSV19 compatibility mode resolves to ([`crate::jsv19`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct Jsv19Info {
+    /// Cells P_l of the depth-of-cut transport.
+    pub depth_of_cut_cells: usize,
+    /// The bit speed above which that transport is unstable, 2π/(N Δt P_l) [rad/s].
+    pub stable_below_rad_s: f64,
+    /// The bit's switching speeds: axial [m/s] and angular [rad/s].
+    pub axial_threshold_m_s: f64,
+    /// See `axial_threshold_m_s`.
+    pub torsional_threshold_rad_s: f64,
 }
 
 /// What Detournay's law of a drilling bit resolves to (docs/model.md §10).
@@ -375,11 +391,29 @@ impl AxialInfo {
                 }),
             }
         });
+        let jsv19 = (axial.compatibility() == crate::coupled::Compatibility::Jsv19)
+            .then(|| crate::jsv19::requirements(model, axial).ok())
+            .flatten()
+            .map(|run| {
+                let bit = crate::jsv19::Jsv19Bit::new(
+                    run.law.blades(),
+                    grid.dt_s,
+                    run.omega0_rad_s,
+                    run.rop_m_s,
+                );
+                Jsv19Info {
+                    depth_of_cut_cells: bit.cells(),
+                    stable_below_rad_s: bit.stable_below_rad_s(grid.dt_s),
+                    axial_threshold_m_s: crate::jsv19::AXIAL_THRESHOLD_M_S,
+                    torsional_threshold_rad_s: crate::jsv19::TORSIONAL_THRESHOLD_RAD_S,
+                }
+            });
         Self {
             block_speed_m_per_h,
             damping_per_s: axial.damping_per_s(),
             sections,
             bit_rock,
+            jsv19,
         }
     }
 }

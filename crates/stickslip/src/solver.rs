@@ -93,6 +93,17 @@ impl Energy {
     }
 }
 
+/// Every value of `v` is finite. x · 0 is ±0 for a finite x and NaN otherwise:
+/// OR-ing its bits without the sign is zero exactly when every value is finite.
+/// Integer ORs reassociate, so the loop vectorises (a sum of floats would not, and an
+/// early exit would not either).
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    v.iter()
+        .fold(0u64, |acc, x| acc | ((x * 0.0).to_bits() << 1))
+        == 0
+}
+
 /// The time stepper of one model.
 #[derive(Debug, Clone)]
 pub struct Simulator<'m> {
@@ -295,7 +306,7 @@ impl<'m> Simulator<'m> {
         }
     }
 
-    fn sample_controller(&mut self) {
+    pub(crate) fn sample_controller(&mut self) {
         let t = self.time_s();
         let w = self.state.omega_td_rad_s;
         match &self.model.top_drive.drive {
@@ -428,14 +439,8 @@ impl<'m> Simulator<'m> {
 
     /// Check every cell; the error names the time and the shallowest bad depth.
     pub fn check_finite(&self) -> Result<(), ModelError> {
-        // x · 0 is ±0 for a finite x and NaN otherwise: OR-ing its bits without the
-        // sign is zero exactly when every value is finite. Integer ORs reassociate,
-        // so the loop vectorises (a sum of floats would not).
-        let non_zero = |v: &[f64]| {
-            v.iter()
-                .fold(0u64, |acc, x| acc | ((x * 0.0).to_bits() << 1))
-        };
-        if non_zero(&self.state.alpha) | non_zero(&self.state.beta) == 0
+        if all_finite(&self.state.alpha)
+            && all_finite(&self.state.beta)
             && self.state.omega_td_rad_s.is_finite()
         {
             Ok(())

@@ -375,6 +375,22 @@ pub struct HoistSpec {
     /// with nothing else acting; default 0 (none; the wall friction still acts).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub axial_damping_per_s: f64,
+    /// `"jsv19"`: solve the equations of the public code of Aarsnes & van de Wouw
+    /// (J. Sound Vib. 2019) instead of the consistent model, to compare with it
+    /// (docs/model.md §11): its bit, depth of cut and state at t = 0, the top speed
+    /// prescribed at `top_drive.setpoint_rpm`, and `friction.viscous_damping_per_s`
+    /// and `axial_damping_per_s` read as the code's k_t, k_a, which damp the speeds
+    /// at twice those rates. Omitted: the consistent model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compatibility: Option<CompatibilitySpec>,
+}
+
+/// `hoist.compatibility`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CompatibilitySpec {
+    /// The public code of Aarsnes & van de Wouw (2019), `Coupled/` folder.
+    Jsv19,
 }
 
 /// `[bit_rock]`: a PDC bit drilling on bottom under Detournay's law (docs/model.md

@@ -2,7 +2,7 @@
 
 use super::CaseArgs;
 use stickslip::resolved::Resolved;
-use stickslip::top_drive::Setpoint;
+use stickslip::top_drive::{Drive, Setpoint};
 use stickslip::{Case, Scheme, units};
 
 /// Check a case file and print what it resolves to, without running it.
@@ -158,19 +158,28 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         ),
     };
     let c = &r.controller;
-    let _ = writeln!(
-        s,
-        "Top drive: I = {} kg m^2, controller {}: kp = {} N m s/rad, ki = {} N m/rad, period {} s\n  setpoint {setpoint}{}{}",
-        num(td.inertia_kg_m2()),
-        c.name,
-        num(td.kp_nm_s_per_rad()),
-        num(td.ki_nm_per_rad()),
-        num(td.controller_period_s()),
-        td.setpoint_filter_s()
-            .map_or(String::new(), |t| format!(", filtered with {t} s")),
-        td.max_torque_nm()
-            .map_or(String::new(), |t| format!(", torque limit {t} N m")),
-    );
+    if let Drive::PrescribedSpeed(_) = td.drive() {
+        let _ = writeln!(
+            s,
+            "Top drive: speed prescribed at the setpoint, {setpoint} (hoist.compatibility; no \
+             top-drive inertia or controller), sample period {} s",
+            num(td.controller_period_s()),
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "Top drive: I = {} kg m^2, controller {}: kp = {} N m s/rad, ki = {} N m/rad, period {} s\n  setpoint {setpoint}{}{}",
+            num(td.inertia_kg_m2()),
+            c.name,
+            num(td.kp_nm_s_per_rad()),
+            num(td.ki_nm_per_rad()),
+            num(td.controller_period_s()),
+            td.setpoint_filter_s()
+                .map_or(String::new(), |t| format!(", filtered with {t} s")),
+            td.max_torque_nm()
+                .map_or(String::new(), |t| format!(", torque limit {t} N m")),
+        );
+    }
     let zeta = c.top_impedance_nm_s_per_rad;
     let f1 = c
         .first_resonance_hz
@@ -239,6 +248,20 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
             "\nHoist (axial model on): block speed, downward positive, {speed}; axial damping {} 1/s",
             num(a.damping_per_s)
         );
+        if let Some(j) = &a.jsv19 {
+            let _ = writeln!(
+                s,
+                "  compatibility \"jsv19\": the public code's equations (docs/model.md §11): the \
+                 speeds damped at twice its k_a, k_t (the rates shown), its bit switching on the \
+                 lowest cell's speeds ({} m/s, {} rad/s), the depth of cut transported on {} \
+                 cells (unstable above {:.1} rad/s = {:.0} rpm), its state at t = 0",
+                num(j.axial_threshold_m_s),
+                num(j.torsional_threshold_rad_s),
+                j.depth_of_cut_cells,
+                j.stable_below_rad_s,
+                units::rpm(j.stable_below_rad_s),
+            );
+        }
         for (i, x) in a.sections.iter().enumerate() {
             let _ = writeln!(
                 s,
