@@ -1,7 +1,7 @@
 //! The JSV19 compatibility mode against the public code itself: `examples/jsv19-coupled.toml`
 //! is the default run of Aarsnes & van de Wouw's `Coupled/MAIN.m` (2000 m, 30 rpm,
 //! 30 m/h, 1000 cells, 25 s), and `tests/data/jsv19-default-octave.csv` that run
-//! under GNU Octave 7.3 (every fifth output, 15 ms apart; docs/validation.md says how
+//! under GNU Octave 7.3 (every fifth output, 15 ms apart; the README says how
 //! it was made). Cases the code cannot run are refused naming the key.
 
 mod common;

@@ -6,8 +6,8 @@
 //! (2 × cells × steps); the torsional line counts one field at its own (larger) step.
 //! Two runs of the coupled step: the block still (the torsion alone, the disc with
 //! v = 0), and pulling out at 0.5 m/s while rotating (every cell sliding on the disc).
-//! Then a run of the size of the public JSV19 code's default (2000 m vertical, no wall
-//! friction, so the kernel without the disc), drilling under Detournay's law.
+//! Then the public JSV19 code's default run in its compatibility mode (2000 m
+//! vertical, no wall friction, so the kernel without the disc), drilling.
 
 use std::time::Instant;
 use stickslip::coupled::{Axial, CoupledSimulator};
@@ -25,7 +25,7 @@ fn coupled(label: &str, case: &Case, block_m_s: f64) {
 
 /// Median of 7 coupled runs of `model` (with the grid and duration of `case`).
 fn coupled_run(label: &str, model: &stickslip::Model, case: &Case, axial: &Axial) {
-    let samples = (case.run.duration_s() / 0.01).round() as u64;
+    let samples = (case.run.duration_s() / model.top_drive().controller_period_s()).round() as u64;
     let mut times = Vec::new();
     let mut updates = 0.0;
     for _ in 0..7 {
@@ -71,30 +71,21 @@ fn main() {
     drilling();
 }
 
-/// The size of the public JSV19 code's default run: 2000 m of uniform pipe (its
-/// r_o, r_i, E, G, ρ) in a vertical hole, 1000 cells, 25 s, the top turned at 30 rpm
-/// and lowered at 30 m/h, the code's bit under Detournay's law with its contact arm
-/// and its damping (2k = 2 1/s in both fields). Not its compatibility mode (initial
-/// state, thresholds): the same work per step, for timing beside it under Octave.
+/// The public JSV19 code's default run, `examples/jsv19-coupled.toml` in its
+/// compatibility mode: 2000 m of uniform pipe in a vertical hole, 1000 cells, 25 s,
+/// the top turned at 30 rpm and lowered at 30 m/h, the code's bit and depth of cut.
+/// Timed beside the code under GNU Octave (README, "Agreement with the reference code").
 fn drilling() {
-    use stickslip::bit_rock::{BitRock, ContactArm};
-    use stickslip::top_drive::Setpoint;
-    let mut spec = samples::uniform(2000.0, 0.0, 0.0);
-    spec.string[0].od_m = 0.127;
-    spec.string[0].id_m = Some(0.108);
-    spec.string[0].shear_modulus_pa = 77e9;
-    spec.string[0].density_kg_m3 = 8000.0;
-    spec.friction.viscous_damping_per_s = 2.0;
-    spec.simulation.cells = 1000;
-    spec.simulation.duration_s = 25.0;
-    let case = Case::new(&spec).expect("valid");
-    let model = case
-        .model
-        .with_prescribed_speed(Setpoint::Constant(std::f64::consts::PI))
-        .expect("valid");
-    let axial = Axial::new(&model, vec![200e9], 2.0, Setpoint::Constant(30.0 / 3600.0))
-        .expect("valid")
-        .with_bit_rock(BitRock::jsv19_default().with_arm(ContactArm::Jsv19));
-    println!("JSV19 default run's size (2000 m vertical, 1000 cells, 25 s), no wall friction");
-    coupled_run("coupled, drilling 30 rpm, 30 m/h", &model, &case, &axial);
+    let spec: stickslip::CaseSpec =
+        toml::from_str(include_str!("../../../examples/jsv19-coupled.toml"))
+            .expect("the example parses");
+    let case = Case::new(&spec).expect("the example is valid");
+    let axial = case.model.axial().expect("the example has [hoist]").clone();
+    println!("JSV19 default run, examples/jsv19-coupled.toml (2000 m, 1000 cells, 25 s)");
+    coupled_run(
+        "coupled, drilling 30 rpm, 30 m/h (jsv19)",
+        &case.model,
+        &case,
+        &axial,
+    );
 }

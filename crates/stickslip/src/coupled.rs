@@ -36,7 +36,7 @@ use crate::bit_rock::{BitRock, BitState, DepthOfCut};
 use crate::error::{ModelError, finite, non_negative, positive};
 use crate::jsv19::{Jsv19Bit, Jsv19Run};
 use crate::kernel::{
-    CoupledSectionStep, CoupledSourceWork, Field, FieldOut, advance_section_coupled,
+    CoupledSectionStep, CoupledSourceWork, Field, advance_section_coupled,
     advance_section_coupled_frictionless, interface, top_inflow,
 };
 use crate::key::Path;
@@ -316,8 +316,6 @@ pub struct CoupledSimulator<'m> {
     /// α_a, β_a in the torsion's layout (one ghost at each end of each section).
     alpha: Vec<f64>,
     beta: Vec<f64>,
-    scratch_alpha: Vec<f64>,
-    scratch_beta: Vec<f64>,
     /// Static tension F_s at each cell centre \[N\].
     static_tension_n: Vec<f64>,
     /// w_x dx per cell \[N\]: the buoyed weight along the string.
@@ -421,8 +419,6 @@ impl<'m> CoupledSimulator<'m> {
             z_ratios,
             alpha: vec![0.0; total],
             beta: vec![0.0; total],
-            scratch_alpha: vec![0.0; total],
-            scratch_beta: vec![0.0; total],
             static_tension_n,
             weight_n,
             on_bottom: None,
@@ -737,34 +733,26 @@ impl<'m> CoupledSimulator<'m> {
             let off = torsion.offsets[s];
             let n = sg.cells;
             let cells = sg.first_cell..sg.first_cell + n;
-            let t_in = Field {
-                alpha: &torsion.state.alpha[off..off + n + 2],
-                beta: &torsion.state.beta[off..off + n + 2],
+            let t_field = Field {
+                alpha: &mut torsion.state.alpha[off..off + n + 2],
+                beta: &mut torsion.state.beta[off..off + n + 2],
             };
-            let a_in = Field {
-                alpha: &self.alpha[off..off + n + 2],
-                beta: &self.beta[off..off + n + 2],
-            };
-            let t_out = FieldOut {
-                alpha: &mut torsion.scratch_alpha[off + 1..off + n + 1],
-                beta: &mut torsion.scratch_beta[off + 1..off + n + 1],
-            };
-            let a_out = FieldOut {
-                alpha: &mut self.scratch_alpha[off + 1..off + n + 1],
-                beta: &mut self.scratch_beta[off + 1..off + n + 1],
+            let a_field = Field {
+                alpha: &mut self.alpha[off..off + n + 2],
+                beta: &mut self.beta[off..off + n + 2],
             };
             let fs = &torsion.grid.static_accel[cells.clone()];
             let fd = &torsion.grid.dynamic_accel[cells];
             let (frictionless, step) = (self.frictionless[s], self.steps[s]);
             if let Some(ledger) = self.ledger.as_mut() {
-                let w = section_step::<true>(frictionless, t_in, a_in, t_out, a_out, fs, fd, step);
+                let w = section_step::<true>(frictionless, t_field, a_field, fs, fd, step);
                 let m_t = sg.inertia_per_m * sg.dx_m;
                 let m_a = self.sections[s].mass_per_m * sg.dx_m;
                 ledger.coulomb_j += m_t * w.coulomb_torsion + m_a * w.coulomb_axial;
                 ledger.viscous_j += m_t * w.viscous_torsion + m_a * w.viscous_axial;
                 ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
             } else {
-                section_step::<false>(frictionless, t_in, a_in, t_out, a_out, fs, fd, step);
+                section_step::<false>(frictionless, t_field, a_field, fs, fd, step);
             }
         }
         if let Some(b) = self.on_bottom.as_mut() {
@@ -781,9 +769,6 @@ impl<'m> CoupledSimulator<'m> {
                     * dt;
             }
         }
-        self.torsion.swap_scratch();
-        std::mem::swap(&mut self.alpha, &mut self.scratch_alpha);
-        std::mem::swap(&mut self.beta, &mut self.scratch_beta);
         if let Some((gravity, hook)) = before {
             // Trapezoidal in time: the mean of the powers before and after the step.
             let (gravity_after, hook_after) = (self.gravity_power_w(), self.hook_load_n());
@@ -823,23 +808,13 @@ fn section_step<const ENERGY: bool>(
     frictionless: bool,
     torsion: Field<'_>,
     axial: Field<'_>,
-    torsion_out: FieldOut<'_>,
-    axial_out: FieldOut<'_>,
     static_accel: &[f64],
     dynamic_accel: &[f64],
     step: CoupledSectionStep,
 ) -> CoupledSourceWork {
     if frictionless {
-        advance_section_coupled_frictionless::<ENERGY>(torsion, axial, torsion_out, axial_out, step)
+        advance_section_coupled_frictionless::<ENERGY>(torsion, axial, step)
     } else {
-        advance_section_coupled::<ENERGY>(
-            torsion,
-            axial,
-            torsion_out,
-            axial_out,
-            static_accel,
-            dynamic_accel,
-            step,
-        )
+        advance_section_coupled::<ENERGY>(torsion, axial, static_accel, dynamic_accel, step)
     }
 }

@@ -393,7 +393,7 @@ impl<'m> Simulator<'m> {
 
     /// Make the scratch arrays the state (after every cell has been advanced).
     #[inline]
-    pub(crate) fn swap_scratch(&mut self) {
+    fn swap_scratch(&mut self) {
         std::mem::swap(&mut self.state.alpha, &mut self.scratch_alpha);
         std::mem::swap(&mut self.state.beta, &mut self.scratch_beta);
     }
