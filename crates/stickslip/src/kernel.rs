@@ -46,19 +46,12 @@ pub struct SourceWork {
     pub max_friction_excess: f64,
 }
 
-/// The upwind transport of one field at cell `j` of a ghosted section (module docs):
-/// (α_j, β_j, α*, β*), with α* from above and β* from below at Courant number `nu`.
-#[inline(always)]
-fn transported(alpha: &[f64], beta: &[f64], j: usize, nu: f64) -> (f64, f64, f64, f64) {
-    let a = alpha[j + 1];
-    let b = beta[j + 1];
-    (a, b, a - nu * (a - alpha[j]), b + nu * (beta[j + 2] - b))
-}
-
-/// [`transported`] in place: the cell above was already overwritten with its new
-/// values, so its old α comes from `above`, which the loop carries (the ghost value
-/// for the first cell) and which this sets to the old α of cell `j` for the next.
-/// The cell below is not yet overwritten, so β comes from the slice as before.
+/// The upwind transport of one field at cell `j` of a ghosted section (module docs),
+/// advanced in place: (α_j, β_j, α*, β*), with α* from above and β* from below at
+/// Courant number `nu`. The cell above was already overwritten with its new values,
+/// so its old α comes from `above`, which the loop carries (the ghost value for the
+/// first cell) and which this sets to the old α of cell `j` for the next. The cell
+/// below is not yet overwritten, so β comes from the slice.
 #[inline(always)]
 fn transported_in_place(
     alpha: &[f64],
@@ -86,18 +79,14 @@ fn transported_in_place(
 /// same cell values, bit for bit.
 #[inline]
 pub fn advance_section<const ENERGY: bool>(
-    alpha: &[f64],
-    beta: &[f64],
-    alpha_out: &mut [f64],
-    beta_out: &mut [f64],
+    field: Field<'_>,
     static_accel: &[f64],
     dynamic_accel: &[f64],
     p: SectionStep,
 ) -> SourceWork {
-    let n = alpha_out.len();
-    let alpha = &alpha[..n + 2];
-    let beta = &beta[..n + 2];
-    let beta_out = &mut beta_out[..n];
+    let n = field.alpha.len() - 2;
+    let alpha = &mut field.alpha[..n + 2];
+    let beta = &mut field.beta[..n + 2];
     let static_accel = &static_accel[..n];
     let dynamic_accel = &dynamic_accel[..n];
     let SectionStep {
@@ -111,8 +100,9 @@ pub fn advance_section<const ENERGY: bool>(
         max_friction_excess: f64::NEG_INFINITY,
         ..SourceWork::default()
     };
+    let mut above = alpha[0];
     for j in 0..n {
-        let (a, b, a_star, b_star) = transported(alpha, beta, j, nu);
+        let (a, b, a_star, b_star) = transported_in_place(alpha, beta, j, &mut above, nu);
         let w = 0.5 * (a + b);
         let w_star = 0.5 * (a_star + b_star);
         let fs = static_accel[j];
@@ -122,8 +112,8 @@ pub fn advance_section<const ENERGY: bool>(
             dynamic_accel[j].copysign(w)
         };
         let s = -kt * w - f;
-        alpha_out[j] = a_star + dt * s;
-        beta_out[j] = b_star + dt * s;
+        alpha[j + 1] = a_star + dt * s;
+        beta[j + 1] = b_star + dt * s;
         if ENERGY {
             let w_bar = w_star + 0.5 * dt * s;
             work.coulomb += f * w_bar * dt;
@@ -390,6 +380,29 @@ mod tests {
         assert!((wa - wb).abs() < 1e-12 && (ta - tb).abs() < 1e-12);
     }
 
+    /// One step of `advance_section` on copies of `alpha`, `beta` (ghosted): the new
+    /// cell values and the work.
+    fn one_step(
+        alpha: &[f64],
+        beta: &[f64],
+        fs: &[f64],
+        fd: &[f64],
+        p: SectionStep,
+    ) -> (Vec<f64>, Vec<f64>, SourceWork) {
+        let (mut a, mut b) = (alpha.to_vec(), beta.to_vec());
+        let work = advance_section::<true>(
+            Field {
+                alpha: &mut a,
+                beta: &mut b,
+            },
+            fs,
+            fd,
+            p,
+        );
+        let n = a.len() - 1;
+        (a[1..n].to_vec(), b[1..n].to_vec(), work)
+    }
+
     #[test]
     fn stuck_cell_stays_at_rest_and_friction_respects_its_bound() {
         // A cell at rest between two torques that friction can hold.
@@ -400,8 +413,7 @@ mod tests {
             threshold_rad_s: 1.0,
         };
         let (alpha, beta) = ([0.02, 0.0, 0.0], [0.0, 0.0, -0.01]);
-        let (mut a, mut b) = ([0.0], [0.0]);
-        let strong = advance_section::<true>(&alpha, &beta, &mut a, &mut b, &[100.0], &[50.0], p);
+        let (a, b, strong) = one_step(&alpha, &beta, &[100.0], &[50.0], p);
         assert!((a[0] + b[0]).abs() < 1e-15, "held at rest: {a:?} {b:?}");
         // Holding the cell removes the kinetic energy the transport gave it,
         // ½ ω*² per unit J ρ dx, with ω* = (α_{j-1} + β_{j+1}) / 2.
@@ -409,7 +421,7 @@ mod tests {
         assert!((strong.coulomb - 0.5 * w_star * w_star).abs() < 1e-15);
         assert!(strong.max_friction_excess < 0.0);
         // A weak bound cannot hold it: friction saturates at F_c, the cell moves.
-        let weak = advance_section::<true>(&alpha, &beta, &mut a, &mut b, &[1.0], &[0.5], p);
+        let (a, b, weak) = one_step(&alpha, &beta, &[1.0], &[0.5], p);
         assert!((a[0] + b[0]) / 2.0 > 0.0);
         assert!(weak.coulomb > 0.0);
         assert_eq!(weak.max_friction_excess, 0.0);
@@ -428,8 +440,7 @@ mod tests {
         };
         // Cell at ω = 0.3, τ/ζ = 0.1, neighbours with other values.
         let (alpha, beta) = ([0.5, 0.4, -0.2], [0.0, 0.2, 0.1]);
-        let (mut a, mut b) = ([0.0], [0.0]);
-        let w = advance_section::<true>(&alpha, &beta, &mut a, &mut b, &[1e4], &[1e3], p);
+        let (a, b, w) = one_step(&alpha, &beta, &[1e4], &[1e3], p);
         assert!((a[0] + b[0]).abs() < 1e-15, "at rest: {a:?} {b:?}");
         // The torque is what transport made it: τ/ζ = (α* − β*)/2.
         let a_star = 0.4 - 0.6 * (0.4 - 0.5);
@@ -449,9 +460,7 @@ mod tests {
         };
         for w0 in [3.0, -3.0] {
             let (alpha, beta) = ([w0, w0, w0], [w0, w0, w0]);
-            let (mut a, mut b) = ([0.0], [0.0]);
-            let work =
-                advance_section::<true>(&alpha, &beta, &mut a, &mut b, &[400.0], &[100.0], p);
+            let (a, b, work) = one_step(&alpha, &beta, &[400.0], &[100.0], p);
             let expected = w0 - 1e-3 * (2.0 * w0 + 100.0 * w0.signum());
             assert!(((a[0] + b[0]) / 2.0 - expected).abs() < 1e-14, "ω0 {w0}");
             assert!(work.coulomb > 0.0 && work.viscous > 0.0);
@@ -555,15 +564,13 @@ mod tests {
     #[test]
     fn coupled_kernel_without_axial_motion_is_the_torsional_kernel_bit_for_bit() {
         // Cells stuck and sliding, friction holding and saturated, with the axial
-        // field at rest: the same torsional values as advance_section, exactly, in
-        // place as out of place.
+        // field at rest: the same torsional values as advance_section, exactly.
         let p = coupled_step(1.0);
         let alpha = [0.5, 0.4, -0.2, 3.0, 2.9, -1.1, 0.01, 0.0];
         let beta = [0.0, 0.2, 0.1, 2.5, 3.3, -0.9, 0.02, 0.0];
         let fs = [1e4, 0.5, 300.0, 40.0, 1e3, 0.0];
         let fd = [1e3, 0.3, 200.0, 30.0, 700.0, 0.0];
-        let (mut a1, mut b1) = ([0.0; 6], [0.0; 6]);
-        let plain = advance_section::<true>(&alpha, &beta, &mut a1, &mut b1, &fs, &fd, p.torsion);
+        let (a1, b1, plain) = one_step(&alpha, &beta, &fs, &fd, p.torsion);
         let zero = [0.0; 8];
         let [mut at, mut bt, mut aa, mut ba] = fields([&alpha, &beta, &zero, &zero]);
         let coupled = advance_section_coupled::<true>(

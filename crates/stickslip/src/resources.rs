@@ -3,8 +3,8 @@
 //! estimate against [`Limits`] and refuse, with the figures, a run that would exhaust
 //! the machine's memory or run for days.
 //!
-//! Memory: each cell holds seven `f64` in the time loop (α, β and their scratch
-//! copies, the friction bounds and the cell depth), three per depth-profile snapshot,
+//! Memory: each cell holds five `f64` in the time loop (α, β, advanced in place, the
+//! friction bounds and the cell depth), three per depth-profile snapshot,
 //! and about a dozen more while the static loads along the string are sampled for the
 //! output (tension, normal force, position, ...). The trend holds five `f64` a row, at
 //! most [`crate::output::MAX_TREND_ROWS`] rows in each of its two bounded buffers
@@ -16,12 +16,12 @@ use crate::grid::Layout;
 use crate::model::{Model, Numerics, RunSettings};
 use crate::output::MAX_TREND_ROWS;
 
-/// `f64` per cell while a run steps: α, β, their scratch copies (with ghosts),
+/// `f64` per cell while a run steps: α, β (with ghosts, advanced in place),
 /// F_c/(Jρ), f_rat F_c/(Jρ), cell depth.
-const F64_PER_CELL: f64 = 7.0;
-/// `f64` per cell more with the axial model: α_a, β_a and their scratch copies, the
-/// static tension and the weight per cell.
-const F64_PER_CELL_AXIAL: f64 = 6.0;
+const F64_PER_CELL: f64 = 5.0;
+/// `f64` per cell more with the axial model: α_a, β_a, the static tension and the
+/// weight per cell.
+const F64_PER_CELL_AXIAL: f64 = 4.0;
 /// `f64` per cell per profile snapshot: depth, torque, speed (and the axial force
 /// and speed with the axial model).
 const F64_PER_CELL_SNAPSHOT: f64 = 3.0;

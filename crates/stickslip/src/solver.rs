@@ -11,7 +11,7 @@
 
 use crate::error::ModelError;
 use crate::grid::Grid;
-use crate::kernel::{SectionStep, advance_section, interface, top_inflow};
+use crate::kernel::{Field, SectionStep, advance_section, interface, top_inflow};
 use crate::model::{Model, Numerics};
 use crate::top_drive::{ControllerState, Drive};
 
@@ -115,8 +115,6 @@ pub struct Simulator<'m> {
     /// Impedance ratios ζ_{s+1}/ζ_s at each interface.
     z_ratios: Vec<f64>,
     pub(crate) state: State,
-    pub(crate) scratch_alpha: Vec<f64>,
-    pub(crate) scratch_beta: Vec<f64>,
     ledger: Option<EnergyLedger>,
 }
 
@@ -161,8 +159,6 @@ impl<'m> Simulator<'m> {
             steps,
             z_ratios,
             state,
-            scratch_alpha: vec![0.0; total],
-            scratch_beta: vec![0.0; total],
             ledger: None,
         };
         sim.set_locked_torque(model.locked_torque_fraction);
@@ -362,8 +358,7 @@ impl<'m> Simulator<'m> {
         }
     }
 
-    /// Transport and source, section by section, into the scratch arrays, then swapped
-    /// into the state.
+    /// Transport and source, section by section, in place.
     #[inline]
     fn advance_sections(&mut self) {
         let st = &mut self.state;
@@ -371,31 +366,22 @@ impl<'m> Simulator<'m> {
             let off = self.offsets[s];
             let n = sec.cells;
             let cells = sec.first_cell..sec.first_cell + n;
-            let (a_in, b_in) = (&st.alpha[off..off + n + 2], &st.beta[off..off + n + 2]);
-            let (a_out, b_out) = (
-                &mut self.scratch_alpha[off + 1..off + n + 1],
-                &mut self.scratch_beta[off + 1..off + n + 1],
-            );
+            let field = Field {
+                alpha: &mut st.alpha[off..off + n + 2],
+                beta: &mut st.beta[off..off + n + 2],
+            };
             let fs = &self.grid.static_accel[cells.clone()];
             let fd = &self.grid.dynamic_accel[cells];
             if let Some(ledger) = self.ledger.as_mut() {
-                let w = advance_section::<true>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
+                let w = advance_section::<true>(field, fs, fd, self.steps[s]);
                 let m = sec.inertia_per_m * sec.dx_m;
                 ledger.coulomb_j += m * w.coulomb;
                 ledger.viscous_j += m * w.viscous;
                 ledger.max_friction_excess = ledger.max_friction_excess.max(w.max_friction_excess);
             } else {
-                advance_section::<false>(a_in, b_in, a_out, b_out, fs, fd, self.steps[s]);
+                advance_section::<false>(field, fs, fd, self.steps[s]);
             }
         }
-        self.swap_scratch();
-    }
-
-    /// Make the scratch arrays the state (after every cell has been advanced).
-    #[inline]
-    fn swap_scratch(&mut self) {
-        std::mem::swap(&mut self.state.alpha, &mut self.scratch_alpha);
-        std::mem::swap(&mut self.state.beta, &mut self.scratch_beta);
     }
 
     /// The last part of [`Simulator::step`]: the top drive, explicit Euler with the
