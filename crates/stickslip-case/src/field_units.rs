@@ -125,6 +125,13 @@ pub const FIELD_KEYS: &[FieldKey] = &[
         "ft/h",
     ),
     fk(
+        "hoist",
+        "hook_load_klbf",
+        "hook_load_n",
+        KILO * POUND_FORCE_N,
+        "klbf",
+    ),
+    fk(
         "top_drive",
         "max_torque_ft_lbf",
         "max_torque_nm",

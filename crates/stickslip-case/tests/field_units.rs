@@ -194,7 +194,8 @@ fn a_case_in_field_units_is_its_si_twin() {
     // Every field-unit key is in the case above, so each one is checked.
     for k in FIELD_KEYS {
         assert!(
-            FIELD.contains(&format!("\n{} = ", k.key)) || k.key == "weight_on_bit_lbf",
+            FIELD.contains(&format!("\n{} = ", k.key))
+                || ["weight_on_bit_lbf", "hook_load_klbf"].contains(&k.key),
             "{} is not in the test case",
             k.key
         );
@@ -204,6 +205,16 @@ fn a_case_in_field_units_is_its_si_twin() {
         load(&lbf, &[]).unwrap().spec.bit.weight_on_bit_n,
         field.spec.bit.weight_on_bit_n
     );
+    // The hook load the block holds, in place of its speed: 200 klbf.
+    let hook = |from: &str, to: &str| {
+        let text = FIELD.replace("block_speed_ft_per_h = 100", from);
+        let si = SI.replace("block_speed_m_per_h = 30.48", to);
+        let (f, s) = (load(&text, &[]).unwrap(), load(&si, &[]).unwrap());
+        (f.spec.hoist.unwrap(), s.spec.hoist.unwrap())
+    };
+    let (f, s) = hook("hook_load_klbf = 200", "hook_load_n = 889644.3230521");
+    assert!((f.hook_load_n.unwrap() / s.hook_load_n.unwrap() - 1.0).abs() < 1e-15);
+    assert_eq!(f.block_speed_m_per_h, None);
 }
 
 #[test]

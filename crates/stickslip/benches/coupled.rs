@@ -10,7 +10,7 @@
 //! friction, so the kernel without the disc), drilling under Detournay's law.
 
 use std::time::Instant;
-use stickslip::coupled::{Axial, CoupledSimulator};
+use stickslip::coupled::{Axial, CoupledSimulator, TopBoundary};
 use stickslip::{Case, samples, simulate};
 
 fn median(mut times: Vec<f64>) -> f64 {
@@ -92,9 +92,14 @@ fn drilling() {
         .model
         .with_prescribed_speed(Setpoint::Constant(std::f64::consts::PI))
         .expect("valid");
-    let axial = Axial::new(&model, vec![200e9], 2.0, Setpoint::Constant(30.0 / 3600.0))
-        .expect("valid")
-        .with_bit_rock(BitRock::jsv19_default().with_arm(ContactArm::Jsv19));
+    let axial = Axial::new(
+        &model,
+        vec![200e9],
+        2.0,
+        TopBoundary::BlockSpeed(Setpoint::Constant(30.0 / 3600.0)),
+    )
+    .expect("valid")
+    .with_bit_rock(BitRock::jsv19_default().with_arm(ContactArm::Jsv19));
     println!("JSV19 default run's size (2000 m vertical, 1000 cells, 25 s), no wall friction");
     coupled_run("coupled, drilling 30 rpm, 30 m/h", &model, &case, &axial);
 }

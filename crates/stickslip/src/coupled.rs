@@ -18,7 +18,9 @@
 //! torsional ones (α = ω + τ/ζ with τ the torque the string above applies to the
 //! string below, like the compression −F), so the boundaries and interfaces are the
 //! functions of [`crate::kernel`]: v = V_block at the top, F' = 0 at a free bit,
-//! v and F continuous across interfaces.
+//! v and F continuous across interfaces. A block holding a hook load F_hook instead
+//! ([`TopBoundary::HookLoad`]) prescribes F' = F_hook − F_s(0) at the top, and its
+//! speed v(0) = β_a − F'/ζ_a follows.
 //!
 //! The wall friction per metre (f_a, F_t / r_o) opposes the sliding velocity
 //! (v, r_o ω): f_rat μ F_N along it when sliding, any force in the disc of radius
@@ -33,7 +35,7 @@
 //! characteristic one needs ν = 1 for the torsion, which the faster axial wave exceeds.
 
 use crate::bit_rock::{BitRock, BitState, DepthOfCut};
-use crate::error::{ModelError, finite, non_negative, positive};
+use crate::error::{At, ModelError, finite, non_negative, positive};
 use crate::kernel::{
     CoupledSectionStep, CoupledSourceWork, Field, FieldOut, advance_section_coupled,
     advance_section_coupled_frictionless, interface, top_inflow,
@@ -48,6 +50,54 @@ use crate::top_drive::Setpoint;
 /// Engineering* (SPE Textbook Series 2, 1986), rounded.
 pub const STEEL_YOUNGS_MODULUS_PA: f64 = 207e9;
 
+/// What the block prescribes at the top of the string (docs/model.md §9.1): its speed,
+/// or the hook load it holds while it moves as it must.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TopBoundary {
+    /// The block moves at this speed, downward positive [m/s]: v(0) = V(t).
+    BlockSpeed(Setpoint),
+    /// The block holds this hook load \[N\] (0 or more): F(0) = F_hook(t), the driller
+    /// or an auto-driller in weight-on-bit mode; the block speed is then an output.
+    HookLoad(Setpoint),
+}
+
+impl TopBoundary {
+    /// This boundary validated: a block speed finite, a hook load finite and 0 or
+    /// more, a schedule's times increasing ([`Setpoint::Schedule`]). Errors name the
+    /// case keys (`hoist.block_speed_m_per_h`, `hoist.block_speed_schedule[row]`,
+    /// `hoist.hook_load_n`, `hoist.hook_load_schedule[row]`).
+    fn validated(self) -> Result<Self, ModelError> {
+        Ok(match self {
+            TopBoundary::BlockSpeed(Setpoint::Constant(v)) => {
+                TopBoundary::BlockSpeed(Setpoint::Constant(finite("hoist.block_speed_m_per_h", v)?))
+            }
+            TopBoundary::BlockSpeed(Setpoint::Schedule(rows)) => {
+                TopBoundary::BlockSpeed(Setpoint::schedule(
+                    &Path::of("hoist.block_speed_schedule"),
+                    rows.into_iter(),
+                    ["time", "speed"],
+                    "m/s",
+                    finite,
+                )?)
+            }
+            TopBoundary::HookLoad(Setpoint::Constant(f)) => {
+                TopBoundary::HookLoad(Setpoint::Constant(non_negative("hoist.hook_load_n", f)?))
+            }
+            TopBoundary::HookLoad(Setpoint::Schedule(rows)) => {
+                let key = Path::of("hoist.hook_load_schedule");
+                let checked =
+                    Setpoint::schedule(&key, rows.into_iter(), ["time", "N"], "N", non_negative)?;
+                if let Setpoint::Schedule(rows) = &checked {
+                    for (i, &(_, f)) in rows.iter().enumerate() {
+                        non_negative(At::column(key.clone().index(i), "N"), f)?;
+                    }
+                }
+                TopBoundary::HookLoad(checked)
+            }
+        })
+    }
+}
+
 /// The axial part of a coupled run: material, damping and the top boundary,
 /// validated (built by [`Axial::new`] from code or by [`crate::Case::new`] from a
 /// `[hoist]` table).
@@ -55,22 +105,23 @@ pub const STEEL_YOUNGS_MODULUS_PA: f64 = 207e9;
 pub struct Axial {
     youngs_modulus_pa: Vec<f64>,
     damping_per_s: f64,
-    block_speed: Setpoint,
+    top: TopBoundary,
     bit_rock: Option<BitRock>,
 }
 
 impl Axial {
     /// Validate the axial part of `model`: Young's modulus E per string section, top
     /// to bit \[Pa\] (positive, one per section), the axial damping rate k_a \[1/s\]
-    /// (0 or more) and the block speed, downward positive \[m/s\] (finite, a schedule
-    /// as [`Setpoint::Schedule`] with increasing times). Errors name the case keys
+    /// (0 or more) and the top boundary: the block speed, downward positive \[m/s\]
+    /// (finite), or the hook load the block holds \[N\] (0 or more), either a schedule
+    /// as [`Setpoint::Schedule`] with increasing times. Errors name the case keys
     /// (`string[i].youngs_modulus_pa`, `hoist.axial_damping_per_s`,
-    /// `hoist.block_speed_schedule[row]`).
+    /// `hoist.block_speed_schedule[row]`, `hoist.hook_load_n`, ...).
     pub fn new(
         model: &Model,
         youngs_modulus_pa: Vec<f64>,
         damping_per_s: f64,
-        block_speed: Setpoint,
+        top: TopBoundary,
     ) -> Result<Self, ModelError> {
         let sections = model.string.sections().len();
         if youngs_modulus_pa.len() != sections {
@@ -85,21 +136,20 @@ impl Axial {
             positive(Path::of("string").index(i).key("youngs_modulus_pa"), e)?;
         }
         non_negative("hoist.axial_damping_per_s", damping_per_s)?;
-        let block_speed = match block_speed {
-            Setpoint::Constant(v) => Setpoint::Constant(finite("hoist.block_speed_m_per_h", v)?),
-            Setpoint::Schedule(rows) => Setpoint::schedule(
-                &Path::of("hoist.block_speed_schedule"),
-                rows.into_iter(),
-                ["time", "speed"],
-                "m/s",
-                finite,
-            )?,
-        };
         Ok(Self {
             youngs_modulus_pa,
             damping_per_s,
-            block_speed,
+            top: top.validated()?,
             bit_rock: None,
+        })
+    }
+
+    /// This axial part with the top boundary `top` (validated as in [`Axial::new`]):
+    /// e.g. `Axial::steel(model, 0.0).with_top(TopBoundary::HookLoad(..))`.
+    pub fn with_top(&self, top: TopBoundary) -> Result<Self, ModelError> {
+        Ok(Self {
+            top: top.validated()?,
+            ..self.clone()
         })
     }
 
@@ -121,7 +171,8 @@ impl Axial {
     /// the constant `block_speed_m_s` (downward positive; panics if not finite).
     pub fn steel(model: &Model, block_speed_m_s: f64) -> Self {
         let e = vec![STEEL_YOUNGS_MODULUS_PA; model.string.sections().len()];
-        Self::new(model, e, 0.0, Setpoint::Constant(block_speed_m_s)).expect("a finite block speed")
+        let top = TopBoundary::BlockSpeed(Setpoint::Constant(block_speed_m_s));
+        Self::new(model, e, 0.0, top).expect("a finite block speed")
     }
 
     /// This axial part with the axial damping rate `damping_per_s` [1/s] (0 or more).
@@ -140,9 +191,25 @@ impl Axial {
     pub fn damping_per_s(&self) -> f64 {
         self.damping_per_s
     }
-    /// Block speed, downward positive [m/s], constant or a schedule in time.
-    pub fn block_speed(&self) -> &Setpoint {
-        &self.block_speed
+    /// The top boundary: the block speed or the hook load it holds.
+    pub fn top(&self) -> &TopBoundary {
+        &self.top
+    }
+    /// Block speed, downward positive [m/s], constant or a schedule in time, if the
+    /// block moves at a prescribed speed (`None` when it holds a hook load).
+    pub fn block_speed(&self) -> Option<&Setpoint> {
+        match &self.top {
+            TopBoundary::BlockSpeed(v) => Some(v),
+            TopBoundary::HookLoad(_) => None,
+        }
+    }
+    /// The hook load the block holds \[N\], constant or a schedule in time, if it
+    /// does (`None` when it moves at a prescribed speed).
+    pub fn hook_load(&self) -> Option<&Setpoint> {
+        match &self.top {
+            TopBoundary::HookLoad(f) => Some(f),
+            TopBoundary::BlockSpeed(_) => None,
+        }
     }
 }
 
@@ -227,7 +294,8 @@ pub struct CoupledLedger {
     /// Motor work ∫ τ_m ω_TD dt.
     pub motor_work_j: f64,
     /// Work of the hook on the string, −∫ F(0) V_block dt (the hook pulls up with
-    /// the hook load F(0), the block moves down at V_block).
+    /// the hook load F(0), the block moves down at V_block; with a hook load held,
+    /// F(0) is the one held and V_block the speed the top moves at).
     pub hook_work_j: f64,
     /// Work of gravity Σ w_x dx ∫ v dt (buoyed, along the string).
     pub gravity_work_j: f64,
@@ -539,9 +607,35 @@ impl<'m> CoupledSimulator<'m> {
         }
         Ok(())
     }
-    /// The block speed now, downward positive [m/s].
+    /// The block speed now, downward positive [m/s]: the prescribed one, or, with
+    /// the block holding a hook load, the speed the top of the string moves at,
+    /// v(0) = ½(α_a(0) + β_a(1)) with the ghost α_a(0) the hook load gives (the speed
+    /// of the next step).
     pub fn block_speed_m_s(&self) -> f64 {
-        self.axial.block_speed.at(self.time_s())
+        self.top_speed_and_force(self.top_setpoint()).0
+    }
+
+    /// The top boundary's prescribed value now: the block speed [m/s] or the hook
+    /// load \[N\] (a schedule taken at the time now, and held through the next step).
+    fn top_setpoint(&self) -> f64 {
+        match &self.axial.top {
+            TopBoundary::BlockSpeed(v) | TopBoundary::HookLoad(v) => v.at(self.time_s()),
+        }
+    }
+
+    /// The speed [m/s] and tension \[N\] at the top of the string under the top
+    /// boundary's value `setpoint` ([`CoupledSimulator::top_setpoint`]): the block
+    /// speed V and the hook load of the first cell, or for a hook load F_hook held,
+    /// v(0) = β_a(1) − F′/ζ_a with F′ = F_hook − F_s(0) and F_hook.
+    fn top_speed_and_force(&self, setpoint: f64) -> (f64, f64) {
+        match self.axial.top {
+            TopBoundary::BlockSpeed(_) => (setpoint, self.hook_load_n()),
+            TopBoundary::HookLoad(_) => {
+                let dynamic = setpoint - self.static_hook_load_n;
+                let v = self.beta[1] - dynamic / self.sections[0].impedance_n_s_per_m;
+                (v, setpoint)
+            }
+        }
     }
     /// Axial speed of the lowest cell [m/s].
     pub fn bit_axial_speed_m_s(&self) -> f64 {
@@ -585,9 +679,11 @@ impl<'m> CoupledSimulator<'m> {
         let n_sec = self.sections.len();
         let offsets = &self.torsion.offsets;
         let grid = &self.torsion.grid;
-        // The block speed of this step: at its start (a schedule is piecewise linear).
-        let v_block = self.block_speed_m_s();
-        self.alpha[0] = top_inflow(v_block, self.beta[1]);
+        // The block speed or hook load of this step: at its start (a schedule is
+        // piecewise linear). The ghost is α_a(0) = 2 v(0) − β_a(1), for a hook load
+        // held β_a(1) − 2 F′/ζ_a (F′ = F_hook − F_s(0) = ζ_a (β_a − α_a)/2).
+        let setpoint = self.top_setpoint();
+        self.alpha[0] = top_inflow(self.top_speed_and_force(setpoint).0, self.beta[1]);
         for s in 0..n_sec - 1 {
             let last_above = offsets[s] + grid.sections[s].cells;
             let first_below = offsets[s + 1] + 1;
@@ -627,7 +723,7 @@ impl<'m> CoupledSimulator<'m> {
 
         let before = self
             .ledger
-            .map(|_| (self.gravity_power_w(), self.hook_load_n()));
+            .map(|_| (self.gravity_power_w(), self.top_speed_and_force(setpoint)));
         let dt = grid.dt_s;
         let torsion = &mut self.torsion;
         for (s, sg) in torsion.grid.sections.iter().enumerate() {
@@ -678,12 +774,14 @@ impl<'m> CoupledSimulator<'m> {
         self.torsion.swap_scratch();
         std::mem::swap(&mut self.alpha, &mut self.scratch_alpha);
         std::mem::swap(&mut self.beta, &mut self.scratch_beta);
-        if let Some((gravity, hook)) = before {
-            // Trapezoidal in time: the mean of the powers before and after the step.
-            let (gravity_after, hook_after) = (self.gravity_power_w(), self.hook_load_n());
+        if let Some((gravity, (v, hook))) = before {
+            // Trapezoidal in time: the mean of the powers before and after the step,
+            // the block speed or hook load held at that of the step.
+            let gravity_after = self.gravity_power_w();
+            let (v_after, hook_after) = self.top_speed_and_force(setpoint);
             if let Some(ledger) = self.ledger.as_mut() {
                 ledger.gravity_work_j += 0.5 * (gravity + gravity_after) * dt;
-                ledger.hook_work_j -= 0.5 * (hook + hook_after) * v_block * dt;
+                ledger.hook_work_j -= 0.5 * (hook * v + hook_after * v_after) * dt;
             }
         }
         self.torsion.advance_top_drive();

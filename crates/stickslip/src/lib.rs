@@ -59,7 +59,7 @@ pub mod view;
 pub mod well;
 
 pub use analysis::{Analysis, Regime};
-pub use coupled::{Axial, CoupledSimulator};
+pub use coupled::{Axial, CoupledSimulator, TopBoundary};
 pub use error::ModelError;
 pub use frequency::Response;
 pub use grid::Grid;

@@ -3,7 +3,7 @@
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
 use crate::bit_rock::{BitRock, BitRockParameters, ContactArm};
-use crate::coupled::{Axial, STEEL_YOUNGS_MODULUS_PA};
+use crate::coupled::{Axial, STEEL_YOUNGS_MODULUS_PA, TopBoundary};
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::key::Path;
@@ -604,51 +604,74 @@ impl Case {
 const M_PER_H: f64 = 1.0 / 3600.0;
 
 /// Validate `[hoist]` and the sections' Young's moduli into the [`Axial`] of `model`
-/// (errors name the keys of the case file, values in its units).
+/// (errors name the keys of the case file, values in its units): exactly one of the
+/// block speed and the hook load keys.
 fn axial_of(
     model: &Model,
     hoist: &HoistSpec,
     sections: &[SectionSpec],
 ) -> Result<Axial, ModelError> {
-    let block_speed = match (&hoist.block_speed_m_per_h, &hoist.block_speed_schedule) {
-        (Some(v), None) => Setpoint::Constant(finite("hoist.block_speed_m_per_h", *v)? * M_PER_H),
-        (None, Some(rows)) => {
-            // Checked in the file's units (m/h), so that a message shows the value
-            // written; the same check as every schedule.
-            let checked = Setpoint::schedule(
-                &Path::of("hoist.block_speed_schedule"),
-                rows.iter().map(|r| (r[0], r[1])),
-                ["time", "m/h"],
-                "m/h",
-                non_negative,
-            )?;
-            match checked {
-                Setpoint::Schedule(rows) => {
-                    Setpoint::Schedule(rows.into_iter().map(|(t, v)| (t, v * M_PER_H)).collect())
-                }
-                constant => constant,
+    let given: Vec<&str> = [
+        ("block_speed_m_per_h", hoist.block_speed_m_per_h.is_some()),
+        ("block_speed_schedule", hoist.block_speed_schedule.is_some()),
+        ("hook_load_n", hoist.hook_load_n.is_some()),
+        ("hook_load_schedule", hoist.hook_load_schedule.is_some()),
+    ]
+    .into_iter()
+    .filter_map(|(key, some)| some.then_some(key))
+    .collect();
+    if given.len() != 1 {
+        let reason = if given.is_empty() {
+            "no top boundary: give the block speed (block_speed_m_per_h, 0 to hold the \
+             block, or block_speed_schedule) or the hook load the block holds \
+             (hook_load_n or hook_load_schedule)"
+                .to_string()
+        } else {
+            format!(
+                "give one of block_speed_m_per_h, block_speed_schedule, hook_load_n and \
+                 hook_load_schedule, not both: {} are given",
+                given.join(" and ")
+            )
+        };
+        return Err(ModelError::BadSchedule {
+            key: Path::of("hoist"),
+            reason,
+        });
+    }
+    let top = if let Some(v) = hoist.block_speed_m_per_h {
+        TopBoundary::BlockSpeed(Setpoint::Constant(
+            finite("hoist.block_speed_m_per_h", v)? * M_PER_H,
+        ))
+    } else if let Some(rows) = &hoist.block_speed_schedule {
+        // Checked in the file's units (m/h), so that a message shows the value
+        // written; the same check as every schedule.
+        let checked = Setpoint::schedule(
+            &Path::of("hoist.block_speed_schedule"),
+            rows.iter().map(|r| (r[0], r[1])),
+            ["time", "m/h"],
+            "m/h",
+            non_negative,
+        )?;
+        TopBoundary::BlockSpeed(match checked {
+            Setpoint::Schedule(rows) => {
+                Setpoint::Schedule(rows.into_iter().map(|(t, v)| (t, v * M_PER_H)).collect())
             }
-        }
-        (Some(_), Some(_)) => {
-            return Err(ModelError::BadSchedule {
-                key: Path::of("hoist"),
-                reason: "give block_speed_m_per_h or block_speed_schedule, not both".into(),
-            });
-        }
-        (None, None) => {
-            return Err(ModelError::BadSchedule {
-                key: Path::of("hoist"),
-                reason: "no block speed: give block_speed_m_per_h (0 to hold the block) \
-                         or block_speed_schedule"
-                    .into(),
-            });
-        }
+            constant => constant,
+        })
+    } else if let Some(f) = hoist.hook_load_n {
+        // In newtons, the file's unit: `Axial::new` checks it.
+        TopBoundary::HookLoad(Setpoint::Constant(f))
+    } else {
+        let rows = hoist.hook_load_schedule.as_ref().expect("one key given");
+        TopBoundary::HookLoad(Setpoint::Schedule(
+            rows.iter().map(|r| (r[0], r[1])).collect(),
+        ))
     };
     let youngs = sections
         .iter()
         .map(|s| s.youngs_modulus_pa.unwrap_or(STEEL_YOUNGS_MODULUS_PA))
         .collect();
-    Axial::new(model, youngs, hoist.axial_damping_per_s, block_speed)
+    Axial::new(model, youngs, hoist.axial_damping_per_s, top)
 }
 
 /// The bit-rock law of `[bit_rock]`, its defaults those of [`BitRockParameters`].

@@ -167,8 +167,13 @@ impl ControllerInfo {
 #[derive(Debug, Clone, Serialize)]
 pub struct AxialInfo {
     /// Block speed, downward positive: the constant one, or the schedule's rows
-    /// `[time s, m/h]`.
-    pub block_speed_m_per_h: Vec<[f64; 2]>,
+    /// `[time s, m/h]`; absent when the block holds a hook load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub block_speed_m_per_h: Option<Vec<[f64; 2]>>,
+    /// The hook load the block holds: the constant one, or the schedule's rows
+    /// `[time s, N]`; absent when the block moves at a prescribed speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hook_load_n: Option<Vec<[f64; 2]>>,
     /// Axial damping rate k_a \[1/s\].
     pub damping_per_s: f64,
     /// Per section, top to bit.
@@ -193,14 +198,17 @@ pub struct BitRockInfo {
     pub blades: u32,
     /// Steady drilling at the block speed and the setpoint of the end of the run
     /// (when both are positive): depth of cut per revolution \[m\], weight on bit \[N\]
-    /// and torque on bit \[N m\], the closed form.
+    /// and torque on bit \[N m\], the closed form. With a hook load held, the block
+    /// speed is the one of the force balance on the whole string (docs/model.md §9.1,
+    /// without wall friction).
     pub steady: Option<SteadyDrilling>,
 }
 
 /// Steady drilling (docs/model.md §10).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct SteadyDrilling {
-    /// Rate of penetration, the block speed \[m/h\].
+    /// Rate of penetration, the block speed \[m/h\] (with a hook load held, that of
+    /// the force balance).
     pub rop_m_per_h: f64,
     /// Rotary speed \[rpm\].
     pub rpm: f64,
@@ -331,11 +339,12 @@ impl Resolved {
 
 impl AxialInfo {
     fn of(model: &crate::Model, axial: &crate::Axial, grid: &Grid, run_s: f64) -> Self {
+        use crate::coupled::TopBoundary;
         use crate::top_drive::Setpoint;
         let m_per_h = |v: f64| v * 3600.0;
-        let block_speed_m_per_h = match axial.block_speed() {
-            Setpoint::Constant(v) => vec![[0.0, m_per_h(*v)]],
-            Setpoint::Schedule(rows) => rows.iter().map(|&(t, v)| [t, m_per_h(v)]).collect(),
+        let rows = |s: &Setpoint, unit: f64| match s {
+            Setpoint::Constant(v) => vec![[0.0, v * unit]],
+            Setpoint::Schedule(rows) => rows.iter().map(|&(t, v)| [t, v * unit]).collect(),
         };
         let sections = model
             .string
@@ -355,8 +364,13 @@ impl AxialInfo {
             .collect();
         let end_s = run_s;
         let bit_rock = axial.bit_rock().map(|law| {
-            let v = axial.block_speed().at(end_s);
             let w = model.top_drive.setpoint.at(end_s);
+            let v = match axial.top() {
+                TopBoundary::BlockSpeed(v) => v.at(end_s),
+                TopBoundary::HookLoad(f) => {
+                    steady_rop_under_hook_load_m_s(model, axial, law, f.at(end_s), w)
+                }
+            };
             BitRockInfo {
                 cutting_weight_n_per_m: law.cutting_weight_per_m(),
                 cutting_torque_nm_per_m: law.cutting_torque_per_m(),
@@ -376,10 +390,33 @@ impl AxialInfo {
             }
         });
         Self {
-            block_speed_m_per_h,
+            block_speed_m_per_h: axial.block_speed().map(|v| rows(v, 3600.0)),
+            hook_load_n: axial.hook_load().map(|f| rows(f, 1.0)),
             damping_per_s: axial.damping_per_s(),
             sections,
             bit_rock,
         }
     }
+}
+
+/// The steady rate of penetration \[m/s\] of a bit drilling under `law` at `omega`
+/// \[rad/s\] while the block holds the hook load `hook_load_n`: the force balance of
+/// the whole string moving down at V, F_s(0) = F_hook + W + k_a Σ ρ A L V, with
+/// W = K_a d₀ + W̄_f and d₀ = 2π V/ω (no wall friction), so
+/// V = (F_s(0) − F_hook − W̄_f) / (2π K_a/ω + k_a Σ ρ A L); 0 or less when the weight
+/// slacked off does not exceed the wear flats' contact force.
+fn steady_rop_under_hook_load_m_s(
+    model: &crate::Model,
+    axial: &crate::Axial,
+    law: &crate::bit_rock::BitRock,
+    hook_load_n: f64,
+    omega: f64,
+) -> f64 {
+    let mass_kg: f64 = (model.string.sections().iter())
+        .map(|s| s.density_kg_m3 * s.area_m2 * s.length_m)
+        .sum();
+    let slacked_off = model.friction_profile().hook_load_n() - hook_load_n;
+    (slacked_off - law.full_contact_force_n())
+        / (std::f64::consts::TAU * law.cutting_weight_per_m() / omega
+            + axial.damping_per_s() * mass_kg)
 }

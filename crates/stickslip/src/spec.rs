@@ -356,8 +356,10 @@ impl Default for TopDriveSpec {
 
 /// `[hoist]`: the travelling block, which moves the top of the string axially. The
 /// block speed is downward positive (slacking off, running in, drilling ahead);
-/// negative picks the string up (pulling out of hole). Exactly one of
-/// `block_speed_m_per_h` and `block_speed_schedule`.
+/// negative picks the string up (pulling out of hole). Or the block holds a hook
+/// load and moves as it must (drilling at a constant weight on bit). Exactly one of
+/// `block_speed_m_per_h`, `block_speed_schedule`, `hook_load_n` and
+/// `hook_load_schedule`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HoistSpec {
@@ -371,6 +373,15 @@ pub struct HoistSpec {
     /// a sequence of operations, e.g. at rest, pick up, stop, slack off.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub block_speed_schedule: Option<Vec<[f64; 2]>>,
+    /// Constant hook load the block holds \[N\] (0 or more): at the static off-bottom
+    /// hook load of `analyze` a hanging string stays at rest; less slacks off weight
+    /// onto the bit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hook_load_n: Option<f64>,
+    /// Piecewise-linear hook load, rows `[time s, N]`, held before the first and
+    /// after the last row (as `block_speed_schedule`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hook_load_schedule: Option<Vec<[f64; 2]>>,
     /// Axial viscous damping rate k_a [1/s]: the axial speed decays as exp(−k_a t)
     /// with nothing else acting; default 0 (none; the wall friction still acts).
     #[serde(default, skip_serializing_if = "is_zero")]

@@ -5,7 +5,7 @@
 //! Limits sit at a few times the error each test achieves (in the comments).
 
 use std::f64::consts::TAU;
-use stickslip::coupled::{Axial, CoupledSimulator};
+use stickslip::coupled::{Axial, CoupledSimulator, TopBoundary};
 use stickslip::spec::{CaseSpec, SectionSpec};
 use stickslip::top_drive::Setpoint;
 use stickslip::{Case, Numerics, Scheme, Simulator, samples};
@@ -18,6 +18,14 @@ fn case(spec: &CaseSpec) -> Case {
 fn vertical(length_m: f64, cells: usize) -> CaseSpec {
     let mut spec = samples::uniform(length_m, 0.0, 0.0);
     spec.simulation.cells = cells;
+    spec
+}
+
+/// Pipe over `collars_m` of collars, `length_m` in all, in a vertical hole.
+fn pipe_over_collars(length_m: f64, collars_m: f64, cells: usize) -> CaseSpec {
+    let mut spec = vertical(length_m, cells);
+    spec.string[0].length_m = None;
+    spec.string.push(collars(collars_m));
     spec
 }
 
@@ -85,10 +93,7 @@ fn axial_step_is_transmitted_and_reflected_at_an_interface_as_the_impedances_say
     // 1000 m of pipe over 1000 m of collars; a speed step V from the block. Between the
     // interface's reflection and the bit's echo, both sides move at 2V/(1 + Z) and the
     // upper side carries the reflected (1 − Z)/(1 + Z) V, Z = ζ_collars/ζ_pipe.
-    let mut spec = vertical(2000.0, 1000);
-    spec.string[0].length_m = None;
-    spec.string.push(collars(1000.0));
-    let c = case(&spec);
+    let c = case(&pipe_over_collars(2000.0, 1000.0, 1000));
     let v_block = 0.2;
     let mut sim =
         CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, v_block)).unwrap();
@@ -129,39 +134,54 @@ fn axial_step_is_transmitted_and_reflected_at_an_interface_as_the_impedances_say
 
 #[test]
 fn hangs_from_the_hook_with_the_analysis_hook_load_and_does_not_drift() {
-    // The 3-D soft-string well (mud, tool-joint mass, a cased interval): the coupled
-    // string starts at the analysis' off-bottom hook load and stays at rest axially,
-    // also while the top drive starts it rotating.
+    // The 3-D soft-string well (mud, tool-joint mass, a cased interval, build, turn
+    // and wall friction): the coupled string starts at the analysis' off-bottom hook
+    // load and stays at rest axially, exactly, also while the top drive starts it
+    // rotating: with the block held, and with the block holding that hook load. 1 N
+    // less held and the block moves down at once at 1 N/ζ_a (the top section's
+    // impedance).
     let mut spec = samples::well_3d_soft_string();
     spec.simulation.cells = 600;
     let c = case(&spec);
     let analysis_hook = c.model.friction_profile().figures().hook_load_n;
-    let mut sim =
-        CoupledSimulator::new(&c.model, &c.numerics, Axial::steel(&c.model, 0.0)).unwrap();
-    let start = sim.hook_load_n();
-    let forces = sim.axial_force_profile();
-    for _ in 0..500 {
-        sim.advance_sample().unwrap();
+    let started = |top: TopBoundary| {
+        let axial = Axial::steel(&c.model, 0.0).with_top(top).unwrap();
+        CoupledSimulator::new(&c.model, &c.numerics, axial).unwrap()
+    };
+    let block_held = TopBoundary::BlockSpeed(Setpoint::Constant(0.0));
+    for top in [block_held, hook_load(analysis_hook)] {
+        let mut sim = started(top.clone());
+        let start = sim.hook_load_n();
+        let forces = sim.axial_force_profile();
+        for _ in 0..500 {
+            sim.advance_sample().unwrap();
+        }
+        let drift = (sim.axial_speed_profile().iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+        let moved = (sim.axial_force_profile().iter().zip(&forces))
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!(
+            "{top:?}: hook load {start:.3} N, analysis {analysis_hook:.3} N; after 5 s \
+             rotating: hook {:.3} N, block speed {:e} m/s, largest |v| {drift:e} m/s, largest \
+             tension change {moved:e} N, surface torque {:.0} N m",
+            sim.hook_load_n(),
+            sim.block_speed_m_s(),
+            sim.surface_torque_nm()
+        );
+        assert_eq!(start, analysis_hook);
+        assert_eq!(sim.hook_load_n(), analysis_hook);
+        assert_eq!((drift, moved, sim.block_speed_m_s()), (0.0, 0.0, 0.0));
+        assert!(sim.surface_torque_nm() > 1e3, "the string is rotating");
     }
-    let drift = sim
-        .axial_speed_profile()
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let moved = sim
-        .axial_force_profile()
-        .iter()
-        .zip(&forces)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let mut slacked = started(hook_load(analysis_hook - 1.0));
+    let zeta = slacked.axial_sections()[0].impedance_n_s_per_m;
+    slacked.step();
+    let v = slacked.block_speed_m_s();
     println!(
-        "hook load {start:.3} N, analysis {analysis_hook:.3} N; after 5 s rotating: hook {:.3} N, \
-         largest |v| {drift:e} m/s, largest tension change {moved:e} N, surface torque {:.0} N m",
-        sim.hook_load_n(),
-        sim.surface_torque_nm()
+        "1 N slacked off: block speed {v:e} m/s, 1 N/ζ_a = {:e} m/s",
+        1.0 / zeta
     );
-    assert_eq!(start, analysis_hook);
-    assert_eq!(drift, 0.0);
-    assert_eq!(moved, 0.0);
-    assert!(sim.surface_torque_nm() > 1e3, "the string is rotating");
+    // Achieved: to rounding (the top cell has not yet felt the wall).
+    assert!((v * zeta - 1.0).abs() < 1e-12, "{v} m/s");
 }
 
 #[test]
@@ -301,40 +321,70 @@ fn rotating_while_pulling_out_lowers_the_drag_and_pulling_lowers_the_torque() {
 fn energy_balance_closes_with_both_fields() {
     // The 3-D soft-string well, PI start-up to 60 rpm while the block pulls out at
     // 0.3 m/s from 0 s: motor, hook and gravity work against the stored energy of
-    // both fields and the disc's Coulomb and the viscous dissipation.
+    // both fields and the disc's Coulomb and the viscous dissipation. Then the same
+    // with the block holding the hook load: 1 s at the hanging load, up to 150 kN over
+    // it by 3 s (picking up against the drag), held, then down to 100 kN under it by
+    // 12 s (slacking off): the hook's work −∫ F_hook v(0) dt with the top speed the
+    // boundary gives.
     let mut spec = samples::well_3d_soft_string();
     spec.simulation.cells = 600;
     let c = case(&spec);
-    let axial = Axial::steel(&c.model, -0.3)
-        .with_damping_per_s(0.2)
-        .unwrap();
-    let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial).unwrap();
-    sim.track_energy();
-    let e0 = sim.energy().total_j();
-    for _ in 0..2000 {
-        sim.advance_sample().unwrap();
+    let f0 = c.model.friction_profile().hook_load_n();
+    let schedule = vec![
+        (0.0, f0),
+        (1.0, f0),
+        (3.0, f0 + 150e3),
+        (8.0, f0 + 150e3),
+        (12.0, f0 - 100e3),
+    ];
+    let pulling = TopBoundary::BlockSpeed(Setpoint::Constant(-0.3));
+    for top in [pulling, TopBoundary::HookLoad(Setpoint::Schedule(schedule))] {
+        let axial = Axial::steel(&c.model, 0.0)
+            .with_damping_per_s(0.2)
+            .unwrap()
+            .with_top(top.clone())
+            .unwrap();
+        let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial).unwrap();
+        sim.track_energy();
+        let e0 = sim.energy().total_j();
+        let (mut lowest, mut highest) = (f64::MAX, f64::MIN);
+        for _ in 0..2000 {
+            sim.advance_sample().unwrap();
+            lowest = lowest.min(sim.block_speed_m_s());
+            highest = highest.max(sim.block_speed_m_s());
+        }
+        let l = sim.ledger().unwrap();
+        let stored = sim.energy().total_j() - e0;
+        let residual = l.residual_j(stored);
+        let scale = l.motor_work_j.abs() + l.hook_work_j.abs() + l.gravity_work_j.abs();
+        println!(
+            "{}, 20 s: block speed {lowest:.3} to {highest:.3} m/s; motor {:.1} kJ, hook {:.1} \
+             kJ, gravity {:.1} kJ, stored {:.1} kJ, Coulomb {:.1} kJ, viscous {:.1} kJ; residual \
+             {:.2} kJ = {:.3e} of the work in; largest friction excess {:e}",
+            if sim.axial().hook_load().is_some() {
+                "hook load held"
+            } else {
+                "pulling out"
+            },
+            l.motor_work_j / 1e3,
+            l.hook_work_j / 1e3,
+            l.gravity_work_j / 1e3,
+            stored / 1e3,
+            l.coulomb_j / 1e3,
+            l.viscous_j / 1e3,
+            residual / 1e3,
+            residual / scale,
+            l.max_friction_excess
+        );
+        assert!(l.coulomb_j > 0.0 && l.viscous_j > 0.0);
+        // The block moved (both ways with the hook load held), and the hook did work.
+        assert!(lowest < -0.05 && (highest > 0.05 || sim.axial().hook_load().is_none()));
+        assert!(l.hook_work_j.abs() > 0.1 * scale);
+        // Achieved: 1.4e-14 (rounding of the projection); 7.4e-4 pulling out, 1.07e-3
+        // with the hook load held (the transport's numerical dissipation).
+        assert!(l.max_friction_excess <= 1e-12);
+        assert!((residual / scale).abs() < 3e-3);
     }
-    let l = sim.ledger().unwrap();
-    let stored = sim.energy().total_j() - e0;
-    let residual = l.residual_j(stored);
-    let scale = l.motor_work_j.abs() + l.hook_work_j.abs() + l.gravity_work_j.abs();
-    println!(
-        "20 s: motor {:.1} kJ, hook {:.1} kJ, gravity {:.1} kJ, stored {:.1} kJ, Coulomb {:.1} kJ, \
-         viscous {:.1} kJ; residual {:.2} kJ = {:.3e} of the work in; largest friction excess {:e}",
-        l.motor_work_j / 1e3,
-        l.hook_work_j / 1e3,
-        l.gravity_work_j / 1e3,
-        stored / 1e3,
-        l.coulomb_j / 1e3,
-        l.viscous_j / 1e3,
-        residual / 1e3,
-        residual / scale,
-        l.max_friction_excess
-    );
-    assert!(l.coulomb_j > 0.0 && l.viscous_j > 0.0);
-    // Achieved: 1.4e-14 (rounding of the projection) and 7.4e-4.
-    assert!(l.max_friction_excess <= 1e-12);
-    assert!((residual / scale).abs() < 3e-3);
 }
 
 #[test]
@@ -371,7 +421,8 @@ fn a_case_with_hoist_runs_the_coupled_model_in_the_one_loop_with_its_observers()
         .axial()
         .expect("[hoist] switches the axial model on");
     assert_eq!(axial.youngs_modulus_pa(), &[207e9, 207e9]);
-    assert_eq!(axial.block_speed().at(1.5), -1080.0 / 3600.0 / 2.0);
+    assert_eq!(axial.block_speed().unwrap().at(1.5), -1080.0 / 3600.0 / 2.0);
+    assert!(axial.hook_load().is_none());
     let out = run(&c.model, &c.numerics, &c.run, |_| {}).unwrap();
     let (axial_trend, overview) = out.axial.as_ref().expect("axial columns");
     assert!(overview.is_none());
@@ -444,6 +495,16 @@ fn a_case_with_hoist_runs_the_coupled_model_in_the_one_loop_with_its_observers()
 /// axial damping at 10 1/s the regenerative vibration of the depth of cut dies out
 /// (at 0-1 1/s it keeps the weight on bit oscillating some 5 % about the steady value).
 fn drilling(track_energy: bool) -> (CoupledSimulator<'static>, f64, f64) {
+    drilling_with(track_energy, None)
+}
+
+/// [`drilling`], or with `slack_off_n` the block holding the hook load F_s(0) less
+/// that (drilling at a constant weight on bit) instead of lowering the string at
+/// 30 m/h.
+fn drilling_with(
+    track_energy: bool,
+    slack_off_n: Option<f64>,
+) -> (CoupledSimulator<'static>, f64, f64) {
     use stickslip::bit_rock::BitRock;
     let mut spec = samples::uniform(1000.0, 0.0, 0.0);
     spec.simulation.cells = 200;
@@ -456,7 +517,11 @@ fn drilling(track_energy: bool) -> (CoupledSimulator<'static>, f64, f64) {
             .with_prescribed_speed(Setpoint::Constant(omega))
             .unwrap(),
     ));
-    let axial = Axial::steel(model, rop).with_damping_per_s(10.0).unwrap();
+    let mut axial = Axial::steel(model, rop).with_damping_per_s(10.0).unwrap();
+    if let Some(slack) = slack_off_n {
+        let hook = model.friction_profile().hook_load_n() - slack;
+        axial = axial.with_top(hook_load(hook)).unwrap();
+    }
     let mut sim = CoupledSimulator::new(model, &c.numerics, axial)
         .unwrap()
         .with_bit_rock(BitRock::jsv19_default());
@@ -518,21 +583,134 @@ fn drilling_on_bottom_settles_to_detournays_steady_weight_and_torque_on_bit() {
 
 #[test]
 fn energy_balance_closes_with_the_bit_cutting_rock() {
-    let (mut sim, ..) = drilling(true);
-    let start = sim.energy();
-    while sim.time_s() < 20.0 - 1e-9 {
+    // The block lowering the string at 30 m/h, or holding the hook load 120 kN under
+    // the hanging one. Achieved: 8.4e-4 and 1.5e-4 of the work put in (the
+    // transport's numerical dissipation, as in `energy_balance_closes_with_both_fields`).
+    for (slack_off_n, tolerance) in [(None, 3e-3), (Some(120e3), 5e-4)] {
+        let (mut sim, ..) = drilling_with(true, slack_off_n);
+        let start = sim.energy();
+        while sim.time_s() < 20.0 - 1e-9 {
+            sim.advance_sample().unwrap();
+        }
+        let ledger = sim.ledger().unwrap();
+        let residual = ledger.residual_j(sim.energy().total_j() - start.total_j());
+        let scale =
+            ledger.motor_work_j.abs() + ledger.hook_work_j.abs() + ledger.gravity_work_j.abs();
+        eprintln!(
+            "slack-off {slack_off_n:?}: bit work {} J of {scale} J in; residual {residual} J \
+             ({:.2e})",
+            ledger.bit_j,
+            residual / scale
+        );
+        assert!(ledger.bit_j > 0.1 * ledger.motor_work_j);
+        assert!(
+            residual.abs() < tolerance * scale,
+            "{residual} J of {scale} J"
+        );
+    }
+}
+
+/// The block holding the constant hook load `hook_n`.
+fn hook_load(hook_n: f64) -> TopBoundary {
+    TopBoundary::HookLoad(Setpoint::Constant(hook_n))
+}
+
+/// Total axial inertia Σ ρ A L of the string of `sim` \[kg\].
+fn axial_mass_kg(sim: &CoupledSimulator) -> f64 {
+    (sim.torsion().model().string().sections().iter())
+        .map(|s| s.density_kg_m3() * s.area_m2() * s.length_m())
+        .sum()
+}
+
+#[test]
+fn slacking_off_a_free_string_accelerates_it_at_the_weight_slacked_off_over_its_mass() {
+    // 800 m of pipe over 200 m of collars in a vertical hole (no wall friction), the
+    // bit free: the block holds 20 kN less than the hanging weight. Nothing else acts
+    // along the string, so its momentum grows at ΔF: the mean speed is ΔF t / M with
+    // M = Σ ρ A L, whatever the waves do; the top moves with it, about the same mean.
+    let c = case(&pipe_over_collars(1000.0, 200.0, 500));
+    let slack = 20e3;
+    let hook = c.model.friction_profile().hook_load_n();
+    let axial = Axial::steel(&c.model, 0.0).with_top(hook_load(hook - slack));
+    let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial.unwrap()).unwrap();
+    let mass = axial_mass_kg(&sim);
+    let accel = slack / mass;
+    let dt = sim.torsion().grid().dt_s();
+    let (mut block_m, mut worst) = (0.0, 0.0f64);
+    while sim.time_s() < 5.0 - 1e-9 {
+        let v_block = sim.block_speed_m_s();
+        sim.step();
+        block_m += v_block * dt;
+        // Momentum Σ ρ A dx v over the mass: the mean speed.
+        let v = sim.axial_speed_profile();
+        let momentum: f64 = (sim.torsion().model().string().sections().iter())
+            .zip(sim.torsion().grid().sections())
+            .map(|(s, g)| {
+                let cells = &v[g.first_cell()..g.first_cell() + g.cells()];
+                s.density_kg_m3() * s.area_m2() * g.dx_m() * cells.iter().sum::<f64>()
+            })
+            .sum();
+        let mean = momentum / mass;
+        worst = worst.max((mean / (accel * sim.time_s()) - 1.0).abs());
+    }
+    let t = sim.time_s();
+    let block_accel = 2.0 * block_m / (t * t);
+    println!(
+        "ΔF {slack} N on M {mass:.0} kg: ΔF/M = {accel:.6} m/s²; mean speed against ΔF t/M: \
+         largest relative error {worst:.2e}; block moved {block_m:.4} m in {t} s, \
+         2 x/t² = {block_accel:.6} m/s² ({:+.2e})",
+        block_accel / accel - 1.0
+    );
+    // Achieved: 1.0e-14 (rounding: the transport, the interface and the free bit
+    // conserve momentum exactly) and +3.6e-3 for the block (its speed carries the
+    // waves and the change of stretch of a string no longer hanging still).
+    assert!(worst < 5e-14, "{worst}");
+    assert!((block_accel / accel - 1.0).abs() < 1.5e-2);
+}
+
+#[test]
+fn drilling_at_a_constant_hook_load_settles_where_the_weight_slacked_off_drills() {
+    // The drilling case of `drilling_on_bottom_settles...`, the block holding
+    // F_s(0) − 120 kN: steady, the whole string moves down at V, and the force balance
+    // F_s(0) = F_hook + W + k_a M V with Detournay's W = K_a 2π V/ω + W̄_f gives
+    // V = (ΔF − W̄_f)/(2π K_a/ω + k_a M) and W = ΔF − k_a M V.
+    use stickslip::bit_rock::BitRock;
+    let slack = 120e3;
+    let (mut sim, omega, _) = drilling_with(false, Some(slack));
+    let law = BitRock::jsv19_default();
+    let damping = 10.0 * axial_mass_kg(&sim);
+    let rop =
+        (slack - law.full_contact_force_n()) / (TAU * law.cutting_weight_per_m() / omega + damping);
+    let (d0, w0, t0) = law.steady(rop, omega);
+    assert!((w0 - (slack - damping * rop)).abs() < 1e-9 * w0);
+    while sim.time_s() < 60.0 - 1e-9 {
         sim.advance_sample().unwrap();
     }
-    let ledger = sim.ledger().unwrap();
-    let residual = ledger.residual_j(sim.energy().total_j() - start.total_j());
-    let scale = ledger.motor_work_j.abs() + ledger.hook_work_j.abs() + ledger.gravity_work_j.abs();
-    eprintln!(
-        "bit work {} J of {scale} J in; residual {residual} J ({:.2e})",
-        ledger.bit_j,
-        residual / scale
+    let err = |x: f64, y: f64| (x - y).abs() / y;
+    let (w, t, d, v) = (
+        sim.weight_on_bit_n(),
+        sim.torsion().state().bit_torque_nm,
+        sim.depth_of_cut_m(),
+        sim.block_speed_m_s(),
     );
-    assert!(ledger.bit_j > 0.1 * ledger.motor_work_j);
-    // 8.4e-4 of the work put in (the transport's numerical dissipation, as in
-    // `energy_balance_closes_with_both_fields`).
-    assert!(residual.abs() < 3e-3 * scale, "{residual} J of {scale} J");
+    println!(
+        "hook load F_s(0) − {slack} N: ROP {:.3} m/h (closed form {:.3}) {:.2e}, wob {w:.1} N \
+         ({w0:.1}) {:.2e}, tob {t:.1} N m ({t0:.1}) {:.2e}, d {d:.6e} ({d0:.6e}) {:.2e}; bit \
+         axial speed {:.2e} off",
+        v * 3600.0,
+        rop * 3600.0,
+        err(v, rop),
+        err(w, w0),
+        err(t, t0),
+        err(d, d0),
+        err(sim.bit_axial_speed_m_s(), rop)
+    );
+    // Achieved after 60 s on 200 cells: 5.2e-4, 1.7e-4, 2.8e-4, 4.3e-4 (8.1e-5 for
+    // the weight on bit on 400 cells, 3.8e-5 on 800: the damping k_a ρ A v summed
+    // over cells whose speed the upwind scheme grades by 0.4 % along the string,
+    // first order in dx, as the bit axial speed of the lowest cell).
+    assert!(err(v, rop) < 1.5e-3, "block speed {v} against {rop}");
+    assert!(err(w, w0) < 5e-4, "weight on bit {w} against {w0}");
+    assert!(err(t, t0) < 1e-3, "torque on bit {t} against {t0}");
+    assert!(err(d, d0) < 1.5e-3, "depth of cut {d} against {d0}");
 }

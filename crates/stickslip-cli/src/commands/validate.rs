@@ -224,19 +224,31 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
         );
     }
     if let Some(a) = &r.axial {
-        let speed = match &a.block_speed_m_per_h[..] {
-            [[_, v]] => format!("{} m/h", num(*v)),
+        let setpoint = |rows: &[[f64; 2]], unit: &str| match rows {
+            [[_, v]] => format!("{} {unit}", num(*v)),
             rows => {
                 let rows: Vec<String> = rows
                     .iter()
                     .map(|[t, v]| format!("[{} s, {}]", num(*t), num(*v)))
                     .collect();
-                format!("piecewise linear {} m/h", rows.join(", "))
+                format!("piecewise linear {} {unit}", rows.join(", "))
             }
+        };
+        let top = match &a.hook_load_n {
+            Some(f) => format!(
+                "the block holds the hook load {} (static off-bottom hook load {} N); its \
+                 speed follows",
+                setpoint(f, "N"),
+                num(r.loads.hook_load_n)
+            ),
+            None => format!(
+                "block speed, downward positive, {}",
+                setpoint(a.block_speed_m_per_h.as_deref().unwrap_or_default(), "m/h")
+            ),
         };
         let _ = writeln!(
             s,
-            "\nHoist (axial model on): block speed, downward positive, {speed}; axial damping {} 1/s",
+            "\nHoist (axial model on): {top}; axial damping {} 1/s",
             num(a.damping_per_s)
         );
         for (i, x) in a.sections.iter().enumerate() {
@@ -270,6 +282,13 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
                     d.weight_on_bit_n / 1e3,
                     d.torque_on_bit_nm / 1e3
                 );
+                if a.hook_load_n.is_some() {
+                    let _ = writeln!(
+                        s,
+                        "  (the hook load held at the end of the run: the block speed of the \
+                         force balance on the whole string, without wall friction)"
+                    );
+                }
             }
         }
     }
