@@ -326,6 +326,20 @@ fn bad_hoist_values_exit_2_naming_the_key() {
     );
 }
 
+/// The trend.csv of the case texts `si` and `field` written to `dir`, each run on 100
+/// cells for 2 s.
+fn si_and_field_trends(dir: &Path, si: String, field: String) -> Vec<String> {
+    let mut trends = Vec::new();
+    for (name, case) in [("si", si), ("field", field)] {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(&p, case).unwrap();
+        let out = dir.join(name);
+        simulate(p.to_str().unwrap(), &out, 100, 2.0, &[]);
+        trends.push(std::fs::read_to_string(out.join("trend.csv")).unwrap());
+    }
+    trends
+}
+
 #[test]
 fn field_units_give_the_block_speed_in_feet_per_hour() {
     // −1181.1 ft/h is −360 m/h: the same run as the SI key to the digit.
@@ -338,14 +352,7 @@ fn field_units_give_the_block_speed_in_feet_per_hour() {
         &format!("block_speed_ft_per_h = {}", -360.0 / 0.3048),
     );
     let dir = scratch("axial", "field");
-    let mut trends = Vec::new();
-    for (name, case) in [("si", si), ("field", field)] {
-        let p = dir.join(format!("{name}.toml"));
-        std::fs::write(&p, case).unwrap();
-        let out = dir.join(name);
-        simulate(p.to_str().unwrap(), &out, 100, 2.0, &[]);
-        trends.push(std::fs::read_to_string(out.join("trend.csv")).unwrap());
-    }
+    let trends = si_and_field_trends(&dir, si, field);
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(trends[0], trends[1]);
     // And the block moved: the hook load changed from the first row.
@@ -491,5 +498,143 @@ fn a_bit_rock_law_needs_the_hoist_and_the_bit_off_bottom() {
         Some(drilling.replace("contact_arm = \"detournay\"", "contact_arm = \"half\"")),
         &[],
         &["bit_rock.contact_arm", "detournay", "jsv19"],
+    );
+}
+
+/// examples/drilling-wob.toml: the block holds 150 kN after slacking off from the
+/// hanging weight, and the bit settles where the force balance and Detournay's law
+/// meet (docs/model.md §9.1): F_s(0) = F_hook + W + k_a M V, W = K_a 2π V/ω + W̄_f.
+/// `validate` and summary.json describe the hook load held and that steady state;
+/// `hook_load_klbf` gives the same run in field units.
+#[test]
+fn drilling_at_a_constant_hook_load_settles_at_the_weight_slacked_off() {
+    let text = ok(&["validate", &example("drilling-wob.toml")]);
+    assert!(
+        text.contains(
+            "Hoist (axial model on): the block holds the hook load piecewise linear [0 s, \
+             270000], [10 s, 150000] N (static off-bottom hook load 270054 N); its speed follows"
+        ),
+        "{text}"
+    );
+    let dir = scratch("axial", "wob");
+    let out = dir.join("out");
+    simulate(&example("drilling-wob.toml"), &out, 200, 40.0, &[]);
+    let trend = Csv::read(&out.join("trend.csv"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let axial = &summary["resolved"]["axial"];
+    assert_eq!(
+        axial["hook_load_n"],
+        serde_json::json!([[0.0, 270e3], [10.0, 150e3]])
+    );
+    assert!(axial.get("block_speed_m_per_h").is_none(), "{axial}");
+    // The closed form, written out.
+    let hanging = trend.rows[0][trend.col("hook_load_n")];
+    let (od, id) = (0.127_f64, 0.108_f64);
+    let mass = 7850.0 * std::f64::consts::FRAC_PI_4 * (od * od - id * id) * 1000.0;
+    let (a, eps, zeta, sigma, l) = (0.108, 60e6, 0.6, 60e6, 0.011);
+    let (k_a, w_f) = (a * zeta * eps, a * l * sigma);
+    let slack = hanging - 150e3;
+    let v = (slack - w_f) / (k_a + 10.0 * mass); // ω = 2π: 2π K_a/ω = K_a
+    let w0 = slack - 10.0 * mass * v;
+    let steady = &axial["bit_rock"]["steady"];
+    let got = |key: &str| steady[key].as_f64().unwrap();
+    assert!(
+        (got("rop_m_per_h") / (v * 3600.0) - 1.0).abs() < 1e-6,
+        "{steady}"
+    );
+    assert!((got("weight_on_bit_n") / w0 - 1.0).abs() < 1e-6, "{steady}");
+    // The run: the hook load follows what the block holds, and weight on bit and bit
+    // speed settle at the closed form over the last 10 s.
+    let (t, h) = (trend.col("time_s"), trend.col("hook_load_n"));
+    let hook_error = (trend.rows.iter())
+        .filter(|r| r[t] > 10.5)
+        .fold(0.0f64, |m, r| m.max((r[h] - 150e3).abs()));
+    let wob = trend.mean("weight_on_bit_n", 30.0, 40.0);
+    let speed = trend.mean("bit_axial_speed_m_s", 30.0, 40.0);
+    println!(
+        "hook load within {hook_error:.1} N of 150 kN; over 30-40 s: weight on bit {wob:.1} N \
+         ({w0:.1}, {:+.2e}), bit axial speed {speed:.5} m/s ({v:.5}, {:+.2e})",
+        wob / w0 - 1.0,
+        speed / v - 1.0
+    );
+    // Achieved on 200 cells: 9.9 N (the first cell, half a cell down); +1.1e-4 and
+    // −4.1e-3 (the lowest cell's speed, graded by the damping under upwind).
+    assert!(hook_error < 30.0);
+    assert!((wob / w0 - 1.0).abs() < 5e-4);
+    assert!((speed / v - 1.0).abs() < 1.5e-2);
+    // hook_load_klbf, the same run to the digit.
+    let case = std::fs::read_to_string(example("drilling-wob.toml")).unwrap();
+    let klbf = 4.448_221_615_260_5;
+    let si = case.replace(
+        "hook_load_schedule = [[0.0, 270e3], [10.0, 150e3]]",
+        &format!("hook_load_n = {}", 150.0 * klbf * 1e3),
+    );
+    let field = si.replace(
+        &format!("hook_load_n = {}", 150.0 * klbf * 1e3),
+        "hook_load_klbf = 150",
+    );
+    let trends = si_and_field_trends(&dir, si, field);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(trends[0], trends[1]);
+}
+
+#[test]
+fn bad_hook_loads_exit_2_naming_the_key() {
+    let wob = std::fs::read_to_string(example("drilling-wob.toml")).unwrap();
+    let schedule = "hook_load_schedule = [[0.0, 270e3], [10.0, 150e3]]";
+    let with = |line: &str| Some(wob.replace(schedule, line));
+    refused(
+        "negative",
+        with("hook_load_n = -1.0"),
+        &[],
+        &["hoist.hook_load_n = -1", "0 or more"],
+    );
+    refused(
+        "nan",
+        with("hook_load_n = nan"),
+        &[],
+        &["hoist.hook_load_n", "NaN", "finite"],
+    );
+    refused(
+        "negative-row",
+        with("hook_load_schedule = [[0.0, 1e5], [1.0, -5.0]]"),
+        &[],
+        &["hoist.hook_load_schedule row 1", "N", "-5", "0 or more"],
+    );
+    refused(
+        "backwards",
+        with("hook_load_schedule = [[0.0, 1e5], [1.0, 1e5], [0.5, 2e5]]"),
+        &[],
+        &["hoist.hook_load_schedule", "row 2", "times must increase"],
+    );
+    refused(
+        "empty",
+        with("hook_load_schedule = []"),
+        &[],
+        &["hoist.hook_load_schedule", "at least one row [time s, N]"],
+    );
+    refused(
+        "none",
+        with(""),
+        &[],
+        &[
+            "hoist",
+            "no top boundary",
+            "block_speed_m_per_h",
+            "hook_load_n",
+        ],
+    );
+    refused(
+        "speed-and-load",
+        None,
+        &["--set", "hoist.hook_load_n=9e5"],
+        &["hoist", "not both", "block_speed_schedule and hook_load_n"],
+    );
+    refused(
+        "field-negative",
+        with("hook_load_klbf = -10"),
+        &[],
+        &["hoist.hook_load_n = -44482", "0 or more"],
     );
 }
