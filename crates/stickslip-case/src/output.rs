@@ -27,8 +27,7 @@ pub const TREND_HEADER: &str =
     "time_s,top_drive_speed_rpm,motor_torque_nm,surface_torque_nm,bit_speed_rpm";
 
 /// The columns `trend.csv` gains with the axial model on, after [`TREND_HEADER`].
-pub const AXIAL_TREND_COLUMNS: &str =
-    "bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m";
+pub const AXIAL_TREND_COLUMNS: &str = "bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m,block_speed_m_s";
 
 /// The header of `trend.csv`: [`TREND_HEADER`], then [`AXIAL_TREND_COLUMNS`] when
 /// `axial`.
@@ -170,12 +169,13 @@ pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::
     if let Some(a) = &r.axial {
         write!(
             w,
-            ",{},{},{},{},{}",
+            ",{},{},{},{},{},{}",
             Fixed(a.bit_axial_speed_m_s, 6),
             Fixed(a.hook_load_n, 1),
             Fixed(a.weight_on_bit_n, 1),
             Fixed(a.torque_on_bit_nm, 3),
             Fixed(a.depth_of_cut_m, 7),
+            Fixed(a.block_speed_m_s, 6),
         )?;
     }
     writeln!(w)

@@ -377,7 +377,8 @@ impl Figure for TrendPlot<'_> {
 }
 
 impl TrendPlot<'_> {
-    /// The axial row: hook load (with the static one dashed) and bit axial speed.
+    /// The axial row: hook load (with the static one dashed), and block and bit axial
+    /// speed.
     fn draw_axial<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -409,12 +410,13 @@ impl TrendPlot<'_> {
                 &format!("hanging {hook_static:.0} kN"),
             ),
         )?;
+        let speeds = a.bit_axial_speed_m_s.iter().chain(&a.block_speed_m_s);
         let mut chart = panel(
             &right,
             Axes {
-                caption: "Bit axial speed (down +)",
+                caption: "Axial speed (down +)",
                 x: 0.0..t_end,
-                y: padded_range(a.bit_axial_speed_m_s.iter().copied(), &[0.0]),
+                y: padded_range(speeds.copied(), &[0.0]),
                 x_desc: "time (s)",
                 y_desc: "speed (m/s)",
                 y_is_depth: false,
@@ -422,10 +424,24 @@ impl TrendPlot<'_> {
         )?;
         series(
             &mut chart,
+            t.iter().copied().zip(a.block_speed_m_s.iter().copied()),
+            TOP_DRIVE,
+            Stroke::Solid,
+            "block",
+        )?;
+        series(
+            &mut chart,
             t.iter().copied().zip(a.bit_axial_speed_m_s.iter().copied()),
             BIT,
             Stroke::Solid,
             "bit",
+        )?;
+        legend_row(
+            &right,
+            &[
+                ("block", TOP_DRIVE, Stroke::Solid),
+                ("bit", BIT, Stroke::Solid),
+            ],
         )?;
         Ok(())
     }

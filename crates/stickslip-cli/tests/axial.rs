@@ -544,6 +544,12 @@ fn drilling_at_a_constant_hook_load_settles_at_the_weight_slacked_off() {
         "{steady}"
     );
     assert!((got("weight_on_bit_n") / w0 - 1.0).abs() < 1e-6, "{steady}");
+    // While the slack-off is still below the wear flats' W̄_f (to 5.9 s) the bit
+    // stands on the rock and the block comes down only by the string's shortening:
+    // the tension falls by 12 kN/s all along it, so at 12 kN/s × L/(E A).
+    let area = std::f64::consts::FRAC_PI_4 * (od * od - id * id);
+    let shortening = 12e3 * 1000.0 / (207e9 * area);
+    let block = trend.mean("block_speed_m_s", 2.0, 5.0);
     // The run: the hook load follows what the block holds, and weight on bit and bit
     // speed settle at the closed form over the last 10 s.
     let (t, h) = (trend.col("time_s"), trend.col("hook_load_n"));
@@ -553,11 +559,15 @@ fn drilling_at_a_constant_hook_load_settles_at_the_weight_slacked_off() {
     let wob = trend.mean("weight_on_bit_n", 30.0, 40.0);
     let speed = trend.mean("bit_axial_speed_m_s", 30.0, 40.0);
     println!(
-        "hook load within {hook_error:.1} N of 150 kN; over 30-40 s: weight on bit {wob:.1} N \
+        "block speed over 2-5 s {block:.7} m/s (shortening {shortening:.7}, {:+.2e}); hook \
+         load within {hook_error:.1} N of 150 kN; over 30-40 s: weight on bit {wob:.1} N \
          ({w0:.1}, {:+.2e}), bit axial speed {speed:.5} m/s ({v:.5}, {:+.2e})",
+        block / shortening - 1.0,
         wob / w0 - 1.0,
         speed / v - 1.0
     );
+    // Achieved: −2.6e-6 (the printed 1e-6 m/s is 3e-5 of it).
+    assert!((block / shortening - 1.0).abs() < 1.5e-5);
     // Achieved on 200 cells: 9.9 N (the first cell, half a cell down); +1.1e-4 and
     // −4.1e-3 (the lowest cell's speed, graded by the damping under upwind).
     assert!(hook_error < 30.0);

@@ -54,7 +54,7 @@ def test_trend_equals_the_command_lines_trend_csv(example):
         assert scale > 0 or column == "bit_speed_rpm", f"{column} is all zero"
     # A coupled run ([hoist]) has the axial columns too, as trend.csv prints them.
     axial = {"bit_axial_speed_m_s": 0.5e-6, "hook_load_n": 0.05, "weight_on_bit_n": 0.05,
-             "torque_on_bit_nm": 0.5e-3, "depth_of_cut_m": 0.5e-7}
+             "torque_on_bit_nm": 0.5e-3, "depth_of_cut_m": 0.5e-7, "block_speed_m_s": 0.5e-6}
     assert ("hook_load_n" in csv) == ("hook_load_n" in run.trend)
     for column, half in axial.items():
         if column in csv:

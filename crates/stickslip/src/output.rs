@@ -84,6 +84,9 @@ pub struct AxialTrend {
     pub torque_on_bit_nm: Vec<f64>,
     /// Depth of cut per revolution of a bit drilling on bottom \[m\] (0 off bottom).
     pub depth_of_cut_m: Vec<f64>,
+    /// Block speed, downward positive [m/s]: the prescribed one, or with a hook load
+    /// held the speed the top moves at ([`CoupledSimulator::block_speed_m_s`]).
+    pub block_speed_m_s: Vec<f64>,
 }
 
 impl AxialTrend {
@@ -102,6 +105,7 @@ impl AxialTrend {
         self.weight_on_bit_n.push(r.weight_on_bit_n);
         self.torque_on_bit_nm.push(r.torque_on_bit_nm);
         self.depth_of_cut_m.push(r.depth_of_cut_m);
+        self.block_speed_m_s.push(r.block_speed_m_s);
     }
     /// Row `i`.
     pub fn row(&self, i: usize) -> AxialRow {
@@ -111,15 +115,17 @@ impl AxialTrend {
             weight_on_bit_n: self.weight_on_bit_n[i],
             torque_on_bit_nm: self.torque_on_bit_nm[i],
             depth_of_cut_m: self.depth_of_cut_m[i],
+            block_speed_m_s: self.block_speed_m_s[i],
         }
     }
-    fn columns_mut(&mut self) -> [&mut Vec<f64>; 5] {
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 6] {
         [
             &mut self.bit_axial_speed_m_s,
             &mut self.hook_load_n,
             &mut self.weight_on_bit_n,
             &mut self.torque_on_bit_nm,
             &mut self.depth_of_cut_m,
+            &mut self.block_speed_m_s,
         ]
     }
 }
@@ -137,6 +143,8 @@ pub struct AxialRow {
     pub torque_on_bit_nm: f64,
     /// Depth of cut per revolution \[m\] (0 off bottom).
     pub depth_of_cut_m: f64,
+    /// Block speed, downward positive [m/s].
+    pub block_speed_m_s: f64,
 }
 
 impl AxialRow {
@@ -147,6 +155,7 @@ impl AxialRow {
             weight_on_bit_n: sim.weight_on_bit_n(),
             torque_on_bit_nm: sim.torsion().state().bit_torque_nm,
             depth_of_cut_m: sim.depth_of_cut_m(),
+            block_speed_m_s: sim.block_speed_m_s(),
         }
     }
 
@@ -157,6 +166,7 @@ impl AxialRow {
             weight_on_bit_n: f(self.weight_on_bit_n, other.weight_on_bit_n),
             torque_on_bit_nm: f(self.torque_on_bit_nm, other.torque_on_bit_nm),
             depth_of_cut_m: f(self.depth_of_cut_m, other.depth_of_cut_m),
+            block_speed_m_s: f(self.block_speed_m_s, other.block_speed_m_s),
         }
     }
 }

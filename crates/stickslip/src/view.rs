@@ -28,14 +28,15 @@ pub fn trend_columns(trend: &Trend) -> [(&'static str, Vec<f64>); 5] {
 
 /// The axial columns of a coupled run (`[hoist]`), named and in the units of
 /// `trend.csv`: bit axial speed \[m/s\], hook load \[N\], weight on bit \[N\], torque on
-/// bit \[N m\], depth of cut \[m\].
-pub fn axial_columns(axial: &crate::output::AxialTrend) -> [(&'static str, Vec<f64>); 5] {
+/// bit \[N m\], depth of cut \[m\], block speed \[m/s\].
+pub fn axial_columns(axial: &crate::output::AxialTrend) -> [(&'static str, Vec<f64>); 6] {
     [
         ("bit_axial_speed_m_s", axial.bit_axial_speed_m_s.clone()),
         ("hook_load_n", axial.hook_load_n.clone()),
         ("weight_on_bit_n", axial.weight_on_bit_n.clone()),
         ("torque_on_bit_nm", axial.torque_on_bit_nm.clone()),
         ("depth_of_cut_m", axial.depth_of_cut_m.clone()),
+        ("block_speed_m_s", axial.block_speed_m_s.clone()),
     ]
 }
 

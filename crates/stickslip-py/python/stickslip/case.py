@@ -216,7 +216,7 @@ class Run:
         ``top_drive_speed_rpm``, ``motor_torque_nm``, ``surface_torque_nm``,
         ``bit_speed_rpm``, and with the axial model on (``[hoist]``)
         ``bit_axial_speed_m_s``, ``hook_load_n``, ``weight_on_bit_n``,
-        ``torque_on_bit_nm``, ``depth_of_cut_m``;
+        ``torque_on_bit_nm``, ``depth_of_cut_m``, ``block_speed_m_s``;
     ``setpoint_rpm``
         the top drive's setpoint at the trend times;
     ``overview``
