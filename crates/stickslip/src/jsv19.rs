@@ -107,11 +107,20 @@ pub fn requirements(model: &Model, axial: &Axial) -> Result<Jsv19Run, ModelError
             "the top speed prescribed as given: remove the setpoint filter",
         );
     }
-    let Setpoint::Constant(rop_m_s) = *axial.block_speed() else {
-        return needs(
-            Path::of("hoist.block_speed_schedule"),
-            "a constant block speed: give hoist.block_speed_m_per_h",
-        );
+    let rop_m_s = match axial.block_speed() {
+        Some(Setpoint::Constant(v)) => *v,
+        Some(Setpoint::Schedule(_)) => {
+            return needs(
+                Path::of("hoist.block_speed_schedule"),
+                "a constant block speed: give hoist.block_speed_m_per_h",
+            );
+        }
+        None => {
+            return needs(
+                Path::of("hoist.hook_load_n"),
+                "the block speed prescribed: give hoist.block_speed_m_per_h",
+            );
+        }
     };
     if model.locked_torque_fraction() != 0.0 {
         return needs(
