@@ -52,7 +52,8 @@ pub struct RunStatistics {
     pub steps: u64,
     /// Wall-clock time of the time loop \[s\].
     pub wall_time_s: f64,
-    /// Cell updates per second of wall time.
+    /// Cell updates per second of wall time, counting both fields of a coupled run
+    /// (as `resolved.grid.cell_updates` and the benchmarks do).
     pub cell_updates_per_second: f64,
     /// Simulated seconds per wall-clock second.
     pub realtime_factor: f64,
@@ -91,6 +92,7 @@ impl Summary {
         let stats = &output.stats;
         // Extremes over the whole run, also when only its end is held in memory.
         let x = &output.extremes;
+        let fields = if resolved.axial.is_some() { 2.0 } else { 1.0 };
         Self {
             stickslip_version: env!("CARGO_PKG_VERSION"),
             title: loaded.spec.title.clone(),
@@ -98,16 +100,16 @@ impl Summary {
             survey_file: loaded.survey_file.as_ref().map(|p| p.display().to_string()),
             overrides,
             case: loaded.spec.clone(),
-            resolved,
             run: RunStatistics {
                 simulated_s,
                 cells: stats.cells,
                 dt_s: stats.dt_s,
                 steps: stats.steps,
                 wall_time_s: wall_s,
-                cell_updates_per_second: stats.cells as f64 * stats.steps as f64 / wall_s,
+                cell_updates_per_second: fields * stats.cells as f64 * stats.steps as f64 / wall_s,
                 realtime_factor: simulated_s / wall_s,
             },
+            resolved,
             trend: TrendFigures {
                 max_motor_torque_nm: x.max.motor_torque_nm,
                 max_surface_torque_nm: x.max.surface_torque_nm,
