@@ -36,8 +36,9 @@ cargo build --release --target wasm32-unknown-unknown -p stickslip-web --quiet
 
 rm -rf "$out"
 mkdir -p "$out/pkg" "$out/examples"
+# Where cargo put it: CARGO_TARGET_DIR if set (a target folder of one's own).
 wasm-bindgen --target web --no-typescript --out-dir "$out/pkg" \
-  target/wasm32-unknown-unknown/release/stickslip_web.wasm
+  "${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/release/stickslip_web.wasm"
 cp web/index.html web/style.css web/app.js web/worker.js web/plot.js "$out/"
 
 # The examples and the files they name (survey_file), with an index for the page.
