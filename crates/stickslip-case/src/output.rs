@@ -19,7 +19,7 @@
 
 use std::io::{self, Write};
 use stickslip::friction::LoadProfile;
-use stickslip::output::TrendRow;
+use stickslip::output::{AxialTrend, TrendRow};
 use stickslip::{Profile, RPM, Trend};
 
 /// Header of `trend.csv`.
@@ -61,10 +61,18 @@ pub fn time_decimals(period_s: f64) -> usize {
         .unwrap_or(9)
 }
 
-/// Write `trend` as CSV; times printed with the decimals of `output_period_s`.
-pub fn write_trend_csv(mut w: impl Write, trend: &Trend, output_period_s: f64) -> io::Result<()> {
+/// Write `trend` as CSV, with the axial columns of `axial` (a coupled run's, a row
+/// for each of `trend`'s) when given: the file `stickslip simulate` streams, header
+/// [`trend_header`] and rows [`write_trend_row`]; times printed with the decimals of
+/// `output_period_s`.
+pub fn write_trend_csv(
+    mut w: impl Write,
+    trend: &Trend,
+    axial: Option<&AxialTrend>,
+    output_period_s: f64,
+) -> io::Result<()> {
     let d = time_decimals(output_period_s);
-    writeln!(w, "{TREND_HEADER}")?;
+    writeln!(w, "{}", trend_header(axial.is_some()))?;
     for i in 0..trend.len() {
         write_trend_row(
             &mut w,
@@ -74,7 +82,7 @@ pub fn write_trend_csv(mut w: impl Write, trend: &Trend, output_period_s: f64) -
                 motor_torque_nm: trend.motor_torque_nm[i],
                 surface_torque_nm: trend.surface_torque_nm[i],
                 bit_speed_rad_s: trend.bit_speed_rad_s[i],
-                axial: None,
+                axial: axial.map(|a| a.row(i)),
             },
             d,
         )?;

@@ -6,7 +6,10 @@
 //! sliders are overrides such as `friction.static_coefficient=0.4`), runs
 //! [`stickslip::run`], and computes [`stickslip::Metrics`] and
 //! [`stickslip::Analysis`] as `stickslip simulate` does. It returns plain arrays and
-//! JSON; there is no physics here or in the page's JavaScript. Errors are the text the
+//! JSON; there is no physics here or in the page's JavaScript. A coupled run (a case
+//! with `[hoist]`, docs/model.md §9) has its axial trend columns and axial force
+//! profiles as well ([`Run::has_axial`]); for torsion alone those getters return
+//! empty arrays. Errors are the text the
 //! command line prints after `error: `, file, line and key included.
 //!
 //! The functions are ordinary Rust on the host (tested there); on `wasm32` they are
@@ -18,6 +21,8 @@
 use serde::Serialize;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use stickslip::output::{AxialProfile, AxialTrend};
+use stickslip::resolved::Resolved;
 use stickslip::view::{RunView, rpm};
 use stickslip::{Analysis, CaseSpec, Metrics, RunStats};
 use stickslip_case::{LoadedCase, Override};
@@ -130,6 +135,9 @@ struct Summary<'a> {
     overrides: &'a [String],
     /// The case as resolved (overrides applied, survey filled in).
     case: &'a CaseSpec,
+    /// What the case resolves to, as `resolved` of `summary.json` (with `[hoist]` its
+    /// axial model, steady drilling included, and the static hook load).
+    resolved: &'a Resolved,
     run: RunFigures,
     break_off_torque_nm: f64,
     analysis: &'a Analysis,
@@ -164,9 +172,12 @@ pub struct Run {
     sets: Vec<String>,
     view: RunView,
     analysis: Analysis,
+    resolved: Resolved,
     /// Depths of the break-off torque profile: top, cell centres, bit.
     break_off_md_m: Vec<f64>,
     break_off_nm: Vec<f64>,
+    /// The tension of the string hanging off bottom at `break_off_md_m` \[N\].
+    hanging_tension_n: Vec<f64>,
 }
 
 #[wasm_bindgen]
@@ -186,20 +197,29 @@ impl Run {
         let view = RunView::simulate(&case.model, &case.numerics, &case.run, |_| {})
             .map_err(|e| e.to_string())?;
         let analysis = Analysis::new(&case.model);
+        let resolved = Resolved::of(case, view.profile_times_s().as_slice());
         let (break_off_md_m, break_off_nm) = view.break_off_profile(&case.model, &analysis);
+        let hanging_tension_n = case
+            .model
+            .friction_profile()
+            .sample(&break_off_md_m)
+            .tension_n;
         Ok(Run {
             loaded,
             sets,
             view,
             analysis,
+            resolved,
             break_off_md_m,
             break_off_nm,
+            hanging_tension_n,
         })
     }
 
-    /// Title, case as resolved, run figures, break-off torque, the analysis and the
-    /// metrics (`null` when the trend is too short), as JSON; the analysis and metrics
-    /// as in `summary.json` of `stickslip simulate`.
+    /// Title, case as resolved, what it resolves to, run figures, break-off torque,
+    /// the analysis and the metrics (`null` when the trend is too short), as JSON;
+    /// `resolved`, the analysis and the metrics as in `summary.json` of `stickslip
+    /// simulate`.
     pub fn summary_json(&self) -> String {
         let t = &self.view.output.trend;
         let summary = Summary {
@@ -207,6 +227,7 @@ impl Run {
             case_file: &self.loaded.path.to_string_lossy(),
             overrides: &self.sets,
             case: &self.loaded.spec,
+            resolved: &self.resolved,
             run: RunFigures::of(
                 &self.view.output.stats,
                 t.time_s.last().copied().unwrap_or(0.0),
@@ -243,6 +264,48 @@ impl Run {
         self.view.output.trend.surface_torque_nm.clone()
     }
 
+    /// Whether the run is coupled (a case with `[hoist]`): then the axial getters
+    /// below give a value for each trend row and each profile cell; for torsion alone
+    /// they give empty arrays.
+    pub fn has_axial(&self) -> bool {
+        self.view.output.axial.is_some()
+    }
+    /// One axial trend column, empty for torsion alone.
+    fn axial_column(&self, column: impl Fn(&AxialTrend) -> &Vec<f64>) -> Vec<f64> {
+        (self.view.output.axial.as_ref())
+            .map(|(trend, _)| column(trend).clone())
+            .unwrap_or_default()
+    }
+    /// Axial speed of the bit (lowest cell), downward positive \[m/s\].
+    pub fn bit_axial_speed_m_s(&self) -> Vec<f64> {
+        self.axial_column(|a| &a.bit_axial_speed_m_s)
+    }
+    /// The block speed at the trend times, downward positive \[m/s\] (the hoist's
+    /// command, as [`Run::setpoint_rpm`] is the top drive's); empty for torsion alone.
+    pub fn block_speed_m_s(&self) -> Vec<f64> {
+        let Some(axial) = self.loaded.case.model.axial() else {
+            return Vec::new();
+        };
+        let t = &self.view.output.trend.time_s;
+        t.iter().map(|&t| axial.block_speed().at(t)).collect()
+    }
+    /// Hook load F(0) \[N\].
+    pub fn hook_load_n(&self) -> Vec<f64> {
+        self.axial_column(|a| &a.hook_load_n)
+    }
+    /// Weight on bit \[N\] (0 off bottom).
+    pub fn weight_on_bit_n(&self) -> Vec<f64> {
+        self.axial_column(|a| &a.weight_on_bit_n)
+    }
+    /// Torque on bit \[N m\].
+    pub fn torque_on_bit_nm(&self) -> Vec<f64> {
+        self.axial_column(|a| &a.torque_on_bit_nm)
+    }
+    /// Depth of cut per revolution of a bit drilling on bottom \[m\] (0 off bottom).
+    pub fn depth_of_cut_m(&self) -> Vec<f64> {
+        self.axial_column(|a| &a.depth_of_cut_m)
+    }
+
     /// Number of depth profiles.
     pub fn profile_count(&self) -> usize {
         self.view.output.profiles.len()
@@ -277,6 +340,29 @@ impl Run {
             .map(|p| rpm(&p.speed_rad_s))
             .unwrap_or_default()
     }
+    /// One axial column of profile `i`, empty for torsion alone.
+    fn axial_profile(&self, i: usize, column: impl Fn(&AxialProfile) -> &Vec<f64>) -> Vec<f64> {
+        (self.view.output.profiles.get(i))
+            .and_then(|p| p.axial.as_ref())
+            .map(|a| column(a).clone())
+            .unwrap_or_default()
+    }
+    /// Axial force (tension positive) of profile `i` \[N\]; empty for torsion alone.
+    pub fn profile_axial_force_n(&self, i: usize) -> Vec<f64> {
+        self.axial_profile(i, |a| &a.force_n)
+    }
+    /// Axial speed (downward positive) of profile `i` \[m/s\]; empty for torsion alone.
+    pub fn profile_axial_speed_m_s(&self, i: usize) -> Vec<f64> {
+        self.axial_profile(i, |a| &a.speed_m_s)
+    }
+    /// The tension of the string hanging off bottom in static equilibrium \[N\], at
+    /// [`Run::break_off_md_m`] (the state a coupled run starts from off bottom; the
+    /// reference of its axial force profiles). Its first value is the static hook
+    /// load.
+    pub fn hanging_tension_n(&self) -> Vec<f64> {
+        self.hanging_tension_n.clone()
+    }
+
     /// Depths of the break-off torque profile: top, cell centres, bit \[m\].
     pub fn break_off_md_m(&self) -> Vec<f64> {
         self.break_off_md_m.clone()
@@ -286,12 +372,14 @@ impl Run {
         self.break_off_nm.clone()
     }
 
-    /// The trend as `trend.csv` of `stickslip simulate`.
+    /// The trend as `trend.csv` of `stickslip simulate`, the axial columns of a
+    /// coupled run included.
     pub fn trend_csv(&self) -> String {
         let mut buf = Vec::new();
         match stickslip_case::output::write_trend_csv(
             &mut buf,
             &self.view.output.trend,
+            self.view.output.axial.as_ref().map(|(trend, _)| trend),
             self.view.output_period_s,
         ) {
             Ok(()) => String::from_utf8_lossy(&buf).into_owned(),
@@ -355,6 +443,81 @@ mod tests {
         assert_eq!(summary["case"]["friction"]["static_coefficient"], 0.4);
         assert!(summary["metrics"]["motor_torque_max_nm"].as_f64().unwrap() > 0.0);
         assert!(run.trend_csv().starts_with("time_s,top_drive_speed_rpm,"));
+    }
+
+    /// `trend.csv` as `stickslip simulate` writes it: the header, then each row as
+    /// the run streams it.
+    fn streamed_trend_csv(loaded: &LoadedCase) -> String {
+        use stickslip_case::output::{time_decimals, trend_header, write_trend_row};
+        let case = &loaded.case;
+        let decimals = time_decimals(case.run.output_period_s());
+        let mut csv = format!("{}\n", trend_header(case.model.axial().is_some())).into_bytes();
+        stickslip::output::run_streaming(
+            &case.model,
+            &case.numerics,
+            &case.run,
+            |_| {},
+            |row| write_trend_row(&mut csv, row, decimals).unwrap(),
+        )
+        .unwrap();
+        String::from_utf8(csv).unwrap()
+    }
+
+    #[test]
+    fn a_coupled_run_has_its_axial_columns_and_the_clis_trend_csv() {
+        let text = example("pick-up.toml");
+        let sets = short(&[]);
+        let run = Run::new("examples/pick-up.toml", &text, sets.clone(), vec![], vec![]).unwrap();
+        assert!(run.has_axial());
+        let rows = run.time_s().len();
+        for column in [
+            run.bit_axial_speed_m_s(),
+            run.hook_load_n(),
+            run.weight_on_bit_n(),
+            run.torque_on_bit_nm(),
+            run.depth_of_cut_m(),
+        ] {
+            assert_eq!(column.len(), rows);
+        }
+        // Picked up at 0.1 m/s from 6 s: the bit comes up (in axial stick-slip),
+        // off bottom.
+        let fastest_up = run.bit_axial_speed_m_s().into_iter().fold(0.0, f64::min);
+        assert!(fastest_up < -0.1, "{fastest_up}");
+        assert!(run.weight_on_bit_n().iter().all(|&w| w == 0.0));
+        // It starts hanging in static equilibrium: the hook load is the static one.
+        let summary: serde_json::Value = serde_json::from_str(&run.summary_json()).unwrap();
+        let hanging = summary["resolved"]["loads"]["hook_load_n"]
+            .as_f64()
+            .unwrap();
+        assert_eq!(run.hanging_tension_n()[0], hanging);
+        assert!((run.hook_load_n()[0] - hanging).abs() < 1e-6 * hanging);
+        // The wall's drag on the string going up adds to it.
+        assert!(run.hook_load_n().into_iter().fold(0.0, f64::max) > 1.05 * hanging);
+        assert!(summary["resolved"]["axial"]["block_speed_m_per_h"].is_array());
+        let cells = run.profile_md_m().len();
+        assert_eq!(run.hanging_tension_n().len(), cells + 2);
+        for i in 0..run.profile_count() {
+            assert_eq!(run.profile_axial_force_n(i).len(), cells);
+            assert_eq!(run.profile_axial_speed_m_s(i).len(), cells);
+        }
+        let loaded = load("examples/pick-up.toml", &text, &sets, &[], &[]).unwrap();
+        let csv = run.trend_csv();
+        assert!(csv.starts_with(&stickslip_case::output::trend_header(true)));
+        assert_eq!(csv, streamed_trend_csv(&loaded));
+    }
+
+    #[test]
+    fn a_torsional_run_has_no_axial_columns() {
+        let text = example("well-a.toml");
+        let sets = short(&[]);
+        let run = Run::new("examples/well-a.toml", &text, sets.clone(), vec![], vec![]).unwrap();
+        assert!(!run.has_axial());
+        assert!(run.hook_load_n().is_empty() && run.bit_axial_speed_m_s().is_empty());
+        assert!(run.profile_axial_force_n(0).is_empty());
+        let summary: serde_json::Value = serde_json::from_str(&run.summary_json()).unwrap();
+        assert!(summary["resolved"].get("axial").is_none());
+        let loaded = load("examples/well-a.toml", &text, &sets, &[], &[]).unwrap();
+        assert_eq!(run.trend_csv(), streamed_trend_csv(&loaded));
     }
 
     #[test]
