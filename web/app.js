@@ -333,15 +333,20 @@ function hideError() {
 }
 
 // ---------------------------------------------------------------- drawing
-const COLORS = { td: '#1f5fa8', bit: '#d9480f', setpoint: '#777', torque: '#1f5fa8', breakOff: '#222' };
+const COLORS = {
+  td: '#1f5fa8', bit: '#d9480f', setpoint: '#777', torque: '#1f5fa8', breakOff: '#222',
+  hook: '#2b8a3e', wob: '#5f3dc4', tob: '#c2255c',
+};
 const RAMP = ['#4c78a8', '#72b7b2', '#54a24b', '#b79f00', '#f58518', '#e45756', '#b279a2', '#9d755d'];
 const kN = (a) => a.map((v) => v / 1e3);
+const mm = (a) => a.map((v) => v * 1e3);
 
 function drawAll(result) {
   const { trend, summary, profiles, md_m: md, breakOff } = result;
+  const time = { label: 'time (s)', min: trend.time_s[0], max: trend.time_s[trend.time_s.length - 1] };
   drawChart($('trend-speed'), {
     title: 'Top-drive and bit speed',
-    x: { label: 'time (s)', min: trend.time_s[0], max: trend.time_s[trend.time_s.length - 1] },
+    x: time,
     y: { label: 'speed (rpm)' },
     series: [
       { x: trend.time_s, y: trend.setpoint_rpm, label: 'setpoint', color: COLORS.setpoint, dash: [2, 3], width: 1 },
@@ -351,37 +356,131 @@ function drawAll(result) {
   });
   drawChart($('trend-torque'), {
     title: 'Motor torque',
-    x: { label: 'time (s)', min: trend.time_s[0], max: trend.time_s[trend.time_s.length - 1] },
+    x: time,
     y: { label: 'torque (kN m)' },
     series: [{ x: trend.time_s, y: kN(trend.motor_torque_nm), label: 'motor torque', color: COLORS.torque }],
     hlines: [{ y: summary.break_off_torque_nm / 1e3, label: 'break-off torque τ̄(0)', color: COLORS.breakOff, dash: [6, 4] }],
   });
-  const snap = profiles.map((p, i) => ({ p, color: RAMP[i % RAMP.length], label: `t = ${+p.time_s.toFixed(1)} s` }));
-  const length = breakOff.md_m[breakOff.md_m.length - 1];
+  // Along the string: the x axis, a series for each snapshot, a dashed reference
+  // (kilo-units, at the top, the cell centres and the bit).
+  const along = {
+    depth: { label: 'measured depth (m)', min: 0, max: breakOff.md_m[breakOff.md_m.length - 1] },
+    snapshots: (value) => profiles.map((p, i) => ({ x: md, y: value(p), color: RAMP[i % RAMP.length], label: `t = ${+p.time_s.toFixed(1)} s` })),
+    reference: (values, label) => ({ x: breakOff.md_m, y: kN(values), color: COLORS.breakOff, dash: [6, 4], label }),
+  };
   drawChart($('profile-torque'), {
     title: 'Torque along the string',
-    x: { label: 'measured depth (m)', min: 0, max: length },
+    x: along.depth,
     y: { label: 'torque (kN m)' },
-    series: [
-      ...snap.map(({ p, color, label }) => ({ x: md, y: kN(p.torque_nm), color, label })),
-      { x: breakOff.md_m, y: kN(breakOff.torque_nm), color: COLORS.breakOff, dash: [6, 4], label: 'break-off τ̄(x)' },
-    ],
+    series: [...along.snapshots((p) => kN(p.torque_nm)), along.reference(breakOff.torque_nm, 'break-off τ̄(x)')],
   });
   drawChart($('profile-speed'), {
     title: 'Speed along the string',
-    x: { label: 'measured depth (m)', min: 0, max: length },
+    x: along.depth,
     y: { label: 'speed (rpm)' },
-    series: snap.map(({ p, color, label }) => ({ x: md, y: p.speed_rpm, color, label })),
+    series: along.snapshots((p) => p.speed_rpm),
+  });
+  drawAxial(result, time, along);
+}
+
+/** The charts of a coupled run (trend.csv's axial columns, the axial force along the
+ * string); hidden for torsion alone. Shown before drawing: a hidden canvas has no size. */
+function drawAxial(result, time, along) {
+  const { trend, axial, summary, breakOff } = result;
+  const drilling = Boolean(axial && summary.resolved.axial?.bit_rock);
+  $('axial-trend').hidden = !axial;
+  $('profile-force').hidden = !axial;
+  $('bit-trend').hidden = !drilling;
+  if (!axial) return;
+  const t = trend.time_s;
+  const hanging = breakOff.hanging_tension_n[0] / 1e3;
+  drawChart($('trend-hook'), {
+    title: 'Hook load',
+    x: time,
+    y: { label: 'hook load (kN)' },
+    series: [{ x: t, y: kN(axial.hook_load_n), label: 'hook load', color: COLORS.hook }],
+    hlines: [{ y: hanging, label: `static, hanging off bottom (${hanging.toFixed(0)} kN)`, color: COLORS.breakOff, dash: [6, 4] }],
+  });
+  drawChart($('trend-axial-speed'), {
+    title: 'Bit axial speed (down +)',
+    x: time,
+    y: { label: 'speed (mm/s)' },
+    series: [
+      { x: t, y: mm(axial.block_speed_m_s), label: 'block', color: COLORS.setpoint, dash: [2, 3], width: 1 },
+      { x: t, y: mm(axial.bit_axial_speed_m_s), label: 'bit', color: COLORS.bit },
+    ],
+  });
+  if (drilling) {
+    // Each against the closed-form steady drilling at the end's block speed and
+    // setpoint, if there is one.
+    const steady = summary.resolved.axial.bit_rock.steady;
+    const charts = [
+      ['trend-wob', 'Weight on bit', 'weight (kN)', axial.weight_on_bit_n, COLORS.wob, steady?.weight_on_bit_n],
+      ['trend-tob', 'Torque on bit', 'torque (kN m)', axial.torque_on_bit_nm, COLORS.tob, steady?.torque_on_bit_nm],
+    ];
+    for (const [id, title, label, values, color, level] of charts) {
+      drawChart($(id), {
+        title,
+        x: time,
+        y: { label },
+        series: [{ x: t, y: kN(values), label: title.toLowerCase(), color }],
+        hlines: level == null ? [] : [{ y: level / 1e3, label: 'steady drilling', color: COLORS.breakOff, dash: [6, 4] }],
+      });
+    }
+  }
+  drawChart($('profile-force'), {
+    title: 'Axial force along the string (tension +)',
+    x: along.depth,
+    y: { label: 'tension (kN)' },
+    series: [
+      ...along.snapshots((p) => kN(p.axial_force_n)),
+      along.reference(breakOff.hanging_tension_n, 'static, hanging off bottom'),
+    ],
   });
 }
 
 const fmt = {
   s: (v) => (v == null ? '–' : `${v.toFixed(2)} s`),
   kNm: (v) => (v == null ? '–' : `${(v / 1e3).toFixed(2)} kN m`),
+  kN: (v) => (v == null ? '–' : `${(v / 1e3).toFixed(1)} kN`),
   rpm: (v) => (v == null ? '–' : `${(v * 60 / (2 * Math.PI)).toFixed(1)} rpm`),
   num: (v, d = 2) => (v == null ? '–' : v.toFixed(d)),
   pct: (v) => (v == null ? '–' : `${(100 * v).toFixed(0)} %`),
 };
+
+/** A coupled run's axial model as `resolved.axial` of summary.json has it; none for
+ * torsion alone. */
+function axialRows(r) {
+  const x = r.axial;
+  if (!x) return [];
+  const block = x.block_speed_m_per_h.map(([, v]) => v);
+  const lo = Math.min(...block);
+  const hi = Math.max(...block);
+  const rows = [
+    ['group', 'Axial model', '[hoist], model.md §9'],
+    ['x-hook', 'hanging hook load (static)', fmt.kN(r.loads.hook_load_n)],
+    block.length === 1
+      ? ['x-block', 'block speed (down +)', `${fmt.num(block[0], 1)} m/h`]
+      : ['x-block', 'block speed schedule (down +)', `${fmt.num(lo, 0)} to ${fmt.num(hi, 0)} m/h`],
+    ['x-damping', 'axial damping k_a', x.damping_per_s ? `${x.damping_per_s} 1/s` : 'none'],
+    ['x-wave', 'axial wave speed, top', `${fmt.num(x.sections[0].wave_speed_m_s, 0)} m/s`],
+    ['x-courant', 'axial Courant number (max)', fmt.num(Math.max(...x.sections.map((s) => s.courant)), 3)],
+  ];
+  if (x.jsv19) rows.push(['x-mode', 'equations', 'JSV19 compatibility (§11)']);
+  if (x.bit_rock) {
+    const st = x.bit_rock.steady;
+    rows.push(['group', 'Steady drilling', st ? 'closed form, §10' : 'none: block or setpoint not > 0']);
+    if (st) {
+      rows.push(
+        ['x-rop', 'ROP, rotary speed', `${fmt.num(st.rop_m_per_h, 1)} m/h, ${fmt.num(st.rpm, 0)} rpm`],
+        ['x-doc', 'depth of cut', `${fmt.num(st.depth_of_cut_m * 1e3, 2)} mm/rev`],
+        ['x-wob', 'weight on bit', fmt.kN(st.weight_on_bit_n)],
+        ['x-tob', 'torque on bit', fmt.kNm(st.torque_on_bit_nm)],
+      );
+    }
+  }
+  return rows;
+}
 
 function show(result) {
   drawAll(result);
@@ -408,6 +507,7 @@ function show(result) {
     ['a-amplitude', 'torque amplitude (eq. 39)', fmt.kNm(a.torque_amplitude_nm)],
     ['a-tfp', 'fundamental period t_fp', fmt.s(a.fundamental_period_s)],
     ['a-tbu', 'build-up time t_bu (eq. 34)', fmt.s(a.buildup_time_s)],
+    ...axialRows(s.resolved),
     ['group', 'Run', ''],
     ['r-cells', 'cells, time step', `${s.run.cells}, ${s.run.dt_s.toExponential(2)} s`],
     ['r-time', 'run time in this browser', `${result.runMs.toFixed(0)} ms`],

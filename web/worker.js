@@ -37,6 +37,18 @@ async function handle(msg) {
       motor_torque_nm: run.motor_torque_nm(),
       surface_torque_nm: run.surface_torque_nm(),
     };
+    // A coupled run ([hoist]): the block speed and the axial columns of trend.csv; null
+    // for torsion alone.
+    const axial = run.has_axial()
+      ? {
+        block_speed_m_s: run.block_speed_m_s(),
+        bit_axial_speed_m_s: run.bit_axial_speed_m_s(),
+        hook_load_n: run.hook_load_n(),
+        weight_on_bit_n: run.weight_on_bit_n(),
+        torque_on_bit_nm: run.torque_on_bit_nm(),
+        depth_of_cut_m: run.depth_of_cut_m(),
+      }
+      : null;
     const md = run.profile_md_m();
     const profiles = [];
     for (let i = 0; i < run.profile_count(); i++) {
@@ -44,18 +56,25 @@ async function handle(msg) {
         time_s: run.profile_time_s(i),
         torque_nm: run.profile_torque_nm(i),
         speed_rpm: run.profile_speed_rpm(i),
+        ...(axial && { axial_force_n: run.profile_axial_force_n(i) }),
       });
     }
-    const breakOff = { md_m: run.break_off_md_m(), torque_nm: run.break_off_nm() };
+    // The hanging tension: with the break-off torque's depths, the reference of the
+    // axial force profiles.
+    const breakOff = {
+      md_m: run.break_off_md_m(),
+      torque_nm: run.break_off_nm(),
+      hanging_tension_n: run.hanging_tension_n(),
+    };
     const summary = JSON.parse(run.summary_json());
     if (last) last.free();
     last = run;
     const transfer = [
       ...Object.values(trend).map((a) => a.buffer),
+      ...Object.values(axial || {}).map((a) => a.buffer),
       md.buffer,
-      ...profiles.flatMap((p) => [p.torque_nm.buffer, p.speed_rpm.buffer]),
-      breakOff.md_m.buffer,
-      breakOff.torque_nm.buffer,
+      ...profiles.flatMap((p) => [p.torque_nm, p.speed_rpm, p.axial_force_n].filter(Boolean).map((a) => a.buffer)),
+      ...Object.values(breakOff).map((a) => a.buffer),
     ];
     reply(
       id,
@@ -63,6 +82,7 @@ async function handle(msg) {
         ok: true,
         summary,
         trend,
+        axial,
         md_m: md,
         profiles,
         breakOff,

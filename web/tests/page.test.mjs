@@ -53,9 +53,13 @@ function cliError(name, text) {
   assert.equal(r.status, 2, `expected exit code 2 (bad input), got ${r.status}: ${r.stderr}`);
   return r.stderr.trimEnd();
 }
-// The page's rounding (app.js, fmt): seconds and kN m to two decimals.
+// The page's rounding (app.js, fmt): seconds and kN m to two decimals, kN to one.
 const seconds = (v) => (v == null ? '–' : `${v.toFixed(2)} s`);
 const kNm = (v) => `${(v / 1e3).toFixed(2)} kN m`;
+const kN = (v) => `${(v / 1e3).toFixed(1)} kN`;
+// Identical but for the sign of zeros (a bit speed of -0 against 0: WebAssembly's
+// maths library against the native one, at the last bit of a stuck bit's speed).
+const unsigned = (csv) => csv.replace(/-(0\.0+)(?=[,\n])/g, '$1');
 
 // ------------------------------------------------------------------ server, browser
 const TYPES = {
@@ -114,6 +118,39 @@ async function runs(page, n) {
 }
 const text = (page, id) => page.locator(`#${id}`).textContent();
 
+/** Which of a coupled run's charts the page shows: the axial trend (hook load, bit
+ * axial speed), the bit's (weight and torque on bit) and the axial force profile. */
+async function axialCharts(page) {
+  const shown = (id) => page.locator(`#${id}`).isVisible();
+  return { trend: await shown('axial-trend'), bit: await shown('bit-trend'), force: await shown('profile-force') };
+}
+/** Pixels of a canvas that are drawn on (neither white nor clear), to tell a drawn
+ * chart from an empty one. */
+function inked(page, id) {
+  return page.locator(`#${id}`).evaluate((c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) n++;
+    return n;
+  });
+}
+/** The `trend.csv` the page downloads. */
+async function downloadedTrend(page) {
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#dl-csv')]);
+  return fs.readFileSync(await csv.path(), 'utf8');
+}
+/** The axial model's figures the page shows equal the CLI's summary.json `resolved`. */
+async function assertSameAxialFigures(page, summary) {
+  const r = summary.resolved;
+  assert.equal(await text(page, 'x-hook'), kN(r.loads.hook_load_n), 'static hook load');
+  const steady = r.axial.bit_rock?.steady;
+  assert.equal(await page.locator('#x-wob').count(), steady ? 1 : 0);
+  if (steady) {
+    assert.equal(await text(page, 'x-wob'), kN(steady.weight_on_bit_n), 'steady weight on bit');
+    assert.equal(await text(page, 'x-tob'), kNm(steady.torque_on_bit_nm), 'steady torque on bit');
+  }
+}
+
 /** The figures the page shows equal the CLI's summary.json, to the page's rounding. */
 async function assertSameFigures(page, summary) {
   const m = summary.metrics;
@@ -138,6 +175,9 @@ test('the page loads, runs Well A and shows the figures of `stickslip simulate e
   assert.equal(await page.locator('#error').isHidden(), true);
   await assertSameFigures(page, cli.summary);
   assert.equal(await text(page, 'title'), cli.summary.title);
+  // Torsion alone: no axial charts, and no axial rows in the summary.
+  assert.deepEqual(await axialCharts(page), { trend: false, bit: false, force: false });
+  assert.equal(await page.locator('#x-hook').count(), 0);
   t.diagnostic(`period ${await text(page, 'm-period')}, motor torque ${await text(page, 'm-torque-min')} to ${await text(page, 'm-torque-max')}`);
   await page.screenshot({ path: path.join(artefacts, 'well-a.png'), fullPage: true });
   await page.close();
@@ -182,12 +222,8 @@ test('a slider change reruns as `--set` does, the downloads are the CLI\'s files
   assert.match(url, /set=friction\.static_coefficient%3D0\.4/);
 
   // The trend CSV is the CLI's trend.csv of the same run.
-  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#dl-csv')]);
-  const csvText = fs.readFileSync(await csv.path(), 'utf8');
+  const csvText = await downloadedTrend(page);
   assert.equal(csvText.split('\n')[0], cli.trendCsv.split('\n')[0], 'trend.csv header');
-  // Identical but for the sign of zeros (a bit speed of -0 against 0: WebAssembly's
-  // maths library against the native one, at the last bit of a stuck bit's speed).
-  const unsigned = (csv) => csv.replace(/-(0\.0+)(?=[,\n])/g, '$1');
   assert.equal(unsigned(csvText), unsigned(cli.trendCsv), 'trend.csv as the CLI\'s');
 
   // The case with the current values runs on the command line to the same figures.
@@ -218,9 +254,52 @@ test('every shipped example runs in the page to the CLI\'s figures', async (t) =
     await page.selectOption('#example', file);
     await runs(page, ++n);
     assert.equal(await page.locator('#error').isHidden(), true, `${file}: ${await text(page, 'error')}`);
-    await assertSameFigures(page, cliSimulate(`examples/${file}`).summary);
+    const cli = cliSimulate(`examples/${file}`);
+    await assertSameFigures(page, cli.summary);
+    // The axial charts for a coupled run (trend.csv with the axial columns), the bit's
+    // for a bit drilling on bottom; none left over from the example before.
+    const coupled = cli.trendCsv.split('\n')[0].includes(',hook_load_n,');
+    assert.equal(coupled, Boolean(cli.summary.resolved.axial), file);
+    const drilling = Boolean(cli.summary.resolved.axial?.bit_rock);
+    assert.deepEqual(await axialCharts(page), { trend: coupled, bit: drilling, force: coupled }, file);
+    if (coupled) {
+      await assertSameAxialFigures(page, cli.summary);
+      await page.screenshot({ path: path.join(artefacts, `example-${file.replace(/\.toml$/, '')}.png`), fullPage: true });
+    }
     t.diagnostic(`${file}: period ${await text(page, 'm-period')}, ${await page.evaluate(() => window.stickslipLastRun.runMs.toFixed(0))} ms`);
   }
+  await page.close();
+});
+
+test('a coupled run (examples/pick-up.toml) shows hook load, bit axial speed and axial force, and its trend.csv is the CLI\'s', async (t) => {
+  const sets = ['simulation.cells=200'];
+  const cli = cliSimulate('examples/pick-up.toml', sets);
+  assert.match(cli.trendCsv.split('\n')[0], /,bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m$/);
+  const page = await openPage(`#example=pick-up.toml&${sets.map((s) => `set=${encodeURIComponent(s)}`).join('&')}`);
+  await runs(page, 1);
+  assert.equal(await page.locator('#error').isHidden(), true, await text(page, 'error'));
+  assert.equal((await page.evaluate(() => window.stickslipLastRun)).summary.run.cells, 200);
+  await assertSameFigures(page, cli.summary);
+  // Picked up off bottom: the hook load and axial charts, not the bit's.
+  assert.deepEqual(await axialCharts(page), { trend: true, bit: false, force: true });
+  for (const id of ['trend-hook', 'trend-axial-speed', 'profile-force']) {
+    const ink = await inked(page, id);
+    assert.ok(ink > 2000, `${id}: ${ink} pixels drawn`);
+  }
+  await assertSameAxialFigures(page, cli.summary);
+  assert.equal(await text(page, 'x-block'), '-360 to 0 m/h');
+  // The page's trend.csv is the CLI's, axial columns included.
+  const csvText = await downloadedTrend(page);
+  assert.equal(csvText.split('\n')[0], cli.trendCsv.split('\n')[0], 'trend.csv header');
+  assert.equal(unsigned(csvText), unsigned(cli.trendCsv), 'trend.csv as the CLI\'s');
+  t.diagnostic(`${csvText.split('\n').length - 2} rows; static hook load ${await text(page, 'x-hook')}`);
+  await page.screenshot({ path: path.join(artefacts, 'pick-up.png'), fullPage: true });
+
+  // A torsional case after it: the axial charts go.
+  await page.selectOption('#example', 'well-a.toml');
+  await runs(page, 2);
+  assert.deepEqual(await axialCharts(page), { trend: false, bit: false, force: false });
+  assert.equal(await page.locator('#x-hook').count(), 0);
   await page.close();
 });
 
