@@ -453,15 +453,19 @@ const fmt = {
 function axialRows(r) {
   const x = r.axial;
   if (!x) return [];
-  const block = x.block_speed_m_per_h.map(([, v]) => v);
-  const lo = Math.min(...block);
-  const hi = Math.max(...block);
+  // The block moves at a prescribed speed, or holds a hook load (one of the two).
+  const top = (rows, name, unit, scale, [one, range]) => {
+    const v = rows.map(([, y]) => y * scale);
+    return v.length === 1
+      ? ['x-block', name, `${fmt.num(v[0], one)} ${unit}`]
+      : ['x-block', `${name} schedule`, `${fmt.num(Math.min(...v), range)} to ${fmt.num(Math.max(...v), range)} ${unit}`];
+  };
   const rows = [
     ['group', 'Axial model', '[hoist], model.md §9'],
     ['x-hook', 'hanging hook load (static)', fmt.kN(r.loads.hook_load_n)],
-    block.length === 1
-      ? ['x-block', 'block speed (down +)', `${fmt.num(block[0], 1)} m/h`]
-      : ['x-block', 'block speed schedule (down +)', `${fmt.num(lo, 0)} to ${fmt.num(hi, 0)} m/h`],
+    x.block_speed_m_per_h
+      ? top(x.block_speed_m_per_h, 'block speed (down +)', 'm/h', 1, [1, 0])
+      : top(x.hook_load_n, 'hook load held', 'kN', 1e-3, [1, 1]),
     ['x-damping', 'axial damping k_a', x.damping_per_s ? `${x.damping_per_s} 1/s` : 'none'],
     ['x-wave', 'axial wave speed, top', `${fmt.num(x.sections[0].wave_speed_m_s, 0)} m/s`],
     ['x-courant', 'axial Courant number (max)', fmt.num(Math.max(...x.sections.map((s) => s.courant)), 3)],

@@ -274,7 +274,7 @@ test('every shipped example runs in the page to the CLI\'s figures', async (t) =
 test('a coupled run (examples/pick-up.toml) shows hook load, bit axial speed and axial force, and its trend.csv is the CLI\'s', async (t) => {
   const sets = ['simulation.cells=200'];
   const cli = cliSimulate('examples/pick-up.toml', sets);
-  assert.match(cli.trendCsv.split('\n')[0], /,bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m$/);
+  assert.match(cli.trendCsv.split('\n')[0], /,bit_axial_speed_m_s,hook_load_n,weight_on_bit_n,torque_on_bit_nm,depth_of_cut_m,block_speed_m_s$/);
   const page = await openPage(`#example=pick-up.toml&${sets.map((s) => `set=${encodeURIComponent(s)}`).join('&')}`);
   await runs(page, 1);
   assert.equal(await page.locator('#error').isHidden(), true, await text(page, 'error'));

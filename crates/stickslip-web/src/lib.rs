@@ -280,14 +280,11 @@ impl Run {
     pub fn bit_axial_speed_m_s(&self) -> Vec<f64> {
         self.axial_column(|a| &a.bit_axial_speed_m_s)
     }
-    /// The block speed at the trend times, downward positive \[m/s\] (the hoist's
-    /// command, as [`Run::setpoint_rpm`] is the top drive's); empty for torsion alone.
+    /// The speed the block moves at, downward positive \[m/s\]: the hoist's command,
+    /// or what holding a hook load takes (`trend.csv`'s `block_speed_m_s`); empty
+    /// for torsion alone.
     pub fn block_speed_m_s(&self) -> Vec<f64> {
-        let Some(axial) = self.loaded.case.model.axial() else {
-            return Vec::new();
-        };
-        let t = &self.view.output.trend.time_s;
-        t.iter().map(|&t| axial.block_speed().at(t)).collect()
+        self.axial_column(|a| &a.block_speed_m_s)
     }
     /// Hook load F(0) \[N\].
     pub fn hook_load_n(&self) -> Vec<f64> {
