@@ -648,3 +648,62 @@ fn bad_hook_loads_exit_2_naming_the_key() {
         &["hoist.hook_load_n = -44482", "0 or more"],
     );
 }
+
+/// `[bha]` lumps a mass and inertia at the bit: `analyze` and `validate` carry its
+/// buoyed weight in the hook load (M g (1 − ρ_mud/ρ), a vertical hole), and a run
+/// starts hanging at that hook load. It needs `[hoist]`, the bit's own law off
+/// bottom, values 0 or more, and is refused by the JSV19 mode, with exit 2 naming
+/// the key.
+#[test]
+fn a_lumped_bha_adds_its_weight_to_the_hook_load_and_is_refused_where_it_cannot_be() {
+    let drilling = std::fs::read_to_string(example("drilling.toml")).unwrap();
+    let with_bha = format!("{drilling}\n[bha]\nmass_kg = 15000.0\ninertia_kg_m2 = 60.0\n");
+    let dir = scratch("axial", "bha");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, &with_bha).unwrap();
+    let hook = |path: &str| -> f64 {
+        let v: serde_json::Value = serde_json::from_str(&ok(&["analyze", path, "--json"])).unwrap();
+        v["loads"]["hook_load_n"].as_f64().unwrap()
+    };
+    // The example has no mud: the BHA weighs M g in the hole.
+    let added = hook(case.to_str().unwrap()) - hook(&example("drilling.toml"));
+    assert!((added - 15000.0 * 9.81).abs() < 1e-6, "{added}");
+    let text = ok(&["validate", case.to_str().unwrap()]);
+    assert!(
+        text.contains("BHA lumped at the bit: M = 15000 kg, I = 60 kg m^2; the string carries its buoyed weight, 147.2 kN"),
+        "{text}"
+    );
+    let out = dir.join("out");
+    simulate(case.to_str().unwrap(), &out, 100, 2.0, &[]);
+    let trend = Csv::read(&out.join("trend.csv"));
+    let h = trend.col("hook_load_n");
+    assert!((trend.rows[0][h] - hook(case.to_str().unwrap())).abs() <= 0.06);
+    let _ = std::fs::remove_dir_all(&dir);
+    // Without [hoist] (and so without [bit_rock]).
+    let start = drilling.find("\n[hoist]\n").unwrap();
+    let end = drilling.find("\n[simulation]").unwrap();
+    let torsional = format!("{}{}", &drilling[..start], &drilling[end..]);
+    refused(
+        "bha-no-hoist",
+        Some(format!(
+            "{torsional}\n[bha]\nmass_kg = 1.0\ninertia_kg_m2 = 1.0\n"
+        )),
+        &[],
+        &["bha", "add a [hoist] table"],
+    );
+    refused(
+        "bha-negative",
+        Some(with_bha.replace("mass_kg = 15000.0", "mass_kg = -1.0")),
+        &[],
+        &["bha.mass_kg", "0 or more"],
+    );
+    let jsv19 = std::fs::read_to_string(example("jsv19-coupled.toml")).unwrap();
+    refused(
+        "bha-jsv19",
+        Some(format!(
+            "{jsv19}\n[bha]\nmass_kg = 1.0\ninertia_kg_m2 = 1.0\n"
+        )),
+        &[],
+        &["bha", "jsv19", "massless bit"],
+    );
+}

@@ -63,6 +63,45 @@ pub enum Compatibility {
     Jsv19,
 }
 
+/// A BHA lumped at the bit (`[bha]`): a rigid mass and polar inertia below the
+/// lowest section, which the string carries (its buoyed weight adds to every static
+/// tension, [`crate::friction::FrictionProfile::with_lumped_mass`]) and whose motion
+/// is the bit's (docs/model.md §9.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bha {
+    mass_kg: f64,
+    inertia_kg_m2: f64,
+}
+
+impl Bha {
+    /// A validated BHA: mass \[kg\] and polar inertia \[kg m²\], each finite and 0 or
+    /// more (errors name `bha.mass_kg`, `bha.inertia_kg_m2`).
+    pub fn new(mass_kg: f64, inertia_kg_m2: f64) -> Result<Self, ModelError> {
+        Ok(Self {
+            mass_kg: non_negative("bha.mass_kg", mass_kg)?,
+            inertia_kg_m2: non_negative("bha.inertia_kg_m2", inertia_kg_m2)?,
+        })
+    }
+    /// Mass M \[kg\].
+    pub fn mass_kg(&self) -> f64 {
+        self.mass_kg
+    }
+    /// Polar moment of inertia I \[kg m²\].
+    pub fn inertia_kg_m2(&self) -> f64 {
+        self.inertia_kg_m2
+    }
+}
+
+/// The bit end of one field with a lumped inertia m (mass or polar inertia) moving
+/// at `speed` at the step's start, implicit in time: m (u' − u)/Δt = ζ (α − u') − F
+/// gives u' = α_e − F/ζ_e with ζ_e = m/Δt + ζ and α_e = (m u/Δt + ζ α)/ζ_e, the form of
+/// a massless end, so that every bit law applies unchanged with (α_e, ζ_e).
+#[inline]
+fn with_inertia(alpha: f64, impedance: f64, inertia_per_dt: f64, speed: f64) -> (f64, f64) {
+    let z = inertia_per_dt + impedance;
+    ((inertia_per_dt * speed + impedance * alpha) / z, z)
+}
+
 /// What the block prescribes at the top of the string (docs/model.md §9.1): its speed,
 /// or the hook load it holds while it moves as it must.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,6 +160,7 @@ pub struct Axial {
     top: TopBoundary,
     bit_rock: Option<BitRock>,
     compatibility: Compatibility,
+    bha: Option<Bha>,
 }
 
 impl Axial {
@@ -156,6 +196,7 @@ impl Axial {
             top: top.validated()?,
             bit_rock: None,
             compatibility: Compatibility::Consistent,
+            bha: None,
         })
     }
 
@@ -189,6 +230,19 @@ impl Axial {
     /// Which equations the run solves.
     pub fn compatibility(&self) -> Compatibility {
         self.compatibility
+    }
+
+    /// This axial part with a BHA lumped at the bit ([`Bha`]).
+    pub fn with_bha(&self, bha: Bha) -> Self {
+        Self {
+            bha: Some(bha),
+            ..self.clone()
+        }
+    }
+
+    /// The BHA lumped at the bit, if any.
+    pub fn bha(&self) -> Option<&Bha> {
+        self.bha.as_ref()
     }
 
     /// The bit-rock law of a bit drilling on bottom, if any.
@@ -359,12 +413,14 @@ pub struct CoupledEnergy {
     pub axial_kinetic_j: f64,
     /// Σ ½ F² / (E A) dx with the whole tension F = F_s + F'.
     pub axial_strain_j: f64,
+    /// ½ M v² + ½ I ω² of a BHA lumped at the bit (0 without).
+    pub bha_kinetic_j: f64,
 }
 
 impl CoupledEnergy {
     /// All stored energy.
     pub fn total_j(&self) -> f64 {
-        self.torsion.total_j() + self.axial_kinetic_j + self.axial_strain_j
+        self.torsion.total_j() + self.axial_kinetic_j + self.axial_strain_j + self.bha_kinetic_j
     }
 }
 
@@ -392,7 +448,35 @@ pub struct CoupledSimulator<'m> {
     static_hook_load_n: f64,
     /// The bit on bottom with Detournay's law, or `None` for the free bit.
     on_bottom: Option<OnBottom>,
+    /// A BHA lumped at the bit, and how it moves.
+    lumped: Option<Lumped>,
     ledger: Option<CoupledLedger>,
+}
+
+/// A lumped BHA in a run: its inertias over the time step, its weight along the
+/// string, and its speeds (the bit's).
+#[derive(Debug, Clone, Copy)]
+struct Lumped {
+    mass_kg: f64,
+    inertia_kg_m2: f64,
+    mass_per_dt: f64,
+    inertia_per_dt: f64,
+    weight_n: f64,
+    speed_m_s: f64,
+    speed_rad_s: f64,
+}
+
+impl Lumped {
+    /// Take the speeds of the step's end. The implicit step dissipates
+    /// ½ M Δv² + ½ I Δω² (its work F v' dt is the change of ½ M v² plus that), which
+    /// the ledger counts with the viscous work.
+    fn advance(&mut self, speed_m_s: f64, speed_rad_s: f64, ledger: Option<&mut CoupledLedger>) {
+        if let Some(ledger) = ledger {
+            let (dv, dw) = (speed_m_s - self.speed_m_s, speed_rad_s - self.speed_rad_s);
+            ledger.viscous_j += 0.5 * (self.mass_kg * dv * dv + self.inertia_kg_m2 * dw * dw);
+        }
+        (self.speed_m_s, self.speed_rad_s) = (speed_m_s, speed_rad_s);
+    }
 }
 
 /// A bit on bottom: Detournay's law ([`crate::bit_rock`]), the rock under the bit,
@@ -477,6 +561,22 @@ impl<'m> CoupledSimulator<'m> {
             }
         }
         let total = torsion.state.alpha.len();
+        // A BHA lumped at the bit hangs at rest like the string; the profile's tension
+        // at the bit is its weight along the string.
+        let lumped = axial.bha.map(|b| Lumped {
+            mass_kg: b.mass_kg,
+            inertia_kg_m2: b.inertia_kg_m2,
+            mass_per_dt: b.mass_kg / dt,
+            inertia_per_dt: b.inertia_kg_m2 / dt,
+            weight_n: profile.tension_n(model.string.length_m()),
+            speed_m_s: 0.0,
+            speed_rad_s: 0.0,
+        });
+        if lumped.is_some() && model.bit().friction().is_some() {
+            return Err(ModelError::BhaBesideBitFriction {
+                key: Path::of("bha"),
+            });
+        }
         let sim = Self {
             static_hook_load_n: profile.hook_load_n(),
             torsion,
@@ -490,6 +590,7 @@ impl<'m> CoupledSimulator<'m> {
             static_tension_n,
             weight_n,
             on_bottom: None,
+            lumped,
             ledger: None,
         };
         // A bit drilling on bottom ([`Axial::with_bit_rock`]), which replaces the
@@ -727,6 +828,16 @@ impl<'m> CoupledSimulator<'m> {
             }
         }
     }
+    /// Axial speed of the bit end of the string in the last step, downward positive
+    /// [m/s]: a lumped BHA's, the bit's on bottom, or the free end's.
+    pub fn bit_boundary_axial_speed_m_s(&self) -> f64 {
+        let last = self.alpha.len() - 2;
+        match (&self.lumped, &self.on_bottom) {
+            (Some(l), _) => l.speed_m_s,
+            (None, Some(b)) => b.state.axial_speed_m_s,
+            (None, None) => 0.5 * (self.alpha[last] + self.beta[last + 1]),
+        }
+    }
     /// Axial speed of the lowest cell [m/s].
     pub fn bit_axial_speed_m_s(&self) -> f64 {
         let i = self.alpha.len() - 2;
@@ -750,15 +861,25 @@ impl<'m> CoupledSimulator<'m> {
             torsion: self.torsion.energy(),
             axial_kinetic_j: kinetic,
             axial_strain_j: strain,
+            bha_kinetic_j: self.lumped.map_or(0.0, |l| {
+                0.5 * (l.mass_kg * l.speed_m_s * l.speed_m_s
+                    + l.inertia_kg_m2 * l.speed_rad_s * l.speed_rad_s)
+            }),
         }
     }
 
-    /// Σ w_x dx v over the cells \[W\]: the power of gravity.
+    /// Σ w_x dx v over the cells \[W\], and the lumped BHA's weight along the string
+    /// times its speed: the power of gravity.
     fn gravity_power_w(&self) -> f64 {
-        self.axial_cells()
+        let bha = self
+            .lumped
+            .as_ref()
+            .map_or(0.0, |l| l.weight_n * l.speed_m_s);
+        bha + self
+            .axial_cells()
             .zip(&self.weight_n)
             .map(|((_, v, _), w)| w * v)
-            .sum()
+            .sum::<f64>()
     }
 
     /// Advance one time step: the torsion's ghosts, the axial ghosts (block speed at
@@ -786,21 +907,38 @@ impl<'m> CoupledSimulator<'m> {
             self.beta[last_above + 1] = b_in;
         }
         let last = self.alpha.len() - 2;
+        let z_a = self.sections[n_sec - 1].impedance_n_s_per_m;
+        let z_t = grid.sections[n_sec - 1].impedance;
+        // The invariants arriving at the bit and the impedances it sees: with a lumped
+        // BHA, those of its implicit step ([`with_inertia`]).
+        let (alpha_a, alpha_t) = (self.alpha[last], self.torsion.state.alpha[last]);
+        let ((ea, za), (et, zt)) = match &self.lumped {
+            None => ((alpha_a, z_a), (alpha_t, z_t)),
+            Some(l) => (
+                with_inertia(alpha_a, z_a, l.mass_per_dt, l.speed_m_s),
+                with_inertia(alpha_t, z_t, l.inertia_per_dt, l.speed_rad_s),
+            ),
+        };
         match self.on_bottom.as_mut() {
-            None => self.beta[last + 1] = self.alpha[last],
+            None => match self.lumped.as_mut() {
+                None => self.beta[last + 1] = self.alpha[last],
+                Some(l) => {
+                    // A free BHA: no force at the bit, the string's end moves with it.
+                    l.advance(ea, et, self.ledger.as_mut());
+                    self.beta[last + 1] = 2.0 * ea - alpha_a;
+                    let ts = &mut self.torsion.state;
+                    ts.beta[last + 1] = 2.0 * et - alpha_t;
+                    ts.bit_boundary_speed_rad_s = et;
+                }
+            },
             Some(b) => {
                 // Both fields' bit boundary from the law, replacing the torsion's
                 // free bit of `fill_ghosts`.
-                let z_a = self.sections[n_sec - 1].impedance_n_s_per_m;
-                let z_t = grid.sections[n_sec - 1].impedance;
                 let ts = &self.torsion.state;
-                let (st, d) = match &mut b.rock {
+                let (mut st, d) = match &mut b.rock {
                     Rock::Surface(rock) => {
                         let d = rock.depth_of_cut_m(b.angle_rad, b.depth_m);
-                        let st = b
-                            .law
-                            .boundary(self.alpha[last], ts.alpha[last], z_a, z_t, d);
-                        (st, d)
+                        (b.law.boundary(ea, et, za, zt, d), d)
                     }
                     Rock::Jsv19 { bit, speeds } => {
                         let axial = (self.alpha[last], self.beta[last]);
@@ -810,6 +948,13 @@ impl<'m> CoupledSimulator<'m> {
                         (bit.boundary(&b.law, axial, torsion, z_a, z_t), d)
                     }
                 };
+                if let Some(l) = self.lumped.as_mut() {
+                    // The law saw the BHA's implicit step; the string's end moves at
+                    // the bit's speeds.
+                    l.advance(st.axial_speed_m_s, st.speed_rad_s, self.ledger.as_mut());
+                    st.beta_axial = 2.0 * st.axial_speed_m_s - alpha_a;
+                    st.beta_torsion = 2.0 * st.speed_rad_s - alpha_t;
+                }
                 self.beta[last + 1] = st.beta_axial;
                 let ts = &mut self.torsion.state;
                 ts.beta[last + 1] = st.beta_torsion;

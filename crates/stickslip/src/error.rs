@@ -276,6 +276,13 @@ pub enum ModelError {
          bit.state = \"off-bottom\")"
     )]
     TwoBitLaws { key: Path },
+    /// A lumped BHA beside the bit's own torsional law on bottom.
+    #[error(
+        "{key}: a BHA lumped at the bit moves with it, and bit.state = \"on-bottom\" gives \
+         the bit a torsional friction law for a massless bit; drill on bottom with \
+         [bit_rock], or set bit.state = \"off-bottom\""
+    )]
+    BhaBesideBitFriction { key: Path },
     /// A case in the JSV19 compatibility mode that the public code could not run.
     #[error(
         "{key}: hoist.compatibility = \"jsv19\" reproduces the public code of Aarsnes & \
@@ -323,6 +330,7 @@ impl ModelError {
             | OnePerSection { key, .. }
             | AxialKeyWithoutHoist { key }
             | TwoBitLaws { key }
+            | BhaBesideBitFriction { key }
             | Jsv19Needs { key, .. }
             | TooFewCells { key, .. }
             | NotMultipleOfSample { key, .. }

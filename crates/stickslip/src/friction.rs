@@ -331,6 +331,8 @@ pub struct FrictionProfile<'a> {
     bottom_tvd_m: Vec<f64>,
     /// [`FrictionProfile::breakpoints_m`], computed once.
     breakpoints_m: Vec<f64>,
+    /// Mass hanging below the bit end of the string \[kg\] (a lumped BHA; 0 without).
+    lumped_mass_kg: f64,
 }
 
 impl<'a> FrictionProfile<'a> {
@@ -355,13 +357,40 @@ impl<'a> FrictionProfile<'a> {
             tension_below_n,
             bottom_tvd_m,
             breakpoints_m: Vec::new(),
+            lumped_mass_kg: 0.0,
         };
         profile.breakpoints_m = profile.find_breakpoints_m();
         profile
     }
 
+    /// This profile with a mass `mass_kg` (≥ 0) hanging from the bit end: a lumped
+    /// BHA, steel of the lowest section's density, buoyed in the well's mud. The
+    /// string's bottom then carries its buoyed weight's component along the string,
+    /// M g (1 − ρ_mud/ρ) cos(inc) at the bit, and every tension above that more.
+    pub fn with_lumped_mass(mut self, mass_kg: f64) -> Self {
+        let weight =
+            self.lumped_weight_along_n(mass_kg) - self.lumped_weight_along_n(self.lumped_mass_kg);
+        for t in &mut self.tension_below_n {
+            *t += weight;
+        }
+        self.lumped_mass_kg = mass_kg;
+        self
+    }
+
+    /// The buoyed weight of a mass `mass_kg` at the bit along the string \[N\].
+    fn lumped_weight_along_n(&self, mass_kg: f64) -> f64 {
+        let sections = self.string.sections();
+        let steel = sections[sections.len() - 1].density_kg_m3;
+        let bit = self.string.length_m();
+        mass_kg
+            * GRAVITY_M_S2
+            * (1.0 - self.well.mud_density_kg_m3() / steel)
+            * self.well.inclination_at(bit).cos()
+    }
+
     /// Effective tension σ_e(x) = ∫_x^L W_b cos(inc) dξ \[N\] of the string hanging with
-    /// the bit off bottom (0 at the bit, buoyed with the well's mud density).
+    /// the bit off bottom (0 at the bit, or the lumped mass's weight along it
+    /// ([`Self::with_lumped_mass`]); buoyed with the well's mud density).
     pub fn tension_n(&self, md_m: f64) -> f64 {
         let md = md_m.clamp(0.0, self.string.length_m());
         let k = self.string.section_index_at(md);
@@ -466,7 +495,8 @@ impl<'a> FrictionProfile<'a> {
                 .sections()
                 .iter()
                 .map(|s| GRAVITY_M_S2 * s.mass_per_m() * s.length_m)
-                .sum(),
+                .sum::<f64>()
+                + GRAVITY_M_S2 * self.lumped_mass_kg,
             hook_load_n: self.hook_load_n(),
             max_normal_force_n_per_m: max_fn.0,
             max_normal_force_md_m: max_fn.1,

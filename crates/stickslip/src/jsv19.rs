@@ -69,6 +69,9 @@ pub fn requirements(model: &Model, axial: &Axial) -> Result<Jsv19Run, ModelError
             "a bit drilling on bottom: add [bit_rock]",
         );
     };
+    if axial.bha().is_some() {
+        return needs(Path::of("bha"), "a massless bit: remove [bha]");
+    }
     if model.string().sections().len() != 1 {
         return needs(
             Path::of("string"),

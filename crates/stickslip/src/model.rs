@@ -3,7 +3,7 @@
 //! run settings ([`RunSettings`]) kept apart from the physics.
 
 use crate::bit_rock::{BitRock, BitRockParameters, ContactArm};
-use crate::coupled::{Axial, Compatibility, STEEL_YOUNGS_MODULUS_PA, TopBoundary};
+use crate::coupled::{Axial, Bha, Compatibility, STEEL_YOUNGS_MODULUS_PA, TopBoundary};
 use crate::error::{ModelError, finite, in_range, non_negative, positive};
 use crate::friction::{Friction, FrictionProfile, NormalForce};
 use crate::key::Path;
@@ -298,7 +298,11 @@ impl Model {
 
     /// The exact static friction profile F_c(x) of this model.
     pub fn friction_profile(&self) -> FrictionProfile<'_> {
-        FrictionProfile::new(&self.string, &self.well, &self.friction)
+        let profile = FrictionProfile::new(&self.string, &self.well, &self.friction);
+        match self.axial.as_ref().and_then(Axial::bha) {
+            Some(bha) => profile.with_lumped_mass(bha.mass_kg()),
+            None => profile,
+        }
     }
 
     /// This model with the top-drive speed prescribed by `speed`
@@ -553,10 +557,13 @@ impl Case {
             locked_torque_fraction,
             axial: None,
         };
-        if spec.bit_rock.is_some() && spec.hoist.is_none() {
-            return Err(ModelError::AxialKeyWithoutHoist {
-                key: Path::of("bit_rock"),
-            });
+        for (given, key) in [
+            (spec.bit_rock.is_some(), "bit_rock"),
+            (spec.bha.is_some(), "bha"),
+        ] {
+            if given && spec.hoist.is_none() {
+                return Err(ModelError::AxialKeyWithoutHoist { key: Path::of(key) });
+            }
         }
         match &spec.hoist {
             None => {
@@ -590,6 +597,14 @@ impl Case {
                     model.top_drive = model
                         .top_drive
                         .with_prescribed_speed(model.top_drive.setpoint().clone())?;
+                }
+                if let Some(b) = &spec.bha {
+                    if model.bit.friction().is_some() {
+                        return Err(ModelError::BhaBesideBitFriction {
+                            key: Path::of("bha"),
+                        });
+                    }
+                    axial = axial.with_bha(Bha::new(b.mass_kg, b.inertia_kg_m2)?);
                 }
                 model.axial = Some(match &spec.bit_rock {
                     None => axial,

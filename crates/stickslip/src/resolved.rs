@@ -184,6 +184,20 @@ pub struct AxialInfo {
     /// The JSV19 compatibility mode (`hoist.compatibility = "jsv19"`), if on.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub jsv19: Option<Jsv19Info>,
+    /// A BHA lumped at the bit (`[bha]`), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bha: Option<BhaInfo>,
+}
+
+/// A BHA lumped at the bit, as resolved.
+#[derive(Debug, Clone, Serialize)]
+pub struct BhaInfo {
+    /// Mass M \[kg\].
+    pub mass_kg: f64,
+    /// Polar inertia I \[kg m²\].
+    pub inertia_kg_m2: f64,
+    /// Its buoyed weight along the string at the bit \[N\]: the static tension there.
+    pub weight_along_string_n: f64,
 }
 
 /// What the JSV19 compatibility mode resolves to ([`crate::jsv19`]).
@@ -429,6 +443,11 @@ impl AxialInfo {
             sections,
             bit_rock,
             jsv19,
+            bha: axial.bha().map(|b| BhaInfo {
+                mass_kg: b.mass_kg(),
+                inertia_kg_m2: b.inertia_kg_m2(),
+                weight_along_string_n: model.friction_profile().tension_n(model.string.length_m()),
+            }),
         }
     }
 }

@@ -128,6 +128,7 @@ pub fn well_b_reference() -> CaseSpec {
         bit: BitSpec::default(),
         hoist: None,
         bit_rock: None,
+        bha: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -174,6 +175,7 @@ pub fn well_a() -> CaseSpec {
         bit: BitSpec::default(),
         hoist: None,
         bit_rock: None,
+        bha: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }
@@ -209,6 +211,7 @@ pub fn uniform(length_m: f64, inclination_deg: f64, mu: f64) -> CaseSpec {
         bit: BitSpec::default(),
         hoist: None,
         bit_rock: None,
+        bha: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(10.0, 500),
     }
@@ -273,6 +276,7 @@ pub fn well_3d_soft_string() -> CaseSpec {
         bit: BitSpec::default(),
         hoist: None,
         bit_rock: None,
+        bha: None,
         initial: InitialSpec::default(),
         simulation: upwind_run(60.0, 1000),
     }

@@ -35,6 +35,10 @@ pub struct CaseSpec {
     /// needs `[hoist]`, whose block then lowers the string onto the rock.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bit_rock: Option<BitRockSpec>,
+    /// A BHA lumped at the bit, a rigid mass and inertia (docs/model.md §9.1); needs
+    /// `[hoist]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bha: Option<BhaSpec>,
     /// The state at t = 0.
     #[serde(default)]
     pub initial: InitialSpec,
@@ -394,6 +398,18 @@ pub struct HoistSpec {
     /// at twice those rates. Omitted: the consistent model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compatibility: Option<CompatibilitySpec>,
+}
+
+/// `[bha]`: a BHA lumped at the bit, below the lowest string section: a rigid body
+/// whose mass the string carries and whose motion is the bit's.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BhaSpec {
+    /// Mass M \[kg\]; its buoyed weight (steel of the lowest section's density) adds to
+    /// the hook load and every static tension.
+    pub mass_kg: f64,
+    /// Polar moment of inertia I \[kg m²\].
+    pub inertia_kg_m2: f64,
 }
 
 /// `hoist.compatibility`.

@@ -714,3 +714,232 @@ fn drilling_at_a_constant_hook_load_settles_where_the_weight_slacked_off_drills(
     assert!(err(t, t0) < 1e-3, "torque on bit {t} against {t0}");
     assert!(err(d, d0) < 1.5e-3, "depth of cut {d} against {d0}");
 }
+
+/// The lowest positive root of β tan β = r (a string clamped at one end, a lumped
+/// inertia at the other, `r` the string's inertia over the lump's), by bisection.
+fn clamped_with_lump_root(r: f64) -> f64 {
+    let (mut lo, mut hi) = (1e-9, std::f64::consts::FRAC_PI_2 - 1e-12);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid * mid.tan() < r {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The mean period of `x` from its upward zero crossings after `from_s` \[s\].
+fn period_of(t: &[f64], x: &[f64], from_s: f64) -> f64 {
+    let ups: Vec<f64> = (1..t.len())
+        .filter(|&i| t[i] > from_s && x[i - 1] < 0.0 && x[i] >= 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1]))
+        .collect();
+    assert!(ups.len() >= 3, "{} crossings", ups.len());
+    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+}
+
+#[test]
+fn a_lumped_bha_hangs_from_the_hook_and_the_string_carries_its_momentum() {
+    // 1000 m of pipe in a vertical hole with 20 t of BHA lumped at the bit: the hook
+    // load is the string's buoyed weight plus the BHA's, M g (1 − ρ_mud/ρ), as the
+    // analysis says; held there the string stays at rest exactly; 20 kN slacked off
+    // and the momentum of string and BHA grows at ΔF (the mean speed ΔF t/(M_s + M)).
+    let mut spec = vertical(1000.0, 500);
+    spec.well.mud_density_kg_m3 = Some(1200.0);
+    spec.bha = Some(stickslip::spec::BhaSpec {
+        mass_kg: 20e3,
+        inertia_kg_m2: 50.0,
+    });
+    spec.hoist = Some(stickslip::spec::HoistSpec {
+        block_speed_m_per_h: Some(0.0),
+        ..Default::default()
+    });
+    let c = case(&spec);
+    let s = &c.model.string().sections()[0];
+    let g = 9.81;
+    let buoyancy = 1.0 - 1200.0 / s.density_kg_m3();
+    let expected = g * buoyancy * (s.density_kg_m3() * s.area_m2() * 1000.0 + 20e3);
+    let analysed = c.model.friction_profile().hook_load_n();
+    let axial = c.model.axial().unwrap().clone();
+    let mut sim = CoupledSimulator::new(&c.model, &c.numerics, axial.clone()).unwrap();
+    println!(
+        "hook load {:.3} N, analysis {analysed:.3} N, closed form {expected:.3} N",
+        sim.hook_load_n()
+    );
+    assert!((analysed / expected - 1.0).abs() < 1e-12);
+    assert_eq!(sim.hook_load_n(), analysed);
+    for _ in 0..300 {
+        sim.advance_sample().unwrap();
+    }
+    let drift = (sim.axial_speed_profile().iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+    assert_eq!((drift, sim.hook_load_n()), (0.0, analysed));
+    // Slacked off by 20 kN.
+    let slack = 20e3;
+    let top = hook_load(analysed - slack);
+    let mut sim =
+        CoupledSimulator::new(&c.model, &c.numerics, axial.with_top(top).unwrap()).unwrap();
+    let string_mass = axial_mass_kg(&sim);
+    let mass = string_mass + 20e3;
+    let mut worst = 0.0f64;
+    while sim.time_s() < 5.0 - 1e-9 {
+        sim.step();
+        let v = sim.axial_speed_profile();
+        let g0 = &sim.torsion().grid().sections()[0];
+        let string_momentum = s.density_kg_m3() * s.area_m2() * g0.dx_m() * v.iter().sum::<f64>();
+        // The BHA moves with the bit end: its speed is the bit's boundary speed.
+        let bha_momentum = 20e3 * sim.bit_boundary_axial_speed_m_s();
+        let mean = (string_momentum + bha_momentum) / mass;
+        worst = worst.max((mean / (slack / mass * sim.time_s()) - 1.0).abs());
+    }
+    println!("momentum against ΔF t: largest relative error {worst:.2e}");
+    // Achieved: 1.5e-13 (rounding).
+    assert!(worst < 1e-12, "{worst}");
+}
+
+#[test]
+fn a_lumped_bha_sets_the_first_frequencies_of_both_fields_as_the_closed_form() {
+    // 1000 m of pipe, the top's speeds prescribed (clamped for the waves), a BHA at
+    // the bit: the string's first mode has β tan β = (string inertia)/(lumped
+    // inertia), f = β c / (2π L), in each field. Started by stepping both top speeds,
+    // the bit's speeds swing about them at those frequencies.
+    let (mass, inertia) = (60e3, 200.0);
+    let mut spec = vertical(1000.0, 1000);
+    spec.friction.viscous_damping_per_s = 0.0;
+    let c = Box::leak(Box::new(case(&spec)));
+    let omega0 = 1.0;
+    let model = Box::leak(Box::new(
+        c.model
+            .with_prescribed_speed(Setpoint::Constant(omega0))
+            .unwrap(),
+    ));
+    let v0 = 0.05;
+    let axial =
+        Axial::steel(model, v0).with_bha(stickslip::coupled::Bha::new(mass, inertia).unwrap());
+    let mut sim = CoupledSimulator::new(model, &c.numerics, axial).unwrap();
+    let (mut t, mut w, mut v) = (Vec::new(), Vec::new(), Vec::new());
+    while sim.time_s() < 30.0 - 1e-9 {
+        sim.advance_sample().unwrap();
+        t.push(sim.time_s());
+        w.push(sim.torsion().state().bit_boundary_speed_rad_s - omega0);
+        v.push(sim.bit_boundary_axial_speed_m_s() - v0);
+    }
+    let s = &model.string().sections()[0];
+    let sec = sim.axial_sections()[0];
+    let r_t = s.density_kg_m3() * s.polar_moment_m4() * 1000.0 / inertia;
+    let r_a = sec.mass_per_m * 1000.0 / mass;
+    let f_t = clamped_with_lump_root(r_t) * s.wave_speed_m_s() / (TAU * 1000.0);
+    let f_a = clamped_with_lump_root(r_a) * sec.wave_speed_m_s / (TAU * 1000.0);
+    let (p_t, p_a) = (period_of(&t, &w, 2.0), period_of(&t, &v, 2.0));
+    println!(
+        "torsion: ratio {r_t:.4}, closed form {:.5} s, simulated {p_t:.5} s ({:+.2e}); \
+         axial: ratio {r_a:.4}, closed form {:.5} s, simulated {p_a:.5} s ({:+.2e})",
+        1.0 / f_t,
+        p_t * f_t - 1.0,
+        1.0 / f_a,
+        p_a * f_a - 1.0
+    );
+    // Without the lump the free end's quarter wave: 4 L / c. Far from it.
+    // Achieved: +1.9e-3 (torsion) and −6.8e-4 (axial).
+    assert!(1.0 / f_t > 1.5 * 4000.0 / s.wave_speed_m_s());
+    assert!((p_t * f_t - 1.0).abs() < 5e-3, "torsion");
+    assert!((p_a * f_a - 1.0).abs() < 3e-3, "axial");
+}
+
+#[test]
+fn drilling_with_a_lumped_bha_keeps_the_block_s_rate_on_average_and_balances_its_energy() {
+    // The string of `drilling` (1000 m, 60 rpm prescribed, 30 m/h, axial damping
+    // 10 1/s) with a 15 t BHA lumped at the bit. Without the BHA the bit settles on
+    // Detournay's closed form; with it, it does not: the heavy bit's axial mode and
+    // the delayed depth of cut keep it in a self-excited cycle (the bit held and
+    // released, weight on bit about 86-110 kN around the steady 103.7 kN), the
+    // coupled axial-torsional vibration of Richard et al. (2007). On average the bit
+    // still drills at the block's rate. The energy ledger counts the BHA's kinetic
+    // energy, its weight's work and the dissipation of its implicit step.
+    use stickslip::bit_rock::BitRock;
+    let mut spec = samples::uniform(1000.0, 0.0, 0.0);
+    spec.simulation.cells = 200;
+    spec.friction.viscous_damping_per_s = 1.0;
+    let c = Box::leak(Box::new(case(&spec)));
+    let omega = TAU;
+    let rop = 30.0 / 3600.0;
+    let model = Box::leak(Box::new(
+        c.model
+            .with_prescribed_speed(Setpoint::Constant(omega))
+            .unwrap(),
+    ));
+    let axial = Axial::steel(model, rop)
+        .with_damping_per_s(10.0)
+        .unwrap()
+        .with_bha(stickslip::coupled::Bha::new(15e3, 60.0).unwrap());
+    let law = BitRock::jsv19_default();
+    let mut sim = CoupledSimulator::new(model, &c.numerics, axial)
+        .unwrap()
+        .with_bit_rock(law);
+    sim.track_energy();
+    let start = sim.energy();
+    while sim.time_s() < 20.0 - 1e-9 {
+        sim.advance_sample().unwrap();
+    }
+    let ledger = sim.ledger().unwrap();
+    let residual = ledger.residual_j(sim.energy().total_j() - start.total_j());
+    let scale = ledger.motor_work_j.abs() + ledger.hook_work_j.abs() + ledger.gravity_work_j.abs();
+    // The mean bit speed over 20-60 s: the distance drilled over the time.
+    let (mut drilled, mut wob) = (0.0, (f64::INFINITY, f64::NEG_INFINITY));
+    let dt = sim.torsion().grid().dt_s();
+    while sim.time_s() < 60.0 - 1e-9 {
+        sim.step();
+        drilled += sim.bit_boundary_axial_speed_m_s() * dt;
+        wob = (
+            wob.0.min(sim.weight_on_bit_n()),
+            wob.1.max(sim.weight_on_bit_n()),
+        );
+    }
+    let mean_rate = drilled / 40.0;
+    println!(
+        "energy residual {residual:.1} J of {scale:.0} J ({:.2e}); mean bit speed over \
+         20-60 s {mean_rate:.6e} m/s against the block's {rop:.6e} ({:+.2e}); weight on bit \
+         {:.0}-{:.0} N, steady {:.0} N",
+        residual / scale,
+        mean_rate / rop - 1.0,
+        wob.0,
+        wob.1,
+        law.steady(rop, omega).1
+    );
+    // Achieved: 6.1e-4 of the work (the transport's dissipation, as without the
+    // BHA); the mean rate +3.4e-3 (the string's mean stretch changes over the
+    // window, which holds 27 cycles and a part).
+    assert!(residual.abs() < 2e-3 * scale);
+    assert!((mean_rate / rop - 1.0).abs() < 1e-2, "{mean_rate}");
+    assert!(wob.1 - wob.0 > 5e3, "the cycle");
+}
+
+#[test]
+fn a_lumped_bha_is_refused_where_it_cannot_be() {
+    let key_of = |spec: &CaseSpec| Case::new(spec).unwrap_err().key().unwrap().to_string();
+    let bha = Some(stickslip::spec::BhaSpec {
+        mass_kg: 20e3,
+        inertia_kg_m2: 50.0,
+    });
+    let mut spec = vertical(1000.0, 100);
+    spec.bha = bha.clone();
+    assert_eq!(key_of(&spec), "bha", "without [hoist]");
+    spec.hoist = Some(stickslip::spec::HoistSpec {
+        block_speed_m_per_h: Some(0.0),
+        ..Default::default()
+    });
+    assert!(Case::new(&spec).is_ok());
+    spec.bha.as_mut().unwrap().mass_kg = -1.0;
+    assert_eq!(key_of(&spec), "bha.mass_kg");
+    spec.bha = bha;
+    spec.bit = stickslip::spec::BitSpec {
+        state: stickslip::spec::BitStateSpec::OnBottom,
+        weight_on_bit_n: Some(100e3),
+        radius_m: Some(0.108),
+        static_coefficient: Some(0.6),
+        dynamic_coefficient: Some(0.6),
+        decay_speed_rad_s: Some(4.0),
+    };
+    assert_eq!(key_of(&spec), "bha", "beside the torsional bit on bottom");
+}

@@ -260,6 +260,16 @@ fn report(case: &Case, r: &Resolved, file: &str) -> String {
             "\nHoist (axial model on): {top}; axial damping {} 1/s",
             num(a.damping_per_s)
         );
+        if let Some(b) = &a.bha {
+            let _ = writeln!(
+                s,
+                "  BHA lumped at the bit: M = {} kg, I = {} kg m^2; the string carries its \
+                 buoyed weight, {:.1} kN along the string at the bit",
+                num(b.mass_kg),
+                num(b.inertia_kg_m2),
+                b.weight_along_string_n / 1e3
+            );
+        }
         if let Some(j) = &a.jsv19 {
             let _ = writeln!(
                 s,
