@@ -210,6 +210,8 @@ pub struct Response {
     feedback: Option<(f64, f64, f64)>,
     /// ζ of the top section [N m s/rad].
     top_impedance: f64,
+    /// Polar inertia lumped at the bit (`[bha]`) \[kg m²\], 0 without.
+    bit_inertia_kg_m2: f64,
 }
 
 /// The response at one frequency.
@@ -290,6 +292,10 @@ impl Response {
             kp_nm_s_per_rad: td.kp_nm_s_per_rad,
             ki_nm_per_rad: td.ki_nm_per_rad,
             feedback,
+            bit_inertia_kg_m2: model
+                .axial()
+                .and_then(|a| a.bha())
+                .map_or(0.0, |b| b.inertia_kg_m2()),
             ..Self::of_string(&model.string, model.friction.viscous_damping_per_s())
         }
     }
@@ -317,6 +323,7 @@ impl Response {
             ki_nm_per_rad: 0.0,
             feedback: None,
             top_impedance: string.sections()[0].impedance(),
+            bit_inertia_kg_m2: 0.0,
         }
     }
 
@@ -393,10 +400,11 @@ impl Response {
         0.25 / self.travel_time_s()
     }
 
-    /// (τ(0), ω(0)) at the top for τ(L) = 0, ω(L) = 1, at Laplace variable `s`.
+    /// (τ(0), ω(0)) at the top for ω(L) = 1 and τ(L) = 0, or τ(L) = I s with an
+    /// inertia I lumped at the bit (the torque that turns it), at Laplace variable `s`.
     fn top_state(&self, s: Complex) -> (Complex, Complex) {
         let kt = self.damping_per_s;
-        let mut tau = Complex::default();
+        let mut tau = s * self.bit_inertia_kg_m2;
         let mut omega = Complex::real(1.0);
         for l in &self.links {
             let gamma = (s * (s + Complex::real(kt))).sqrt() * (1.0 / l.wave_speed_m_s);

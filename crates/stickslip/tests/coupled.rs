@@ -840,6 +840,22 @@ fn a_lumped_bha_sets_the_first_frequencies_of_both_fields_as_the_closed_form() {
         1.0 / f_a,
         p_a * f_a - 1.0
     );
+    // The analysis' first resonance (the transfer matrices of docs/model.md §7, the
+    // lump at the bit) is the closed form.
+    let mut with_lump = spec.clone();
+    with_lump.hoist = Some(stickslip::spec::HoistSpec {
+        block_speed_m_per_h: Some(0.0),
+        ..Default::default()
+    });
+    with_lump.bha = Some(stickslip::spec::BhaSpec {
+        mass_kg: mass,
+        inertia_kg_m2: inertia,
+    });
+    let f_analysis = stickslip::Response::new(&case(&with_lump).model)
+        .first_resonance_hz()
+        .unwrap();
+    println!("analysis: first resonance {f_analysis:.6} Hz, closed form {f_t:.6} Hz");
+    assert!((f_analysis / f_t - 1.0).abs() < 1e-6);
     // Without the lump the free end's quarter wave: 4 L / c. Far from it.
     // Achieved: +1.9e-3 (torsion) and −6.8e-4 (axial).
     assert!(1.0 / f_t > 1.5 * 4000.0 / s.wave_speed_m_s());
