@@ -10,6 +10,7 @@ use std::io::Write;
 use std::time::Instant;
 use stickslip::friction::{FrictionProfile, LoadProfile, NormalForce};
 use stickslip::grid::Grid;
+use stickslip::output::TrendRow;
 use stickslip::resolved::Resolved;
 use stickslip::resources::{Estimate, duration_text};
 use stickslip::{Analysis, Model, RunOutput, units};
@@ -18,6 +19,9 @@ use stickslip_case::output::{self, OutputDir};
 
 /// Runs estimated longer than this \[s\] get a note before they start.
 const LONG_RUN_S: f64 = 60.0;
+
+/// Trend rows per batch sent to the writer thread.
+const TREND_BATCH_ROWS: usize = 1024;
 
 /// Simulate a case: top-drive and bit speed, torques, depth profiles.
 ///
@@ -253,27 +257,53 @@ fn run_loop(
         })?;
     let decimals = output::time_decimals(settings.output_period_s());
     let header = output::trend_header(case.model.axial().is_some());
-    let mut trend_error = writeln!(trend_csv, "{header}").err();
     let mut progress = Progress::new("simulating", args.output.quiet);
-    let start = Instant::now();
-    // The one time loop: the trend (each row written as it is sampled) and the
-    // snapshots, with the progress bar as a further observer.
-    let result = stickslip::output::run_observed(
-        &case.model,
-        &case.numerics,
-        settings,
-        stickslip::output::MAX_TREND_ROWS,
-        |row| {
-            if trend_error.is_none() {
-                trend_error = output::write_trend_row(&mut trend_csv, row, decimals).err();
+    // The one time loop: the trend (its rows written as they are sampled) and the
+    // snapshots, with the progress bar as a further observer. The rows go in batches
+    // to a writer thread, which formats them while the loop runs on (formatting took
+    // some 10 ms of a 65 ms loop at 8334 rows of eleven columns).
+    let (result, wall, written) = std::thread::scope(|scope| {
+        let (batches, received) = std::sync::mpsc::sync_channel::<Vec<TrendRow>>(4);
+        let writer = scope.spawn(move || -> std::io::Result<()> {
+            writeln!(trend_csv, "{header}")?;
+            for batch in received {
+                for row in &batch {
+                    output::write_trend_row(&mut trend_csv, row, decimals)?;
+                }
             }
-        },
-        &mut stickslip::observe::Progress::new(|f| progress.update(f)),
-    );
-    let wall = start.elapsed();
+            trend_csv.flush()
+        });
+        let mut batch = Vec::with_capacity(TREND_BATCH_ROWS);
+        let mut open = true;
+        let start = Instant::now();
+        let result = stickslip::output::run_observed(
+            &case.model,
+            &case.numerics,
+            settings,
+            stickslip::output::MAX_TREND_ROWS,
+            |row| {
+                batch.push(*row);
+                if batch.len() == TREND_BATCH_ROWS && open {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(TREND_BATCH_ROWS));
+                    // A writer that failed has stopped receiving; its error is reported below.
+                    open = batches.send(full).is_ok();
+                }
+            },
+            &mut stickslip::observe::Progress::new(|f| progress.update(f)),
+        );
+        let wall = start.elapsed();
+        if open && !batch.is_empty() {
+            let _ = batches.send(batch);
+        }
+        drop(batches);
+        let written = writer
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (result, wall, written)
+    });
     progress.finish();
     let result = result?;
-    if let Some(source) = trend_error.or_else(|| trend_csv.flush().err()) {
+    if let Some(source) = written.err() {
         return Err(CaseError::Output {
             path: args.output.out.join("trend.csv"),
             action: "write trend.csv".into(),
