@@ -32,11 +32,8 @@
 //! (to about 0.6 kN m for 0.3 rpm over 0.2 s).
 //!
 //! **Error.** Per window the root-mean-square difference e_w = √(Σ (τ_sim − τ_rec)²/n_w)
-//! \[N m\]; the objective is E = √((2 e_i² + e_s²)/3) (a record without a subsequent
-//! window: E = e_i), so each window counts whatever its length, the initial one
-//! twice: its break-off and release pin μ and f_rat, while the later cycles' error
-//! is rugged (docs/sweep-and-fit.md; on the recovery benchmark, 17 of 22 records
-//! within 5 % against 16 with equal weights, 13 with four times). The paper's colour axis is the L2 norm √Σ(τ_sim − τ_rec)²,
+//! \[N m\]; the objective is E = √((e_i² + e_s²)/2), so each window counts alike
+//! whatever its length. The paper's colour axis is the L2 norm √Σ(τ_sim − τ_rec)²,
 //! which is e_w √n_w and is reported too.
 
 use crate::error::FitError;
@@ -118,10 +115,6 @@ impl std::fmt::Display for DriveMode {
         f.write_str(self.name())
     }
 }
-
-/// Weight of the initial window's mean-square error against the subsequent window's
-/// in the objective, E² = (w e_i² + e_s²)/(w + 1).
-const INITIAL_WEIGHT: f64 = 2.0;
 
 /// How the problem is set up.
 #[derive(Debug, Clone, PartialEq)]
@@ -245,7 +238,7 @@ fn record_period_s(record: &Trend, from_s: f64) -> Option<f64> {
 pub struct Evaluation {
     /// The trial values, in the order of the problem's parameters.
     pub values: Vec<f64>,
-    /// Objective E = √((2 e_i² + e_s²)/3) \[N m\] (module docs).
+    /// Objective E = √((e_i² + e_s²)/2) \[N m\] (module docs).
     pub objective_nm: f64,
     /// RMS torque error over the initial window \[N m\].
     pub rms_initial_nm: f64,
@@ -588,9 +581,7 @@ impl Problem {
             )
         };
         let objective_nm = match rms_s {
-            Some(e_s) => {
-                ((INITIAL_WEIGHT * rms_i * rms_i + e_s * e_s) / (INITIAL_WEIGHT + 1.0)).sqrt()
-            }
+            Some(e_s) => (0.5 * (rms_i * rms_i + e_s * e_s)).sqrt(),
             None => rms_i,
         };
         Evaluation {
@@ -631,18 +622,14 @@ impl Problem {
     }
 
     /// Residual weights: each row's residual times its weight, squared and summed, is
-    /// E² (each window by its weight in the objective, whatever its length).
+    /// E² (so each window counts alike).
     pub fn residual_weights(&self) -> Vec<f64> {
         let w = &self.windows;
         let n = self.record.len();
         let mut out = vec![0.0; n];
-        let (wi, total) = if w.subsequent.is_empty() {
-            (1.0, 1.0)
-        } else {
-            (INITIAL_WEIGHT, INITIAL_WEIGHT + 1.0)
-        };
-        for (rows, weight) in [(&w.initial, wi), (&w.subsequent, 1.0)] {
-            let wt = (weight / (total * rows.len().max(1) as f64)).sqrt();
+        let parts = if w.subsequent.is_empty() { 1.0 } else { 2.0 };
+        for rows in [&w.initial, &w.subsequent] {
+            let wt = (1.0 / (parts * rows.len().max(1) as f64)).sqrt();
             for i in rows.clone() {
                 out[i] = wt;
             }
@@ -689,7 +676,7 @@ impl Observer for Trial<'_> {
                 self.values,
                 &p.compared_torque(&self.time_s, &self.torque_nm),
             );
-            let bound = partial.rms_initial_nm * (INITIAL_WEIGHT / (INITIAL_WEIGHT + 1.0)).sqrt();
+            let bound = partial.rms_initial_nm / std::f64::consts::SQRT_2;
             if bound > self.limit_nm {
                 self.stopped = Some(Evaluation {
                     objective_nm: bound,
