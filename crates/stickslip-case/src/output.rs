@@ -189,41 +189,39 @@ pub fn write_trend_row(mut w: impl Write, r: &TrendRow, decimals: usize) -> io::
     writeln!(w)
 }
 
-/// Write `profiles` as CSV. `break_off_nm[j]` is the break-off torque at the depth
-/// of cell j (the same cells in every profile).
-pub fn write_profiles_csv(
-    mut w: impl Write,
-    profiles: &[Profile],
-    break_off_nm: &[f64],
-) -> io::Result<()> {
-    if profiles.iter().any(|p| p.axial.is_some()) {
-        writeln!(w, "{PROFILES_HEADER},{AXIAL_PROFILE_COLUMNS}")?;
+/// Write the header of `profiles.csv`, with the axial columns when `axial`.
+pub fn write_profiles_header(mut w: impl Write, axial: bool) -> io::Result<()> {
+    if axial {
+        writeln!(w, "{PROFILES_HEADER},{AXIAL_PROFILE_COLUMNS}")
     } else {
-        writeln!(w, "{PROFILES_HEADER}")?;
+        writeln!(w, "{PROFILES_HEADER}")
     }
-    for p in profiles {
-        for j in 0..p.md_m.len() {
+}
+
+/// Write the rows of one profile `p` of `profiles.csv`. `break_off_nm[j]` is the
+/// break-off torque at the depth of cell j (the same cells in every profile).
+pub fn write_profile(mut w: impl Write, p: &Profile, break_off_nm: &[f64]) -> io::Result<()> {
+    for j in 0..p.md_m.len() {
+        write!(
+            w,
+            "{},{},{},{},{}",
+            Fixed(p.time_s, 6),
+            Fixed(p.md_m[j], 3),
+            Fixed(p.torque_nm[j], 3),
+            Fixed(p.speed_rad_s[j] / RPM, 6),
+            Fixed(break_off_nm.get(j).copied().unwrap_or(f64::NAN), 3),
+        )?;
+        if let Some(a) = &p.axial {
             write!(
                 w,
-                "{},{},{},{},{}",
-                Fixed(p.time_s, 6),
-                Fixed(p.md_m[j], 3),
-                Fixed(p.torque_nm[j], 3),
-                Fixed(p.speed_rad_s[j] / RPM, 6),
-                Fixed(break_off_nm.get(j).copied().unwrap_or(f64::NAN), 3),
+                ",{},{}",
+                Fixed(a.force_n[j], 1),
+                Fixed(a.speed_m_s[j], 6)
             )?;
-            if let Some(a) = &p.axial {
-                write!(
-                    w,
-                    ",{},{}",
-                    Fixed(a.force_n[j], 1),
-                    Fixed(a.speed_m_s[j], 6)
-                )?;
-            }
-            writeln!(w)?;
         }
+        writeln!(w)?;
     }
-    w.flush()
+    Ok(())
 }
 
 /// Write the static loads `loads` as `well.csv`.

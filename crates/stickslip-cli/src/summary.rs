@@ -75,7 +75,8 @@ pub struct TrendFigures {
 }
 
 impl Summary {
-    /// The summary of `output`, a run of `loaded` that took `wall` in its time loop.
+    /// The summary of `output`, a run of `loaded` that took `wall` in its time loop,
+    /// with `metrics` of its trend ([`Metrics::new`]; `None` for a trend too short).
     pub fn new(
         loaded: &LoadedCase,
         overrides: Vec<String>,
@@ -83,8 +84,8 @@ impl Summary {
         analysis: Analysis,
         output: &RunOutput,
         wall: Duration,
+        metrics: Option<Metrics>,
     ) -> Self {
-        let t = &output.trend;
         // From the steps taken: the trend's last row is the last whole output period,
         // which may fall short of the end of the run.
         let simulated_s = output.stats.steps as f64 * output.stats.dt_s;
@@ -124,7 +125,7 @@ impl Summary {
                 rows: output.trend_rows,
             },
             analysis,
-            metrics: Metrics::new(t).ok(),
+            metrics,
         }
     }
 }

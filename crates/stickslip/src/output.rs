@@ -542,19 +542,31 @@ impl<S: FnMut(&TrendRow)> Observer for TrendObserver<S> {
     }
 }
 
-/// Takes a depth [`Profile`] at each of the given samples.
-#[derive(Debug, Clone, Default)]
-pub struct Snapshots {
+/// Takes a depth [`Profile`] at each of the given samples, and passes each to its
+/// sink as it is taken (to write it out while the run goes on).
+pub struct Snapshots<S = fn(&Profile)> {
     /// `(sample, index in the request)`, in sample order.
     schedule: Vec<(u64, usize)>,
     next: usize,
     profiles: Vec<Profile>,
+    sink: S,
 }
 
 impl Snapshots {
     /// Snapshots at `times_s` (any order), each at the nearest controller sample of
     /// period `controller_period_s`; the profiles come out in time order.
     pub fn at_times(times_s: &[f64], controller_period_s: f64) -> Self {
+        Snapshots::streaming(times_s, controller_period_s, ignore as fn(&Profile))
+    }
+}
+
+/// A sink that keeps nothing.
+fn ignore(_: &Profile) {}
+
+impl<S: FnMut(&Profile)> Snapshots<S> {
+    /// As [`Snapshots::at_times`], and each profile is passed to `sink` as it is
+    /// taken.
+    pub fn streaming(times_s: &[f64], controller_period_s: f64, sink: S) -> Self {
         let mut schedule: Vec<(u64, usize)> = times_s
             .iter()
             .enumerate()
@@ -565,6 +577,7 @@ impl Snapshots {
             profiles: Vec::with_capacity(schedule.len()),
             schedule,
             next: 0,
+            sink,
         }
     }
 
@@ -572,24 +585,24 @@ impl Snapshots {
     pub fn into_profiles(self) -> Vec<Profile> {
         self.profiles
     }
-}
 
-impl Snapshots {
     fn take(&mut self, sim: &Simulator, sample: u64, axial: impl Fn() -> Option<AxialProfile>) {
         while self.next < self.schedule.len() && self.schedule[self.next].0 == sample {
-            self.profiles.push(Profile {
+            let profile = Profile {
                 time_s: sim.time_s(),
                 md_m: sim.grid().cell_md_m.clone(),
                 torque_nm: sim.torque_profile(),
                 speed_rad_s: sim.speed_profile(),
                 axial: axial(),
-            });
+            };
+            (self.sink)(&profile);
+            self.profiles.push(profile);
             self.next += 1;
         }
     }
 }
 
-impl Observer for Snapshots {
+impl<S: FnMut(&Profile)> Observer for Snapshots<S> {
     fn observe(&mut self, sim: &Simulator, sample: u64) -> Result<Flow, ModelError> {
         self.take(sim, sample, || None);
         Ok(Flow::Continue)
@@ -649,13 +662,15 @@ pub fn run_bounded(
         settings,
         max_rows,
         sink,
+        |_| {},
         &mut Progress::new(progress),
     )
 }
 
 /// The run of `settings` in the one time loop ([`Simulator::run`]): the trend
 /// ([`TrendObserver`], at most `max_rows` rows per buffer, each row passed to
-/// `sink`) and the profile snapshots ([`Snapshots`]) are recorded, and `observer`
+/// `row_sink`) and the profile snapshots ([`Snapshots`], each passed to
+/// `profile_sink`) are recorded, and `observer`
 /// (progress, the energy ledger, an early stop; `&mut ()` for none) sees every
 /// sample after them. A run stopped by `observer` returns what was recorded up to
 /// the stop, with [`RunOutput::end`] saying so.
@@ -664,15 +679,16 @@ pub fn run_observed(
     numerics: &Numerics,
     settings: &RunSettings,
     max_rows: usize,
-    sink: impl FnMut(&TrendRow),
+    row_sink: impl FnMut(&TrendRow),
+    profile_sink: impl FnMut(&Profile),
     observer: &mut impl Observer,
 ) -> Result<RunOutput, ModelError> {
     let ts = model.top_drive.controller_period_s;
     let samples = (settings.duration_s / ts).round() as u64;
     let every = ((settings.output_period_s / ts).round() as u64).max(1);
     let mut observers = (
-        TrendObserver::new(every, max_rows, sink),
-        Snapshots::at_times(&settings.profile_times_s, ts),
+        TrendObserver::new(every, max_rows, row_sink),
+        Snapshots::streaming(&settings.profile_times_s, ts, profile_sink),
         observer,
     );
     // Torsion alone, or the coupled model when the case has a `[hoist]`: the same

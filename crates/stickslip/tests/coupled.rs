@@ -472,16 +472,31 @@ fn a_case_with_hoist_runs_the_coupled_model_in_the_one_loop_with_its_observers()
     assert!(last.speed_m_s[0] < -0.29 && last.speed_m_s[0] > -0.31);
     // An early stop ends the coupled run where it asked, with what was recorded.
     let mut stop = StopWhen(|_: &Simulator, k| k == 150);
+    let mut streamed = Vec::new();
     let stopped = run_observed(
         &c.model,
         &c.numerics,
         &c.run,
         MAX_TREND_ROWS,
         |_| {},
+        |p| streamed.push(p.clone()),
         &mut stop,
     )
     .unwrap();
     assert_eq!(stopped.end, End::Stopped { sample: 150 });
+    // Each profile reached the sink as it was taken: those of the stopped run.
+    assert_eq!(streamed.len(), stopped.profiles.len());
+    assert!(!streamed.is_empty());
+    for (s, p) in streamed.iter().zip(&stopped.profiles) {
+        assert_eq!(
+            (s.time_s, &s.torque_nm, &s.speed_rad_s),
+            (p.time_s, &p.torque_nm, &p.speed_rad_s)
+        );
+        assert_eq!(
+            s.axial.as_ref().unwrap().force_n,
+            p.axial.as_ref().unwrap().force_n
+        );
+    }
     assert_eq!(stopped.trend.len(), 151);
     assert_eq!(
         stopped.axial.unwrap().0.hook_load_n[..],

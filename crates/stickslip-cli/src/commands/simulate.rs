@@ -7,13 +7,14 @@ use crate::progress::Progress;
 use crate::summary::Summary;
 use anyhow::Context;
 use std::io::Write;
+use std::sync::mpsc::{Receiver, Sender};
 use std::time::Instant;
 use stickslip::friction::{FrictionProfile, LoadProfile, NormalForce};
 use stickslip::grid::Grid;
-use stickslip::output::TrendRow;
+use stickslip::output::{Profile, TrendRow};
 use stickslip::resolved::Resolved;
 use stickslip::resources::{Estimate, duration_text};
-use stickslip::{Analysis, Model, RunOutput, units};
+use stickslip::{Analysis, Metrics, Model, RunOutput, units};
 use stickslip_case::CaseError;
 use stickslip_case::output::{self, OutputDir};
 
@@ -21,7 +22,7 @@ use stickslip_case::output::{self, OutputDir};
 const LONG_RUN_S: f64 = 60.0;
 
 /// Trend rows per batch sent to the writer thread.
-const TREND_BATCH_ROWS: usize = 1024;
+const TREND_BATCH_ROWS: usize = 256;
 
 /// Simulate a case: top-drive and bit speed, torques, depth profiles.
 ///
@@ -67,17 +68,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     // What does not depend on the run (the case as resolved, the analysis, the static
-    // loads and well.csv) is prepared on a second thread while the time loop runs: on
-    // a machine with a free core it adds nothing to the wall time.
+    // loads and well.csv) is prepared on a second thread while the time loop runs,
+    // which then writes profiles.csv, each profile as the loop takes it: on a machine
+    // with a free core this adds nothing to the wall time.
     let (prepared, run) = std::thread::scope(|scope| {
-        let prepared = scope.spawn(|| Prepared::of(case, &settings, &out));
-        let run = run_loop(args, case, &settings, &out);
+        let (profiles, taken) = std::sync::mpsc::channel::<Profile>();
+        let prepared = scope.spawn(|| Prepared::of(case, &settings, &out, taken));
+        let run = run_loop(args, case, &settings, &out, profiles);
         let prepared = prepared
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (prepared, run)
     });
-    let (result, wall) = run?;
+    let (result, wall, metrics) = run?;
     let Prepared {
         resolved,
         analysis,
@@ -86,31 +89,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         break_off_nm: break_off,
     } = prepared?;
 
-    // profiles.csv is written beside the metrics and the summary.
-    let (profiles, summary) = std::thread::scope(|scope| {
-        let profiles = scope.spawn(|| {
-            out.write("profiles.csv", |w| {
-                output::write_profiles_csv(w, &result.profiles, &break_off)
-            })
-        });
-        let summary = Summary::new(
-            &loaded,
-            args.case.override_args(),
-            resolved,
-            analysis,
-            &result,
-            wall,
-        );
-        let written = out.write("summary.json", |w| {
-            serde_json::to_writer_pretty(&mut *w, &summary)?;
-            writeln!(w)
-        });
-        let profiles = profiles
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (profiles.and(written), summary)
-    });
-    profiles?;
+    let summary = Summary::new(
+        &loaded,
+        args.case.override_args(),
+        resolved,
+        analysis,
+        &result,
+        wall,
+        metrics,
+    );
+    out.write("summary.json", |w| {
+        serde_json::to_writer_pretty(&mut *w, &summary)?;
+        writeln!(w)
+    })?;
     if !args.no_plots {
         // A long run plots its thinned overview (the whole run), a short one all rows.
         let plotted = result.overview.as_ref().unwrap_or(&result.trend);
@@ -206,11 +197,13 @@ struct Prepared {
 }
 
 impl Prepared {
-    /// Resolve the case, analyse it and write well.csv.
+    /// Resolve the case, analyse it and write well.csv; then write profiles.csv,
+    /// each profile as it arrives from `taken` (until the loop drops its end).
     fn of(
         case: &stickslip::Case,
         settings: &stickslip::RunSettings,
         out: &OutputDir,
+        taken: Receiver<Profile>,
     ) -> Result<Self, CaseError> {
         let resolved = Resolved::of(case, settings.profile_times_s());
         let analysis = Analysis::new(&case.model);
@@ -228,6 +221,13 @@ impl Prepared {
         depths.push(case.model.string().length_m());
         let loads = case.model.friction_profile().sample(&depths);
         out.write("well.csv", |w| output::write_well_csv(w, &loads))?;
+        out.write("profiles.csv", |w| {
+            output::write_profiles_header(&mut *w, case.model.axial().is_some())?;
+            for profile in taken {
+                output::write_profile(&mut *w, &profile, &break_off_nm)?;
+            }
+            Ok(())
+        })?;
         Ok(Self {
             resolved,
             analysis,
@@ -238,14 +238,16 @@ impl Prepared {
     }
 }
 
-/// The one time loop with the trend streamed to trend.csv and the progress bar;
-/// returns the run and the loop's wall time.
+/// The one time loop with the trend streamed to trend.csv, each profile sent to
+/// `profiles` as it is taken, and the progress bar; returns the run, the loop's wall
+/// time and the metrics of its trend (computed while the writer finishes).
 fn run_loop(
     args: &Args,
     case: &stickslip::Case,
     settings: &stickslip::RunSettings,
     out: &OutputDir,
-) -> anyhow::Result<(RunOutput, std::time::Duration)> {
+    profiles: Sender<Profile>,
+) -> anyhow::Result<(RunOutput, std::time::Duration, Option<Metrics>)> {
     // The trend is written as it is sampled, so that a long run does not hold it.
     let trend_path = out.path_of("trend.csv");
     let mut trend_csv = std::fs::File::create(&trend_path)
@@ -262,7 +264,7 @@ fn run_loop(
     // snapshots, with the progress bar as a further observer. The rows go in batches
     // to a writer thread, which formats them while the loop runs on (formatting took
     // some 10 ms of a 65 ms loop at 8334 rows of eleven columns).
-    let (result, wall, written) = std::thread::scope(|scope| {
+    let (result, wall, written, metrics) = std::thread::scope(|scope| {
         let (batches, received) = std::sync::mpsc::sync_channel::<Vec<TrendRow>>(4);
         let writer = scope.spawn(move || -> std::io::Result<()> {
             writeln!(trend_csv, "{header}")?;
@@ -289,17 +291,26 @@ fn run_loop(
                     open = batches.send(full).is_ok();
                 }
             },
+            // Preparation that failed has stopped receiving; its error is reported after.
+            |profile| {
+                let _ = profiles.send(profile.clone());
+            },
             &mut stickslip::observe::Progress::new(|f| progress.update(f)),
         );
         let wall = start.elapsed();
+        drop(profiles);
         if open && !batch.is_empty() {
             let _ = batches.send(batch);
         }
         drop(batches);
+        let metrics = result
+            .as_ref()
+            .ok()
+            .and_then(|r| Metrics::new(&r.trend).ok());
         let written = writer
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (result, wall, written)
+        (result, wall, written, metrics)
     });
     progress.finish();
     let result = result?;
@@ -311,7 +322,7 @@ fn run_loop(
         }
         .into());
     }
-    Ok((result, wall))
+    Ok((result, wall, metrics))
 }
 
 /// The observed limit cycle against the paper's predictions, a few lines.
