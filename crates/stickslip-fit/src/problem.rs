@@ -26,10 +26,17 @@
 //! 13 kN m of torque noise on a 2900 kg m² top drive. The recorded speed is
 //! prescribed as it is (the string is driven by the real motion; smoothing it would
 //! change the friction's response, which is not linear), and the simulated and the
-//! recorded torque are both passed through the same centred moving average before
-//! they are compared. A linear filter commutes with d/dt, so the inertia terms of
-//! both stay alike, and the differentiated noise falls with the window's width
-//! (to about 0.6 kN m for 0.3 rpm over 0.2 s).
+//! recorded torque are both passed through the same low-pass filter before they are
+//! compared ([`low_pass`]: a centred moving average of `smoothing_s` applied
+//! [`SMOOTHING_PASSES`] times, a bell-shaped kernel of zero phase; once for a record
+//! sampled more coarsely than [`MIN_SAMPLES_PER_PASS`] samples a pass). A linear filter
+//! commutes with d/dt, so the inertia terms of both stay alike, and what is left of
+//! the differentiated noise is the same for every trial: it raises the floor of the
+//! error and moves no optimum. Its size sets how sharply the error tells good
+//! parameters from bad: for 0.3 rpm over 0.2 s about 0.6 kN m after one pass, 0.1 kN m
+//! after three (the kernel's standard deviation grows only from 0.06 to 0.1 s: one
+//! pass's sharp edges let through the noise's high frequencies, which
+//! differentiation amplifies).
 //!
 //! **Error.** Per window the root-mean-square difference e_w = √(Σ (τ_sim − τ_rec)²/n_w)
 //! \[N m\]; the objective is E = √((e_i² + e_s²)/2), so each window counts alike
@@ -121,8 +128,9 @@ impl std::fmt::Display for DriveMode {
 pub struct ProblemSettings {
     /// What drives the top drive.
     pub drive: DriveMode,
-    /// Width of the centred moving average applied to the recorded and the simulated
-    /// torque before they are compared \[s\]; 0 for none (module docs).
+    /// Width of each pass of the low-pass filter ([`low_pass`]) applied to the
+    /// recorded and the simulated torque before they are compared \[s\]; 0 for none
+    /// (module docs).
     pub smoothing_s: f64,
     /// Width of the centred moving average applied to the recorded speed before it
     /// drives the simulation \[s\]; 0 for none (module docs).
@@ -368,7 +376,7 @@ impl Problem {
             .iter()
             .map(|x| x - offset_nm.unwrap_or(0.0))
             .collect();
-        let mut target_nm = moving_average(&record.time_s, &zeroed, s.smoothing_s);
+        let mut target_nm = low_pass(&record.time_s, &zeroed, s.smoothing_s);
         let mut string_torque_nm = string_torque(
             &record.time_s,
             &zeroed,
@@ -386,8 +394,10 @@ impl Problem {
         let mut speed = speed;
         let mut duration_s = duration_s;
         if compared_end < record.len() {
-            let margin_s =
-                s.smoothing_s + s.speed_smoothing_s + windows.period_s.unwrap_or(0.0) + 1.0;
+            let margin_s = 2.0 * low_pass_reach_s(&record.time_s, s.smoothing_s)
+                + s.speed_smoothing_s
+                + windows.period_s.unwrap_or(0.0)
+                + 1.0;
             let keep_until = record.time_s[compared_end - 1] + margin_s;
             let keep = record.time_s.partition_point(|&t| t <= keep_until);
             if keep < record.len() {
@@ -529,8 +539,9 @@ impl Problem {
             limit_nm,
             ts,
             t0,
-            // The initial window is known once the moving average past its end is.
-            check_s: self.windows.initial_s.1 - t0 + 0.5 * self.settings.smoothing_s,
+            // The initial window is known once the low pass past its end is.
+            check_s: self.windows.initial_s.1 - t0
+                + low_pass_reach_s(&self.record.time_s, self.settings.smoothing_s),
             checked: !limit_nm.is_finite() || self.windows.subsequent.is_empty(),
             time_s: Vec::with_capacity(samples + 1),
             torque_nm: Vec::with_capacity(samples + 1),
@@ -554,7 +565,7 @@ impl Problem {
             .iter()
             .map(|&t| interpolate(time_s, torque_nm, t))
             .collect();
-        moving_average(&self.record.time_s, &at_record, self.settings.smoothing_s)
+        low_pass(&self.record.time_s, &at_record, self.settings.smoothing_s)
     }
 
     /// The error of `simulated` (at the record's times) over the windows.
@@ -867,6 +878,48 @@ pub fn interpolate(ts: &[f64], y: &[f64], t: f64) -> f64 {
     y[i - 1] + f * (y[i] - y[i - 1])
 }
 
+/// Passes of the moving average in [`low_pass`] for a record sampled finely enough
+/// ([`MIN_SAMPLES_PER_PASS`]); one pass otherwise.
+pub const SMOOTHING_PASSES: usize = 3;
+
+/// Sample intervals a pass of the moving average must span for [`low_pass`] to take
+/// [`SMOOTHING_PASSES`] passes: at 100 Hz and 0.2 s, 20. A coarser record (10 Hz:
+/// 2) holds less of the differentiated noise the passes are there to remove, while
+/// three passes of a few samples blur the slips (on the example log at 10 Hz three
+/// passes moved μ of two start-ups by 1.4 and 4.5 %, one pass by 0.9 and 0.0 %).
+pub const MIN_SAMPLES_PER_PASS: f64 = 10.0;
+
+/// Passes of the moving average of `width_s` over a record sampled at the times `t`
+/// (module docs).
+pub fn smoothing_passes(t: &[f64], width_s: f64) -> usize {
+    let n = t.len();
+    if n < 2 {
+        return 1;
+    }
+    let interval = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if width_s >= MIN_SAMPLES_PER_PASS * interval {
+        SMOOTHING_PASSES
+    } else {
+        1
+    }
+}
+
+/// The comparison's low-pass filter (module docs): [`moving_average`] of `width_s`
+/// applied [`smoothing_passes`] times, a kernel that many times `width_s` wide.
+pub fn low_pass(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
+    let mut out = moving_average(t, y, width_s);
+    for _ in 1..smoothing_passes(t, width_s) {
+        out = moving_average(t, &out, width_s);
+    }
+    out
+}
+
+/// Half the width of [`low_pass`]'s kernel for `width_s` over the times `t` \[s\]:
+/// how far past a time the filtered value reaches.
+pub fn low_pass_reach_s(t: &[f64], width_s: f64) -> f64 {
+    0.5 * smoothing_passes(t, width_s) as f64 * width_s
+}
+
 /// Centred moving average of `y` over a window `width_s` wide (shrunk to fit at the
 /// ends of the record, so a start from rest stays at rest). Prefix sums keep it
 /// linear in the length.
@@ -906,6 +959,42 @@ mod tests {
         }
         let rest = moving_average(&t, &vec![0.0; 101], 0.2);
         assert!(rest.iter().all(|&v| v == 0.0));
+    }
+
+    /// RMS of the low-passed and of the once-averaged derivative of white noise, the
+    /// noise that I_TD dω/dt takes from a recorded speed, sampled every `dt_s`.
+    fn differentiated_noise(dt_s: f64) -> (f64, f64) {
+        let mut noise = crate::synthetic::Noise::new(7);
+        let n = (200.0 / dt_s) as usize;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * dt_s).collect();
+        let w: Vec<f64> = (0..n).map(|_| noise.normal()).collect();
+        let d: Vec<f64> = (0..n)
+            .map(|i| (w[(i + 1).min(n - 1)] - w[i]) / dt_s)
+            .collect();
+        let rms = |y: Vec<f64>| {
+            let inner = &y[n / 10..n - n / 10];
+            (inner.iter().map(|v| v * v).sum::<f64>() / inner.len() as f64).sqrt()
+        };
+        (rms(low_pass(&t, &d, 0.2)), rms(moving_average(&t, &d, 0.2)))
+    }
+
+    #[test]
+    fn the_low_pass_removes_most_of_the_differentiated_noise_at_100_hz_only() {
+        // At 100 Hz three passes of 0.2 s leave 0.16 of what one pass leaves (95 of
+        // 614 N m for 0.3 rpm on 2900 kg m²), a ratio a single pass or two would
+        // miss (two: 0.22).
+        let (three, one) = differentiated_noise(0.01);
+        let ratio = three / one;
+        assert!(ratio > 0.12 && ratio < 0.19, "ratio {ratio}");
+        // At 10 Hz a pass spans two samples: one pass, the moving average itself.
+        let (low, one) = differentiated_noise(0.1);
+        assert_eq!(low, one);
+        // Zero phase and unit gain: a ramp is kept, as by one pass.
+        let t: Vec<f64> = (0..1001).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = t.iter().map(|x| 3.0 * x - 1.0).collect();
+        for (a, b) in low_pass(&t, &y, 0.2).iter().zip(&y) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
     }
 
     #[test]

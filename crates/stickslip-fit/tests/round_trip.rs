@@ -69,9 +69,10 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
          {threshold_fit:.4}"
     );
     // Every parameter is pinned by this record: off its bounds, with a standard
-    // error far below the estimate. So all three are asserted, ω_c too, at about four
-    // to five times the errors achieved (0.03 %, 0.09 %, 0.27 %; before the polish on
-    // the case's own cells, 0.31 %, 0.17 %, 0.41 %).
+    // error far below the estimate. So all three are asserted, ω_c too, at about five
+    // to seven times the errors achieved (0.03 %, 0.015 %, 0.19 % with the torques
+    // low-passed in three passes; 0.03 %, 0.09 %, 0.27 % with one; before the polish
+    // on the case's own cells, 0.31 %, 0.17 %, 0.41 %).
     for e in &result.estimates {
         assert!(!e.at_bound, "{} at a bound: {}", e.parameter, e.value);
         let se = e.local_standard_error.expect("a local standard error");
@@ -84,7 +85,7 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
     assert!(e_pinned(&result), "a parameter is reported as not pinned");
     assert!(rel(mu_fit, mu) < 0.0015, "mu {mu_fit} vs {mu}");
     assert!(
-        rel(ratio_fit, ratio) < 0.005,
+        rel(ratio_fit, ratio) < 0.001,
         "ratio {ratio_fit} vs {ratio}"
     );
     assert!(

@@ -118,7 +118,8 @@ pub struct Args {
     /// to half a period.
     #[arg(long)]
     pub no_align: bool,
-    /// Moving-average width applied to both torques before comparing (s).
+    /// Width of each of the three passes of the centred moving average applied to both
+    /// torques before comparing (s).
     #[arg(long, value_name = "S", default_value_t = 0.2)]
     pub smoothing_s: f64,
     /// Moving-average width applied to the recorded speed that drives the model (s);
