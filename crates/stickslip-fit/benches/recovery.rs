@@ -13,13 +13,17 @@
 //! error is more than 20 % above that yardstick, and the median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
-//! `SKIP_NEIGHBOURHOOD=1` skips the yardstick.
+//! `SKIP_NEIGHBOURHOOD=1` skips the yardstick; `DRIVE=controller` fits with the
+//! case's PI controller as the drive (the rig's gains known: those that made the
+//! record) instead of the recorded speed; `TRUTH_BY_CELLS=1` fits nothing and prints
+//! the error at the truth on models of 100 to 1000 cells (how far the search's
+//! coarse model is from the case's).
 
 use rayon::prelude::*;
 use std::time::Instant;
 use stickslip_fit::search::product;
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{Problem, ProblemSettings, SearchSettings, default_parameters, fit};
+use stickslip_fit::{DriveMode, Problem, ProblemSettings, SearchSettings, default_parameters, fit};
 
 fn main() {
     let n: usize = std::env::var("RECORDS")
@@ -27,6 +31,15 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(24);
     let neighbourhood = std::env::var("SKIP_NEIGHBOURHOOD").is_err();
+    let controller = std::env::var("DRIVE").is_ok_and(|d| d == "controller");
+    let settings = ProblemSettings {
+        drive: if controller {
+            DriveMode::Controller
+        } else {
+            DriveMode::RecordedSpeed
+        },
+        ..ProblemSettings::default()
+    };
     let threads = rayon::current_num_threads();
     println!(
         "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s |"
@@ -41,12 +54,12 @@ fn main() {
             continue;
         }
         let record = sc.record().expect("the scenario runs");
-        let problem = match Problem::new(
-            &sc.case(),
-            &record,
-            &default_parameters(false),
-            &ProblemSettings::default(),
-        ) {
+        let case = if controller {
+            sc.case_as_logged()
+        } else {
+            sc.case()
+        };
+        let problem = match Problem::new(&case, &record, &default_parameters(false), &settings) {
             Ok(p) => p,
             Err(e) => {
                 println!(
@@ -62,6 +75,20 @@ fn main() {
             }
         };
         fitted += 1;
+        if std::env::var("TRUTH_BY_CELLS").is_ok() {
+            for cells in [100, 200, 300, 500, 1000] {
+                let coarse = problem.with_cells(cells).expect("the case runs coarser");
+                let start = Instant::now();
+                let e = coarse.evaluate(&sc.truth()).expect("the truth runs");
+                println!(
+                    "#{i}, {cells} cells: error at the truth {:.0} N m (initial window {:.0}), {:.1} ms",
+                    e.objective_nm,
+                    e.rms_initial_nm,
+                    1e3 * start.elapsed().as_secs_f64()
+                );
+            }
+            continue;
+        }
         let start = Instant::now();
         let result = fit(&problem, &SearchSettings::default(), &|_| {}).expect("the fit runs");
         let wall = start.elapsed().as_secs_f64();

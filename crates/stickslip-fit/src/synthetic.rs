@@ -133,6 +133,21 @@ impl Scenario {
         spec
     }
 
+    /// The case as a fit with the controller drive needs it: [`Scenario::case`] with
+    /// its setpoint stepping up when the record's start-up begins, after the rest
+    /// logged before it (the record's rows from there on are the run of
+    /// [`Scenario::case`], shifted).
+    pub fn case_as_logged(&self) -> CaseSpec {
+        let mut spec = self.case();
+        let dt = spec.simulation.output_period_s;
+        let start_s = (self.rest_s / dt).round() * dt;
+        spec.top_drive.setpoint_rpm = None;
+        spec.top_drive.setpoint_schedule =
+            Some(vec![[0.0, 0.0], [start_s - 1e-6, 0.0], [start_s, self.rpm]]);
+        spec.simulation.duration_s = self.duration_s + start_s;
+        spec
+    }
+
     /// The true values of the three friction parameters, in [`Parameter::ALL`] order.
     ///
     /// [`Parameter::ALL`]: crate::Parameter::ALL
