@@ -16,7 +16,7 @@
 //! `SKIP_NEIGHBOURHOOD=1` skips the yardstick; `DRIVE=controller` fits with the
 //! case's PI controller as the drive (the rig's gains known: those that made the
 //! record) instead of the recorded speed; `TRUTH_BY_CELLS=1` fits nothing and prints
-//! the error at the truth on models of 100 to 1000 cells (how far the search's
+//! the error at the truth on models of 100 to 2000 cells (how far the search's
 //! coarse model is from the case's).
 
 use rayon::prelude::*;
@@ -76,7 +76,7 @@ fn main() {
         };
         fitted += 1;
         if std::env::var("TRUTH_BY_CELLS").is_ok() {
-            for cells in [100, 200, 300, 500, 1000] {
+            for cells in [100, 200, 300, 500, 1000, 2000] {
                 let coarse = problem.with_cells(cells).expect("the case runs coarser");
                 let start = Instant::now();
                 let e = coarse.evaluate(&sc.truth()).expect("the truth runs");
