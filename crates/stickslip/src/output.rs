@@ -544,7 +544,7 @@ impl<S: FnMut(&TrendRow)> Observer for TrendObserver<S> {
 
 /// Takes a depth [`Profile`] at each of the given samples, and passes each to its
 /// sink as it is taken (to write it out while the run goes on).
-pub struct Snapshots<S = fn(&Profile)> {
+pub struct Snapshots<S> {
     /// `(sample, index in the request)`, in sample order.
     schedule: Vec<(u64, usize)>,
     next: usize,
@@ -552,21 +552,11 @@ pub struct Snapshots<S = fn(&Profile)> {
     sink: S,
 }
 
-impl Snapshots {
-    /// Snapshots at `times_s` (any order), each at the nearest controller sample of
-    /// period `controller_period_s`; the profiles come out in time order.
-    pub fn at_times(times_s: &[f64], controller_period_s: f64) -> Self {
-        Snapshots::streaming(times_s, controller_period_s, ignore as fn(&Profile))
-    }
-}
-
-/// A sink that keeps nothing.
-fn ignore(_: &Profile) {}
-
 impl<S: FnMut(&Profile)> Snapshots<S> {
-    /// As [`Snapshots::at_times`], and each profile is passed to `sink` as it is
-    /// taken.
-    pub fn streaming(times_s: &[f64], controller_period_s: f64, sink: S) -> Self {
+    /// Snapshots at `times_s` (any order), each at the nearest controller sample of
+    /// period `controller_period_s`, each passed to `sink` as it is taken; the
+    /// profiles come out in time order.
+    pub fn at_times(times_s: &[f64], controller_period_s: f64, sink: S) -> Self {
         let mut schedule: Vec<(u64, usize)> = times_s
             .iter()
             .enumerate()
@@ -688,7 +678,7 @@ pub fn run_observed(
     let every = ((settings.output_period_s / ts).round() as u64).max(1);
     let mut observers = (
         TrendObserver::new(every, max_rows, row_sink),
-        Snapshots::streaming(&settings.profile_times_s, ts, profile_sink),
+        Snapshots::at_times(&settings.profile_times_s, ts, profile_sink),
         observer,
     );
     // Torsion alone, or the coupled model when the case has a `[hoist]`: the same
