@@ -32,6 +32,7 @@
 
 pub mod error;
 pub mod map;
+mod nelder_mead;
 pub mod parameter;
 pub mod problem;
 pub mod report;

@@ -56,6 +56,10 @@ use stickslip::{
 /// Fewest record rows a fit accepts.
 pub const MIN_ROWS: usize = 20;
 
+/// Rows between the lags of the alignment's first, sparse pass
+/// (`Problem::aligned_sum_sq`): a speed-up only, every lag is tried.
+const ALIGN_STRIDE: isize = 16;
+
 /// Shortest record a fit accepts \[s\]: the build-up, the break-off and about a cycle
 /// after it take longer than this on any real string.
 pub const MIN_DURATION_S: f64 = 5.0;
@@ -555,6 +559,29 @@ impl Problem {
         Ok(self.evaluation(values, &simulated))
     }
 
+    /// What [`Problem::evaluate_within`] with `limit_nm` gives, from the complete
+    /// evaluation `e` of the same values: `e` itself, or the lower bound the trial
+    /// would have been stopped with. A search that ran a trial against a higher
+    /// limit (side by side with others, before a better point lowered it) brings the
+    /// trial to what its own turn would have given.
+    pub fn stopped_at(&self, e: &Evaluation, limit_nm: f64) -> Evaluation {
+        if !e.complete || !limit_nm.is_finite() || self.windows.subsequent.is_empty() {
+            return e.clone();
+        }
+        let bound = e.rms_initial_nm / std::f64::consts::SQRT_2;
+        if bound > limit_nm {
+            Evaluation {
+                objective_nm: bound,
+                rms_subsequent_nm: None,
+                l2_subsequent_nm: None,
+                complete: false,
+                ..e.clone()
+            }
+        } else {
+            e.clone()
+        }
+    }
+
     /// The simulated motor torque (`torque_nm` at the record-time `time_s`) as it is
     /// compared with the record: at each record time (linear interpolation), smoothed
     /// as the record is.
@@ -563,7 +590,9 @@ impl Problem {
             .record
             .time_s
             .iter()
-            .map(|&t| interpolate(time_s, torque_nm, t))
+            .scan(0, |cursor, &t| {
+                Some(interpolate_from(time_s, torque_nm, t, cursor))
+            })
             .collect();
         low_pass(&self.record.time_s, &at_record, self.settings.smoothing_s)
     }
@@ -576,8 +605,8 @@ impl Problem {
                 .sum()
         };
         let w = &self.windows;
-        let ss_i = sum_sq(&w.initial);
-        let rms_i = (ss_i / w.initial.len().max(1) as f64).sqrt();
+        let initial = self.initial_evaluation(values, simulated);
+        let rms_i = initial.rms_initial_nm;
         let (rms_s, l2_s) = if w.subsequent.is_empty() {
             (None, None)
         } else {
@@ -596,13 +625,37 @@ impl Problem {
             None => rms_i,
         };
         Evaluation {
-            values: values.to_vec(),
             objective_nm,
-            rms_initial_nm: rms_i,
             rms_subsequent_nm: rms_s,
-            l2_initial_nm: ss_i.sqrt(),
             l2_subsequent_nm: l2_s,
             complete: true,
+            ..initial
+        }
+    }
+
+    /// The error of `simulated` over the initial window alone: an incomplete
+    /// evaluation whose objective is the lower bound √(e_i²/2) of the whole one
+    /// (e_i itself without a subsequent window).
+    fn initial_evaluation(&self, values: &[f64], simulated: &[f64]) -> Evaluation {
+        let rows = self.windows.initial.clone();
+        let ss_i: f64 = rows
+            .clone()
+            .map(|i| (simulated[i] - self.target_nm[i]).powi(2))
+            .sum();
+        let rms_i = (ss_i / rows.len().max(1) as f64).sqrt();
+        let parts = if self.windows.subsequent.is_empty() {
+            1.0
+        } else {
+            2.0
+        };
+        Evaluation {
+            values: values.to_vec(),
+            objective_nm: rms_i / f64::sqrt(parts),
+            rms_initial_nm: rms_i,
+            rms_subsequent_nm: None,
+            l2_initial_nm: ss_i.sqrt(),
+            l2_subsequent_nm: None,
+            complete: false,
         }
     }
 
@@ -615,18 +668,51 @@ impl Problem {
         let dt = (self.record.time_s[self.record.len() - 1] - self.record.time_s[0])
             / (self.record.len() - 1) as f64;
         let max_lag = (0.5 * w.period_s.unwrap_or(0.0) / dt).round() as isize;
-        let mut best = f64::INFINITY;
-        for lag in -max_lag..=max_lag {
-            let (mut ss, mut count) = (0.0, 0usize);
-            for i in w.subsequent.clone() {
-                let j = i as isize + lag;
-                if j >= 0 && j < n {
-                    ss += (simulated[j as usize] - self.target_nm[i]).powi(2);
-                    count += 1;
+        let (start, end) = (w.subsequent.start as isize, w.subsequent.end as isize);
+        // The mean square at `lag`, or None when it exceeds `best` (its sum stops
+        // there: the terms are not negative) or too few rows overlap.
+        let mean_sq = |lag: isize, best: f64| -> Option<f64> {
+            // The rows whose shifted row lies inside the simulation.
+            let (lo, hi) = (start.max(-lag), end.min(n - lag));
+            let count = (hi - lo).max(0) as usize;
+            if count == 0 || count * 2 < rows {
+                return None;
+            }
+            let limit = best * count as f64;
+            let target = &self.target_nm[lo as usize..hi as usize];
+            let shifted = &simulated[(lo + lag) as usize..(hi + lag) as usize];
+            let mut ss = 0.0;
+            for (chunk_t, chunk_s) in target.chunks(64).zip(shifted.chunks(64)) {
+                for (r, s) in chunk_t.iter().zip(chunk_s) {
+                    ss += (s - r).powi(2);
+                }
+                if ss > limit {
+                    return None;
                 }
             }
-            if count * 2 >= rows {
-                best = best.min(ss / count as f64);
+            Some(ss / count as f64)
+        };
+        // Every lag is tried, the least kept; the order only makes it fast: a sparse
+        // pass finds a lag near the best, and the rest, nearest to it first, mostly
+        // stop early against it.
+        let (mut best, mut best_lag) = (f64::INFINITY, 0);
+        let stride = ALIGN_STRIDE.min(max_lag.max(1));
+        let sparse = (-max_lag..=max_lag).filter(|l| l % stride == 0);
+        for lag in sparse {
+            if let Some(e) = mean_sq(lag, best)
+                && e < best
+            {
+                (best, best_lag) = (e, lag);
+            }
+        }
+        for d in 1..=2 * max_lag {
+            for lag in [best_lag - d, best_lag + d] {
+                if lag.abs() <= max_lag
+                    && lag % stride != 0
+                    && let Some(e) = mean_sq(lag, best)
+                {
+                    best = best.min(e);
+                }
             }
         }
         best * rows as f64
@@ -683,19 +769,12 @@ impl Observer for Trial<'_> {
         if !self.checked && run_s >= self.check_s {
             self.checked = true;
             let p = self.problem;
-            let partial = p.evaluation(
+            let partial = p.initial_evaluation(
                 self.values,
                 &p.compared_torque(&self.time_s, &self.torque_nm),
             );
-            let bound = partial.rms_initial_nm / std::f64::consts::SQRT_2;
-            if bound > self.limit_nm {
-                self.stopped = Some(Evaluation {
-                    objective_nm: bound,
-                    rms_subsequent_nm: None,
-                    l2_subsequent_nm: None,
-                    complete: false,
-                    ..partial
-                });
+            if partial.objective_nm > self.limit_nm {
+                self.stopped = Some(partial);
                 return Ok(Flow::Stop);
             }
         }
@@ -867,7 +946,18 @@ pub fn string_torque(
 
 /// `y` at `t` by linear interpolation in the increasing `ts`, held at the ends.
 pub fn interpolate(ts: &[f64], y: &[f64], t: f64) -> f64 {
-    let i = ts.partition_point(|&x| x <= t);
+    interpolate_from(ts, y, t, &mut 0)
+}
+
+/// As [`interpolate`], for times close to each other: the search for the interval
+/// starts from `cursor` (the one found last) and leaves it at the one found now.
+fn interpolate_from(ts: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
+    let i = if *cursor == 0 {
+        ts.partition_point(|&x| x <= t)
+    } else {
+        partition_from(ts, *cursor, |x| x <= t)
+    };
+    *cursor = i;
     if i == 0 {
         return y[0];
     }
@@ -934,15 +1024,31 @@ pub fn moving_average(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
         prefix.push(prefix[prefix.len() - 1] + v);
     }
     let half = 0.5 * width_s;
+    // Both ends of the window move forward with i, so each is walked to from where
+    // it was for the row before.
+    let (mut lo, mut hi) = (0, 0);
     (0..n)
         .map(|i| {
             // The half width that fits on both sides of row i.
             let h = half.min(t[i] - t[0]).min(t[n - 1] - t[i]);
-            let lo = t.partition_point(|&x| x < t[i] - h - 1e-12);
-            let hi = t.partition_point(|&x| x <= t[i] + h + 1e-12);
+            lo = partition_from(t, lo, |x| x < t[i] - h - 1e-12);
+            hi = partition_from(t, hi, |x| x <= t[i] + h + 1e-12);
             (prefix[hi] - prefix[lo]) / (hi - lo) as f64
         })
         .collect()
+}
+
+/// `ts.partition_point(below)` for sorted `ts`, found by walking from `from`: as
+/// fast as the distance walked, for callers whose points move a little at a time.
+fn partition_from(ts: &[f64], from: usize, below: impl Fn(f64) -> bool) -> usize {
+    let mut i = from.min(ts.len());
+    while i > 0 && !below(ts[i - 1]) {
+        i -= 1;
+    }
+    while i < ts.len() && below(ts[i]) {
+        i += 1;
+    }
+    i
 }
 
 #[cfg(test)]

@@ -48,10 +48,9 @@
 //!    ([`Estimate::start_spread`]).
 
 use crate::error::FitError;
+use crate::nelder_mead::{self, Objective};
 use crate::parameter::{Bounded, Parameter, linspace};
 use crate::problem::{Evaluation, Problem};
-use argmin::core::{CostFunction, Executor};
-use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -215,20 +214,24 @@ impl<F: Fn(SearchProgress) + Sync> Scorer<'_, F> {
 struct Scaled<'a, 's, F: Fn(SearchProgress) + Sync> {
     scorer: &'s Scorer<'a, F>,
     problem: &'s Problem,
-    budget: usize,
-    used: AtomicUsize,
     best: std::sync::Mutex<Evaluation>,
 }
 
-impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
-    type Param = Vec<f64>;
-    type Output = f64;
+/// One trial of a local search before it is committed: the evaluation and the
+/// limit it was stopped against.
+struct ScaledTrial {
+    evaluation: Evaluation,
+    limit_nm: f64,
+}
 
-    fn cost(&self, u: &Vec<f64>) -> Result<f64, argmin::core::Error> {
-        let lock = || FitError::Optimiser("a local search's lock was poisoned".into());
-        let bounds = self.problem.parameters();
+impl<F: Fn(SearchProgress) + Sync> Scaled<'_, '_, F> {
+    /// The parameter values of the scaled point `u` inside the bounds, and the
+    /// squared distance by which `u` lies outside them.
+    fn values(&self, u: &[f64]) -> (Vec<f64>, f64) {
         let mut outside = 0.0;
-        let values: Vec<f64> = bounds
+        let values = self
+            .problem
+            .parameters()
             .iter()
             .zip(u)
             .map(|(b, &ui)| {
@@ -237,23 +240,54 @@ impl<F: Fn(SearchProgress) + Sync> CostFunction for Scaled<'_, '_, F> {
                 b.lower + c * b.range()
             })
             .collect();
-        let best_nm = self.best.lock().map_err(|_| lock())?.objective_nm;
-        // Past the budget the search is over: report the best cost, so the simplex
-        // stops moving and the executor's iteration cap ends it.
-        if self.used.fetch_add(1, Ordering::Relaxed) >= self.budget {
-            return Ok(best_nm);
+        (values, outside)
+    }
+
+    fn limit_nm(&self) -> f64 {
+        ABORT_FACTOR
+            * self
+                .best
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .objective_nm
+    }
+}
+
+impl<F: Fn(SearchProgress) + Sync> Objective for Scaled<'_, '_, F> {
+    type Trial = ScaledTrial;
+
+    fn trial(&self, u: &[f64]) -> ScaledTrial {
+        let limit_nm = self.limit_nm();
+        let (values, _) = self.values(u);
+        ScaledTrial {
+            evaluation: self.scorer.evaluate(self.problem, &values, limit_nm),
+            limit_nm,
         }
-        let e = self
-            .scorer
-            .evaluate(self.problem, &values, ABORT_FACTOR * best_nm);
+    }
+
+    fn commit(&self, u: &[f64], trial: ScaledTrial) -> f64 {
+        let limit_nm = self.limit_nm();
+        let (values, outside) = self.values(u);
+        // A trial run before a better point lowered the limit is what its own turn
+        // would have given: a complete run that the lower limit would have stopped is
+        // cut to its lower bound; a failed run, which might have been stopped before
+        // it failed, is run again.
+        let failed = trial.evaluation.objective_nm == FAILED_NM;
+        let e = if trial.limit_nm == limit_nm {
+            trial.evaluation
+        } else if failed {
+            self.scorer.evaluate(self.problem, &values, limit_nm)
+        } else {
+            self.problem.stopped_at(&trial.evaluation, limit_nm)
+        };
         let cost = e.objective_nm * (1.0 + 100.0 * outside);
         if outside == 0.0 && e.complete {
-            let mut best = self.best.lock().map_err(|_| lock())?;
+            let mut best = self.best.lock().unwrap_or_else(|e| e.into_inner());
             if e.objective_nm < best.objective_nm {
                 *best = e;
             }
         }
-        Ok(cost)
+        cost
     }
 }
 
@@ -563,9 +597,11 @@ pub fn fit(
                 &steps,
                 settings.max_evaluations,
                 settings.tolerance,
+                // Starts run side by side already: no trials on a guess.
+                false,
             )
         })
-        .collect::<Result<Vec<_>, FitError>>()?;
+        .collect::<Vec<_>>();
     let mut coarse_best: Vec<Evaluation> = coarse_results;
     coarse_best.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
     let converged: Vec<&Evaluation> = coarse_best
@@ -681,7 +717,8 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
     steps: &[f64],
     budget: usize,
     tolerance: f64,
-) -> Result<Evaluation, FitError> {
+    speculate: bool,
+) -> Evaluation {
     let bounds = problem.parameters();
     let u0: Vec<f64> = bounds
         .iter()
@@ -694,24 +731,21 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
         v[j] += if u0[j] + h <= 1.0 { h } else { -h };
         simplex.push(v);
     }
-    let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(tolerance * start.objective_nm.min(1e29))
-        .map_err(|e| FitError::Optimiser(e.to_string()))?;
-    let cost = Scaled {
+    let objective = Scaled {
         scorer,
         problem,
-        budget,
-        used: AtomicUsize::new(0),
         best: std::sync::Mutex::new(start.clone()),
     };
-    let result = Executor::new(cost, solver)
-        .configure(|state| state.max_iters(budget as u64))
-        .run()
-        .map_err(|e| FitError::Optimiser(e.to_string()))?;
-    let Some(cost) = result.problem.problem else {
-        return Ok(start.clone());
+    let settings = nelder_mead::Settings {
+        budget,
+        sd_tolerance: tolerance * start.objective_nm.min(1e29),
+        speculate,
     };
-    Ok(cost.best.into_inner().unwrap_or_else(|e| e.into_inner()))
+    nelder_mead::minimise(&objective, simplex, &settings);
+    objective
+        .best
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
 }
 
 /// Nelder-Mead on the case's own cells from a coarse result `seed`, with a simplex of
@@ -733,14 +767,16 @@ fn polish<F: Fn(SearchProgress) + Sync>(
         .zip(bounds)
         .map(|(h, b)| h / b.range())
         .collect();
-    local_search(
+    // One search alone: each reflection runs beside a guess of the next trial.
+    Ok(local_search(
         scorer,
         problem,
         &start,
         &steps,
         settings.polish_evaluations,
         settings.tolerance,
-    )
+        true,
+    ))
 }
 
 /// Steps around `values` by parameter, from `table` (in [`Parameter::ALL`] order): a

@@ -133,3 +133,34 @@ fn the_answer_does_not_depend_on_the_threads() {
     assert_eq!(one.best.objective_nm, two.best.objective_nm);
     assert_eq!(one.simulations, two.simulations);
 }
+
+#[test]
+fn a_trial_stopped_early_is_what_its_complete_run_gives_at_that_limit() {
+    // The searches run trials side by side against the limit known at their start
+    // and bring them to a lower limit afterwards (`Problem::stopped_at`): that must
+    // be exactly the evaluation a run stopped at the lower limit returns.
+    let sc = small(3);
+    let p = problem_of(&sc, 60);
+    let mut stopped = 0;
+    for scale in [0.9, 1.0, 1.1] {
+        let values: Vec<f64> = sc.truth().iter().map(|v| v * scale).collect();
+        let complete = p.evaluate(&values).unwrap();
+        assert!(complete.complete);
+        let bound = complete.rms_initial_nm / std::f64::consts::SQRT_2;
+        for limit in [
+            0.5 * bound,
+            0.999 * bound,
+            1.001 * bound,
+            2.0 * complete.objective_nm,
+        ] {
+            let run = p.evaluate_within(&values, limit).unwrap();
+            assert_eq!(
+                p.stopped_at(&complete, limit),
+                run,
+                "scale {scale}, limit {limit}"
+            );
+            stopped += usize::from(!run.complete);
+        }
+    }
+    assert_eq!(stopped, 6, "the limits below the bound stop the run");
+}

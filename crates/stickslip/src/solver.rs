@@ -35,6 +35,9 @@ pub struct State {
     pub(crate) alpha: Vec<f64>,
     /// β, same layout.
     pub(crate) beta: Vec<f64>,
+    /// Row of the prescribed speed's schedule read last
+    /// ([`Setpoint::at_from`](crate::top_drive::Setpoint::at_from)).
+    pub(crate) drive_cursor: usize,
 }
 
 /// Energy bookkeeping over a run \[J\]: what the motor put in and where it went.
@@ -149,6 +152,7 @@ impl<'m> Simulator<'m> {
             controller: ControllerState::default(),
             bit_torque_nm: 0.0,
             bit_boundary_speed_rad_s: 0.0,
+            drive_cursor: 0,
             alpha: vec![0.0; total],
             beta: vec![0.0; total],
         };
@@ -315,8 +319,10 @@ impl<'m> Simulator<'m> {
                 // The torque the prescribed motion takes over the coming sample,
                 // with the string torque of now.
                 let ts = self.model.top_drive.controller_period_s;
-                let accel = (speed.at(t + ts) - speed.at(t)) / ts;
-                self.state.controller.setpoint_rad_s = speed.at(t);
+                let cursor = &mut self.state.drive_cursor;
+                let now = speed.at_from(t, cursor);
+                let accel = (speed.at_from(t + ts, cursor) - now) / ts;
+                self.state.controller.setpoint_rad_s = now;
                 self.state.controller.motor_torque_nm =
                     self.surface_torque_nm() + self.model.top_drive.inertia_kg_m2 * accel;
             }
@@ -401,7 +407,7 @@ impl<'m> Simulator<'m> {
                 st.omega_td_rad_s += dt / self.model.top_drive.inertia_kg_m2 * (tau_m - tau0);
             }
             Drive::PrescribedSpeed(speed) => {
-                st.omega_td_rad_s = speed.at((st.steps + 1) as f64 * dt);
+                st.omega_td_rad_s = speed.at_from((st.steps + 1) as f64 * dt, &mut st.drive_cursor);
             }
         }
         st.steps += 1;

@@ -60,10 +60,28 @@ pub enum Setpoint {
 impl Setpoint {
     /// The target speed at time `t_s` [rad/s].
     pub fn at(&self, t_s: f64) -> f64 {
+        let mut cursor = 0;
+        self.at_from(t_s, &mut cursor)
+    }
+
+    /// As [`Setpoint::at`], for a caller that reads a schedule at times close to
+    /// each other (a run, step by step): the search for the row starts from
+    /// `cursor`, the row found last, and leaves it at the row found now. The value
+    /// is the one `at` gives, whatever the cursor.
+    pub fn at_from(&self, t_s: f64, cursor: &mut usize) -> f64 {
         match self {
             Setpoint::Constant(w) => *w,
             Setpoint::Schedule(rows) => {
-                let i = rows.partition_point(|r| r.0 <= t_s);
+                // The first row after t_s (`partition_point`), walked to from the
+                // cursor: a step moves it by a row at most.
+                let mut i = (*cursor).min(rows.len());
+                while i > 0 && rows[i - 1].0 > t_s {
+                    i -= 1;
+                }
+                while i < rows.len() && rows[i].0 <= t_s {
+                    i += 1;
+                }
+                *cursor = i;
                 if i == 0 {
                     rows[0].1
                 } else if i == rows.len() {
@@ -498,6 +516,24 @@ fn resolve_controller(
                     lowpass_s: or("top_drive.z_torque.lowpass_s", o.lowpass_s, 0.001)?,
                 }),
             ))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_schedule_read_from_a_cursor_gives_what_it_gives_without() {
+        let s = Setpoint::Schedule(vec![(0.0, 1.0), (0.5, 3.0), (1.0, 2.0), (2.5, 7.0)]);
+        let mut cursor = 0;
+        // Forwards in small steps, backwards, a jump and out of both ends.
+        let times = (0..70)
+            .map(|k| -0.2 + 0.04 * k as f64)
+            .chain([1.2, 0.1, 3.0, -1.0, 0.75]);
+        for t in times {
+            assert_eq!(s.at_from(t, &mut cursor), s.at(t), "t = {t}");
         }
     }
 }
