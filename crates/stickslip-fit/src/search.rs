@@ -33,6 +33,11 @@
 //!    first a Nelder-Mead search on the case's cells from the best coarse result,
 //!    with a simplex of the refinement's steps ([`SearchSettings::polish_evaluations`]
 //!    trials; on that record the error fell from 1118 to 471 N m, f_rat to +1.7 %).
+//!    The coarse model also ranks the valleys otherwise than the case's cells on
+//!    some records, so every coarse result is simulated on the case's cells; when one
+//!    of them is clearly better there than the coarse best (by [`SWITCH_FRACTION`]),
+//!    the two are polished side by side for half the trials each, and the better
+//!    goes on for the other half.
 //!    Then ([`SearchSettings::refinement_rounds`]) the 3ᵖ points of a box of ±2 % in
 //!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
 //!    to E² over them, and its minimum; again around the best point while it lies on
@@ -179,6 +184,11 @@ struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
     planned: usize,
     progress: &'a F,
 }
+
+/// A coarse result is polished beside the coarse model's best when on the case's
+/// cells its error is below 1 − this fraction of the best's (step 4 of the module
+/// docs): on the recovery benchmark, 2 records of 22 (#2 and #17).
+pub const SWITCH_FRACTION: f64 = 0.2;
 
 /// A trial is stopped after the initial window once that window alone puts its error
 /// above this many times the best its own local search has found.
@@ -547,10 +557,11 @@ pub fn fit(
         planned: FIRST_GUESS_SIMULATIONS
             + points.len() * per_point
             + starts * settings.max_evaluations
+            + starts
+            + (settings.refinements + 1) * settings.polish_evaluations
             + settings.refinements
-                * (settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
-                    + settings.polish_evaluations
-                    + 1)
+                * settings.refinement_rounds
+                * (3usize.pow(bounds.len() as u32) + 1)
             + 2 * bounds.len()
             + 1,
         progress,
@@ -618,23 +629,63 @@ pub fn fit(
     };
 
     // Step 4: the refinement on the case's own cells around the best distinct coarse
-    // results (apart by more than a refinement box), the best refined point wins.
+    // results (apart by more than a refinement box), each polished first; the best
+    // refined point wins. Every coarse result is simulated on the case's cells: the
+    // coarse model ranks the valleys otherwise than the case's cells on some records,
+    // so one that the case's cells find clearly better (by SWITCH_FRACTION) than the
+    // coarse model's best is polished beside it, and the better polish goes on.
+    let on_cells: Vec<Evaluation> = coarse_best
+        .par_iter()
+        .map(|e| scorer.evaluate(problem, &e.values, f64::INFINITY))
+        .collect();
+    let distinct = |a: &Evaluation, b: &Evaluation| {
+        a.values
+            .iter()
+            .zip(&b.values)
+            .any(|(x, y)| (x - y).abs() > 2.0 * REFINE_STEPS[0] * x.abs())
+    };
     let mut seeds: Vec<&Evaluation> = Vec::new();
-    for e in &coarse_best {
-        let distinct = seeds.iter().all(|s| {
-            s.values
-                .iter()
-                .zip(&e.values)
-                .any(|(a, b)| (a - b).abs() > 2.0 * REFINE_STEPS[0] * a.abs())
-        });
-        if distinct && seeds.len() < settings.refinements {
+    for e in &on_cells {
+        if seeds.iter().all(|s| distinct(s, e)) && seeds.len() < settings.refinements {
             seeds.push(e);
         }
     }
+    let rival = on_cells
+        .iter()
+        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm))
+        .filter(|e| {
+            e.objective_nm < (1.0 - SWITCH_FRACTION) * on_cells[0].objective_nm
+                && distinct(e, &on_cells[0])
+        });
     let (best, quadratic) = seeds
         .iter()
-        .map(|seed| {
-            let polished = polish(&scorer, problem, seed, settings)?;
+        .enumerate()
+        .map(|(i, seed)| {
+            let polished = match rival.filter(|_| i == 0) {
+                // Two searches side by side: no trials on a guess.
+                Some(rival) => {
+                    let half = SearchSettings {
+                        polish_evaluations: settings.polish_evaluations.div_ceil(2),
+                        ..settings.clone()
+                    };
+                    let (a, b) = rayon::join(
+                        || polish(&scorer, problem, seed, &half, false),
+                        || polish(&scorer, problem, rival, &half, false),
+                    );
+                    let (a, b) = (a?, b?);
+                    let leader = if b.objective_nm < a.objective_nm {
+                        b
+                    } else {
+                        a
+                    };
+                    let rest = SearchSettings {
+                        polish_evaluations: settings.polish_evaluations - half.polish_evaluations,
+                        ..settings.clone()
+                    };
+                    polish(&scorer, problem, &leader, &rest, true)?
+                }
+                None => polish(&scorer, problem, seed, settings, true)?,
+            };
             Ok(refine(
                 &scorer,
                 problem,
@@ -748,34 +799,34 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
         .unwrap_or_else(|e| e.into_inner())
 }
 
-/// Nelder-Mead on the case's own cells from a coarse result `seed`, with a simplex of
-/// the refinement's steps, for at most `settings.polish_evaluations` simulations: the
-/// best point found (the seed itself, simulated on these cells, if none is better).
+/// Nelder-Mead on the case's own cells from `start` (a coarse result simulated on
+/// these cells), with a simplex of the refinement's steps, for at most
+/// `settings.polish_evaluations` simulations: the best point found (`start` if none
+/// is better).
 fn polish<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
-    seed: &Evaluation,
+    start: &Evaluation,
     settings: &SearchSettings,
+    speculate: bool,
 ) -> Result<Evaluation, FitError> {
-    let start = scorer.evaluate(problem, &seed.values, f64::INFINITY);
     if settings.polish_evaluations == 0 {
-        return Ok(start);
+        return Ok(start.clone());
     }
     let bounds = problem.parameters();
-    let steps: Vec<f64> = relative_steps(bounds, &seed.values, &REFINE_STEPS, 1e-3)
+    let steps: Vec<f64> = relative_steps(bounds, &start.values, &REFINE_STEPS, 1e-3)
         .iter()
         .zip(bounds)
         .map(|(h, b)| h / b.range())
         .collect();
-    // One search alone: each reflection runs beside a guess of the next trial.
     Ok(local_search(
         scorer,
         problem,
-        &start,
+        start,
         &steps,
         settings.polish_evaluations,
         settings.tolerance,
-        true,
+        speculate,
     ))
 }
 
