@@ -34,10 +34,10 @@
 //!    with a simplex of the refinement's steps ([`SearchSettings::polish_evaluations`]
 //!    trials; on that record the error fell from 1118 to 471 N m, f_rat to +1.7 %).
 //!    The coarse model also ranks the valleys otherwise than the case's cells on
-//!    some records, so every coarse result is simulated on the case's cells; when one
-//!    of them is clearly better there than the coarse best (by [`SWITCH_FRACTION`]),
-//!    the two are polished side by side for half the trials each, and the better
-//!    goes on for the other half.
+//!    some records, so every coarse result is simulated on the case's cells; when the
+//!    best there is another than the coarse model's best (and lies outside its
+//!    refinement box), the two are polished side by side for half the trials each,
+//!    and the better goes on for the other half.
 //!    Then ([`SearchSettings::refinement_rounds`]) the 3ᵖ points of a box of ±2 % in
 //!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
 //!    to E² over them, and its minimum; again around the best point while it lies on
@@ -184,11 +184,6 @@ struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
     planned: usize,
     progress: &'a F,
 }
-
-/// A coarse result is polished beside the coarse model's best when on the case's
-/// cells its error is below 1 − this fraction of the best's (step 4 of the module
-/// docs): on the recovery benchmark, 2 records of 22 (#2 and #17).
-pub const SWITCH_FRACTION: f64 = 0.2;
 
 /// A trial is stopped after the initial window once that window alone puts its error
 /// above this many times the best its own local search has found.
@@ -632,8 +627,9 @@ pub fn fit(
     // results (apart by more than a refinement box), each polished first; the best
     // refined point wins. Every coarse result is simulated on the case's cells: the
     // coarse model ranks the valleys otherwise than the case's cells on some records,
-    // so one that the case's cells find clearly better (by SWITCH_FRACTION) than the
-    // coarse model's best is polished beside it, and the better polish goes on.
+    // so the best there, when it is not the coarse model's best, is polished beside
+    // it (a race: the unpolished errors do not rank the valleys either), and the
+    // better polish goes on.
     let on_cells: Vec<Evaluation> = coarse_best
         .par_iter()
         .map(|e| scorer.evaluate(problem, &e.values, f64::INFINITY))
@@ -653,10 +649,7 @@ pub fn fit(
     let rival = on_cells
         .iter()
         .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm))
-        .filter(|e| {
-            e.objective_nm < (1.0 - SWITCH_FRACTION) * on_cells[0].objective_nm
-                && distinct(e, &on_cells[0])
-        });
+        .filter(|e| e.objective_nm < on_cells[0].objective_nm && distinct(e, &on_cells[0]));
     let (best, quadratic) = seeds
         .iter()
         .enumerate()
