@@ -9,7 +9,7 @@
 //! true values, the fit's wall time and simulations, its error, and the best error
 //! within ±2 % of the truth (a 5 × 5 × 3 grid on μ, f_rat and ω_c around it): the
 //! yardstick of a search, since noise and the drive move the optimum a little off the
-//! exact truth. Then the summary: records with μ and f_rat within 5 %, records whose
+//! exact truth; and the parameters the fit itself reports as not pinned. Then the summary: records with μ and f_rat within 5 %, records whose
 //! error is more than 20 % above that yardstick, and the median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
@@ -23,7 +23,9 @@ use rayon::prelude::*;
 use std::time::Instant;
 use stickslip_fit::search::product;
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{DriveMode, Problem, ProblemSettings, SearchSettings, default_parameters, fit};
+use stickslip_fit::{
+    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
+};
 
 fn main() {
     let n: usize = std::env::var("RECORDS")
@@ -42,9 +44,9 @@ fn main() {
     };
     let threads = rayon::current_num_threads();
     println!(
-        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s |"
+        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
     let only: Option<Vec<usize>> = std::env::var("ONLY")
         .ok()
@@ -127,11 +129,24 @@ fn main() {
             );
         }
         let ratio = yardstick.map(|y| result.best.objective_nm / y);
+        // What the fit itself says it cannot pin (its warnings), by symbol.
+        let not_pinned = result
+            .estimates
+            .iter()
+            .filter(|e| !e.pinned)
+            .map(|e| match e.parameter {
+                Parameter::StaticCoefficient => "μ",
+                Parameter::DynamicRatio => "f_rat",
+                Parameter::ThresholdSpeed => "ω_c",
+                Parameter::LockedTorqueFraction => "locked torque",
+            })
+            .collect::<Vec<_>>()
+            .join(", ");
         if ratio.is_some_and(|r| r > 1.2) {
             above += 1;
         }
         println!(
-            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} |",
+            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} | {} |",
             sc.well,
             sc.bit_depth_m,
             sc.rpm,
@@ -147,6 +162,7 @@ fn main() {
             yardstick.map_or("-".into(), |y| format!("{y:.0}")),
             ratio.map_or("-".into(), |r| format!("{r:.2}")),
             result.simulations,
+            not_pinned,
         );
     }
     walls.sort_by(f64::total_cmp);

@@ -10,7 +10,7 @@
 //! it is about files or the terminal.
 
 use crate::problem::interpolate;
-use crate::search::{AT_BOUND_FRACTION, PINNED_FRACTION};
+use crate::search::{AT_BOUND_FRACTION, CONVERGED_FRACTION, PINNED_FRACTION, SPREAD_FRACTION};
 use crate::{ErrorMap, Evaluation, FitResult, Parameter, Problem};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -62,7 +62,8 @@ pub enum Warning {
     },
     /// A parameter the record does not pin: its standard error is more than
     /// [`PINNED_FRACTION`] of the estimate, or the error does not curve upwards
-    /// along it (`None`).
+    /// along it (`None`), or the local searches that ended near the best spread by
+    /// more than [`SPREAD_FRACTION`] of it.
     Unpinned {
         /// The parameter.
         parameter: Parameter,
@@ -70,6 +71,8 @@ pub enum Warning {
         value: f64,
         /// Its standard error, if the error curves upwards along it.
         local_standard_error: Option<f64>,
+        /// Its spread over the local searches that ended near the best, if two did.
+        start_spread: Option<f64>,
     },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
@@ -103,7 +106,20 @@ impl fmt::Display for Warning {
                 parameter,
                 value,
                 local_standard_error,
+                start_spread,
             } => match local_standard_error {
+                Some(se) if se <= PINNED_FRACTION * value.abs().max(1e-9) => write!(
+                    f,
+                    "{} = {value:.4}: the local searches that ended within {:.0} % of the \
+                     best error spread by {:.3e} ({:.0} % of the estimate, more than \
+                     {:.0} %), however small its standard error ({se:.3e}): the record does \
+                     not tell them apart, so it does not pin it",
+                    parameter.name(),
+                    100.0 * CONVERGED_FRACTION,
+                    start_spread.unwrap_or(f64::NAN),
+                    100.0 * start_spread.unwrap_or(f64::NAN) / value.abs(),
+                    100.0 * SPREAD_FRACTION
+                ),
                 Some(se) => write!(
                     f,
                     "{} = {value:.4} has a standard error of {se:.3e}, more than {:.0} % of \
@@ -181,6 +197,7 @@ impl Report {
                     parameter: e.parameter,
                     value: e.value,
                     local_standard_error: e.local_standard_error,
+                    start_spread: e.start_spread,
                 });
             }
         }
@@ -270,4 +287,33 @@ pub fn error_map_csv(map: &ErrorMap) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unpinned(se: Option<f64>, spread: Option<f64>) -> String {
+        Warning::Unpinned {
+            parameter: Parameter::StaticCoefficient,
+            value: 0.3,
+            local_standard_error: se,
+            start_spread: spread,
+        }
+        .to_string()
+    }
+
+    #[test]
+    fn an_unpinned_parameter_is_told_why() {
+        // Each of the three reasons of `Estimate::pinned` names its own figure.
+        let flat = unpinned(None, None);
+        assert!(flat.contains("does not rise on both sides"), "{flat}");
+        let wide = unpinned(Some(0.1), Some(0.01));
+        assert!(wide.contains("standard error of 1.000e-1"), "{wide}");
+        let spread = unpinned(Some(3e-4), Some(0.07));
+        assert!(
+            spread.contains("spread by 7.000e-2 (23 % of the estimate, more than 10 %)"),
+            "{spread}"
+        );
+    }
 }

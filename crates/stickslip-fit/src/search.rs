@@ -47,7 +47,9 @@
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
 //!    correlation length (neighbouring samples of a smoothed 100 Hz record are not
 //!    independent errors): C = 2 g σ² H⁻¹ / N. A parameter whose standard error
-//!    exceeds [`PINNED_FRACTION`] of its value, or whose curvature is not positive,
+//!    exceeds [`PINNED_FRACTION`] of its value, whose spread over the coarse searches
+//!    that ended near the best exceeds [`SPREAD_FRACTION`] of it, or whose curvature
+//!    is not positive,
 //!    is reported as not pinned by the record ([`Estimate::pinned`]); ω_c often is
 //!    not. The spread of the coarse local searches that converged is reported too
 //!    ([`Estimate::start_spread`]).
@@ -136,7 +138,8 @@ pub struct Estimate {
     /// range).
     pub at_bound: bool,
     /// True when the record pins the parameter: its local standard error is at most
-    /// [`PINNED_FRACTION`] of its value (ω_c often is not pinned).
+    /// [`PINNED_FRACTION`] of its value and its spread over the converged starts at
+    /// most [`SPREAD_FRACTION`] of it (ω_c often is not pinned).
     pub pinned: bool,
 }
 
@@ -705,7 +708,8 @@ pub fn fit(
                 lower: b.lower,
                 upper: b.upper,
                 at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
-                pinned: se.is_some_and(|se| se <= PINNED_FRACTION * value.abs().max(1e-9)),
+                pinned: se.is_some_and(|se| se <= PINNED_FRACTION * value.abs().max(1e-9))
+                    && spread(j).is_none_or(|sp| sp <= SPREAD_FRACTION * value.abs()),
             }
         })
         .collect();
@@ -722,6 +726,14 @@ pub fn fit(
         failed_simulations: scorer.failed.load(Ordering::Relaxed),
     })
 }
+
+/// A parameter is not pinned by the record when the local searches that ended within
+/// [`CONVERGED_FRACTION`] of the best error spread by more than this fraction of its
+/// value ([`Estimate::start_spread`]): the record does not tell their answers apart,
+/// however small the local standard error. On the recovery benchmark that flags μ of
+/// the two records whose μ ends 21 % and 31 % off the truth (spreads of 28 % and
+/// 23 %), where μ's local standard errors are 0.1-0.3 % of it.
+pub const SPREAD_FRACTION: f64 = 0.1;
 
 /// A parameter is pinned by the record when its standard error is at most this
 /// fraction of its value.
