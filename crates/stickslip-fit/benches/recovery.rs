@@ -9,8 +9,9 @@
 //! true values, the fit's wall time and simulations, its error, and the best error
 //! within ±2 % of the truth (a 5 × 5 × 3 grid on μ, f_rat and ω_c around it): the
 //! yardstick of a search, since noise and the drive move the optimum a little off the
-//! exact truth; and the parameters the fit itself reports as not pinned. Then the summary: records with μ and f_rat within 5 %, records whose
-//! error is more than 20 % above that yardstick, and the median and largest wall time.
+//! exact truth; and the parameters the fit itself reports as not pinned. Then the
+//! summary: records with μ and f_rat within 5 %, records whose error is more than
+//! 20 % above that yardstick, and the median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
 //! `SKIP_NEIGHBOURHOOD=1` skips the yardstick; `DRIVE=controller` fits with the
@@ -23,9 +24,7 @@ use rayon::prelude::*;
 use std::time::Instant;
 use stickslip_fit::search::product;
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{
-    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
-};
+use stickslip_fit::{DriveMode, Problem, ProblemSettings, SearchSettings, default_parameters, fit};
 
 fn main() {
     let n: usize = std::env::var("RECORDS")
@@ -134,12 +133,7 @@ fn main() {
             .estimates
             .iter()
             .filter(|e| !e.pinned)
-            .map(|e| match e.parameter {
-                Parameter::StaticCoefficient => "μ",
-                Parameter::DynamicRatio => "f_rat",
-                Parameter::ThresholdSpeed => "ω_c",
-                Parameter::LockedTorqueFraction => "locked torque",
-            })
+            .map(|e| e.parameter.symbol())
             .collect::<Vec<_>>()
             .join(", ");
         if ratio.is_some_and(|r| r > 1.2) {

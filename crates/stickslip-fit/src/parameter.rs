@@ -49,6 +49,16 @@ impl Parameter {
         }
     }
 
+    /// The symbol in plot titles and tables: μ, f_rat, ω_c.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Parameter::StaticCoefficient => "μ",
+            Parameter::DynamicRatio => "f_rat",
+            Parameter::ThresholdSpeed => "ω_c",
+            Parameter::LockedTorqueFraction => "locked torque",
+        }
+    }
+
     /// The key of the case file (for `--set`).
     pub fn case_key(self) -> &'static str {
         match self {

@@ -546,7 +546,7 @@ impl Problem {
             // The initial window is known once the low pass past its end is.
             check_s: self.windows.initial_s.1 - t0
                 + low_pass_reach_s(&self.record.time_s, self.settings.smoothing_s),
-            checked: !limit_nm.is_finite() || self.windows.subsequent.is_empty(),
+            checked: !self.stops_against(limit_nm),
             time_s: Vec::with_capacity(samples + 1),
             torque_nm: Vec::with_capacity(samples + 1),
             stopped: None,
@@ -565,10 +565,10 @@ impl Problem {
     /// limit (side by side with others, before a better point lowered it) brings the
     /// trial to what its own turn would have given.
     pub fn stopped_at(&self, e: &Evaluation, limit_nm: f64) -> Evaluation {
-        if !e.complete || !limit_nm.is_finite() || self.windows.subsequent.is_empty() {
+        if !e.complete || !self.stops_against(limit_nm) {
             return e.clone();
         }
-        let bound = e.rms_initial_nm / std::f64::consts::SQRT_2;
+        let bound = self.initial_bound_nm(e.rms_initial_nm);
         if bound > limit_nm {
             Evaluation {
                 objective_nm: bound,
@@ -579,6 +579,23 @@ impl Problem {
             }
         } else {
             e.clone()
+        }
+    }
+
+    /// Whether a trial against `limit_nm` is checked after its initial window (and
+    /// stopped there when that window alone puts it above the limit): a finite limit
+    /// and a subsequent window to spare.
+    fn stops_against(&self, limit_nm: f64) -> bool {
+        limit_nm.is_finite() && !self.windows.subsequent.is_empty()
+    }
+
+    /// The lower bound of the objective that the initial window's error `rms_i_nm`
+    /// alone sets: √(e_i²/2), or e_i without a subsequent window.
+    fn initial_bound_nm(&self, rms_i_nm: f64) -> f64 {
+        if self.windows.subsequent.is_empty() {
+            rms_i_nm
+        } else {
+            rms_i_nm / std::f64::consts::SQRT_2
         }
     }
 
@@ -634,8 +651,8 @@ impl Problem {
     }
 
     /// The error of `simulated` over the initial window alone: an incomplete
-    /// evaluation whose objective is the lower bound √(e_i²/2) of the whole one
-    /// (e_i itself without a subsequent window).
+    /// evaluation whose objective is the lower bound of the whole one
+    /// ([`Problem::initial_bound_nm`]).
     fn initial_evaluation(&self, values: &[f64], simulated: &[f64]) -> Evaluation {
         let rows = self.windows.initial.clone();
         let ss_i: f64 = rows
@@ -643,14 +660,9 @@ impl Problem {
             .map(|i| (simulated[i] - self.target_nm[i]).powi(2))
             .sum();
         let rms_i = (ss_i / rows.len().max(1) as f64).sqrt();
-        let parts = if self.windows.subsequent.is_empty() {
-            1.0
-        } else {
-            2.0
-        };
         Evaluation {
             values: values.to_vec(),
-            objective_nm: rms_i / f64::sqrt(parts),
+            objective_nm: self.initial_bound_nm(rms_i),
             rms_initial_nm: rms_i,
             rms_subsequent_nm: None,
             l2_initial_nm: ss_i.sqrt(),

@@ -10,7 +10,9 @@
 //! it is about files or the terminal.
 
 use crate::problem::interpolate;
-use crate::search::{AT_BOUND_FRACTION, CONVERGED_FRACTION, PINNED_FRACTION, SPREAD_FRACTION};
+use crate::search::{
+    AT_BOUND_FRACTION, CONVERGED_FRACTION, PINNED_FRACTION, SPREAD_FRACTION, Unpinned,
+};
 use crate::{ErrorMap, Evaluation, FitResult, Parameter, Problem};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -60,19 +62,14 @@ pub enum Warning {
         /// Upper bound searched.
         upper: f64,
     },
-    /// A parameter the record does not pin: its standard error is more than
-    /// [`PINNED_FRACTION`] of the estimate, or the error does not curve upwards
-    /// along it (`None`), or the local searches that ended near the best spread by
-    /// more than [`SPREAD_FRACTION`] of it.
+    /// A parameter the record does not pin, and why ([`Unpinned::of`]).
     Unpinned {
         /// The parameter.
         parameter: Parameter,
         /// Its estimate.
         value: f64,
-        /// Its standard error, if the error curves upwards along it.
-        local_standard_error: Option<f64>,
-        /// Its spread over the local searches that ended near the best, if two did.
-        start_spread: Option<f64>,
+        /// Why the record does not pin it.
+        why: Unpinned,
     },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
@@ -105,29 +102,30 @@ impl fmt::Display for Warning {
             Warning::Unpinned {
                 parameter,
                 value,
-                local_standard_error,
-                start_spread,
-            } => match local_standard_error {
-                Some(se) if se <= PINNED_FRACTION * value.abs().max(1e-9) => write!(
+                why,
+            } => match why {
+                Unpinned::Spread {
+                    spread,
+                    local_standard_error: se,
+                } => write!(
                     f,
                     "{} = {value:.4}: the local searches that ended within {:.0} % of the \
-                     best error spread by {:.3e} ({:.0} % of the estimate, more than \
+                     best error spread by {spread:.3e} ({:.0} % of the estimate, more than \
                      {:.0} %), however small its standard error ({se:.3e}): the record does \
                      not tell them apart, so it does not pin it",
                     parameter.name(),
                     100.0 * CONVERGED_FRACTION,
-                    start_spread.unwrap_or(f64::NAN),
-                    100.0 * start_spread.unwrap_or(f64::NAN) / value.abs(),
+                    100.0 * spread / value.abs(),
                     100.0 * SPREAD_FRACTION
                 ),
-                Some(se) => write!(
+                Unpinned::StandardError(se) => write!(
                     f,
                     "{} = {value:.4} has a standard error of {se:.3e}, more than {:.0} % of \
                      the estimate: the record does not pin it",
                     parameter.name(),
                     100.0 * PINNED_FRACTION
                 ),
-                None => write!(
+                Unpinned::Flat => write!(
                     f,
                     "{} = {value:.4}: the error does not rise on both sides of it, so the \
                      record does not pin it",
@@ -192,12 +190,11 @@ impl Report {
                     upper: e.upper,
                 });
             }
-            if !e.pinned {
+            if let Some(why) = Unpinned::of(e.value, e.local_standard_error, e.start_spread) {
                 warnings.push(Warning::Unpinned {
                     parameter: e.parameter,
                     value: e.value,
-                    local_standard_error: e.local_standard_error,
-                    start_spread: e.start_spread,
+                    why,
                 });
             }
         }
@@ -297,8 +294,7 @@ mod tests {
         Warning::Unpinned {
             parameter: Parameter::StaticCoefficient,
             value: 0.3,
-            local_standard_error: se,
-            start_spread: spread,
+            why: Unpinned::of(0.3, se, spread).expect("not pinned"),
         }
         .to_string()
     }

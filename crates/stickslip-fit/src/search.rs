@@ -137,9 +137,10 @@ pub struct Estimate {
     /// True when the estimate lies on a bound (within [`AT_BOUND_FRACTION`] of the
     /// range).
     pub at_bound: bool,
-    /// True when the record pins the parameter: its local standard error is at most
-    /// [`PINNED_FRACTION`] of its value and its spread over the converged starts at
-    /// most [`SPREAD_FRACTION`] of it (ω_c often is not pinned).
+    /// True when the record pins the parameter ([`Unpinned::of`]): its local
+    /// standard error is at most [`PINNED_FRACTION`] of its value and its spread over
+    /// the converged starts at most [`SPREAD_FRACTION`] of it (ω_c often is not
+    /// pinned).
     pub pinned: bool,
 }
 
@@ -708,8 +709,7 @@ pub fn fit(
                 lower: b.lower,
                 upper: b.upper,
                 at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
-                pinned: se.is_some_and(|se| se <= PINNED_FRACTION * value.abs().max(1e-9))
-                    && spread(j).is_none_or(|sp| sp <= SPREAD_FRACTION * value.abs()),
+                pinned: Unpinned::of(value, se, spread(j)).is_none(),
             }
         })
         .collect();
@@ -725,6 +725,50 @@ pub fn fit(
         grid_simulations,
         failed_simulations: scorer.failed.load(Ordering::Relaxed),
     })
+}
+
+/// Why the record does not pin a parameter: the rule of [`Estimate::pinned`], in
+/// one place for the estimate and its warning.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Unpinned {
+    /// The error does not rise on both sides of the estimate: no standard error.
+    Flat,
+    /// The local standard error exceeds [`PINNED_FRACTION`] of the estimate.
+    StandardError(f64),
+    /// The local searches that ended near the best spread by more than
+    /// [`SPREAD_FRACTION`] of the estimate, however small its standard error.
+    Spread {
+        /// [`Estimate::start_spread`].
+        spread: f64,
+        /// [`Estimate::local_standard_error`].
+        local_standard_error: f64,
+    },
+}
+
+impl Unpinned {
+    /// Why the record does not pin an estimate `value` with these uncertainties;
+    /// `None` when it pins it. A NaN uncertainty does not pin it.
+    pub fn of(
+        value: f64,
+        local_standard_error: Option<f64>,
+        start_spread: Option<f64>,
+    ) -> Option<Self> {
+        let Some(se) = local_standard_error else {
+            return Some(Unpinned::Flat);
+        };
+        if se.is_nan() || se > PINNED_FRACTION * value.abs().max(1e-9) {
+            return Some(Unpinned::StandardError(se));
+        }
+        match start_spread {
+            Some(spread) if spread.is_nan() || spread > SPREAD_FRACTION * value.abs() => {
+                Some(Unpinned::Spread {
+                    spread,
+                    local_standard_error: se,
+                })
+            }
+            _ => None,
+        }
+    }
 }
 
 /// A parameter is not pinned by the record when the local searches that ended within

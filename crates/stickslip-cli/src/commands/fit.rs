@@ -264,8 +264,9 @@ struct FitJson<'a> {
     error: &'a Evaluation,
     windows: &'a Windows,
     bounds: &'a [Bounded],
-    /// Parameters the record does not pin (standard error above 25 % of the
-    /// estimate, or no upward curvature of the error along it); search only.
+    /// Parameters the record does not pin (`stickslip_fit::search::Unpinned`:
+    /// standard error above 25 % of the estimate, spread over the converged starts
+    /// above 10 % of it, or no upward curvature of the error along it); search only.
     #[serde(skip_serializing_if = "Option::is_none")]
     not_pinned: Option<Vec<&'static str>>,
     /// The first guesses from the record's physics (search only).
@@ -466,13 +467,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let marks = report::window_marks_s(&problem);
     let mut title = String::from("Fitted");
     for (b, v) in parameters.iter().zip(&best.values) {
-        let symbol = match b.parameter {
-            Parameter::StaticCoefficient => "μ",
-            Parameter::DynamicRatio => "f_rat",
-            Parameter::ThresholdSpeed => "ω_c",
-            Parameter::LockedTorqueFraction => "locked torque",
-        };
-        let _ = write!(title, " {symbol} = {v:.3},");
+        let _ = write!(title, " {} = {v:.3},", b.parameter.symbol());
     }
     title.pop();
     // The torque as compared: the fitted run smoothed as the record is.
