@@ -1,6 +1,7 @@
 //! `fit` refuses records it cannot fit to (a window that starts with the top drive
 //! turning, one too short to hold the break-off and a cycle), always writes
-//! `at_bound`, warns about estimates on a bound, and names its drive as fit.json does.
+//! `at_bound`, warns about estimates on a bound, and names its drive (and the
+//! tracked-speed drive's bandwidth) as fit.json does.
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -27,6 +28,19 @@ fn fit_args<'a>(record: &'a str, case: &'a str, out: &'a str, extra: &[&'a str])
     args.extend_from_slice(extra);
     args
 }
+
+/// The first 30 s of the record at one point of a map (the truth): nothing searched.
+const ONE_POINT: [&str; 9] = [
+    "--window",
+    "0:30",
+    "--grid",
+    "--grid-mu",
+    "0.35:0.35:1",
+    "--grid-ratio",
+    "0.6:0.6:1",
+    "--grid-thresholds",
+    "1.2",
+];
 
 /// A bad window stops with exit code 2 and a message holding every one of `wanted`,
 /// and writes no output folder.
@@ -98,17 +112,7 @@ fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
         &record,
         &case,
         grid.to_str().unwrap(),
-        &[
-            "--window",
-            "0:30",
-            "--grid",
-            "--grid-mu",
-            "0.35:0.35:1",
-            "--grid-ratio",
-            "0.6:0.6:1",
-            "--grid-thresholds",
-            "1.2",
-        ],
+        &ONE_POINT,
     ));
     assert!(stdout.contains("recorded-speed drive"), "{stdout}");
     assert!(!stdout.contains("RecordedSpeed"), "{stdout}");
@@ -148,4 +152,36 @@ fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
     );
     assert!(json["local_standard_errors"].is_object(), "{json}");
     assert!(json.get("standard_errors").is_none(), "{json}");
+}
+
+#[test]
+fn the_tracked_speed_drive_is_named_with_its_bandwidth_and_a_bad_bandwidth_is_refused() {
+    let dir = scratch("tracked");
+    let (case, record) = (
+        example("well-b-reference.toml"),
+        example("well-b-startup-record.csv"),
+    );
+    let mut point = ONE_POINT.to_vec();
+    point.extend(["--drive", "tracked-speed"]);
+    let out = dir.join("point");
+    let mut extra = point.clone();
+    extra.extend(["--tracking-bandwidth-rad-s", "2"]);
+    let stdout = ok(&fit_args(&record, &case, out.to_str().unwrap(), &extra));
+    assert!(stdout.contains("tracked-speed drive"), "{stdout}");
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    assert_eq!(json["drive"], "tracked-speed");
+    assert_eq!(json["tracking_bandwidth_rad_s"], 2.0);
+
+    let bad = dir.join("bad");
+    let mut extra = point;
+    extra.extend(["--tracking-bandwidth-rad-s", "-1"]);
+    let run = stickslip(&fit_args(&record, &case, bad.to_str().unwrap(), &extra));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--tracking-bandwidth-rad-s") && err.contains("greater than 0"),
+        "{err}"
+    );
+    assert!(!bad.exists());
 }

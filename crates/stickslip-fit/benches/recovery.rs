@@ -16,7 +16,10 @@
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
 //! `SKIP_NEIGHBOURHOOD=1` skips the yardstick; `DRIVE=controller` fits with the
 //! case's PI controller as the drive (the rig's gains known: those that made the
-//! record) instead of the recorded speed; `TRUTH_BY_CELLS=1` fits nothing and prints
+//! record) instead of the recorded speed, `DRIVE=tracked-speed` with the recorded
+//! torque held on the recorded speed (`BANDWIDTH=K` its feedback's bandwidth in
+//! rad/s); `COARSE=N` and `POLISH=N` set the search's coarse cells and polish
+//! trials; `TRUTH_BY_CELLS=1` fits nothing and prints
 //! the error at the truth on models of 100 to 2000 cells (how far the search's
 //! coarse model is from the case's).
 
@@ -32,15 +35,15 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(24);
     let neighbourhood = std::env::var("SKIP_NEIGHBOURHOOD").is_err();
-    let controller = std::env::var("DRIVE").is_ok_and(|d| d == "controller");
-    let settings = ProblemSettings {
-        drive: if controller {
-            DriveMode::Controller
-        } else {
-            DriveMode::RecordedSpeed
-        },
-        ..ProblemSettings::default()
-    };
+    let mut settings = ProblemSettings::default();
+    if let Ok(name) = std::env::var("DRIVE") {
+        settings.drive = DriveMode::parse(&name)
+            .unwrap_or_else(|| panic!("DRIVE={name}: use {}", DriveMode::names()));
+    }
+    let controller = settings.drive == DriveMode::Controller;
+    if let Some(k) = std::env::var("BANDWIDTH").ok().and_then(|k| k.parse().ok()) {
+        settings.tracking_bandwidth_rad_s = k;
+    }
     let threads = rayon::current_num_threads();
     println!(
         "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned |"
@@ -91,7 +94,15 @@ fn main() {
             continue;
         }
         let start = Instant::now();
-        let result = fit(&problem, &SearchSettings::default(), &|_| {}).expect("the fit runs");
+        let search = SearchSettings {
+            coarse_cells: std::env::var("COARSE").ok().and_then(|c| c.parse().ok()),
+            polish_evaluations: std::env::var("POLISH")
+                .ok()
+                .and_then(|c| c.parse().ok())
+                .unwrap_or(SearchSettings::default().polish_evaluations),
+            ..SearchSettings::default()
+        };
+        let result = fit(&problem, &search, &|_| {}).expect("the fit runs");
         let wall = start.elapsed().as_secs_f64();
         walls.push(wall);
         let truth = sc.truth();

@@ -47,7 +47,7 @@ use crate::error::FitError;
 use crate::parameter::{Bounded, Parameter};
 use serde::Serialize;
 use std::ops::Range;
-use stickslip::top_drive::Setpoint;
+use stickslip::top_drive::{Drive, Setpoint, Tracking};
 use stickslip::{
     Case, CaseSpec, End, Flow, Metrics, MetricsSettings, ModelError, Observer, RPM, Simulator,
     Trend,
@@ -93,14 +93,40 @@ pub enum DriveMode {
     /// The case's top drive and PI controller, with the case's setpoint, as in a
     /// simulation. Only as good as the case's gains and setpoint.
     Controller,
+    /// The recorded motor torque drives the top drive, with a feedback that keeps it
+    /// on the recorded speed at low frequencies ([`Drive::TrackedSpeed`]).
+    TrackedSpeed,
 }
 
 impl DriveMode {
+    /// Every mode, in the order the options list them.
+    pub const ALL: [DriveMode; 3] = [
+        DriveMode::RecordedSpeed,
+        DriveMode::TrackedSpeed,
+        DriveMode::Controller,
+    ];
+
+    /// The mode named `name` ([`DriveMode::name`]).
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The names of every mode, for an error message: `a, b or c`.
+    pub fn names() -> String {
+        let names: Vec<&str> = Self::ALL.iter().map(|m| m.name()).collect();
+        format!(
+            "{} or {}",
+            names[..names.len() - 1].join(", "),
+            names[names.len() - 1]
+        )
+    }
+
     /// The name of the mode, as `--drive` and `fit.json` spell it.
     pub fn name(self) -> &'static str {
         match self {
             DriveMode::RecordedSpeed => "recorded-speed",
             DriveMode::Controller => "controller",
+            DriveMode::TrackedSpeed => "tracked-speed",
         }
     }
 
@@ -116,6 +142,11 @@ impl DriveMode {
             DriveMode::Controller => {
                 "the case's PI controller drives the top drive with the case's setpoint: the \
                  simulated speed is compared with the recorded one, not imposed"
+            }
+            DriveMode::TrackedSpeed => {
+                "the recorded motor torque drives the top drive, held on the recorded speed by \
+                 a slow feedback: the speed's measurement noise does not drive the string, and \
+                 no controller gains of the rig are needed"
             }
         }
     }
@@ -143,6 +174,8 @@ pub struct ProblemSettings {
     pub period_s: Option<f64>,
     /// Cycles in the subsequent window; `None` for the rest of the record.
     pub subsequent_cycles: Option<f64>,
+    /// Bandwidth k of [`DriveMode::TrackedSpeed`]'s speed feedback \[rad/s\].
+    pub tracking_bandwidth_rad_s: f64,
     /// Compare the subsequent window at the best shift of the simulation.
     pub align_subsequent: bool,
     /// Take the mean torque logged at rest before the start-up as the torque
@@ -159,6 +192,7 @@ impl Default for ProblemSettings {
             speed_smoothing_s: 0.0,
             period_s: None,
             subsequent_cycles: Some(2.0),
+            tracking_bandwidth_rad_s: 3.0,
             align_subsequent: true,
             remove_offset: true,
         }
@@ -287,8 +321,9 @@ pub struct Problem {
     record: Trend,
     parameters: Vec<Bounded>,
     settings: ProblemSettings,
-    /// The prescribed speed, `(time since the record's start s, rad/s)`.
-    speed: Option<Setpoint>,
+    /// What drives the top drive of every trial, schedules in time since the record's
+    /// start.
+    drive: Drive,
     /// The recorded torque the simulations are compared with, offset removed and
     /// smoothed \[N m\].
     target_nm: Vec<f64>,
@@ -334,6 +369,7 @@ impl Problem {
         for (name, v) in [
             ("period_s", s.period_s),
             ("subsequent_cycles", s.subsequent_cycles),
+            ("tracking_bandwidth_rad_s", Some(s.tracking_bandwidth_rad_s)),
         ] {
             if let Some(v) = v
                 && !(v > 0.0 && v.is_finite())
@@ -352,21 +388,6 @@ impl Problem {
         let t0 = record.time_s[0];
         let span = record.time_s[record.len() - 1] - t0;
         let duration_s = (span / ts).ceil().max(1.0) * ts;
-        let speed = match s.drive {
-            DriveMode::RecordedSpeed => Some(Setpoint::Schedule(
-                record
-                    .time_s
-                    .iter()
-                    .map(|t| t - t0)
-                    .zip(moving_average(
-                        &record.time_s,
-                        &record.top_drive_speed_rad_s,
-                        s.speed_smoothing_s,
-                    ))
-                    .collect(),
-            )),
-            DriveMode::Controller => None,
-        };
         let fits_locked_torque = parameters
             .iter()
             .any(|b| b.parameter == Parameter::LockedTorqueFraction);
@@ -380,6 +401,32 @@ impl Problem {
             .iter()
             .map(|x| x - offset_nm.unwrap_or(0.0))
             .collect();
+        let schedule = |values: &[f64]| {
+            Setpoint::Schedule(
+                record
+                    .time_s
+                    .iter()
+                    .map(|t| t - t0)
+                    .zip(values.iter().copied())
+                    .collect(),
+            )
+        };
+        let recorded_speed = || {
+            schedule(&moving_average(
+                &record.time_s,
+                &record.top_drive_speed_rad_s,
+                s.speed_smoothing_s,
+            ))
+        };
+        let mut drive = match s.drive {
+            DriveMode::RecordedSpeed => Drive::PrescribedSpeed(recorded_speed()),
+            DriveMode::Controller => Drive::Controller,
+            DriveMode::TrackedSpeed => Drive::TrackedSpeed(Tracking {
+                speed: recorded_speed(),
+                torque: schedule(&zeroed),
+                bandwidth_rad_s: s.tracking_bandwidth_rad_s,
+            }),
+        };
         let mut target_nm = low_pass(&record.time_s, &zeroed, s.smoothing_s);
         let mut string_torque_nm = string_torque(
             &record.time_s,
@@ -395,7 +442,6 @@ impl Problem {
         // simulated only that far (every trial, so this is where a fit's time goes).
         let compared_end = windows.subsequent.end.max(windows.initial.end);
         let mut record = record.clone();
-        let mut speed = speed;
         let mut duration_s = duration_s;
         if compared_end < record.len() {
             let margin_s = 2.0 * low_pass_reach_s(&record.time_s, s.smoothing_s)
@@ -408,8 +454,16 @@ impl Problem {
                 record.truncate(keep);
                 target_nm.truncate(keep);
                 string_torque_nm.truncate(keep);
-                if let Some(Setpoint::Schedule(rows)) = &mut speed {
-                    rows.truncate(keep);
+                match &mut drive {
+                    Drive::PrescribedSpeed(Setpoint::Schedule(rows)) => rows.truncate(keep),
+                    Drive::TrackedSpeed(t) => {
+                        for sp in [&mut t.speed, &mut t.torque] {
+                            if let Setpoint::Schedule(rows) = sp {
+                                rows.truncate(keep);
+                            }
+                        }
+                    }
+                    _ => {}
                 }
                 let span = record.time_s[keep - 1] - t0;
                 duration_s = (span / ts).ceil().max(1.0) * ts;
@@ -420,7 +474,7 @@ impl Problem {
             record,
             parameters: parameters.to_vec(),
             settings: settings.clone(),
-            speed,
+            drive,
             target_nm,
             string_torque_nm,
             offset_nm,
@@ -507,8 +561,14 @@ impl Problem {
         let mut case = Case::new(&self.spec_with(values))?;
         let ts = case.model.top_drive().controller_period_s();
         case.run = case.run.with_output_period_s(ts, ts)?;
-        if let Some(speed) = &self.speed {
-            case.model = case.model.with_prescribed_speed(speed.clone())?;
+        match &self.drive {
+            Drive::Controller => {}
+            Drive::PrescribedSpeed(speed) => {
+                case.model = case.model.with_prescribed_speed(speed.clone())?;
+            }
+            Drive::TrackedSpeed(tracking) => {
+                case.model = case.model.with_tracked_speed(tracking.clone())?;
+            }
         }
         Ok(case)
     }

@@ -523,7 +523,7 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
 
 /// Fit the friction of `case` to a recorded start-up (time \[s\], top-drive speed
 /// \[rpm\], torque \[N m\], optionally bit speed \[rpm\]), as `stickslip fit`:
-/// `drive` is `recorded-speed` or `controller`; `bounds` maps parameter names
+/// `drive` is `recorded-speed`, `tracked-speed` or `controller`; `bounds` maps parameter names
 /// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
 /// upper)`; `jobs` threads (default: the cores). The GIL is released. Returns the JSON
 /// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
@@ -553,15 +553,11 @@ fn fit(
             &[("key", Some(key.into()))],
         )
     };
-    let drive = match drive {
-        "recorded-speed" => DriveMode::RecordedSpeed,
-        "controller" => DriveMode::Controller,
-        other => {
-            return Err(option(
-                "drive",
-                format!("`{other}`: use \"recorded-speed\" or \"controller\""),
-            ));
-        }
+    let Some(drive) = DriveMode::parse(drive) else {
+        return Err(option(
+            "drive",
+            format!("`{drive}`: use {}", DriveMode::names()),
+        ));
     };
     let mut parameters = default_parameters(fit_locked_torque);
     for (name, (lo, hi)) in bounds.unwrap_or_default() {
@@ -620,6 +616,8 @@ fn fit(
         .iter()
         .map(|b| (b.parameter.name(), b.parameter.case_key()))
         .collect();
+    let mut result = serde_json::json!(result);
+    result["drive"] = serde_json::json!(settings.drive);
     let json = serde_json::json!({
         "result": result,
         "windows": problem.windows(),

@@ -41,6 +41,23 @@ def test_the_fit_finds_the_friction_the_record_was_made_with(record):
                                "friction.threshold_speed_rad_s"}
 
 
+def test_the_tracked_speed_drive_replays_the_record_at_the_truth(record):
+    # The record is a controller run without noise: driven by its own torque and held
+    # on its speed, the model replays it exactly at the truth.
+    trend, _ = record
+    case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
+    rec = {"time_s": trend["time_s"], "top_drive_speed_rpm": trend["top_drive_speed_rpm"],
+           "torque_nm": trend["motor_torque_nm"]}
+    result = stickslip.fit(case, rec, drive="tracked-speed", starts=3)
+    e = result.estimates
+    assert result.result["drive"] == "tracked-speed"
+    assert e["static_coefficient"] == pytest.approx(0.35, abs=0.005)
+    assert e["dynamic_ratio"] == pytest.approx(0.6, abs=0.01)
+    with pytest.raises(stickslip.OptionError) as err:
+        stickslip.fit(case, rec, drive="tracked")
+    assert err.value.key == "drive" and "tracked-speed" in str(err.value)
+
+
 def test_the_fit_equals_the_command_lines(cli, record, tmp_path):
     _, path = record
     case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)

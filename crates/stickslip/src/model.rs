@@ -11,7 +11,7 @@ use crate::spec::{
     BitSpec, BitStateSpec, CaseSpec, CompatibilitySpec, HoistSpec, SchemeSpec, SectionSpec,
 };
 use crate::string::DrillString;
-use crate::top_drive::{Setpoint, TopDrive, Tuning};
+use crate::top_drive::{Setpoint, TopDrive, Tracking, Tuning};
 use crate::well::Well;
 
 /// Velocity-weakening bit-rock friction (after Brett 1992): the bit torque of a bit
@@ -310,6 +310,15 @@ impl Model {
     pub fn with_prescribed_speed(&self, speed: Setpoint) -> Result<Self, ModelError> {
         Ok(Self {
             top_drive: self.top_drive.with_prescribed_speed(speed)?,
+            ..self.clone()
+        })
+    }
+
+    /// This model with its top drive following a recorded motion
+    /// ([`TopDrive::with_tracked_speed`], which validates it).
+    pub fn with_tracked_speed(&self, tracking: Tracking) -> Result<Self, ModelError> {
+        Ok(Self {
+            top_drive: self.top_drive.with_tracked_speed(tracking)?,
             ..self.clone()
         })
     }

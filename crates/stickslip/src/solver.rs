@@ -38,6 +38,8 @@ pub struct State {
     /// Row of the prescribed speed's schedule read last
     /// ([`Setpoint::at_from`](crate::top_drive::Setpoint::at_from)).
     pub(crate) drive_cursor: usize,
+    /// Row of the tracked torque's schedule read last.
+    pub(crate) torque_cursor: usize,
 }
 
 /// Energy bookkeeping over a run \[J\]: what the motor put in and where it went.
@@ -153,6 +155,7 @@ impl<'m> Simulator<'m> {
             bit_torque_nm: 0.0,
             bit_boundary_speed_rad_s: 0.0,
             drive_cursor: 0,
+            torque_cursor: 0,
             alpha: vec![0.0; total],
             beta: vec![0.0; total],
         };
@@ -188,6 +191,7 @@ impl<'m> Simulator<'m> {
         self.state.omega_td_rad_s = match &self.model.top_drive.drive {
             Drive::Controller => 0.0,
             Drive::PrescribedSpeed(speed) => speed.at(0.0),
+            Drive::TrackedSpeed(tracking) => tracking.speed.at(0.0),
         };
         let tau0 = self.surface_torque_nm();
         self.state.controller = self.model.top_drive.initial_controller(tau0);
@@ -326,6 +330,13 @@ impl<'m> Simulator<'m> {
                 self.state.controller.motor_torque_nm =
                     self.surface_torque_nm() + self.model.top_drive.inertia_kg_m2 * accel;
             }
+            Drive::TrackedSpeed(tracking) => {
+                let st = &mut self.state;
+                let target = tracking.speed.at_from(t, &mut st.drive_cursor);
+                st.controller.setpoint_rad_s = target;
+                st.controller.motor_torque_nm = tracking.torque.at_from(t, &mut st.torque_cursor)
+                    + self.model.top_drive.inertia_kg_m2 * tracking.bandwidth_rad_s * (target - w);
+            }
         }
     }
 
@@ -403,7 +414,7 @@ impl<'m> Simulator<'m> {
             ledger.motor_work_j += tau_m * st.omega_td_rad_s * dt;
         }
         match &self.model.top_drive.drive {
-            Drive::Controller => {
+            Drive::Controller | Drive::TrackedSpeed(_) => {
                 st.omega_td_rad_s += dt / self.model.top_drive.inertia_kg_m2 * (tau_m - tau0);
             }
             Drive::PrescribedSpeed(speed) => {

@@ -164,6 +164,26 @@ pub enum Drive {
     /// to rig data): ω_TD(t) follows the schedule, and the motor torque is what that
     /// motion takes, τ_m = τ(0) + I_TD dω_TD/dt (eq. 10 solved for τ_m).
     PrescribedSpeed(Setpoint),
+    /// The top drive follows a recorded motion the way the rig made it: the motor
+    /// torque is the recorded one plus a feedback that keeps the top drive on the
+    /// recorded speed at low frequencies,
+    /// τ_m = τ_rec(t) + I_TD k (ω_rec(t) − ω_TD), held over each controller sample,
+    /// and the top drive follows I_TD dω_TD/dt = τ_m − τ(0) as under the controller.
+    /// Above k the motion is the model's own response to the recorded torque, below
+    /// it the recorded speed: the speed's measurement noise reaches the string
+    /// low-passed at k instead of whole (a complementary filter of the two records).
+    TrackedSpeed(Tracking),
+}
+
+/// A recorded motion for [`Drive::TrackedSpeed`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracking {
+    /// Recorded top-drive speed ω_rec [rad/s].
+    pub speed: Setpoint,
+    /// Recorded motor torque τ_rec [N m].
+    pub torque: Setpoint,
+    /// Bandwidth k of the speed feedback [rad/s], > 0.
+    pub bandwidth_rad_s: f64,
 }
 
 /// The string figures the published tunings are computed from.
@@ -295,26 +315,37 @@ impl TopDrive {
     /// schedule of at least one row with finite values and increasing times (errors
     /// name `top_drive.prescribed_speed[row]`).
     pub fn with_prescribed_speed(&self, speed: Setpoint) -> Result<Self, ModelError> {
-        let key = Path::of("top_drive.prescribed_speed");
-        match &speed {
-            Setpoint::Constant(w) => {
-                finite(key, *w)?;
-            }
-            Setpoint::Schedule(rows) => {
-                Setpoint::schedule(
-                    &key,
-                    rows.iter().copied(),
-                    ["time", "speed"],
-                    "rad/s",
-                    finite,
-                )?;
-            }
-        }
+        recorded_series(
+            "top_drive.prescribed_speed",
+            ["time", "speed"],
+            "rad/s",
+            &speed,
+        )?;
         Ok(Self {
             drive: Drive::PrescribedSpeed(speed),
             ..self.clone()
         })
     }
+
+    /// This top drive following a recorded motion ([`Drive::TrackedSpeed`]),
+    /// validated as [`TopDrive::with_prescribed_speed`] validates a speed (errors name
+    /// `top_drive.tracked_speed[row]`, `top_drive.tracked_torque[row]` and
+    /// `top_drive.tracking_bandwidth_rad_s`).
+    pub fn with_tracked_speed(&self, tracking: Tracking) -> Result<Self, ModelError> {
+        let speed = ["time", "speed"];
+        recorded_series("top_drive.tracked_speed", speed, "rad/s", &tracking.speed)?;
+        let torque = ["time", "torque"];
+        recorded_series("top_drive.tracked_torque", torque, "N m", &tracking.torque)?;
+        positive(
+            "top_drive.tracking_bandwidth_rad_s",
+            tracking.bandwidth_rad_s,
+        )?;
+        Ok(Self {
+            drive: Drive::TrackedSpeed(tracking),
+            ..self.clone()
+        })
+    }
+
     /// Validate the top-drive part of a case; `tuning` gives the string figures the
     /// controllers' default gains are computed from.
     pub fn new(spec: &TopDriveSpec, tuning: Tuning) -> Result<Self, ModelError> {
@@ -433,6 +464,26 @@ impl TopDrive {
         state.last_speed_rad_s = omega_td;
         state.bandpassed_nm
     }
+}
+
+/// Check a recorded series that drives the top drive: a finite value, or a schedule
+/// of at least one row with finite values and increasing times.
+fn recorded_series(
+    name: &'static str,
+    columns: [&'static str; 2],
+    unit: &'static str,
+    series: &Setpoint,
+) -> Result<(), ModelError> {
+    let key = Path::of(name);
+    match series {
+        Setpoint::Constant(w) => {
+            finite(key, *w)?;
+        }
+        Setpoint::Schedule(rows) => {
+            Setpoint::schedule(&key, rows.iter().copied(), columns, unit, finite)?;
+        }
+    }
+    Ok(())
 }
 
 /// The PI gains and the controller of a case: the published tuning from `tuning`

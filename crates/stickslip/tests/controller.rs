@@ -284,3 +284,89 @@ fn prescribed_recorded_speed_reproduces_the_motor_torque() {
     );
     assert!(rms / peak < 0.01);
 }
+
+#[test]
+fn tracked_recorded_motion_replays_the_controller_run_and_filters_speed_noise() {
+    // Record speed and motor torque of a controller run, then drive the model by the
+    // recorded torque with the speed feedback (`Drive::TrackedSpeed`).
+    let mut spec = samples::well_b_reference();
+    spec.simulation.cells = 500;
+    spec.simulation.duration_s = 30.0;
+    let case = Case::new(&spec).unwrap();
+    let recorded = simulate(&case).unwrap().trend;
+    let schedule = |values: &[f64]| {
+        stickslip::top_drive::Setpoint::Schedule(
+            recorded
+                .time_s
+                .iter()
+                .copied()
+                .zip(values.iter().copied())
+                .collect(),
+        )
+    };
+    let tracked = |speed: &[f64]| {
+        let mut replay = case.clone();
+        replay.model = replay
+            .model
+            .with_tracked_speed(stickslip::top_drive::Tracking {
+                speed: schedule(speed),
+                torque: schedule(&recorded.motor_torque_nm),
+                bandwidth_rad_s: 3.0,
+            })
+            .unwrap();
+        simulate(&replay).unwrap().trend
+    };
+    let prescribed = |speed: &[f64]| {
+        let mut replay = case.clone();
+        replay.model = replay.model.with_prescribed_speed(schedule(speed)).unwrap();
+        simulate(&replay).unwrap().trend
+    };
+    let rms = |a: &[f64], b: &[f64]| {
+        (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt()
+    };
+    // Without noise the top drive follows the recorded speed at every sample, the
+    // feedback adds nothing, and the run is the controller's own, to rounding.
+    let exact = tracked(&recorded.top_drive_speed_rad_s);
+    let torque = rms(&recorded.motor_torque_nm, &exact.motor_torque_nm);
+    let bit = rms(&recorded.bit_speed_rad_s, &exact.bit_speed_rad_s);
+    println!(
+        "tracked replay: RMS difference {torque:.1e} N m (motor torque), {bit:.1e} rad/s (bit)"
+    );
+    assert!(torque < 1e-6 && bit < 1e-9);
+    // With 0.3 rpm of white noise on the recorded speed, the tracked top drive takes
+    // the noise low-passed at k = 3 rad/s: sigma sqrt(k T_s / 2) = 0.12 sigma. A
+    // wrong sign of the feedback runs away; prescribing the noisy speed passes it
+    // whole, and the string's velocity-weakening friction amplifies it.
+    let sigma = 0.3 * stickslip::RPM;
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let noisy: Vec<f64> = recorded
+        .top_drive_speed_rad_s
+        .iter()
+        .map(|w| {
+            // xorshift64*, uniform on (-0.5, 0.5) scaled to the standard deviation.
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            let u = (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            w + sigma * 12f64.sqrt() * (u - 0.5)
+        })
+        .collect();
+    let t = tracked(&noisy);
+    let p = prescribed(&noisy);
+    let td_t = rms(&recorded.top_drive_speed_rad_s, &t.top_drive_speed_rad_s);
+    let bit_t = rms(&recorded.bit_speed_rad_s, &t.bit_speed_rad_s);
+    let bit_p = rms(&recorded.bit_speed_rad_s, &p.bit_speed_rad_s);
+    println!(
+        "0.3 rpm of speed noise: tracked top drive {:.3} of sigma off the run, bit {bit_t:.2e} rad/s; \
+         prescribed bit {bit_p:.2e} rad/s",
+        td_t / sigma
+    );
+    assert!(
+        td_t < 0.3 * sigma,
+        "tracked top drive {td_t} rad/s off the run"
+    );
+    assert!(
+        bit_t < 0.2 * bit_p,
+        "tracked bit {bit_t}, prescribed {bit_p}"
+    );
+}

@@ -298,7 +298,7 @@ fn run_errors_name_no_key() {
 /// naming the same keys, and change only what they are given.
 #[test]
 fn validated_changes_refuse_bad_values_with_their_keys() {
-    use stickslip::top_drive::{Drive, Setpoint};
+    use stickslip::top_drive::{Drive, Setpoint, Tracking};
     let case = Case::new(&samples::well_a()).unwrap();
     let friction = case.model.friction().clone();
     let changed = friction.with_coefficients(0.4, 0.6, 2.0).unwrap();
@@ -345,4 +345,25 @@ fn validated_changes_refuse_bad_values_with_their_keys() {
     assert_eq!(key(e).as_deref(), Some("top_drive.prescribed_speed[1]"));
     let ok = top.with_prescribed_speed(Setpoint::Constant(1.0)).unwrap();
     assert_eq!(*ok.drive(), Drive::PrescribedSpeed(Setpoint::Constant(1.0)));
+    let tracking = |torque: Vec<(f64, f64)>, bandwidth_rad_s: f64| Tracking {
+        speed: Setpoint::Constant(1.0),
+        torque: Setpoint::Schedule(torque),
+        bandwidth_rad_s,
+    };
+    let good = vec![(0.0, 0.0), (1.0, 2.0)];
+    for (t, expected) in [
+        (
+            tracking(vec![(0.0, 0.0), (1.0, f64::INFINITY)], 3.0),
+            "top_drive.tracked_torque[1]",
+        ),
+        (
+            tracking(good.clone(), 0.0),
+            "top_drive.tracking_bandwidth_rad_s",
+        ),
+    ] {
+        let e = top.with_tracked_speed(t).unwrap_err();
+        assert_eq!(key(e).as_deref(), Some(expected));
+    }
+    let ok = top.with_tracked_speed(tracking(good.clone(), 3.0)).unwrap();
+    assert_eq!(*ok.drive(), Drive::TrackedSpeed(tracking(good, 3.0)));
 }

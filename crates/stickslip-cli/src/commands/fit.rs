@@ -90,7 +90,9 @@ pub struct Args {
     pub window: Option<(f64, f64)>,
 
     /// What drives the model: `recorded-speed` (the record's top-drive speed, no
-    /// controller gains needed) or `controller` (the case's PI controller and setpoint).
+    /// controller gains needed), `tracked-speed` (the record's motor torque, held on
+    /// its speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise stays
+    /// out of the string) or `controller` (the case's PI controller and setpoint).
     #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_drive)]
     pub drive: DriveMode,
 
@@ -128,6 +130,10 @@ pub struct Args {
     /// floor).
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub speed_smoothing_s: f64,
+    /// Bandwidth of the speed feedback of `--drive tracked-speed` (rad/s): below it
+    /// the model's top drive follows the recorded speed, above it the recorded torque.
+    #[arg(long, value_name = "RAD_S", default_value_t = ProblemSettings::default().tracking_bandwidth_rad_s, value_parser = super::positive_number, allow_hyphen_values = true)]
+    pub tracking_bandwidth_rad_s: f64,
     /// Keep the torque logged at rest before the start-up instead of taking it as the
     /// torque sensor's zero.
     #[arg(long)]
@@ -222,11 +228,7 @@ fn parse_axis(arg: &str) -> Result<Axis, String> {
 }
 
 fn parse_drive(arg: &str) -> Result<DriveMode, String> {
-    match arg {
-        "recorded-speed" => Ok(DriveMode::RecordedSpeed),
-        "controller" => Ok(DriveMode::Controller),
-        _ => Err(format!("`{arg}`: use recorded-speed or controller")),
-    }
+    DriveMode::parse(arg).ok_or_else(|| format!("`{arg}`: use {}", DriveMode::names()))
 }
 
 /// `fit.json`.
@@ -240,6 +242,9 @@ struct FitJson<'a> {
     mode: &'static str,
     drive: DriveMode,
     drive_reason: &'static str,
+    /// The speed feedback's bandwidth of the tracked-speed drive \[rad/s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tracking_bandwidth_rad_s: Option<f64>,
     /// The estimates, by parameter name.
     estimates: BTreeMap<&'static str, f64>,
     /// Local standard errors by parameter name: from the curvature of the error at
@@ -324,6 +329,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         drive: args.drive,
         smoothing_s: args.smoothing_s,
         speed_smoothing_s: args.speed_smoothing_s,
+        tracking_bandwidth_rad_s: args.tracking_bandwidth_rad_s,
         period_s: args.period_s,
         subsequent_cycles: args.subsequent_cycles.0,
         align_subsequent: !args.no_align,
@@ -429,6 +435,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         mode: if args.grid { "grid" } else { "optimise" },
         drive: args.drive,
         drive_reason: args.drive.reason(),
+        tracking_bandwidth_rad_s: (args.drive == DriveMode::TrackedSpeed)
+            .then_some(args.tracking_bandwidth_rad_s),
         estimates: report.estimates.clone(),
         local_standard_errors: report.local_standard_errors.clone(),
         start_spread: report.start_spread.clone(),

@@ -35,6 +35,7 @@ class FitResult:
         everything else, as in ``fit.json``: per estimate its local standard error,
         spread over the starts, bounds and whether it is at a bound; the error at the
         estimates (``best``, its ``objective_nm`` the paper's RMS torque error); the correlation; the simulations run;
+        the ``drive``;
     ``windows``
         the record windows compared (first cycle and a half, subsequent cycles).
     """
@@ -107,7 +108,9 @@ def fit(
     ``ft-lbf``; ``window_s`` cuts it to a record-time window), or a dict / DataFrame
     with ``time_s``, ``top_drive_speed_rpm``, ``torque_nm`` (and optionally
     ``bit_speed_rpm``). ``drive="recorded-speed"`` drives the model with the recorded
-    speed, ``"controller"`` with the case's controller. ``bounds`` narrows the search,
+    speed, ``"tracked-speed"`` with the recorded torque held on the recorded speed by a
+    slow feedback (the speed's noise stays out of the string), ``"controller"`` with the
+    case's controller. ``bounds`` narrows the search,
     e.g. ``{"static_coefficient": (0.2, 0.5)}``.
     """
     read = dict(
