@@ -18,7 +18,8 @@
 //! case's PI controller as the drive (the rig's gains known: those that made the
 //! record) instead of the recorded speed, `DRIVE=tracked-speed` with the recorded
 //! torque held on the recorded speed (`BANDWIDTH=K` its feedback's bandwidth in
-//! rad/s); `COARSE=N` and `POLISH=N` set the search's coarse cells and polish
+//! rad/s), each with its search ([`SearchSettings::for_drive`]); `COARSE=N`,
+//! `STARTS=N` and `POLISH=N` set the search's coarse cells, starts and polish
 //! trials; `TRUTH_BY_CELLS=1` fits nothing and prints
 //! the error at the truth on models of 100 to 2000 cells (how far the search's
 //! coarse model is from the case's).
@@ -94,13 +95,13 @@ fn main() {
             continue;
         }
         let start = Instant::now();
+        let drive_default = SearchSettings::for_drive(settings.drive);
+        let number = |name: &str| std::env::var(name).ok().and_then(|c| c.parse().ok());
         let search = SearchSettings {
-            coarse_cells: std::env::var("COARSE").ok().and_then(|c| c.parse().ok()),
-            polish_evaluations: std::env::var("POLISH")
-                .ok()
-                .and_then(|c| c.parse().ok())
-                .unwrap_or(SearchSettings::default().polish_evaluations),
-            ..SearchSettings::default()
+            coarse_cells: number("COARSE"),
+            polish_evaluations: number("POLISH").unwrap_or(drive_default.polish_evaluations),
+            starts: number("STARTS").unwrap_or(drive_default.starts),
+            ..drive_default
         };
         let result = fit(&problem, &search, &|_| {}).expect("the fit runs");
         let wall = start.elapsed().as_secs_f64();

@@ -492,6 +492,26 @@ impl Problem {
         Ok(coarse)
     }
 
+    /// The same problem comparing the initial window alone: the subsequent window
+    /// empty, the objective the initial window's error, and every trial simulated
+    /// only as far as that window and its smoothing need.
+    pub fn initial_window_only(&self) -> Result<Self, FitError> {
+        let mut out = self.clone();
+        let w = &mut out.windows;
+        let start = w.subsequent.start;
+        w.subsequent = start..start;
+        w.subsequent_s = (w.subsequent_s.0, w.subsequent_s.0);
+        let ts = Case::new(&self.base)?
+            .model
+            .top_drive()
+            .controller_period_s();
+        let end_s = w.initial_s.1 - self.record.time_s[0]
+            + 2.0 * low_pass_reach_s(&self.record.time_s, self.settings.smoothing_s)
+            + 1.0;
+        out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
+        Ok(out)
+    }
+
     /// Cells of the simulations.
     pub fn cells(&self) -> usize {
         self.base.simulation.cells

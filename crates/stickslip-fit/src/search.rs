@@ -18,7 +18,8 @@
 //!    Without μ among the parameters, or without a break-off that grows with μ, the
 //!    grid spans every parameter ([`coarse_grid`]); a bracket that tight bounds cut
 //!    is replaced by the bounds, so that a grid never collapses to one value.
-//! 3. **Local searches on the coarse model**: Nelder-Mead (`argmin`) in coordinates
+//! 3. **Local searches on the coarse model**: Nelder-Mead (the fit's own,
+//!    checked point by point against `argmin`'s) in coordinates
 //!    scaled to the bounds, u = (θ − lower)/(upper − lower), from the `starts` best
 //!    grid points (alternately by the whole objective and by the initial window's
 //!    error, whose landscape is smoother). Derivative-free, since the error of a
@@ -27,6 +28,11 @@
 //!    abandoned after the initial window when that window alone puts its error above
 //!    twice the best *its own* search has found ([`Problem::evaluate_within`]), so the
 //!    result does not depend on the number of threads.
+//!
+//!    Under the tracked-speed drive ([`SearchSettings::for_drive`]) steps 2 and 3
+//!    compare the initial window alone: the coarse model's later cycles differ most
+//!    from the case's cells, while that drive's objective on the case's cells is
+//!    smooth enough near the truth for step 4 to take the subsequent window in.
 //! 4. **Polish and refinement on the case's own cells**. The coarse model's optimum
 //!    lies off the fine one's, on some records by more than a refinement box (a
 //!    noiseless Well B start-up: f_rat +2.8 %, at 21 times the error of the truth), so
@@ -57,7 +63,7 @@
 use crate::error::FitError;
 use crate::nelder_mead::{self, Objective};
 use crate::parameter::{Bounded, Parameter, linspace};
-use crate::problem::{Evaluation, Problem};
+use crate::problem::{DriveMode, Evaluation, Problem};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -95,6 +101,11 @@ pub struct SearchSettings {
     /// coarse model's optimum lies off the fine one's by more than the refinement's
     /// box on some records (a noiseless Well B start-up: f_rat +2.8 %).
     pub polish_evaluations: usize,
+    /// Compare only the initial window on the coarse model (steps 2 and 3) when it
+    /// is coarser than the case's cells: its later cycles differ most from theirs. Set for the tracked-speed drive
+    /// ([`SearchSettings::for_drive`]), whose objective on the case's cells is smooth
+    /// enough near the truth for the polish to take the subsequent window in.
+    pub coarse_initial_window_only: bool,
 }
 
 /// Cells of the coarse model by default: a simulation costs about the square of the
@@ -111,6 +122,25 @@ impl Default for SearchSettings {
             refinements: 1,
             refinement_rounds: 2,
             polish_evaluations: 40,
+            coarse_initial_window_only: false,
+        }
+    }
+}
+
+impl SearchSettings {
+    /// The default search for a drive. Under [`DriveMode::TrackedSpeed`] the coarse
+    /// stage compares the initial window alone, from 12 starts, and the polish takes
+    /// up to 80 trials: on the recovery benchmark that brought 20 of 22 records within
+    /// 5 % against 17 with the prescribed speed's settings (docs/sweep-and-fit.md).
+    pub fn for_drive(drive: DriveMode) -> Self {
+        match drive {
+            DriveMode::TrackedSpeed => Self {
+                starts: 12,
+                polish_evaluations: 80,
+                coarse_initial_window_only: true,
+                ..Self::default()
+            },
+            DriveMode::RecordedSpeed | DriveMode::Controller => Self::default(),
         }
     }
 }
@@ -528,6 +558,12 @@ pub fn fit(
         .unwrap_or(DEFAULT_COARSE_CELLS)
         .min(problem.cells());
     let coarse = problem.with_cells(coarse_cells)?;
+    // Only a coarser model's later cycles differ from the case's cells.
+    let coarse = if settings.coarse_initial_window_only && coarse_cells < problem.cells() {
+        coarse.initial_window_only()?
+    } else {
+        coarse
+    };
     let guess = first_guess(&coarse);
     let axes = coarse_grid(&coarse, &guess);
     let mu = bounds

@@ -164,3 +164,27 @@ fn a_trial_stopped_early_is_what_its_complete_run_gives_at_that_limit() {
     }
     assert_eq!(stopped, 6, "the limits below the bound stop the run");
 }
+
+#[test]
+fn the_initial_window_alone_is_the_full_problems_initial_error_from_a_shorter_run() {
+    // The coarse stage of the tracked-speed drive's search compares the initial
+    // window alone: its objective must be the full problem's initial-window error,
+    // from a run that stops after that window.
+    let sc = small(3);
+    let full = problem_of(&sc, 100);
+    let initial = full.initial_window_only().unwrap();
+    assert!(initial.windows().subsequent.is_empty());
+    assert!(initial.duration_s() < full.duration_s() - 1.0);
+    for values in [sc.truth().to_vec(), vec![0.25, 0.7, 1.0]] {
+        let (a, b) = (
+            initial.evaluate(&values).unwrap(),
+            full.evaluate(&values).unwrap(),
+        );
+        println!(
+            "{values:?}: initial window alone {:.3} N m, full problem's initial window {:.3} N m (objective {:.3})",
+            a.objective_nm, b.rms_initial_nm, b.objective_nm
+        );
+        assert!((a.objective_nm - b.rms_initial_nm).abs() <= 1e-9 * b.rms_initial_nm);
+        assert_eq!(a.rms_subsequent_nm, None);
+    }
+}

@@ -529,7 +529,7 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
 /// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
 /// the parameters' case keys.
 #[pyfunction]
-#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=8, smoothing_s=0.2, jobs=None))]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -541,7 +541,7 @@ fn fit(
     drive: &str,
     fit_locked_torque: bool,
     bounds: Option<HashMap<String, (f64, f64)>>,
-    starts: usize,
+    starts: Option<usize>,
     smoothing_s: f64,
     jobs: Option<usize>,
 ) -> PyResult<String> {
@@ -573,7 +573,7 @@ fn fit(
         };
         *b = b.with_bounds(lo, hi);
     }
-    if starts == 0 {
+    if starts == Some(0) {
         return Err(option("starts", "0: at least 1 local search".into()));
     }
     if jobs == Some(0) {
@@ -603,9 +603,10 @@ fn fit(
     };
     let problem = Problem::new(&case.loaded.spec, &record, &parameters, &settings)
         .map_err(|e| fit_error(py, &e))?;
+    let drive_default = SearchSettings::for_drive(drive);
     let search = SearchSettings {
-        starts,
-        ..SearchSettings::default()
+        starts: starts.unwrap_or(drive_default.starts),
+        ..drive_default
     };
     let (pool, _) =
         stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;

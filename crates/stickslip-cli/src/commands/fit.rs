@@ -142,9 +142,10 @@ pub struct Args {
     /// the case's cells); default 200, or the case's cells when fewer.
     #[arg(long, value_name = "N")]
     pub coarse_cells: Option<usize>,
-    /// Local searches on the coarse model from the best grid points.
-    #[arg(long, value_name = "N", default_value_t = 8)]
-    pub starts: usize,
+    /// Local searches on the coarse model from the best grid points (default 8, 12
+    /// with `--drive tracked-speed`).
+    #[arg(long, value_name = "N")]
+    pub starts: Option<usize>,
 
     /// Map the error over a (μ, f_rat) grid per threshold (paper Figs. 13-14) instead
     /// of searching for the optimum.
@@ -396,10 +397,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .context("every simulation of the map failed")?;
         (best, None, Some(map))
     } else {
+        let drive_default = SearchSettings::for_drive(args.drive);
         let search = SearchSettings {
-            starts: args.starts,
+            starts: args.starts.unwrap_or(drive_default.starts),
             coarse_cells: args.coarse_cells,
-            ..SearchSettings::default()
+            ..drive_default
         };
         let result = pool.install(|| fit(&problem, &search, &|p| report(p.done, p.planned)))?;
         (result.best.clone(), Some(result), None)
@@ -485,6 +487,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         record: recorded,
         fitted: &shown,
         window_marks_s: &marks,
+        drive: args.drive,
     };
     plots::write_fit(&plot, &out.path_of("fit.png"), &out.path_of("fit.svg"))
         .context("drawing fit.png")?;

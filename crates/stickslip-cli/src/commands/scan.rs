@@ -601,6 +601,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 record: p.record(),
                 fitted,
                 window_marks_s: &marks,
+                drive: p.settings().drive,
             };
             let name = format!("startups/{:03}", r.startup);
             plots::write_fit(

@@ -9,7 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 use stickslip::{Trend, units};
-use stickslip_fit::ErrorMap;
+use stickslip_fit::{DriveMode, ErrorMap};
 
 const RECORDED: RGBColor = RGBColor(214, 39, 40);
 const FITTED: RGBColor = RGBColor(31, 119, 180);
@@ -27,6 +27,9 @@ pub struct FitPlot<'a> {
     pub fitted: &'a Trend,
     /// Window boundaries \[s, record time\].
     pub window_marks_s: &'a [f64],
+    /// What drove the fitted run: under the tracked-speed drive its torque is the
+    /// recorded one plus the feedback, and the caption says so.
+    pub drive: DriveMode,
 }
 
 /// Write `fit.png` and its SVG twin.
@@ -117,7 +120,13 @@ impl Figure for FitPlot<'_> {
         let mut chart = panel(
             &lower,
             Axes {
-                caption: "Top-drive torque (fitted: smoothed as compared)",
+                caption: match self.drive {
+                    DriveMode::TrackedSpeed => {
+                        "Top-drive torque (fitted: the recorded torque plus the tracking \
+                         feedback, smoothed as compared)"
+                    }
+                    _ => "Top-drive torque (fitted: smoothed as compared)",
+                },
                 x: t0..t1,
                 y: range.clone(),
                 x_desc: "time (s)",

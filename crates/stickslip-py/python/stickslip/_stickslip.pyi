@@ -61,7 +61,7 @@ def fit(
     drive: str = "recorded-speed",
     fit_locked_torque: bool = False,
     bounds: Optional[Dict[str, Tuple[float, float]]] = None,
-    starts: int = 8,
+    starts: Optional[int] = None,
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
 ) -> str: ...

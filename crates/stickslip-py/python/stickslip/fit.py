@@ -93,14 +93,14 @@ def fit(
     drive: str = "recorded-speed",
     fit_locked_torque: bool = False,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
-    starts: int = 8,
+    starts: Optional[int] = None,
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
 ) -> FitResult:
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
     recorded start-up, bit off bottom, from rest: a coarse grid, then Nelder-Mead from
-    its best ``starts`` points, the simulations on ``jobs`` threads (default: the
+    its best ``starts`` points (default 8, 12 with ``drive="tracked-speed"``), the simulations on ``jobs`` threads (default: the
     cores), the GIL released.
 
     ``record`` is a CSV path (columns and units as ``stickslip fit``'s options:
@@ -126,6 +126,6 @@ def fit(
     raw = _stickslip.fit(
         case._native, t, speed, torque, bit, drive, fit_locked_torque,
         None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
-        int(starts), float(smoothing_s), jobs,
+        None if starts is None else int(starts), float(smoothing_s), jobs,
     )
     return FitResult(case, json.loads(raw))
