@@ -309,3 +309,50 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
         "{err}"
     );
 }
+
+#[test]
+fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() {
+    let dir = scratch("tracked");
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let case = example("well-b-reference.toml");
+    let out = dir.join("scan");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &["--drive", "tracked-speed"]);
+    args.insert(1, &case);
+    // Its own search's 12 starts, not the other tests' 2.
+    args.retain(|a| *a != "--starts" && *a != "2");
+    ok(&args);
+    let rows = startups(&out);
+    // Measured: at 2000 m μ +0.5 %, f_rat −0.3 %. At 2400 m this 10 Hz log's torque,
+    // which drives the model, misses the controller's fast changes between its
+    // samples, and the search ends at μ +11 % (265 N m, the truth 247): not asserted.
+    for (row, &(depth, mu, ratio)) in rows.iter().zip(&TRUTH).take(1) {
+        assert_eq!(row["status"], "fitted", "{row:?}");
+        let got_mu: f64 = row["static_coefficient"].parse().unwrap();
+        let got_ratio: f64 = row["dynamic_ratio"].parse().unwrap();
+        println!(
+            "tracked, depth {depth}: mu {got_mu} (true {mu}), f_rat {got_ratio} (true {ratio})"
+        );
+        assert!((got_mu - mu).abs() < 0.04 * mu, "mu {got_mu} vs {mu}");
+        assert!(
+            (got_ratio - ratio).abs() < 0.05 * ratio,
+            "f_rat {got_ratio} vs {ratio}"
+        );
+    }
+    let j = json(&out);
+    assert_eq!(j["drive"], "tracked-speed");
+    assert_eq!(j["tracking_bandwidth_rad_s"], 3.0);
+    // The controller drive needs a setpoint per start-up, which a log does not give.
+    let refused = dir.join("refused");
+    let mut args = scan_args(log_s, refused.to_str().unwrap(), &["--drive", "controller"]);
+    args.insert(1, &case);
+    let run = stickslip(&args);
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--drive") && err.contains("tracked-speed"),
+        "{err}"
+    );
+    assert!(!refused.exists());
+}

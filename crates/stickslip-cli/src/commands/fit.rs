@@ -228,7 +228,7 @@ fn parse_axis(arg: &str) -> Result<Axis, String> {
     super::range_values(arg).map(Axis)
 }
 
-fn parse_drive(arg: &str) -> Result<DriveMode, String> {
+pub(crate) fn parse_drive(arg: &str) -> Result<DriveMode, String> {
     DriveMode::parse(arg).ok_or_else(|| format!("`{arg}`: use {}", DriveMode::names()))
 }
 

@@ -29,7 +29,7 @@ use stickslip_case::output::OutputDir;
 use stickslip_case::record::{ExplicitUnits, SpeedUnit, TorqueUnit};
 use stickslip_case::{CaseError, Location, csv};
 use stickslip_fit::report;
-use stickslip_fit::{ProblemSettings, SearchSettings};
+use stickslip_fit::{DriveMode, ProblemSettings, SearchSettings};
 use stickslip_study::scan::{
     Candidate, DetectSettings, FitRow, PARAMETERS, Scan, ScanError, ScanSettings, fits_header,
     table_error,
@@ -46,8 +46,8 @@ use stickslip_study::{Fingerprint, fingerprint_path, thread_pool};
 /// A start-up with the bit within --on-bottom-tolerance-m of the hole depth, the bit
 /// depth or block position moving more than --axial-tolerance-m, or the hook load
 /// swinging more than --hook-load-tolerance-kn is rejected, with its reason. Each
-/// accepted start-up is fitted as `stickslip fit` does (recorded-speed drive, μ,
-/// f_rat, ω_c) with the case's bit depth replaced by the log's median bit depth over
+/// accepted start-up is fitted as `stickslip fit` does (recorded-speed drive or
+/// --drive, μ, f_rat, ω_c) with the case's bit depth replaced by the log's median bit depth over
 /// the start-up. Writes DIR/startups.csv (every start-up found: status, times, depth,
 /// estimates with their local standard errors and spread over starts, RMS error,
 /// reason), DIR/scan.json, DIR/startups/NNN.png (recorded against fitted torque and
@@ -129,9 +129,19 @@ pub struct Args {
     #[arg(long, value_name = "KN", default_value_t = 50.0)]
     pub hook_load_tolerance_kn: f64,
 
-    /// Local searches of each fit, from the best coarse-grid points.
-    #[arg(long, value_name = "N", default_value_t = 8)]
-    pub starts: usize,
+    /// What drives each fit's model: `recorded-speed` (the log's top-drive speed) or
+    /// `tracked-speed` (the log's torque, held on its speed by a feedback of
+    /// --tracking-bandwidth-rad-s: the speed's noise stays out of the string), as
+    /// `stickslip fit --drive`.
+    #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_scan_drive)]
+    pub drive: DriveMode,
+    /// Bandwidth of the speed feedback of `--drive tracked-speed` (rad/s).
+    #[arg(long, value_name = "RAD_S", default_value_t = ProblemSettings::default().tracking_bandwidth_rad_s, value_parser = super::positive_number, allow_hyphen_values = true)]
+    pub tracking_bandwidth_rad_s: f64,
+    /// Local searches of each fit, from the best coarse-grid points (default 8, 12
+    /// with `--drive tracked-speed`).
+    #[arg(long, value_name = "N")]
+    pub starts: Option<usize>,
 
     /// Simulations run at once (default: the available cores).
     #[arg(long, value_name = "N", value_parser = super::jobs_number)]
@@ -179,6 +189,17 @@ fn header_of(path: &Path) -> Option<(usize, Vec<String>)> {
 }
 
 /// A detection setting refused by the library, in the words of its option.
+/// `--drive` of a scan: as `fit`'s, but not `controller`, whose setpoint a log's
+/// start-ups do not give.
+fn parse_scan_drive(arg: &str) -> Result<DriveMode, String> {
+    match super::fit::parse_drive(arg)? {
+        DriveMode::Controller => Err(format!(
+            "`{arg}`: a scan's start-ups have no setpoint in the case; use recorded-speed or tracked-speed"
+        )),
+        drive => Ok(drive),
+    }
+}
+
 fn setting_option(args: &Args, message: &str) -> BadOption {
     let (field, rest) = message.split_once(" = ").unwrap_or((message, ""));
     let why = rest.split_once(": ").map_or(rest, |(_, why)| why);
@@ -231,6 +252,11 @@ struct ScanJson<'a> {
     scheme: String,
     fingerprint: &'a str,
     detect: &'a DetectSettings,
+    /// What drove each fit's model (as `fit.json` names it).
+    drive: DriveMode,
+    /// The speed feedback's bandwidth of the tracked-speed drive \[rad/s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tracking_bandwidth_rad_s: Option<f64>,
     startups: Vec<StartupJson>,
 }
 
@@ -412,6 +438,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             loaded.spec.well.bit_depth_m
         );
     }
+    let drive_default = SearchSettings::for_drive(args.drive);
     let settings = ScanSettings {
         detect: DetectSettings {
             rest_rpm: args.rest_rpm,
@@ -425,13 +452,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ..DetectSettings::default()
         },
         depth_column: depth_column.clone(),
-        problem: ProblemSettings::default(),
+        problem: ProblemSettings {
+            drive: args.drive,
+            tracking_bandwidth_rad_s: args.tracking_bandwidth_rad_s,
+            ..ProblemSettings::default()
+        },
         search: SearchSettings {
-            starts: args.starts,
-            ..SearchSettings::default()
+            starts: args.starts.unwrap_or(drive_default.starts),
+            ..drive_default
         },
     };
-    if args.starts == 0 {
+    if args.starts == Some(0) {
         return Err(BadOption {
             option: "--starts 0".into(),
             message: "a fit needs at least 1 local search".into(),
@@ -669,6 +700,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         scheme: format!("{:?}", loaded.spec.simulation.scheme).to_lowercase(),
         fingerprint: scan.fingerprint(),
         detect: &scan.settings().detect,
+        drive: scan.settings().problem.drive,
+        tracking_bandwidth_rad_s: (scan.settings().problem.drive == DriveMode::TrackedSpeed)
+            .then_some(scan.settings().problem.tracking_bandwidth_rad_s),
         startups: candidates
             .iter()
             .map(|c| startup_json(c, fits.iter().find(|r| r.startup == c.index)))
