@@ -318,10 +318,19 @@ fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() 
     let case = example("well-b-reference.toml");
     let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
-    let mut args = scan_args(log_s, out_s, &["--drive", "tracked-speed"]);
-    args.insert(1, &case);
     // Its own search's 12 starts, not the other tests' 2.
-    args.retain(|a| *a != "--starts" && *a != "2");
+    let args = [
+        "scan",
+        &case,
+        "--data",
+        log_s,
+        "--out",
+        out_s,
+        "--set",
+        "simulation.cells=120",
+        "--drive",
+        "tracked-speed",
+    ];
     ok(&args);
     let rows = startups(&out);
     // Measured: at 2000 m μ +0.5 %, f_rat −0.3 %. At 2400 m this 10 Hz log's torque,

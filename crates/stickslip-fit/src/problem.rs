@@ -145,8 +145,8 @@ impl DriveMode {
             }
             DriveMode::TrackedSpeed => {
                 "the recorded motor torque drives the top drive, held on the recorded speed by \
-                 a slow feedback: the speed's measurement noise does not drive the string, and \
-                 no controller gains of the rig are needed"
+                 a slow feedback: the speed's measurement noise reaches the string only \
+                 low-passed, and no controller gains of the rig are needed"
             }
         }
     }
@@ -333,6 +333,8 @@ pub struct Problem {
     offset_nm: Option<f64>,
     windows: Windows,
     duration_s: f64,
+    /// The case's controller sample period, the step of every trial's output \[s\].
+    sample_period_s: f64,
 }
 
 impl Problem {
@@ -391,8 +393,9 @@ impl Problem {
         let fits_locked_torque = parameters
             .iter()
             .any(|b| b.parameter == Parameter::LockedTorqueFraction);
+        let rest_nm = rest_offset_nm(record);
         let offset_nm = if s.remove_offset && !fits_locked_torque {
-            rest_offset_nm(record)
+            rest_nm
         } else {
             None
         };
@@ -418,12 +421,19 @@ impl Problem {
                 s.speed_smoothing_s,
             ))
         };
+        let from_rest: Vec<f64> = record
+            .motor_torque_nm
+            .iter()
+            .map(|x| x - rest_nm.unwrap_or(0.0))
+            .collect();
         let mut drive = match s.drive {
             DriveMode::RecordedSpeed => Drive::PrescribedSpeed(recorded_speed()),
             DriveMode::Controller => Drive::Controller,
             DriveMode::TrackedSpeed => Drive::TrackedSpeed(Tracking {
                 speed: recorded_speed(),
-                torque: schedule(&zeroed),
+                // The torque's change from its level at rest (the sensor's zero and
+                // any torque the string holds): the model adds what its string holds.
+                torque: schedule(&from_rest),
                 bandwidth_rad_s: s.tracking_bandwidth_rad_s,
             }),
         };
@@ -480,6 +490,7 @@ impl Problem {
             offset_nm,
             windows,
             duration_s,
+            sample_period_s: ts,
         })
     }
 
@@ -495,21 +506,18 @@ impl Problem {
     /// The same problem comparing the initial window alone: the subsequent window
     /// empty, the objective the initial window's error, and every trial simulated
     /// only as far as that window and its smoothing need.
-    pub fn initial_window_only(&self) -> Result<Self, FitError> {
+    pub fn initial_window_only(&self) -> Self {
         let mut out = self.clone();
         let w = &mut out.windows;
         let start = w.subsequent.start;
         w.subsequent = start..start;
         w.subsequent_s = (w.subsequent_s.0, w.subsequent_s.0);
-        let ts = Case::new(&self.base)?
-            .model
-            .top_drive()
-            .controller_period_s();
+        let ts = self.sample_period_s;
         let end_s = w.initial_s.1 - self.record.time_s[0]
             + 2.0 * low_pass_reach_s(&self.record.time_s, self.settings.smoothing_s)
             + 1.0;
         out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
-        Ok(out)
+        out
     }
 
     /// Cells of the simulations.

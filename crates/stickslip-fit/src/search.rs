@@ -560,7 +560,7 @@ pub fn fit(
     let coarse = problem.with_cells(coarse_cells)?;
     // Only a coarser model's later cycles differ from the case's cells.
     let coarse = if settings.coarse_initial_window_only && coarse_cells < problem.cells() {
-        coarse.initial_window_only()?
+        coarse.initial_window_only()
     } else {
         coarse
     };

@@ -1,6 +1,7 @@
-//! What drives the fitted model: the tracked-speed drive keeps the record's speed
-//! noise out of the string, so the error at the true friction is the torque noise's
-//! floor, where the prescribed recorded speed puts it an order of magnitude higher.
+//! What drives the fitted model: the tracked-speed drive passes the record's speed
+//! noise to the string only low-passed, so the error at the true friction is the
+//! torque noise's floor, where the prescribed recorded speed puts it an order of
+//! magnitude higher.
 
 use stickslip_fit::synthetic::benchmark_scenarios;
 use stickslip_fit::{DriveMode, Problem, ProblemSettings, default_parameters};

@@ -172,7 +172,7 @@ fn the_initial_window_alone_is_the_full_problems_initial_error_from_a_shorter_ru
     // from a run that stops after that window.
     let sc = small(3);
     let full = problem_of(&sc, 100);
-    let initial = full.initial_window_only().unwrap();
+    let initial = full.initial_window_only();
     assert!(initial.windows().subsequent.is_empty());
     assert!(initial.duration_s() < full.duration_s() - 1.0);
     for values in [sc.truth().to_vec(), vec![0.25, 0.7, 1.0]] {

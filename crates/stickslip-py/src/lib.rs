@@ -523,13 +523,14 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
 
 /// Fit the friction of `case` to a recorded start-up (time \[s\], top-drive speed
 /// \[rpm\], torque \[N m\], optionally bit speed \[rpm\]), as `stickslip fit`:
-/// `drive` is `recorded-speed`, `tracked-speed` or `controller`; `bounds` maps parameter names
+/// `drive` is `recorded-speed`, `tracked-speed` (with `tracking_bandwidth_rad_s`) or
+/// `controller`; `bounds` maps parameter names
 /// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
 /// upper)`; `jobs` threads (default: the cores). The GIL is released. Returns the JSON
 /// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
 /// the parameters' case keys.
 #[pyfunction]
-#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None))]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -544,6 +545,7 @@ fn fit(
     starts: Option<usize>,
     smoothing_s: f64,
     jobs: Option<usize>,
+    tracking_bandwidth_rad_s: f64,
 ) -> PyResult<String> {
     let option = |key: &str, e: String| {
         raise(
@@ -599,6 +601,7 @@ fn fit(
     let settings = ProblemSettings {
         drive,
         smoothing_s,
+        tracking_bandwidth_rad_s,
         ..ProblemSettings::default()
     };
     let problem = Problem::new(&case.loaded.spec, &record, &parameters, &settings)

@@ -56,6 +56,9 @@ def test_the_tracked_speed_drive_replays_the_record_at_the_truth(record):
     with pytest.raises(stickslip.OptionError) as err:
         stickslip.fit(case, rec, drive="tracked")
     assert err.value.key == "drive" and "tracked-speed" in str(err.value)
+    with pytest.raises(stickslip.FitError) as err:
+        stickslip.fit(case, rec, drive="tracked-speed", tracking_bandwidth_rad_s=0.0)
+    assert err.value.key == "tracking_bandwidth_rad_s" and "greater than 0" in str(err.value)
 
 
 def test_the_fit_equals_the_command_lines(cli, record, tmp_path):

@@ -97,6 +97,12 @@ pub fn requirements(model: &Model, axial: &Axial) -> Result<Jsv19Run, ModelError
                 "a top speed above 0 rpm",
             );
         }
+        Drive::TrackedSpeed(_) => {
+            return needs(
+                Path::of("top_drive.tracked_speed"),
+                "a constant prescribed top speed, not a tracked recorded motion",
+            );
+        }
         _ => {
             return needs(
                 Path::of("top_drive.setpoint_schedule"),

@@ -35,7 +35,7 @@ pub struct State {
     pub(crate) alpha: Vec<f64>,
     /// β, same layout.
     pub(crate) beta: Vec<f64>,
-    /// Row of the prescribed speed's schedule read last
+    /// Row of the prescribed or tracked speed's schedule read last
     /// ([`Setpoint::at_from`](crate::top_drive::Setpoint::at_from)).
     pub(crate) drive_cursor: usize,
     /// Row of the tracked torque's schedule read last.
@@ -334,7 +334,8 @@ impl<'m> Simulator<'m> {
                 let st = &mut self.state;
                 let target = tracking.speed.at_from(t, &mut st.drive_cursor);
                 st.controller.setpoint_rad_s = target;
-                st.controller.motor_torque_nm = tracking.torque.at_from(t, &mut st.torque_cursor)
+                st.controller.motor_torque_nm = st.controller.hold_torque_nm
+                    + tracking.torque.at_from(t, &mut st.torque_cursor)
                     + self.model.top_drive.inertia_kg_m2 * tracking.bandwidth_rad_s * (target - w);
             }
         }

@@ -167,8 +167,11 @@ pub enum Drive {
     /// The top drive follows a recorded motion the way the rig made it: the motor
     /// torque is the recorded one plus a feedback that keeps the top drive on the
     /// recorded speed at low frequencies,
-    /// τ_m = τ_rec(t) + I_TD k (ω_rec(t) − ω_TD), held over each controller sample,
-    /// and the top drive follows I_TD dω_TD/dt = τ_m − τ(0) as under the controller.
+    /// τ_m = τ_0 + Δτ_rec(t) + I_TD k (ω_rec(t) − ω_TD), held over each controller
+    /// sample, with τ_0 the torque the string holds at the top at t = 0
+    /// ([`ControllerState::hold_torque_nm`]) and Δτ_rec the recorded torque's change
+    /// from rest; the top drive follows I_TD dω_TD/dt = τ_m − τ(0) as under the
+    /// controller.
     /// Above k the motion is the model's own response to the recorded torque, below
     /// it the recorded speed: the speed's measurement noise reaches the string
     /// low-passed at k instead of whole (a complementary filter of the two records).
@@ -180,7 +183,8 @@ pub enum Drive {
 pub struct Tracking {
     /// Recorded top-drive speed ω_rec [rad/s].
     pub speed: Setpoint,
-    /// Recorded motor torque τ_rec [N m].
+    /// Recorded motor torque less its level at rest, Δτ_rec [N m] (the string's
+    /// initial holding torque τ_0 is added to it).
     pub torque: Setpoint,
     /// Bandwidth k of the speed feedback [rad/s], > 0.
     pub bandwidth_rad_s: f64,
@@ -234,7 +238,8 @@ impl Controller {
 }
 
 /// Validated top drive and controller: built by [`TopDrive::new`] from a case and
-/// changed only through [`TopDrive::with_prescribed_speed`], both of which validate.
+/// changed only through [`TopDrive::with_prescribed_speed`] and
+/// [`TopDrive::with_tracked_speed`], all of which validate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TopDrive {
     pub(crate) drive: Drive,
@@ -249,7 +254,8 @@ pub struct TopDrive {
 }
 
 impl TopDrive {
-    /// What sets the speed: the controller (from a case file) or a prescribed speed.
+    /// What sets the speed: the controller (from a case file), a prescribed speed or
+    /// a tracked recorded motion.
     pub fn drive(&self) -> &Drive {
         &self.drive
     }

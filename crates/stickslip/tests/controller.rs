@@ -333,6 +333,41 @@ fn tracked_recorded_motion_replays_the_controller_run_and_filters_speed_noise() 
         "tracked replay: RMS difference {torque:.1e} N m (motor torque), {bit:.1e} rad/s (bit)"
     );
     assert!(torque < 1e-6 && bit < 1e-9);
+    // So too from a string holding half its break-off torque at rest: the recorded
+    // torque's change from rest is fed on top of the torque the string holds. Fed
+    // whole, the locked torque counts twice and the top drive runs ahead.
+    let mut locked_spec = spec.clone();
+    locked_spec.initial.locked_torque_fraction = 0.5;
+    let locked_case = Case::new(&locked_spec).unwrap();
+    let locked = simulate(&locked_case).unwrap().trend;
+    // What the string holds at rest, as a log shows it before the start-up (here the
+    // setpoint rises at t = 0, and the first command already adds k_p e).
+    let rest = locked.surface_torque_nm[0];
+    assert!(rest > 1e3, "locked torque {rest} N m");
+    let at = |values: &[f64]| {
+        stickslip::top_drive::Setpoint::Schedule(
+            locked
+                .time_s
+                .iter()
+                .copied()
+                .zip(values.iter().copied())
+                .collect(),
+        )
+    };
+    let change: Vec<f64> = locked.motor_torque_nm.iter().map(|t| t - rest).collect();
+    let mut replay = locked_case.clone();
+    replay.model = replay
+        .model
+        .with_tracked_speed(stickslip::top_drive::Tracking {
+            speed: at(&locked.top_drive_speed_rad_s),
+            torque: at(&change),
+            bandwidth_rad_s: 3.0,
+        })
+        .unwrap();
+    let again = simulate(&replay).unwrap().trend;
+    let torque = rms(&locked.motor_torque_nm, &again.motor_torque_nm);
+    println!("locked tracked replay ({rest:.0} N m held at rest): RMS difference {torque:.1e} N m");
+    assert!(torque < 1e-6);
     // With 0.3 rpm of white noise on the recorded speed, the tracked top drive takes
     // the noise low-passed at k = 3 rad/s: sigma sqrt(k T_s / 2) = 0.12 sigma. A
     // wrong sign of the feedback runs away; prescribing the noisy speed passes it

@@ -360,6 +360,13 @@ fn validated_changes_refuse_bad_values_with_their_keys() {
             tracking(good.clone(), 0.0),
             "top_drive.tracking_bandwidth_rad_s",
         ),
+        (
+            Tracking {
+                speed: Setpoint::Schedule(vec![(0.0, 0.0), (1.0, f64::NAN)]),
+                ..tracking(good.clone(), 3.0)
+            },
+            "top_drive.tracked_speed[1]",
+        ),
     ] {
         let e = top.with_tracked_speed(t).unwrap_err();
         assert_eq!(key(e).as_deref(), Some(expected));

@@ -91,8 +91,9 @@ pub struct Args {
 
     /// What drives the model: `recorded-speed` (the record's top-drive speed, no
     /// controller gains needed), `tracked-speed` (the record's motor torque, held on
-    /// its speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise stays
-    /// out of the string) or `controller` (the case's PI controller and setpoint).
+    /// its speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise reaches
+    /// the string only low-passed) or `controller` (the case's PI controller and
+    /// setpoint).
     #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_drive)]
     pub drive: DriveMode,
 

@@ -131,7 +131,7 @@ pub struct Args {
 
     /// What drives each fit's model: `recorded-speed` (the log's top-drive speed) or
     /// `tracked-speed` (the log's torque, held on its speed by a feedback of
-    /// --tracking-bandwidth-rad-s: the speed's noise stays out of the string), as
+    /// --tracking-bandwidth-rad-s: the speed's noise reaches the string only low-passed), as
     /// `stickslip fit --drive`.
     #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_scan_drive)]
     pub drive: DriveMode,
@@ -188,7 +188,6 @@ fn header_of(path: &Path) -> Option<(usize, Vec<String>)> {
     None
 }
 
-/// A detection setting refused by the library, in the words of its option.
 /// `--drive` of a scan: as `fit`'s, but not `controller`, whose setpoint a log's
 /// start-ups do not give.
 fn parse_scan_drive(arg: &str) -> Result<DriveMode, String> {
@@ -200,6 +199,7 @@ fn parse_scan_drive(arg: &str) -> Result<DriveMode, String> {
     }
 }
 
+/// A detection setting refused by the library, in the words of its option.
 fn setting_option(args: &Args, message: &str) -> BadOption {
     let (field, rest) = message.split_once(" = ").unwrap_or((message, ""));
     let why = rest.split_once(": ").map_or(rest, |(_, why)| why);

@@ -64,6 +64,7 @@ def fit(
     starts: Optional[int] = None,
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
+    tracking_bandwidth_rad_s: float = 3.0,
 ) -> str: ...
 
 class NativePlan:

@@ -96,6 +96,7 @@ def fit(
     starts: Optional[int] = None,
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
+    tracking_bandwidth_rad_s: float = 3.0,
 ) -> FitResult:
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
@@ -109,8 +110,8 @@ def fit(
     with ``time_s``, ``top_drive_speed_rpm``, ``torque_nm`` (and optionally
     ``bit_speed_rpm``). ``drive="recorded-speed"`` drives the model with the recorded
     speed, ``"tracked-speed"`` with the recorded torque held on the recorded speed by a
-    slow feedback (the speed's noise stays out of the string), ``"controller"`` with the
-    case's controller. ``bounds`` narrows the search,
+    feedback of ``tracking_bandwidth_rad_s`` (the speed's noise reaches the string only
+    low-passed), ``"controller"`` with the case's controller. ``bounds`` narrows the search,
     e.g. ``{"static_coefficient": (0.2, 0.5)}``.
     """
     read = dict(
@@ -127,5 +128,6 @@ def fit(
         case._native, t, speed, torque, bit, drive, fit_locked_torque,
         None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
         None if starts is None else int(starts), float(smoothing_s), jobs,
+        float(tracking_bandwidth_rad_s),
     )
     return FitResult(case, json.loads(raw))
