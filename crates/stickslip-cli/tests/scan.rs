@@ -333,7 +333,7 @@ fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() 
     ];
     ok(&args);
     let rows = startups(&out);
-    // Measured: at 2000 m μ +0.5 %, f_rat −0.3 %. At 2400 m this 10 Hz log's torque,
+    // Measured: at 2000 m μ +0.7 %, f_rat −0.6 %. At 2400 m this 10 Hz log's torque,
     // which drives the model, misses the controller's fast changes between its
     // samples, and the search ends at μ +11 % (265 N m, the truth 247): not asserted.
     for (row, &(depth, mu, ratio)) in rows.iter().zip(&TRUTH).take(1) {

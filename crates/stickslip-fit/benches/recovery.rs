@@ -20,7 +20,7 @@
 //! torque held on the recorded speed (`BANDWIDTH=K` its feedback's bandwidth in
 //! rad/s), each with its search ([`SearchSettings::for_drive`]); `COARSE=N`,
 //! `STARTS=N` and `POLISH=N` set the search's coarse cells, starts and polish
-//! trials; `TRUTH_BY_CELLS=1` fits nothing and prints
+//! trials, `VALLEY=1` or `0` whether the polish moves along the μ f_rat valley; `TRUTH_BY_CELLS=1` fits nothing and prints
 //! the error at the truth on models of 100 to 2000 cells (how far the search's
 //! coarse model is from the case's).
 
@@ -101,6 +101,8 @@ fn main() {
             coarse_cells: number("COARSE"),
             polish_evaluations: number("POLISH").unwrap_or(drive_default.polish_evaluations),
             starts: number("STARTS").unwrap_or(drive_default.starts),
+            polish_along_valley: std::env::var("VALLEY")
+                .map_or(drive_default.polish_along_valley, |v| v == "1"),
             ..drive_default
         };
         let result = fit(&problem, &search, &|_| {}).expect("the fit runs");

@@ -32,7 +32,9 @@
 //!    Under the tracked-speed drive ([`SearchSettings::for_drive`]) steps 2 and 3
 //!    compare the initial window alone: the coarse model's later cycles differ most
 //!    from the case's cells, while that drive's objective on the case's cells is
-//!    smooth enough near the truth for step 4 to take the subsequent window in.
+//!    smooth enough near the truth for step 4 to take the subsequent window in. Its
+//!    polish moves in the logarithms of μ, μ f_rat and ω_c, so that the valley along
+//!    μ f_rat ≈ constant is an axis of the simplex.
 //! 4. **Polish and refinement on the case's own cells**. The coarse model's optimum
 //!    lies off the fine one's, on some records by more than a refinement box (a
 //!    noiseless Well B start-up: f_rat +2.8 %, at 21 times the error of the truth), so
@@ -106,6 +108,9 @@ pub struct SearchSettings {
     /// ([`SearchSettings::for_drive`]), whose objective on the case's cells is smooth
     /// enough near the truth for the polish to take the subsequent window in.
     pub coarse_initial_window_only: bool,
+    /// Polish in the logarithms of μ, μ f_rat and ω_c instead of the parameters
+    /// scaled to their bounds: the valley along μ f_rat ≈ constant is then an axis.
+    pub polish_along_valley: bool,
 }
 
 /// Cells of the coarse model by default: a simulation costs about the square of the
@@ -123,6 +128,7 @@ impl Default for SearchSettings {
             refinement_rounds: 2,
             polish_evaluations: 40,
             coarse_initial_window_only: false,
+            polish_along_valley: false,
         }
     }
 }
@@ -130,14 +136,16 @@ impl Default for SearchSettings {
 impl SearchSettings {
     /// The default search for a drive. Under [`DriveMode::TrackedSpeed`] the coarse
     /// stage compares the initial window alone, from 12 starts, and the polish takes
-    /// up to 80 trials: on the recovery benchmark that brought 20 of 22 records within
-    /// 5 % against 17 with the prescribed speed's settings (docs/sweep-and-fit.md).
+    /// up to 80 trials along the μ f_rat valley: on the recovery benchmark that
+    /// brought 20 of 22 records within 5 % and left 3 above 1.2 times the yardstick,
+    /// against 17 and 8 with the prescribed speed's settings (docs/sweep-and-fit.md).
     pub fn for_drive(drive: DriveMode) -> Self {
         match drive {
             DriveMode::TrackedSpeed => Self {
                 starts: 12,
                 polish_evaluations: 80,
                 coarse_initial_window_only: true,
+                polish_along_valley: true,
                 ..Self::default()
             },
             DriveMode::RecordedSpeed | DriveMode::Controller => Self::default(),
@@ -254,6 +262,51 @@ struct Scaled<'a, 's, F: Fn(SearchProgress) + Sync> {
     scorer: &'s Scorer<'a, F>,
     problem: &'s Problem,
     best: std::sync::Mutex<Evaluation>,
+    frame: Frame,
+}
+
+/// The coordinates a local search moves in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Frame {
+    /// Each parameter scaled to its bounds, u = (θ − lower)/(upper − lower).
+    Bounds,
+    /// Logarithms, with f_rat replaced by the dynamic coefficient μ f_rat (`mu` and
+    /// `ratio` their indices): the valley along μ f_rat ≈ constant is then an axis.
+    /// A parameter that may be 0 or less (the locked-in torque) stays scaled to its
+    /// bounds.
+    Valley { mu: usize, ratio: usize },
+}
+
+impl Frame {
+    /// The coordinates of `values`.
+    fn forward(self, bounds: &[Bounded], values: &[f64]) -> Vec<f64> {
+        let scaled = |j: usize| (values[j] - bounds[j].lower) / bounds[j].range();
+        match self {
+            Frame::Bounds => (0..values.len()).map(scaled).collect(),
+            Frame::Valley { mu, ratio } => (0..values.len())
+                .map(|j| match j {
+                    _ if j == ratio => (values[mu] * values[ratio]).ln(),
+                    _ if bounds[j].lower > 0.0 => values[j].ln(),
+                    _ => scaled(j),
+                })
+                .collect(),
+        }
+    }
+
+    /// The parameter values at the coordinates `x` (not yet clipped to the bounds).
+    fn back(self, bounds: &[Bounded], x: &[f64]) -> Vec<f64> {
+        let scaled = |j: usize| bounds[j].lower + x[j] * bounds[j].range();
+        match self {
+            Frame::Bounds => (0..x.len()).map(scaled).collect(),
+            Frame::Valley { mu, ratio } => (0..x.len())
+                .map(|j| match j {
+                    _ if j == ratio => (x[ratio] - x[mu]).exp(),
+                    _ if bounds[j].lower > 0.0 => x[j].exp(),
+                    _ => scaled(j),
+                })
+                .collect(),
+        }
+    }
 }
 
 /// One trial of a local search before it is committed: the evaluation and the
@@ -266,14 +319,16 @@ struct ScaledTrial {
 impl<F: Fn(SearchProgress) + Sync> Scaled<'_, '_, F> {
     /// The parameter values of the scaled point `u` inside the bounds, and the
     /// squared distance by which `u` lies outside them.
-    fn values(&self, u: &[f64]) -> (Vec<f64>, f64) {
+    fn values(&self, x: &[f64]) -> (Vec<f64>, f64) {
+        let bounds = self.problem.parameters();
         let mut outside = 0.0;
         let values = self
-            .problem
-            .parameters()
+            .frame
+            .back(bounds, x)
             .iter()
-            .zip(u)
-            .map(|(b, &ui)| {
+            .zip(bounds)
+            .map(|(&v, b)| {
+                let ui = (v - b.lower) / b.range();
                 let c = ui.clamp(0.0, 1.0);
                 outside += (ui - c) * (ui - c);
                 b.lower + c * b.range()
@@ -640,6 +695,7 @@ pub fn fit(
                 &scorer,
                 &coarse,
                 start,
+                Frame::Bounds,
                 &steps,
                 settings.max_evaluations,
                 settings.tolerance,
@@ -843,34 +899,43 @@ fn choose_starts(grid: &[Evaluation], starts: usize) -> Vec<Evaluation> {
     out
 }
 
-/// Nelder-Mead on `problem` from `start` with an initial simplex of `steps` (in
-/// coordinates scaled to the bounds) along each axis, inwards where the start is on
-/// the far side: the best point inside the bounds.
+/// Nelder-Mead on `problem` from `start` with an initial simplex of `steps` (in the
+/// coordinates of `frame`) along each axis, inwards where the step would leave the
+/// bounds: the best point inside the bounds.
+#[allow(clippy::too_many_arguments)]
 fn local_search<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
     start: &Evaluation,
+    frame: Frame,
     steps: &[f64],
     budget: usize,
     tolerance: f64,
     speculate: bool,
 ) -> Evaluation {
     let bounds = problem.parameters();
-    let u0: Vec<f64> = bounds
-        .iter()
-        .zip(&start.values)
-        .map(|(b, v)| (v - b.lower) / b.range())
-        .collect();
-    let mut simplex = vec![u0.clone()];
+    let x0 = frame.forward(bounds, &start.values);
+    let inside = |x: &[f64]| {
+        frame
+            .back(bounds, x)
+            .iter()
+            .zip(bounds)
+            .all(|(&v, b)| v >= b.lower && v <= b.upper)
+    };
+    let mut simplex = vec![x0.clone()];
     for (j, &h) in steps.iter().enumerate() {
-        let mut v = u0.clone();
-        v[j] += if u0[j] + h <= 1.0 { h } else { -h };
+        let mut v = x0.clone();
+        v[j] += h;
+        if !inside(&v) {
+            v[j] = x0[j] - h;
+        }
         simplex.push(v);
     }
     let objective = Scaled {
         scorer,
         problem,
         best: std::sync::Mutex::new(start.clone()),
+        frame,
     };
     let settings = nelder_mead::Settings {
         budget,
@@ -899,15 +964,29 @@ fn polish<F: Fn(SearchProgress) + Sync>(
         return Ok(start.clone());
     }
     let bounds = problem.parameters();
+    let index = |p: Parameter| bounds.iter().position(|b| b.parameter == p);
+    let frame = match (
+        settings.polish_along_valley,
+        index(Parameter::StaticCoefficient),
+        index(Parameter::DynamicRatio),
+    ) {
+        (true, Some(mu), Some(ratio)) => Frame::Valley { mu, ratio },
+        _ => Frame::Bounds,
+    };
     let steps: Vec<f64> = relative_steps(bounds, &start.values, &REFINE_STEPS, 1e-3)
         .iter()
         .zip(bounds)
-        .map(|(h, b)| h / b.range())
+        .zip(&start.values)
+        .map(|((h, b), v)| match frame {
+            Frame::Valley { .. } if b.lower > 0.0 => (1.0 + h / v).ln(),
+            _ => h / b.range(),
+        })
         .collect();
     Ok(local_search(
         scorer,
         problem,
         start,
+        frame,
         &steps,
         settings.polish_evaluations,
         settings.tolerance,
@@ -1307,6 +1386,27 @@ pub fn default_parameters(with_locked_torque: bool) -> Vec<Bounded> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_valley_frame_goes_back_to_the_same_point_and_moves_along_mu_f_rat() {
+        let bounds = default_parameters(true);
+        let values = [0.35, 0.6, 1.2, -0.3];
+        let frame = Frame::Valley { mu: 0, ratio: 1 };
+        let x = frame.forward(&bounds, &values);
+        for (a, b) in frame.back(&bounds, &x).iter().zip(&values) {
+            assert!((a - b).abs() < 1e-12, "{a} against {b}");
+        }
+        // A step along the first axis raises μ and keeps the dynamic coefficient.
+        let mut moved = x.clone();
+        moved[0] += 0.02f64.ln_1p();
+        let v = frame.back(&bounds, &moved);
+        assert!((v[0] / values[0] - 1.02).abs() < 1e-12);
+        assert!((v[0] * v[1] - values[0] * values[1]).abs() < 1e-12);
+        assert!((v[2] - values[2]).abs() < 1e-12 && (v[3] - values[3]).abs() < 1e-12);
+        // The bounds frame is the parameters scaled to their bounds.
+        let u = Frame::Bounds.forward(&bounds, &values);
+        assert!((u[0] - (0.35 - 0.02) / (2.0 - 0.02)).abs() < 1e-12);
+    }
 
     #[test]
     fn inverts_a_small_matrix() {
