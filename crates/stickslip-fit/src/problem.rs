@@ -184,6 +184,14 @@ pub struct ProblemSettings {
     pub remove_offset: bool,
 }
 
+impl ProblemSettings {
+    /// The speed feedback's bandwidth when the drive is [`DriveMode::TrackedSpeed`]
+    /// (the other drives have none) \[rad/s\].
+    pub fn tracking_bandwidth(&self) -> Option<f64> {
+        (self.drive == DriveMode::TrackedSpeed).then_some(self.tracking_bandwidth_rad_s)
+    }
+}
+
 impl Default for ProblemSettings {
     fn default() -> Self {
         Self {

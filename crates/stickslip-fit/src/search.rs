@@ -151,6 +151,16 @@ impl SearchSettings {
             DriveMode::RecordedSpeed | DriveMode::Controller => Self::default(),
         }
     }
+
+    /// [`SearchSettings::for_drive`] with `starts` local searches where given (the
+    /// `--starts` of the command line and Python).
+    pub fn for_drive_with_starts(drive: DriveMode, starts: Option<usize>) -> Self {
+        let search = Self::for_drive(drive);
+        Self {
+            starts: starts.unwrap_or(search.starts),
+            ..search
+        }
+    }
 }
 
 /// One fitted parameter.

@@ -606,11 +606,7 @@ fn fit(
     };
     let problem = Problem::new(&case.loaded.spec, &record, &parameters, &settings)
         .map_err(|e| fit_error(py, &e))?;
-    let drive_default = SearchSettings::for_drive(drive);
-    let search = SearchSettings {
-        starts: starts.unwrap_or(drive_default.starts),
-        ..drive_default
-    };
+    let search = SearchSettings::for_drive_with_starts(drive, starts);
     let (pool, _) =
         stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let result = py

@@ -398,11 +398,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .context("every simulation of the map failed")?;
         (best, None, Some(map))
     } else {
-        let drive_default = SearchSettings::for_drive(args.drive);
         let search = SearchSettings {
-            starts: args.starts.unwrap_or(drive_default.starts),
             coarse_cells: args.coarse_cells,
-            ..drive_default
+            ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
         };
         let result = pool.install(|| fit(&problem, &search, &|p| report(p.done, p.planned)))?;
         (result.best.clone(), Some(result), None)
@@ -438,8 +436,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         mode: if args.grid { "grid" } else { "optimise" },
         drive: args.drive,
         drive_reason: args.drive.reason(),
-        tracking_bandwidth_rad_s: (args.drive == DriveMode::TrackedSpeed)
-            .then_some(args.tracking_bandwidth_rad_s),
+        tracking_bandwidth_rad_s: settings.tracking_bandwidth(),
         estimates: report.estimates.clone(),
         local_standard_errors: report.local_standard_errors.clone(),
         start_spread: report.start_spread.clone(),

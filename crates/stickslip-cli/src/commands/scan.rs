@@ -438,7 +438,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             loaded.spec.well.bit_depth_m
         );
     }
-    let drive_default = SearchSettings::for_drive(args.drive);
     let settings = ScanSettings {
         detect: DetectSettings {
             rest_rpm: args.rest_rpm,
@@ -457,10 +456,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             tracking_bandwidth_rad_s: args.tracking_bandwidth_rad_s,
             ..ProblemSettings::default()
         },
-        search: SearchSettings {
-            starts: args.starts.unwrap_or(drive_default.starts),
-            ..drive_default
-        },
+        search: SearchSettings::for_drive_with_starts(args.drive, args.starts),
     };
     if args.starts == Some(0) {
         return Err(BadOption {
@@ -701,8 +697,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         fingerprint: scan.fingerprint(),
         detect: &scan.settings().detect,
         drive: scan.settings().problem.drive,
-        tracking_bandwidth_rad_s: (scan.settings().problem.drive == DriveMode::TrackedSpeed)
-            .then_some(scan.settings().problem.tracking_bandwidth_rad_s),
+        tracking_bandwidth_rad_s: scan.settings().problem.tracking_bandwidth(),
         startups: candidates
             .iter()
             .map(|c| startup_json(c, fits.iter().find(|r| r.startup == c.index)))
