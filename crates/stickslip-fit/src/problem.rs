@@ -429,21 +429,23 @@ impl Problem {
                 s.speed_smoothing_s,
             ))
         };
-        let from_rest: Vec<f64> = record
-            .motor_torque_nm
-            .iter()
-            .map(|x| x - rest_nm.unwrap_or(0.0))
-            .collect();
         let mut drive = match s.drive {
             DriveMode::RecordedSpeed => Drive::PrescribedSpeed(recorded_speed()),
             DriveMode::Controller => Drive::Controller,
-            DriveMode::TrackedSpeed => Drive::TrackedSpeed(Tracking {
-                speed: recorded_speed(),
+            DriveMode::TrackedSpeed => {
                 // The torque's change from its level at rest (the sensor's zero and
                 // any torque the string holds): the model adds what its string holds.
-                torque: schedule(&from_rest),
-                bandwidth_rad_s: s.tracking_bandwidth_rad_s,
-            }),
+                let from_rest: Vec<f64> = record
+                    .motor_torque_nm
+                    .iter()
+                    .map(|x| x - rest_nm.unwrap_or(0.0))
+                    .collect();
+                Drive::TrackedSpeed(Tracking {
+                    speed: recorded_speed(),
+                    torque: schedule(&from_rest),
+                    bandwidth_rad_s: s.tracking_bandwidth_rad_s,
+                })
+            }
         };
         let mut target_nm = low_pass(&record.time_s, &zeroed, s.smoothing_s);
         let mut string_torque_nm = string_torque(

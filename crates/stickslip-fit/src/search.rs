@@ -104,9 +104,10 @@ pub struct SearchSettings {
     /// box on some records (a noiseless Well B start-up: f_rat +2.8 %).
     pub polish_evaluations: usize,
     /// Compare only the initial window on the coarse model (steps 2 and 3) when it
-    /// is coarser than the case's cells: its later cycles differ most from theirs. Set for the tracked-speed drive
-    /// ([`SearchSettings::for_drive`]), whose objective on the case's cells is smooth
-    /// enough near the truth for the polish to take the subsequent window in.
+    /// is coarser than the case's cells: its later cycles differ most from theirs.
+    /// Set for the tracked-speed drive ([`SearchSettings::for_drive`]), whose
+    /// objective on the case's cells is smooth enough near the truth for the polish
+    /// to take the subsequent window in.
     pub coarse_initial_window_only: bool,
     /// Polish in the logarithms of μ, μ f_rat and ω_c instead of the parameters
     /// scaled to their bounds: the valley along μ f_rat ≈ constant is then an axis.
@@ -303,6 +304,20 @@ impl Frame {
         }
     }
 
+    /// The coordinates `x` as each parameter scaled to its bounds (not yet clipped):
+    /// `x` itself in [`Frame::Bounds`].
+    fn unit(self, bounds: &[Bounded], x: &[f64]) -> Vec<f64> {
+        match self {
+            Frame::Bounds => x.to_vec(),
+            Frame::Valley { .. } => self
+                .back(bounds, x)
+                .iter()
+                .zip(bounds)
+                .map(|(v, b)| (v - b.lower) / b.range())
+                .collect(),
+        }
+    }
+
     /// The parameter values at the coordinates `x` (not yet clipped to the bounds).
     fn back(self, bounds: &[Bounded], x: &[f64]) -> Vec<f64> {
         let scaled = |j: usize| bounds[j].lower + x[j] * bounds[j].range();
@@ -334,11 +349,10 @@ impl<F: Fn(SearchProgress) + Sync> Scaled<'_, '_, F> {
         let mut outside = 0.0;
         let values = self
             .frame
-            .back(bounds, x)
+            .unit(bounds, x)
             .iter()
             .zip(bounds)
-            .map(|(&v, b)| {
-                let ui = (v - b.lower) / b.range();
+            .map(|(&ui, b)| {
                 let c = ui.clamp(0.0, 1.0);
                 outside += (ui - c) * (ui - c);
                 b.lower + c * b.range()
@@ -927,10 +941,9 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
     let x0 = frame.forward(bounds, &start.values);
     let inside = |x: &[f64]| {
         frame
-            .back(bounds, x)
+            .unit(bounds, x)
             .iter()
-            .zip(bounds)
-            .all(|(&v, b)| v >= b.lower && v <= b.upper)
+            .all(|u| (0.0..=1.0).contains(u))
     };
     let mut simplex = vec![x0.clone()];
     for (j, &h) in steps.iter().enumerate() {
