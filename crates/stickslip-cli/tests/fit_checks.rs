@@ -114,12 +114,12 @@ fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
         grid.to_str().unwrap(),
         &ONE_POINT,
     ));
-    assert!(stdout.contains("recorded-speed drive"), "{stdout}");
-    assert!(!stdout.contains("RecordedSpeed"), "{stdout}");
+    assert!(stdout.contains("tracked-speed drive"), "{stdout}");
+    assert!(!stdout.contains("TrackedSpeed"), "{stdout}");
     let json: Value =
         serde_json::from_str(&std::fs::read_to_string(grid.join("fit.json")).unwrap()).unwrap();
     assert_eq!(json["at_bound"], Value::Array(vec![]), "{json}");
-    assert_eq!(json["drive"], "recorded-speed");
+    assert_eq!(json["drive"], "tracked-speed");
 
     // μ held below the record's 0.35: the estimate ends on the upper bound.
     let out = dir.join("search");

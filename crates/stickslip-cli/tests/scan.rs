@@ -79,6 +79,11 @@ fn write_log(path: &Path) {
     std::fs::write(path, log_csv(&log, &["test log".into()])).unwrap();
 }
 
+/// The arguments of the scans that test the scan itself (start-ups found, rejected,
+/// resumed): two starts under the recorded-speed drive unless `extra` names one, which finds this 10 Hz log's
+/// friction within 1 % with them. The default tracked-speed drive needs its 12 starts
+/// and still misses this log's second start-up
+/// (`a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive`).
 fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut v = vec![
         "scan",
@@ -91,6 +96,9 @@ fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> 
         "--starts",
         "2",
     ];
+    if !extra.contains(&"--drive") {
+        v.extend(["--drive", "recorded-speed"]);
+    }
     v.extend(extra);
     v
 }

@@ -355,10 +355,11 @@ fn fit_writes_estimates_and_plots_and_names_bad_records() {
         assert!(json["estimates"][key].is_f64(), "{key}: {json}");
     }
     let mu = json["estimates"]["static_coefficient"].as_f64().unwrap();
-    // Achieved: 0.3500 (the record holds 10 N m steps of torque and 1e-4 rad/s of
-    // speed); a fit that misses the narrow valley ends 20 % off.
+    // Achieved: 0.3500 under the default tracked-speed drive (the record holds 10 N m
+    // steps of torque and 1e-4 rad/s of speed); a fit that misses the narrow valley
+    // ends 20 % off.
     assert!((mu - 0.35).abs() < 0.005, "mu {mu}");
-    assert_eq!(json["drive"], "recorded-speed");
+    assert_eq!(json["drive"], "tracked-speed");
     assert!(json["simulations"].as_u64().unwrap() > 10);
     assert!(json["wall_time_s"].as_f64().unwrap() > 0.0);
     assert!(out.join("fit.png").is_file());

@@ -14,13 +14,13 @@
 //! 20 % above that yardstick, and the median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
-//! `SKIP_NEIGHBOURHOOD=1` skips the yardstick; `DRIVE=controller` fits with the
-//! case's PI controller as the drive (the rig's gains known: those that made the
-//! record) instead of the recorded speed, `DRIVE=tracked-speed` with the recorded
-//! torque held on the recorded speed (`BANDWIDTH=K` its feedback's bandwidth in
-//! rad/s), each with its search ([`SearchSettings::for_drive`]); `COARSE=N`,
-//! `STARTS=N` and `POLISH=N` set the search's coarse cells, starts and polish
-//! trials, `VALLEY=1` or `0` whether the polish moves along the μ f_rat valley; `TRUTH_BY_CELLS=1` fits nothing and prints
+//! `SKIP_NEIGHBOURHOOD=1` skips the yardstick. The fits run under the default drive,
+//! the recorded torque held on the recorded speed (`BANDWIDTH=K` its feedback's
+//! bandwidth in rad/s); `DRIVE=recorded-speed` prescribes the recorded speed instead,
+//! `DRIVE=controller` drives with the case's PI controller (the rig's gains known:
+//! those that made the record), each with its search ([`SearchSettings::for_drive`]); `COARSE=N`,
+//! `STARTS=N`, `POLISH=N` and `ROUNDS=N` set the search's coarse cells, starts,
+//! polish trials and refinement rounds, `VALLEY=1` or `0` whether the polish moves along the μ f_rat valley; `TRUTH_BY_CELLS=1` fits nothing and prints
 //! the error at the truth on models of 100 to 2000 cells (how far the search's
 //! coarse model is from the case's).
 
@@ -101,6 +101,7 @@ fn main() {
             coarse_cells: number("COARSE"),
             polish_evaluations: number("POLISH").unwrap_or(drive_default.polish_evaluations),
             starts: number("STARTS").unwrap_or(drive_default.starts),
+            refinement_rounds: number("ROUNDS").unwrap_or(drive_default.refinement_rounds),
             polish_along_valley: std::env::var("VALLEY")
                 .map_or(drive_default.polish_along_valley, |v| v == "1"),
             ..drive_default

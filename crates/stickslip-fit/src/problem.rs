@@ -6,6 +6,12 @@
 //! drive's current, so it holds the top drive's inertia (paper section 5.1). It is
 //! compared with the simulated τ_m = τ(0) + I_TD dω_TD/dt (paper eq. 10).
 //!
+//! **Drive** ([`DriveMode`]). By default the recorded torque drives the model's top
+//! drive, held on the recorded speed by a slow feedback ([`DriveMode::TrackedSpeed`]),
+//! so that the speed's measurement noise reaches the string only low-passed; the
+//! recorded speed prescribed as it is ([`DriveMode::RecordedSpeed`]) and the case's
+//! own controller ([`DriveMode::Controller`]) are the others.
+//!
 //! **Windows.** With P the limit-cycle period of the record (the autocorrelation of
 //! its torque from the rise to the break-off peak on, [`stickslip::Metrics`]) and t_pk the break-off
 //! peak (the largest torque within one period of the torque first reaching half its
@@ -87,14 +93,19 @@ pub enum DriveMode {
     /// The recorded top-drive speed is prescribed (smoothed), the motor torque is what
     /// that motion takes. Needs no controller gains, setpoint filter or torque limit
     /// of the rig, which are seldom known, and the simulated surface boundary is the
-    /// recorded one, so the error measures the string and its friction alone.
-    #[default]
+    /// recorded one. But the speed's measurement noise is prescribed too, and while
+    /// the string slips the velocity-weakening friction amplifies it and moves the
+    /// later slips (docs/sweep-and-fit.md).
     RecordedSpeed,
     /// The case's top drive and PI controller, with the case's setpoint, as in a
     /// simulation. Only as good as the case's gains and setpoint.
     Controller,
-    /// The recorded motor torque drives the top drive, with a feedback that keeps it
-    /// on the recorded speed at low frequencies ([`Drive::TrackedSpeed`]).
+    /// The default: the recorded motor torque drives the top drive, with a feedback
+    /// that keeps it on the recorded speed at low frequencies
+    /// ([`Drive::TrackedSpeed`]). Needs no controller gains either, and the speed's
+    /// noise reaches the string only low-passed, so the best error near the truth is
+    /// the noise floor (docs/sweep-and-fit.md).
+    #[default]
     TrackedSpeed,
 }
 
@@ -195,7 +206,7 @@ impl ProblemSettings {
 impl Default for ProblemSettings {
     fn default() -> Self {
         Self {
-            drive: DriveMode::RecordedSpeed,
+            drive: DriveMode::default(),
             smoothing_s: 0.2,
             speed_smoothing_s: 0.0,
             period_s: None,

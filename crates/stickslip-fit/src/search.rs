@@ -119,7 +119,17 @@ pub struct SearchSettings {
 pub const DEFAULT_COARSE_CELLS: usize = 200;
 
 impl Default for SearchSettings {
+    /// The search of the default drive: [`SearchSettings::for_drive`] of
+    /// [`DriveMode::default`].
     fn default() -> Self {
+        Self::for_drive(DriveMode::default())
+    }
+}
+
+impl SearchSettings {
+    /// The search under a prescribed or controlled speed ([`DriveMode::RecordedSpeed`],
+    /// [`DriveMode::Controller`]).
+    fn prescribed() -> Self {
         Self {
             starts: 8,
             max_evaluations: 40,
@@ -132,9 +142,7 @@ impl Default for SearchSettings {
             polish_along_valley: false,
         }
     }
-}
 
-impl SearchSettings {
     /// The default search for a drive. Under [`DriveMode::TrackedSpeed`] the coarse
     /// stage compares the initial window alone, from 12 starts, and the polish takes
     /// up to 80 trials along the μ f_rat valley: on the recovery benchmark that
@@ -147,9 +155,9 @@ impl SearchSettings {
                 polish_evaluations: 80,
                 coarse_initial_window_only: true,
                 polish_along_valley: true,
-                ..Self::default()
+                ..Self::prescribed()
             },
-            DriveMode::RecordedSpeed | DriveMode::Controller => Self::default(),
+            DriveMode::RecordedSpeed | DriveMode::Controller => Self::prescribed(),
         }
     }
 
@@ -1012,7 +1020,10 @@ fn polish<F: Fn(SearchProgress) + Sync>(
         frame,
         &steps,
         settings.polish_evaluations,
-        settings.tolerance,
+        std::env::var("PTOL")
+            .ok()
+            .and_then(|a| a.parse().ok())
+            .unwrap_or(settings.tolerance),
         speculate,
     ))
 }

@@ -14,8 +14,45 @@ fn small_well_b(duration_s: f64) -> stickslip::CaseSpec {
     spec
 }
 
+/// The errors a round trip under `drive` (with its own search) must stay within:
+/// μ, f_rat and ω_c, relative.
+struct Limits {
+    mu: f64,
+    ratio: f64,
+    threshold: f64,
+}
+
 #[test]
 fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
+    // At about five to seven times the errors achieved (0.03 %, 0.015 %, 0.19 % with
+    // the torques low-passed in three passes; 0.03 %, 0.09 %, 0.27 % with one; before
+    // the polish on the case's own cells, 0.31 %, 0.17 %, 0.41 %).
+    round_trip(
+        DriveMode::RecordedSpeed,
+        Limits {
+            mu: 0.0015,
+            ratio: 0.001,
+            threshold: 0.012,
+        },
+    );
+}
+
+#[test]
+fn a_noisy_record_is_fitted_back_under_the_default_tracked_drive() {
+    // At about five times the errors achieved (+0.089 %, −0.057 %, −0.37 %; the
+    // recorded-speed drive does better on this 200-cell record, whose coarse model
+    // is the case's own).
+    round_trip(
+        DriveMode::default(),
+        Limits {
+            mu: 0.0045,
+            ratio: 0.003,
+            threshold: 0.018,
+        },
+    );
+}
+
+fn round_trip(drive: DriveMode, limits: Limits) {
     // 40 s: the start-up, the break-off peak near 9 s and about three 10 s cycles.
     let truth = small_well_b(40.0);
     let (mu, ratio, threshold) = (
@@ -32,7 +69,7 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
     base.friction.dynamic_ratio = 0.9;
     base.friction.threshold_speed_rad_s = 0.5;
     let settings = ProblemSettings {
-        drive: DriveMode::RecordedSpeed,
+        drive,
         ..ProblemSettings::default()
     };
     let problem = Problem::new(&base, &rec, &default_parameters(false), &settings).unwrap();
@@ -41,7 +78,7 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
         "windows: period {:?} s, peak at {:.2} s, initial {:?}, subsequent {:?}",
         w.period_s, w.peak_time_s, w.initial_s, w.subsequent_s
     );
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let result = fit(&problem, &SearchSettings::for_drive(drive), &|_| {}).unwrap();
     for e in &result.estimates {
         println!(
             "{} = {:.4}, local s.e. {:?}, spread over starts {:?} (bounds {}..{})",
@@ -65,14 +102,14 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
         estimate(Parameter::ThresholdSpeed).value,
     );
     println!(
-        "true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.4}, {ratio_fit:.4}, \
-         {threshold_fit:.4}"
+        "{drive}: true mu {mu}, ratio {ratio}, threshold {threshold}; fitted {mu_fit:.5}, \
+         {ratio_fit:.5}, {threshold_fit:.5} ({:+.3} %, {:+.3} %, {:+.3} %)",
+        100.0 * (mu_fit / mu - 1.0),
+        100.0 * (ratio_fit / ratio - 1.0),
+        100.0 * (threshold_fit / threshold - 1.0)
     );
     // Every parameter is pinned by this record: off its bounds, with a standard
-    // error far below the estimate. So all three are asserted, ω_c too, at about five
-    // to seven times the errors achieved (0.03 %, 0.015 %, 0.19 % with the torques
-    // low-passed in three passes; 0.03 %, 0.09 %, 0.27 % with one; before the polish
-    // on the case's own cells, 0.31 %, 0.17 %, 0.41 %).
+    // error far below the estimate. So all three are asserted, ω_c too.
     for e in &result.estimates {
         assert!(!e.at_bound, "{} at a bound: {}", e.parameter, e.value);
         let se = e.local_standard_error.expect("a local standard error");
@@ -83,13 +120,13 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
         );
     }
     assert!(e_pinned(&result), "a parameter is reported as not pinned");
-    assert!(rel(mu_fit, mu) < 0.0015, "mu {mu_fit} vs {mu}");
+    assert!(rel(mu_fit, mu) < limits.mu, "mu {mu_fit} vs {mu}");
     assert!(
-        rel(ratio_fit, ratio) < 0.001,
+        rel(ratio_fit, ratio) < limits.ratio,
         "ratio {ratio_fit} vs {ratio}"
     );
     assert!(
-        rel(threshold_fit, threshold) < 0.012,
+        rel(threshold_fit, threshold) < limits.threshold,
         "threshold {threshold_fit} vs {threshold}"
     );
 }

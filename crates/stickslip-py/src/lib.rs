@@ -523,14 +523,14 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
 
 /// Fit the friction of `case` to a recorded start-up (time \[s\], top-drive speed
 /// \[rpm\], torque \[N m\], optionally bit speed \[rpm\]), as `stickslip fit`:
-/// `drive` is `recorded-speed`, `tracked-speed` (with `tracking_bandwidth_rad_s`) or
+/// `drive` is `tracked-speed` (with `tracking_bandwidth_rad_s`), `recorded-speed` or
 /// `controller`; `bounds` maps parameter names
 /// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
 /// upper)`; `jobs` threads (default: the cores). The GIL is released. Returns the JSON
 /// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
 /// the parameters' case keys.
 #[pyfunction]
-#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="recorded-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0))]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="tracked-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,

@@ -31,7 +31,8 @@ def test_the_fit_finds_the_friction_the_record_was_made_with(record):
     case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
     rec = {"time_s": trend["time_s"], "top_drive_speed_rpm": trend["top_drive_speed_rpm"],
            "torque_nm": trend["motor_torque_nm"]}
-    result = stickslip.fit(case, rec, starts=3)
+    result = stickslip.fit(case, rec, drive="recorded-speed", starts=3)
+    assert result.result["drive"] == "recorded-speed"
     e = result.estimates
     assert e["static_coefficient"] == pytest.approx(0.35, abs=0.005)
     assert e["dynamic_ratio"] == pytest.approx(0.6, abs=0.01)
@@ -41,14 +42,14 @@ def test_the_fit_finds_the_friction_the_record_was_made_with(record):
                                "friction.threshold_speed_rad_s"}
 
 
-def test_the_tracked_speed_drive_replays_the_record_at_the_truth(record):
+def test_the_default_tracked_speed_drive_replays_the_record_at_the_truth(record):
     # The record is a controller run without noise: driven by its own torque and held
-    # on its speed, the model replays it exactly at the truth.
+    # on its speed (the default drive), the model replays it exactly at the truth.
     trend, _ = record
     case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
     rec = {"time_s": trend["time_s"], "top_drive_speed_rpm": trend["top_drive_speed_rpm"],
            "torque_nm": trend["motor_torque_nm"]}
-    result = stickslip.fit(case, rec, drive="tracked-speed", starts=3)
+    result = stickslip.fit(case, rec, starts=3)
     e = result.estimates
     assert result.result["drive"] == "tracked-speed"
     assert e["static_coefficient"] == pytest.approx(0.35, abs=0.005)

@@ -89,12 +89,12 @@ pub struct Args {
     #[arg(long, value_name = "FROM:TO", value_parser = parse_range, allow_hyphen_values = true)]
     pub window: Option<(f64, f64)>,
 
-    /// What drives the model: `recorded-speed` (the record's top-drive speed, no
-    /// controller gains needed), `tracked-speed` (the record's motor torque, held on
-    /// its speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise reaches
-    /// the string only low-passed) or `controller` (the case's PI controller and
-    /// setpoint).
-    #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_drive)]
+    /// What drives the model: `tracked-speed` (the record's motor torque, held on its
+    /// speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise reaches the
+    /// string only low-passed; no controller gains needed), `recorded-speed` (the
+    /// record's top-drive speed, prescribed with its noise) or `controller` (the case's
+    /// PI controller and setpoint).
+    #[arg(long, value_name = "MODE", default_value = "tracked-speed", value_parser = parse_drive)]
     pub drive: DriveMode,
 
     /// Also fit the locked-in torque at the start (initial.locked_torque_fraction).
@@ -143,8 +143,8 @@ pub struct Args {
     /// the case's cells); default 200, or the case's cells when fewer.
     #[arg(long, value_name = "N")]
     pub coarse_cells: Option<usize>,
-    /// Local searches on the coarse model from the best grid points (default 8, 12
-    /// with `--drive tracked-speed`).
+    /// Local searches on the coarse model from the best grid points (default 12, 8
+    /// with `--drive recorded-speed` or `controller`).
     #[arg(long, value_name = "N")]
     pub starts: Option<usize>,
 

@@ -129,17 +129,17 @@ pub struct Args {
     #[arg(long, value_name = "KN", default_value_t = 50.0)]
     pub hook_load_tolerance_kn: f64,
 
-    /// What drives each fit's model: `recorded-speed` (the log's top-drive speed) or
-    /// `tracked-speed` (the log's torque, held on its speed by a feedback of
-    /// --tracking-bandwidth-rad-s: the speed's noise reaches the string only low-passed), as
-    /// `stickslip fit --drive`.
-    #[arg(long, value_name = "MODE", default_value = "recorded-speed", value_parser = parse_scan_drive)]
+    /// What drives each fit's model: `tracked-speed` (the log's torque, held on its
+    /// speed by a feedback of --tracking-bandwidth-rad-s: the speed's noise reaches the
+    /// string only low-passed) or `recorded-speed` (the log's top-drive speed,
+    /// prescribed with its noise), as `stickslip fit --drive`.
+    #[arg(long, value_name = "MODE", default_value = "tracked-speed", value_parser = parse_scan_drive)]
     pub drive: DriveMode,
     /// Bandwidth of the speed feedback of `--drive tracked-speed` (rad/s).
     #[arg(long, value_name = "RAD_S", default_value_t = ProblemSettings::default().tracking_bandwidth_rad_s, value_parser = super::positive_number, allow_hyphen_values = true)]
     pub tracking_bandwidth_rad_s: f64,
-    /// Local searches of each fit, from the best coarse-grid points (default 8, 12
-    /// with `--drive tracked-speed`).
+    /// Local searches of each fit, from the best coarse-grid points (default 12, 8
+    /// with `--drive recorded-speed`).
     #[arg(long, value_name = "N")]
     pub starts: Option<usize>,
 

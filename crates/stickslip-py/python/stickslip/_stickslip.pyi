@@ -58,7 +58,7 @@ def fit(
     speed_rpm: List[float],
     torque_nm: List[float],
     bit_speed_rpm: Optional[List[float]] = None,
-    drive: str = "recorded-speed",
+    drive: str = "tracked-speed",
     fit_locked_torque: bool = False,
     bounds: Optional[Dict[str, Tuple[float, float]]] = None,
     starts: Optional[int] = None,

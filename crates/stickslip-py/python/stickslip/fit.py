@@ -90,7 +90,7 @@ def fit(
     torque_unit: str = "N.m",
     bit_speed_column: Optional[str] = None,
     window_s: Optional[Tuple[float, float]] = None,
-    drive: str = "recorded-speed",
+    drive: str = "tracked-speed",
     fit_locked_torque: bool = False,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
     starts: Optional[int] = None,
@@ -101,17 +101,18 @@ def fit(
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
     recorded start-up, bit off bottom, from rest: a coarse grid, then Nelder-Mead from
-    its best ``starts`` points (default 8, 12 with ``drive="tracked-speed"``), the simulations on ``jobs`` threads (default: the
+    its best ``starts`` points (default 12, 8 with ``drive="recorded-speed"``), the simulations on ``jobs`` threads (default: the
     cores), the GIL released.
 
     ``record`` is a CSV path (columns and units as ``stickslip fit``'s options:
     ``speed_unit`` ``rpm`` or ``rad/s``, ``torque_unit`` ``N.m``, ``kN.m`` or
     ``ft-lbf``; ``window_s`` cuts it to a record-time window), or a dict / DataFrame
     with ``time_s``, ``top_drive_speed_rpm``, ``torque_nm`` (and optionally
-    ``bit_speed_rpm``). ``drive="recorded-speed"`` drives the model with the recorded
-    speed, ``"tracked-speed"`` with the recorded torque held on the recorded speed by a
-    feedback of ``tracking_bandwidth_rad_s`` (the speed's noise reaches the string only
-    low-passed), ``"controller"`` with the case's controller. ``bounds`` narrows the search,
+    ``bit_speed_rpm``). ``drive="tracked-speed"`` (the default) drives the model with
+    the recorded torque held on the recorded speed by a feedback of
+    ``tracking_bandwidth_rad_s`` (the speed's noise reaches the string only
+    low-passed), ``"recorded-speed"`` with the recorded speed prescribed,
+    ``"controller"`` with the case's controller. ``bounds`` narrows the search,
     e.g. ``{"static_coefficient": (0.2, 0.5)}``.
     """
     read = dict(
