@@ -1020,10 +1020,7 @@ fn polish<F: Fn(SearchProgress) + Sync>(
         frame,
         &steps,
         settings.polish_evaluations,
-        std::env::var("PTOL")
-            .ok()
-            .and_then(|a| a.parse().ok())
-            .unwrap_or(settings.tolerance),
+        settings.tolerance,
         speculate,
     ))
 }
