@@ -336,9 +336,8 @@ fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() 
         out_s,
         "--set",
         "simulation.cells=120",
-        "--drive",
-        "tracked-speed",
     ];
+    // No --drive: the default is the tracked speed.
     ok(&args);
     let rows = startups(&out);
     // Measured: at 2000 m μ +0.7 %, f_rat −0.6 %. At 2400 m this 10 Hz log's torque,

@@ -2,18 +2,23 @@
 //! a controller-driven run with noise on torque and speed is fitted back from the
 //! default bounds. `cargo run --release -p stickslip-fit --example round_trips
 //! [STARTS] [CELLS]` prints the true and fitted parameters, the error at each and the
-//! simulations used (docs/sweep-and-fit.md quotes its output).
+//! simulations used, under the default drive and search (STARTS: its 12 local searches
+//! by default).
 
 use std::time::Instant;
 use stickslip::{RPM, samples};
 use stickslip_fit::synthetic::noisy_record;
-use stickslip_fit::{Problem, ProblemSettings, SearchSettings, default_parameters, fit};
+use stickslip_fit::{DriveMode, Problem, ProblemSettings, SearchSettings, default_parameters, fit};
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let starts: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(8);
+    let starts: Option<usize> = args.next().and_then(|s| s.parse().ok());
     let cells: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(250);
-    println!("{starts} local searches, {cells} cells, 60 s records, noise 120 N m and 0.1 rpm");
+    let settings = SearchSettings::for_drive_with_starts(DriveMode::default(), starts);
+    println!(
+        "{} local searches, {cells} cells, 60 s records, noise 120 N m and 0.1 rpm",
+        settings.starts
+    );
     for (mu, ratio, threshold) in [
         (0.3, 0.65, 1.5),
         (0.4, 0.5, 1.0),
@@ -35,10 +40,6 @@ fn main() {
         )
         .expect("valid problem");
         let start = Instant::now();
-        let settings = SearchSettings {
-            starts,
-            ..SearchSettings::default()
-        };
         let result = fit(&problem, &settings, &|_| {}).expect("the fit runs");
         let at_truth = problem
             .evaluate(&[mu, ratio, threshold])

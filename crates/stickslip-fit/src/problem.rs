@@ -27,10 +27,10 @@
 //! ([`MIN_DROP_FRACTION`]); [`Problem::new`] rejects any other record, which would
 //! fit to nonsense.
 //!
-//! **Smoothing.** The motor torque of a prescribed speed holds I_TD dω/dt, which
-//! differentiates the record's speed noise: 0.3 rpm of noise at 100 Hz is about
-//! 13 kN m of torque noise on a 2900 kg m² top drive. The recorded speed is
-//! prescribed as it is (the string is driven by the real motion; smoothing it would
+//! **Smoothing.** Under [`DriveMode::RecordedSpeed`] the motor torque of the prescribed
+//! speed holds I_TD dω/dt, which differentiates the record's speed noise: 0.3 rpm of
+//! noise at 100 Hz is about 13 kN m of torque noise on a 2900 kg m² top drive. The
+//! recorded speed is then prescribed as it is (the string is driven by the real motion; smoothing it would
 //! change the friction's response, which is not linear), and the simulated and the
 //! recorded torque are both passed through the same low-pass filter before they are
 //! compared ([`low_pass`]: a centred moving average of `smoothing_s` applied

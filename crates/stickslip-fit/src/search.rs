@@ -37,10 +37,11 @@
 //!    μ f_rat ≈ constant is an axis of the simplex.
 //! 4. **Polish and refinement on the case's own cells**. The coarse model's optimum
 //!    lies off the fine one's, on some records by more than a refinement box (a
-//!    noiseless Well B start-up: f_rat +2.8 %, at 21 times the error of the truth), so
-//!    first a Nelder-Mead search on the case's cells from the best coarse result,
-//!    with a simplex of the refinement's steps ([`SearchSettings::polish_evaluations`]
-//!    trials; on that record the error fell from 1118 to 471 N m, f_rat to +1.7 %).
+//!    noiseless Well B start-up under the recorded-speed drive: f_rat +2.8 %, at 21
+//!    times the error of the truth), so first a Nelder-Mead search on the case's
+//!    cells from the best coarse result, with a simplex of the refinement's steps
+//!    ([`SearchSettings::polish_evaluations`] trials; on that record the error fell
+//!    from 1118 to 471 N m, f_rat to +1.7 %).
 //!    The coarse model also ranks the valleys otherwise than the case's cells on
 //!    some records, so every coarse result is simulated on the case's cells; when the
 //!    best there is another than the coarse model's best (and lies outside its
@@ -101,7 +102,8 @@ pub struct SearchSettings {
     /// Most simulations of the Nelder-Mead search on the case's own cells from each
     /// coarse result before it is refined (module docs, step 4); 0 for none. The
     /// coarse model's optimum lies off the fine one's by more than the refinement's
-    /// box on some records (a noiseless Well B start-up: f_rat +2.8 %).
+    /// box on some records (a noiseless Well B start-up under the recorded-speed
+    /// drive: f_rat +2.8 %).
     pub polish_evaluations: usize,
     /// Compare only the initial window on the coarse model (steps 2 and 3) when it
     /// is coarser than the case's cells: its later cycles differ most from theirs.

@@ -24,7 +24,7 @@ struct Limits {
 
 #[test]
 fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
-    // At about five to seven times the errors achieved (0.03 %, 0.015 %, 0.19 % with
+    // At about five to seven times the errors achieved (0.04 %, 0.014 %, 0.19 % with
     // the torques low-passed in three passes; 0.03 %, 0.09 %, 0.27 % with one; before
     // the polish on the case's own cells, 0.31 %, 0.17 %, 0.41 %).
     round_trip(

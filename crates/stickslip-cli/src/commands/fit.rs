@@ -29,7 +29,8 @@ use stickslip_study::thread_pool;
 /// and top-drive torque as the rig logs it (optionally bit speed), under stickslip's
 /// SI names or the rig mnemonics (TIME, RPMA/SRPM, TQA/STOR), in the units its header
 /// or units row names (`TQA (kN.m)`); see docs/sweep-and-fit.md. By default the recorded
-/// top-drive speed drives the model (no controller gains needed) and the static
+/// torque drives the model, held on the recorded speed by a slow feedback (--drive; no
+/// controller gains needed), and the static
 /// coefficient, the dynamic ratio and the threshold speed are found by minimising
 /// the RMS error between recorded and simulated torque over the first cycle and a
 /// half and over the two cycles after it (paper section 5.2): first guesses from the

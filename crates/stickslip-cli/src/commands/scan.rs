@@ -46,7 +46,7 @@ use stickslip_study::{Fingerprint, fingerprint_path, thread_pool};
 /// A start-up with the bit within --on-bottom-tolerance-m of the hole depth, the bit
 /// depth or block position moving more than --axial-tolerance-m, or the hook load
 /// swinging more than --hook-load-tolerance-kn is rejected, with its reason. Each
-/// accepted start-up is fitted as `stickslip fit` does (recorded-speed drive or
+/// accepted start-up is fitted as `stickslip fit` does (tracked-speed drive or
 /// --drive, μ, f_rat, ω_c) with the case's bit depth replaced by the log's median bit depth over
 /// the start-up. Writes DIR/startups.csv (every start-up found: status, times, depth,
 /// estimates with their local standard errors and spread over starts, RMS error,

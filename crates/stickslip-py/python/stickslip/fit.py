@@ -101,7 +101,7 @@ def fit(
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
     recorded start-up, bit off bottom, from rest: a coarse grid, then Nelder-Mead from
-    its best ``starts`` points (default 12, 8 with ``drive="recorded-speed"``), the simulations on ``jobs`` threads (default: the
+    its best ``starts`` points (default 12, 8 with ``drive="recorded-speed"`` or ``"controller"``), the simulations on ``jobs`` threads (default: the
     cores), the GIL released.
 
     ``record`` is a CSV path (columns and units as ``stickslip fit``'s options:
