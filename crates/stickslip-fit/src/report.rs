@@ -29,7 +29,7 @@ pub struct Report {
     /// Standard deviation over the converged local searches (search only, at least
     /// two).
     pub start_spread: BTreeMap<&'static str, f64>,
-    /// Local searches that ended within 10 % of the best error (search only).
+    /// Converged local searches ([`crate::FitResult::converged_starts`]; search only).
     pub converged_starts: Option<usize>,
     /// Parameters whose estimate lies within [`AT_BOUND_FRACTION`] of the range of a
     /// search bound.

@@ -57,7 +57,9 @@
 //!    correlation length (neighbouring samples of a smoothed 100 Hz record are not
 //!    independent errors): C = 2 g σ² H⁻¹ / N. A parameter whose standard error
 //!    exceeds [`PINNED_FRACTION`] of its value, whose spread over the coarse searches
-//!    that ended near the best exceeds [`SPREAD_FRACTION`] of it, or whose curvature
+//!    that converged (ended near the best, or under the tracked-speed drive came near
+//!    the best on the case's cells, [`SearchSettings::converged_on_cells`]) exceeds
+//!    [`SPREAD_FRACTION`] of it, or whose curvature
 //!    is not positive,
 //!    is reported as not pinned by the record ([`Estimate::pinned`]); ω_c often is
 //!    not. The spread of the coarse local searches that converged is reported too
@@ -78,6 +80,16 @@ pub const AT_BOUND_FRACTION: f64 = 0.01;
 /// Local searches whose objective ends within this fraction above the best count as
 /// converged for [`Estimate::start_spread`].
 pub const CONVERGED_FRACTION: f64 = 0.1;
+
+/// Under the tracked-speed drive ([`SearchSettings::converged_on_cells`]), local
+/// searches whose result, simulated on the case's own cells, comes within this
+/// fraction above the best there count as converged too ([`Estimate::start_spread`]):
+/// the case's cells do not tell them apart before the polish. On the recovery
+/// benchmark that takes in, on #20 (μ 30 % off), 12 coarse results within 19 % of
+/// each other on the case's cells whose μ runs from 0.28 to 0.46 (the truth 0.445), so
+/// that μ and f_rat are reported not pinned there, as f_rat is on #15 (μ +5.1 %); no
+/// record within 5 % of the truth gets μ or f_rat flagged by it (ω_c: 4 more).
+pub const CONVERGED_ON_CELLS_FRACTION: f64 = 0.2;
 
 /// How hard to search (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -114,6 +126,13 @@ pub struct SearchSettings {
     /// Polish in the logarithms of μ, μ f_rat and ω_c instead of the parameters
     /// scaled to their bounds: the valley along μ f_rat ≈ constant is then an axis.
     pub polish_along_valley: bool,
+    /// Count a local search as converged also when its result on the case's own cells
+    /// comes within this fraction of the best there ([`CONVERGED_ON_CELLS_FRACTION`]
+    /// under the tracked-speed drive); `None` for the coarse model's errors alone.
+    /// Not under the prescribed speed, whose errors at unpolished points are the
+    /// noise's lottery: with 0.2 there it flagged μ and f_rat on three records within
+    /// 3 % of the truth (#8, #17, #18).
+    pub converged_on_cells: Option<f64>,
 }
 
 /// Cells of the coarse model by default: a simulation costs about the square of the
@@ -142,6 +161,7 @@ impl SearchSettings {
             polish_evaluations: 40,
             coarse_initial_window_only: false,
             polish_along_valley: false,
+            converged_on_cells: None,
         }
     }
 
@@ -157,6 +177,7 @@ impl SearchSettings {
                 polish_evaluations: 80,
                 coarse_initial_window_only: true,
                 polish_along_valley: true,
+                converged_on_cells: Some(CONVERGED_ON_CELLS_FRACTION),
                 ..Self::prescribed()
             },
             DriveMode::RecordedSpeed | DriveMode::Controller => Self::prescribed(),
@@ -185,9 +206,11 @@ pub struct Estimate {
     /// (module docs, step 3), a sensitivity that understates the actual error several
     /// times; `None` if the curvature is singular there.
     pub local_standard_error: Option<f64>,
-    /// Standard deviation of this parameter's estimate over the local searches that
-    /// ended within [`CONVERGED_FRACTION`] of the best objective; `None` when fewer
-    /// than two did.
+    /// Standard deviation of this parameter's estimate over the converged local
+    /// searches on the coarse model: those that ended within [`CONVERGED_FRACTION`]
+    /// of the best objective there, or (with [`SearchSettings::converged_on_cells`])
+    /// whose result comes within that fraction of the best on the case's own cells;
+    /// `None` when fewer than two did.
     pub start_spread: Option<f64>,
     /// The bounds searched.
     pub lower: f64,
@@ -219,8 +242,7 @@ pub struct FitResult {
     /// Correlation matrix of the estimates (rows and columns in parameter order);
     /// `None` if the curvature is singular.
     pub correlation: Option<Vec<Vec<f64>>>,
-    /// Local searches that ended within [`CONVERGED_FRACTION`] of the best objective
-    /// (those [`Estimate::start_spread`] is over).
+    /// Converged local searches (those [`Estimate::start_spread`] is over).
     pub converged_starts: usize,
     /// Simulations run: grid, local searches and uncertainty.
     pub simulations: usize,
@@ -740,19 +762,6 @@ pub fn fit(
         .collect::<Vec<_>>();
     let mut coarse_best: Vec<Evaluation> = coarse_results;
     coarse_best.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
-    let converged: Vec<&Evaluation> = coarse_best
-        .iter()
-        .filter(|e| e.objective_nm <= (1.0 + CONVERGED_FRACTION) * coarse_best[0].objective_nm)
-        .collect();
-    let spread = |j: usize| -> Option<f64> {
-        let m = converged.len();
-        (m >= 2).then(|| {
-            let mean = converged.iter().map(|e| e.values[j]).sum::<f64>() / m as f64;
-            let ss: f64 = converged.iter().map(|e| (e.values[j] - mean).powi(2)).sum();
-            (ss / (m - 1) as f64).sqrt()
-        })
-    };
-
     // Step 4: the refinement on the case's own cells around the best distinct coarse
     // results (apart by more than a refinement box), each polished first; the best
     // refined point wins. Every coarse result is simulated on the case's cells: the
@@ -764,6 +773,31 @@ pub fn fit(
         .par_iter()
         .map(|e| scorer.evaluate(problem, &e.values, f64::INFINITY))
         .collect();
+    // The converged local searches: near the best on the coarse model, or on the
+    // case's cells (`on_cells` is in the order of `coarse_best`).
+    let best_on_cells = on_cells
+        .iter()
+        .map(|e| e.objective_nm)
+        .fold(f64::INFINITY, f64::min);
+    let converged: Vec<&Evaluation> = coarse_best
+        .iter()
+        .zip(&on_cells)
+        .filter(|(e, c)| {
+            e.objective_nm <= (1.0 + CONVERGED_FRACTION) * coarse_best[0].objective_nm
+                || settings
+                    .converged_on_cells
+                    .is_some_and(|f| c.objective_nm <= (1.0 + f) * best_on_cells)
+        })
+        .map(|(e, _)| e)
+        .collect();
+    let spread = |j: usize| -> Option<f64> {
+        let m = converged.len();
+        (m >= 2).then(|| {
+            let mean = converged.iter().map(|e| e.values[j]).sum::<f64>() / m as f64;
+            let ss: f64 = converged.iter().map(|e| (e.values[j] - mean).powi(2)).sum();
+            (ss / (m - 1) as f64).sqrt()
+        })
+    };
     let distinct = |a: &Evaluation, b: &Evaluation| {
         a.values
             .iter()

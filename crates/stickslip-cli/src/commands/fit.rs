@@ -260,7 +260,9 @@ struct FitJson<'a> {
     /// honest spread than the local standard errors. Empty with fewer than two.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     start_spread: BTreeMap<&'static str, f64>,
-    /// Local searches that ended within 10 % of the best error.
+    /// Converged local searches: within 10 % of the best error on the coarse model
+    /// (or, under the tracked-speed drive, their result within 20 % of the best on the
+    /// case's cells).
     #[serde(skip_serializing_if = "Option::is_none")]
     converged_starts: Option<usize>,
     /// Parameters whose estimate lies within 1 % of the range of a search bound
@@ -533,7 +535,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             && c < 2
         {
             println!(
-                "  ({c} local search ended within 10 % of the best error: no spread over starts)"
+                "  ({c} local search converged, near the best error on the coarse model or on the case's cells: no spread over starts)"
             );
         }
         println!("rerun the case with: --set {}", report.set.join(" --set "));
