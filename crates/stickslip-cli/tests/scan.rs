@@ -80,8 +80,8 @@ fn write_log(path: &Path) {
 }
 
 /// The arguments of the scans that test the scan itself (start-ups found, rejected,
-/// resumed): two starts under the recorded-speed drive unless `extra` names one, which finds this 10 Hz log's
-/// friction within 1 % with them. The default tracked-speed drive needs its 12 starts
+/// resumed): two starts under the recorded-speed drive unless `extra` names one; that
+/// drive finds this 10 Hz log's friction within 1 % with them. The default tracked-speed drive needs its 12 starts
 /// and still misses this log's second start-up
 /// (`a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive`).
 fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {

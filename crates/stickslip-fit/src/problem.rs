@@ -30,10 +30,10 @@
 //! **Smoothing.** Under [`DriveMode::RecordedSpeed`] the motor torque of the prescribed
 //! speed holds I_TD dω/dt, which differentiates the record's speed noise: 0.3 rpm of
 //! noise at 100 Hz is about 13 kN m of torque noise on a 2900 kg m² top drive. The
-//! recorded speed is then prescribed as it is (the string is driven by the real motion; smoothing it would
-//! change the friction's response, which is not linear), and the simulated and the
-//! recorded torque are both passed through the same low-pass filter before they are
-//! compared ([`low_pass`]: a centred moving average of `smoothing_s` applied
+//! recorded speed is then prescribed as it is (the string is driven by the real
+//! motion; smoothing it would change the friction's response, which is not linear),
+//! and the simulated and the recorded torque are both passed through the same
+//! low-pass filter before they are compared ([`low_pass`]: a centred moving average of `smoothing_s` applied
 //! [`SMOOTHING_PASSES`] times, a bell-shaped kernel of zero phase; once for a record
 //! sampled more coarsely than [`MIN_SAMPLES_PER_PASS`] samples a pass). A linear filter
 //! commutes with d/dt, so the inertia terms of both stay alike, and what is left of

@@ -88,7 +88,8 @@ pub const CONVERGED_FRACTION: f64 = 0.1;
 /// benchmark that takes in, on #20 (μ 30 % off), 12 coarse results within 19 % of
 /// each other on the case's cells whose μ runs from 0.28 to 0.46 (the truth 0.445), so
 /// that μ and f_rat are reported not pinned there, as f_rat is on #15 (μ +5.1 %); no
-/// record within 5 % of the truth gets μ or f_rat flagged by it (ω_c: 4 more).
+/// record within 5 % of the truth gets μ or f_rat flagged by it (ω_c is flagged on 9
+/// of 22 records instead of 4).
 pub const CONVERGED_ON_CELLS_FRACTION: f64 = 0.2;
 
 /// How hard to search (module docs).
@@ -775,10 +776,10 @@ pub fn fit(
         .collect();
     // The converged local searches: near the best on the coarse model, or on the
     // case's cells (`on_cells` is in the order of `coarse_best`).
-    let best_on_cells = on_cells
+    let best_cell = on_cells
         .iter()
-        .map(|e| e.objective_nm)
-        .fold(f64::INFINITY, f64::min);
+        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+    let best_on_cells = best_cell.map_or(f64::INFINITY, |e| e.objective_nm);
     let converged: Vec<&Evaluation> = coarse_best
         .iter()
         .zip(&on_cells)
@@ -810,9 +811,7 @@ pub fn fit(
             seeds.push(e);
         }
     }
-    let rival = on_cells
-        .iter()
-        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm))
+    let rival = best_cell
         .filter(|e| e.objective_nm < on_cells[0].objective_nm && distinct(e, &on_cells[0]));
     let (best, quadratic) = seeds
         .iter()
