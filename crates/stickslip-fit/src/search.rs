@@ -51,7 +51,14 @@
 //!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
 //!    to E² over them, and its minimum; again around the best point while it lies on
 //!    the box's edge.
-//! 5. **Uncertainty from the objective actually minimised**: the Hessian H of that
+//! 5. **A profile along ω_c** ([`PROFILE_FACTORS`]): the error at 0.6 to 1.6 times the
+//!    refined ω_c with μ and f_rat held, in parallel. The error along ω_c has several
+//!    valleys on some records, each too narrow for the coarse model to rank: on
+//!    recovery record #5 the refinement ends at ω_c 0.51 (the truth 0.86) with 184 N m,
+//!    where the profile's point at 1.25 times gives 156 N m. A lower point there is
+//!    refined in turn (on #5 to ω_c 0.83 at 84 N m, the error at the truth 85 N m),
+//!    and the better result goes on.
+//! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
 //!    correlation length (neighbouring samples of a smoothed 100 Hz record are not
@@ -204,7 +211,7 @@ pub struct Estimate {
     /// The estimate.
     pub value: f64,
     /// Local standard error: from the curvature of the objective at the estimate
-    /// (module docs, step 3), a sensitivity that understates the actual error several
+    /// (module docs, step 6), a sensitivity that understates the actual error several
     /// times; `None` if the curvature is singular there.
     pub local_standard_error: Option<f64>,
     /// Standard deviation of this parameter's estimate over the converged local
@@ -709,6 +716,8 @@ pub fn fit(
             + settings.refinements
                 * settings.refinement_rounds
                 * (3usize.pow(bounds.len() as u32) + 1)
+            + PROFILE_FACTORS.len()
+            + settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
             + 2 * bounds.len()
             + 1,
         progress,
@@ -853,6 +862,24 @@ pub fn fit(
         .into_iter()
         .min_by(|a, b| a.0.objective_nm.total_cmp(&b.0.objective_nm))
         .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
+    // Step 5: the error along ω_c from the refined point; a lower valley there is
+    // refined in turn (module docs).
+    let profile = threshold_profile(&scorer, problem, &best);
+    let lower = profile
+        .iter()
+        .filter(|e| e.complete && e.objective_nm < best.objective_nm)
+        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+    let (best, quadratic) = match lower {
+        Some(start) => {
+            let moved = refine(&scorer, problem, start, settings.refinement_rounds);
+            if moved.0.objective_nm < best.objective_nm {
+                moved
+            } else {
+                (best, quadratic)
+            }
+        }
+        None => (best, quadratic),
+    };
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     let estimates = bounds
         .iter()
@@ -1260,12 +1287,45 @@ fn refine<F: Fn(SearchProgress) + Sync>(
     (best, quadratic)
 }
 
+/// Factors on ω_c of the profile's points (module docs, step 5): about ±0.1, ±0.22,
+/// ±0.35 and ±0.5 in its logarithm.
+pub const PROFILE_FACTORS: [f64; 8] = [0.6, 0.7, 0.8, 0.9, 1.12, 1.25, 1.4, 1.6];
+
+/// The error along ω_c from `best` with the other parameters held, at
+/// [`PROFILE_FACTORS`] times its value clipped to the bounds (no point twice, none at
+/// `best` itself), in parallel; empty without ω_c among the parameters.
+fn threshold_profile<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    best: &Evaluation,
+) -> Vec<Evaluation> {
+    let bounds = problem.parameters();
+    let Some(w) = bounds
+        .iter()
+        .position(|b| b.parameter == Parameter::ThresholdSpeed)
+    else {
+        return Vec::new();
+    };
+    let mut points: Vec<Vec<f64>> = Vec::new();
+    for f in PROFILE_FACTORS {
+        let mut v = best.values.clone();
+        v[w] = bounds[w].clamp(v[w] * f);
+        if v != best.values && !points.contains(&v) {
+            points.push(v);
+        }
+    }
+    points
+        .par_iter()
+        .map(|v| scorer.evaluate(problem, v, f64::INFINITY))
+        .collect()
+}
+
 /// Steps of the uncertainty's stencil by parameter (μ, f_rat, ω_c: fractions of the
 /// value; the locked-in torque: of its range).
 const STENCIL_STEPS: [f64; 4] = [0.005, 0.005, 0.05, 0.02];
 
 /// Standard errors and correlations at `best` from the objective actually minimised
-/// (module docs, step 5). Along each parameter j, E² at best ± h_j (STENCIL_STEPS,
+/// (module docs, step 6). Along each parameter j, E² at best ± h_j (STENCIL_STEPS,
 /// 2p simulations) gives the curvature c_j = ∂²E²/∂θ_j²; with N compared rows, σ² the
 /// best E² and g the residuals' correlation length (one more simulation), the error
 /// with the others held is √(2 g σ² / (N c_j)). When the refinement's quadratic has a

@@ -1,13 +1,14 @@
 //! What the fit says it cannot pin, on two records of the recovery benchmark under the
-//! default (tracked-speed) drive: one it fits far off, one it fits exactly.
+//! default (tracked-speed) drive: one it fits far off, one it fits exactly; and a
+//! third whose ω_c only the profile along ω_c finds.
 
 use stickslip_fit::search::Unpinned;
 use stickslip_fit::synthetic::benchmark_scenarios;
 use stickslip_fit::{FitResult, Parameter, Problem, ProblemSettings, SearchSettings};
 use stickslip_fit::{default_parameters, fit};
 
-/// The default fit of benchmark record `i`, and the truth.
-fn fitted(i: usize) -> (FitResult, [f64; 3]) {
+/// Benchmark record `i` as a problem under the default drive, and the truth.
+fn problem(i: usize) -> (Problem, [f64; 3]) {
     let scenario = benchmark_scenarios(24).remove(i);
     let record = scenario.record().unwrap();
     let problem = Problem::new(
@@ -17,8 +18,14 @@ fn fitted(i: usize) -> (FitResult, [f64; 3]) {
         &ProblemSettings::default(),
     )
     .unwrap();
+    (problem, scenario.truth())
+}
+
+/// The default fit of benchmark record `i`, and the truth.
+fn fitted(i: usize) -> (FitResult, [f64; 3]) {
+    let (problem, truth) = problem(i);
     let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
-    (result, scenario.truth())
+    (result, truth)
 }
 
 fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
@@ -64,5 +71,32 @@ fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
             "{p} reported not pinned: spread {:?}",
             e.start_spread
         );
+    }
+}
+
+#[test]
+fn the_profile_along_the_threshold_speed_finds_its_lower_valley() {
+    // Record #5 (Well B, 2860 m, 107 rpm): the error along ω_c has several valleys
+    // (at the fitted μ and f_rat: 185, 306, 476, 418, 389, 318, 127, 441, 581 N m from
+    // ω_c 0.51 to 0.86). The refinement stops in the one at ω_c 0.51 (the truth 0.86)
+    // with 184 N m; the profile's point at 1.25 times (156 N m) leads the refinement
+    // to ω_c 0.826 at 84 N m, and μ and f_rat within 0.6 %. The exact truth gives
+    // 85 N m, the best of the ±2 % neighbourhood.
+    let (problem, truth) = problem(5);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
+    let w = estimate(&result, Parameter::ThresholdSpeed).value;
+    println!(
+        "omega_c {w} (true {}), error {:.0} N m, at the truth {at_truth:.0}",
+        truth[2], result.best.objective_nm
+    );
+    assert!((w / truth[2] - 1.0).abs() < 0.1, "omega_c {w}");
+    assert!(result.best.objective_nm < 1.1 * at_truth);
+    for (p, t) in [
+        (Parameter::StaticCoefficient, truth[0]),
+        (Parameter::DynamicRatio, truth[1]),
+    ] {
+        let e = estimate(&result, p).value;
+        assert!((e / t - 1.0).abs() < 0.02, "{p}: {e} vs {t}");
     }
 }
