@@ -46,14 +46,20 @@
 //!    some records, so every coarse result is simulated on the case's cells; when the
 //!    best there is another than the coarse model's best (and lies outside its
 //!    refinement box), the two are polished side by side for half the trials each,
-//!    and the better goes on for the other half.
+//!    and the better goes on for the other half. When it is the same, the rival is
+//!    the lowest point of a profile along ω_c from it (step 5), if that point has at
+//!    most [`PROFILE_RIVAL_FRACTION`] of its error: on
+//!    recovery record #15 every coarse result leads to μ +5.1 % at 164 N m, on a strip
+//!    of low errors about 0.5 % wide in ω_c beside a cliff (850 N m), and the rival's
+//!    polish ends at μ +0.76 % at 56 N m, below the truth's 64 N m.
 //!    Then ([`SearchSettings::refinement_rounds`]) the 3ᵖ points of a box of ±2 % in
 //!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
 //!    to E² over them, and its minimum; again around the best point while it lies on
 //!    the box's edge.
 //! 5. **A profile along ω_c** ([`PROFILE_FACTORS`]): the error at 0.6 to 1.6 times the
-//!    refined ω_c with μ and f_rat held, in parallel. The error along ω_c has several
-//!    valleys on some records, each too narrow for the coarse model to rank: on
+//!    refined ω_c with μ and f_rat held, in parallel (as for the race of step 4). The
+//!    error along ω_c has several valleys on some records, each too narrow for the
+//!    coarse model to rank: on
 //!    recovery record #5 the refinement ends at ω_c 0.51 (the truth 0.86) with 184 N m,
 //!    where the profile's point at 1.25 times gives 156 N m. A lower point there is
 //!    refined in turn (on #5 to ω_c 0.83 at 84 N m, the error at the truth 85 N m),
@@ -94,9 +100,10 @@ pub const CONVERGED_FRACTION: f64 = 0.1;
 /// the case's cells do not tell them apart before the polish. On the recovery
 /// benchmark that takes in, on #20 (μ 30 % off), 12 coarse results within 19 % of
 /// each other on the case's cells whose μ runs from 0.28 to 0.46 (the truth 0.445), so
-/// that μ and f_rat are reported not pinned there, as f_rat is on #15 (μ +5.1 %); no
-/// record within 5 % of the truth gets μ or f_rat flagged by it (ω_c is flagged on 9
-/// of 22 records instead of 4).
+/// that μ and f_rat are reported not pinned there. f_rat is flagged on #15 too, whose
+/// coarse results spread as widely although its polish ends within 1 % of the truth;
+/// no other record gets μ or f_rat flagged by it (ω_c is flagged on 9 of 22 records
+/// instead of 4).
 pub const CONVERGED_ON_CELLS_FRACTION: f64 = 0.2;
 
 /// How hard to search (module docs).
@@ -716,7 +723,7 @@ pub fn fit(
             + settings.refinements
                 * settings.refinement_rounds
                 * (3usize.pow(bounds.len() as u32) + 1)
-            + PROFILE_FACTORS.len()
+            + 2 * PROFILE_FACTORS.len()
             + settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
             + 2 * bounds.len()
             + 1,
@@ -822,6 +829,21 @@ pub fn fit(
     }
     let rival = best_cell
         .filter(|e| e.objective_nm < on_cells[0].objective_nm && distinct(e, &on_cells[0]));
+    // Without such a rival, the lowest point of the profile along ω_c from the seed
+    // (step 5), when it lies below PROFILE_RIVAL_FRACTION of the seed's error, is the
+    // rival: the coarse model does not rank the valleys along ω_c either.
+    let profiled = match rival {
+        Some(_) => None,
+        None => seeds.first().and_then(|seed| {
+            profile_below(
+                &scorer,
+                problem,
+                seed,
+                PROFILE_RIVAL_FRACTION * seed.objective_nm,
+            )
+        }),
+    };
+    let rival = rival.or(profiled.as_ref());
     let (best, quadratic) = seeds
         .iter()
         .enumerate()
@@ -864,14 +886,10 @@ pub fn fit(
         .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
     // Step 5: the error along ω_c from the refined point; a lower valley there is
     // refined in turn (module docs).
-    let profile = threshold_profile(&scorer, problem, &best);
-    let lower = profile
-        .iter()
-        .filter(|e| e.complete && e.objective_nm < best.objective_nm)
-        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+    let lower = profile_below(&scorer, problem, &best, best.objective_nm);
     let (best, quadratic) = match lower {
         Some(start) => {
-            let moved = refine(&scorer, problem, start, settings.refinement_rounds);
+            let moved = refine(&scorer, problem, &start, settings.refinement_rounds);
             if moved.0.objective_nm < best.objective_nm {
                 moved
             } else {
@@ -1291,34 +1309,43 @@ fn refine<F: Fn(SearchProgress) + Sync>(
 /// ±0.35 and ±0.5 in its logarithm.
 pub const PROFILE_FACTORS: [f64; 8] = [0.6, 0.7, 0.8, 0.9, 1.12, 1.25, 1.4, 1.6];
 
-/// The error along ω_c from `best` with the other parameters held, at
-/// [`PROFILE_FACTORS`] times its value clipped to the bounds (no point twice, none at
-/// `best` itself), in parallel; empty without ω_c among the parameters.
-fn threshold_profile<F: Fn(SearchProgress) + Sync>(
+/// The lowest point below `bound_nm` of the error along ω_c from `from` with the other
+/// parameters held, at [`PROFILE_FACTORS`] times its value clipped to the bounds (no
+/// point twice, none at `from` itself), simulated in parallel; `None` when there is
+/// none, or no ω_c among the parameters. A point whose initial window alone puts it
+/// above `bound_nm` is stopped there: a point below it runs in full.
+fn profile_below<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
-    best: &Evaluation,
-) -> Vec<Evaluation> {
+    from: &Evaluation,
+    bound_nm: f64,
+) -> Option<Evaluation> {
     let bounds = problem.parameters();
-    let Some(w) = bounds
+    let w = bounds
         .iter()
-        .position(|b| b.parameter == Parameter::ThresholdSpeed)
-    else {
-        return Vec::new();
-    };
+        .position(|b| b.parameter == Parameter::ThresholdSpeed)?;
     let mut points: Vec<Vec<f64>> = Vec::new();
     for f in PROFILE_FACTORS {
-        let mut v = best.values.clone();
+        let mut v = from.values.clone();
         v[w] = bounds[w].clamp(v[w] * f);
-        if v != best.values && !points.contains(&v) {
+        if v != from.values && !points.contains(&v) {
             points.push(v);
         }
     }
     points
         .par_iter()
-        .map(|v| scorer.evaluate(problem, v, f64::INFINITY))
-        .collect()
+        .map(|v| scorer.evaluate(problem, v, bound_nm))
+        .filter(|e| e.complete && e.objective_nm < bound_nm)
+        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm))
 }
+
+/// The profile along ω_c from the polish's seed gives the race of step 4 a rival when
+/// its lowest point has at most this fraction of the seed's error: another valley, not
+/// the slope of the seed's own. On the recovery benchmark the rivals that won lay at
+/// 0.32-0.40 of their seeds' errors (#8, #15, #18); those at 0.77-0.96 (#14, #16 and
+/// two start-ups of the example log) changed an estimate by 0.3 % at most and cost a
+/// race each (the example log's scan took 19 s instead of 15).
+pub const PROFILE_RIVAL_FRACTION: f64 = 0.5;
 
 /// Steps of the uncertainty's stencil by parameter (μ, f_rat, ω_c: fractions of the
 /// value; the locked-in torque: of its range).

@@ -1,6 +1,6 @@
 //! What the fit says it cannot pin, on two records of the recovery benchmark under the
-//! default (tracked-speed) drive: one it fits far off, one it fits exactly; and a
-//! third whose ω_c only the profile along ω_c finds.
+//! default (tracked-speed) drive: one it fits far off, one it fits exactly; and two
+//! that only the profile along ω_c brings to the truth.
 
 use stickslip_fit::search::Unpinned;
 use stickslip_fit::synthetic::benchmark_scenarios;
@@ -74,29 +74,41 @@ fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
     }
 }
 
+/// The default fit of benchmark record `i` against the truth: each of μ, f_rat and
+/// ω_c within its fraction of the truth (`within`), and the error found below 1.1
+/// times the error at the truth.
+fn recovers(i: usize, within: [f64; 3]) {
+    let (problem, truth) = problem(i);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    println!(
+        "#{i}: {values:?} (true {truth:?}), error {:.0} N m, at the truth {at_truth:.0}",
+        result.best.objective_nm
+    );
+    for ((v, t), w) in values.iter().zip(truth).zip(within) {
+        assert!((v / t - 1.0).abs() < w, "#{i}: {v} vs {t}");
+    }
+    assert!(result.best.objective_nm < 1.1 * at_truth);
+}
+
 #[test]
 fn the_profile_along_the_threshold_speed_finds_its_lower_valley() {
     // Record #5 (Well B, 2860 m, 107 rpm): the error along ω_c has several valleys
     // (at the fitted μ and f_rat: 185, 306, 476, 418, 389, 318, 127, 441, 581 N m from
     // ω_c 0.51 to 0.86). The refinement stops in the one at ω_c 0.51 (the truth 0.86)
     // with 184 N m; the profile's point at 1.25 times (156 N m) leads the refinement
-    // to ω_c 0.826 at 84 N m, and μ and f_rat within 0.6 %. The exact truth gives
-    // 85 N m, the best of the ±2 % neighbourhood.
-    let (problem, truth) = problem(5);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
-    let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
-    let w = estimate(&result, Parameter::ThresholdSpeed).value;
-    println!(
-        "omega_c {w} (true {}), error {:.0} N m, at the truth {at_truth:.0}",
-        truth[2], result.best.objective_nm
-    );
-    assert!((w / truth[2] - 1.0).abs() < 0.1, "omega_c {w}");
-    assert!(result.best.objective_nm < 1.1 * at_truth);
-    for (p, t) in [
-        (Parameter::StaticCoefficient, truth[0]),
-        (Parameter::DynamicRatio, truth[1]),
-    ] {
-        let e = estimate(&result, p).value;
-        assert!((e / t - 1.0).abs() < 0.02, "{p}: {e} vs {t}");
-    }
+    // to ω_c 0.826 (−4 %) at 84 N m, μ +0.12 % and f_rat −0.56 %. The exact truth
+    // gives 85 N m, the best of the ±2 % neighbourhood.
+    recovers(5, [0.02, 0.02, 0.1]);
+}
+
+#[test]
+fn the_profile_along_the_threshold_speed_gives_the_polish_a_rival_valley() {
+    // Record #15 (Well B, 2660 m, 59 rpm): the low errors lie on a strip about 0.5 %
+    // wide in ω_c beside a cliff (850 N m on its other side), and the coarse results
+    // all lead to one place on it, μ +5.1 % at 164 N m. The profile along ω_c from
+    // the polish's seed gives a rival, polished beside it, that ends at μ +0.76 %,
+    // f_rat −0.34 % and ω_c −2.4 % at 56 N m, below the truth's 64 N m.
+    recovers(15, [0.02, 0.015, 0.1]);
 }

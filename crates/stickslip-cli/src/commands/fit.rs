@@ -35,9 +35,10 @@ use stickslip_study::thread_pool;
 /// the RMS error between recorded and simulated torque over the first cycle and a
 /// half and over the two cycles after it (paper section 5.2): first guesses from the
 /// record's break-off peak, a grid whose points match that peak and Nelder-Mead from
-/// its best points on a coarse model (200 cells), then a refinement on the case's
-/// cells, whose quadratic fit of the error gives standard errors and says which
-/// parameters the record does not pin. The torque logged at rest before the
+/// its best points on a coarse model (200 cells), then a polish and refinement on the
+/// case's cells with a profile of the error along the threshold speed, whose quadratic
+/// fit of the error gives standard errors and says which parameters the record does
+/// not pin. The torque logged at rest before the
 /// start-up is taken as the sensor's zero. With --grid the
 /// error is mapped over (μ, f_rat) for each threshold instead, as the paper's Figs.
 /// 13-14. The case's numerics (scheme, cells) are used as given. Writes DIR/fit.json
@@ -302,10 +303,11 @@ struct FitJson<'a> {
 }
 
 /// Trials at the case's cells a fit is planned for, when checking its cost before it
-/// starts: the default search runs about 80-110 simulations at the case's cells (the
-/// polish, the refinement, the uncertainty) and 300-450 on the coarse model of 200
-/// cells, which cost about 1/25 each, about 130 full-size simulations in all; a map
-/// at most a few hundred points.
+/// starts: the default search runs about 130-230 simulations at the case's cells
+/// (the coarse results ranked there, the polish, the refinement, the profiles along
+/// ω_c, the uncertainty; 220 on recovery record #5) and 450-650 on the coarse model of
+/// 200 cells, which cost about 1/25 each, at most about 260 full-size simulations in
+/// all; a map at most a few hundred points.
 pub(crate) const PLANNED_TRIALS: usize = 300;
 
 /// Run the command.
