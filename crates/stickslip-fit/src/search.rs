@@ -1243,7 +1243,8 @@ impl Quadratic {
 /// ±1 step (REFINE_STEPS) around the centre, in parallel, a quadratic fitted to E²
 /// over every point simulated so far, and its minimum (within 2 steps) simulated; a
 /// new round around the best point while that best lies on the box's edge, up to
-/// `rounds`. Returns the best point and the last quadratic.
+/// `rounds`. `seed`, when complete, is the centre's evaluation and is not simulated
+/// again. Returns the best point and the last quadratic.
 fn refine<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
@@ -1273,7 +1274,10 @@ fn refine<F: Fn(SearchProgress) + Sync>(
             .collect();
         let round: Vec<Evaluation> = points
             .par_iter()
-            .map(|v| scorer.evaluate(problem, v, f64::INFINITY))
+            .map(|v| match seed {
+                s if s.complete && &s.values == v => s.clone(),
+                _ => scorer.evaluate(problem, v, f64::INFINITY),
+            })
             .collect();
         all.extend(round);
         let fitted = Quadratic::fit(&centre, &steps, &all);
