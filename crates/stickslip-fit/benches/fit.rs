@@ -51,7 +51,8 @@ fn main() {
             e.local_standard_error.unwrap_or(f64::NAN)
         );
     }
-    let at_truth = problem
+    let at_truth = result
+        .compared_problem(&problem)
         .evaluate(&truth_values)
         .expect("the true parameters run");
     println!(

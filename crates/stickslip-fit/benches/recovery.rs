@@ -114,6 +114,9 @@ fn main() {
         let d = |j: usize| 100.0 * (v[j] - truth[j]) / truth[j];
         let ok = d(0).abs() <= 5.0 && d(1).abs() <= 5.0;
         within += usize::from(ok);
+        // The yardstick on the objective the fit minimised: its windows, cut where
+        // the fit found the model stops predicting the record (search step 4a).
+        let problem = result.compared_problem(&problem);
         let yardstick = neighbourhood.then(|| {
             let axes = [
                 [-0.02, -0.01, 0.0, 0.01, 0.02]

@@ -354,6 +354,8 @@ pub struct Problem {
     duration_s: f64,
     /// The case's controller sample period, the step of every trial's output \[s\].
     sample_period_s: f64,
+    /// See [`Problem::noise_floor_nm`].
+    noise_floor_nm: f64,
 }
 
 impl Problem {
@@ -500,6 +502,7 @@ impl Problem {
                 duration_s = (span / ts).ceil().max(1.0) * ts;
             }
         }
+        let noise_floor_nm = noise_floor_nm(&record, &windows, s.smoothing_s);
         Ok(Self {
             base: base.clone(),
             record,
@@ -512,6 +515,7 @@ impl Problem {
             windows,
             duration_s,
             sample_period_s: ts,
+            noise_floor_nm,
         })
     }
 
@@ -539,6 +543,44 @@ impl Problem {
             + 1.0;
         out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
         out
+    }
+
+    /// The same problem with both windows ending by `end_s` (record time): the
+    /// initial window cut there, the subsequent window cut there too (empty if it
+    /// would start after it), and every trial simulated only that far and the
+    /// smoothing's and alignment's reach beyond.
+    pub fn until(&self, end_s: f64) -> Self {
+        let mut out = self.clone();
+        let t = &self.record.time_s;
+        let w = &mut out.windows;
+        let cut = t.partition_point(|&x| x < end_s).max(1);
+        let time_at = |i: usize| if i < t.len() { t[i] } else { t[t.len() - 1] };
+        w.initial = 0..w.initial.end.min(cut);
+        w.initial_s.1 = time_at(w.initial.end);
+        let sub_end = w.subsequent.end.min(cut).max(w.initial.end);
+        w.subsequent = w.initial.end..sub_end;
+        w.subsequent_s = (time_at(w.subsequent.start), time_at(sub_end));
+        let ts = self.sample_period_s;
+        let end_s = time_at(w.initial.end.max(sub_end)) - t[0]
+            + 2.0 * low_pass_reach_s(t, self.settings.smoothing_s)
+            + w.period_s.unwrap_or(0.0)
+            + 1.0;
+        out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
+        out
+    }
+
+    /// The error that the record's torque noise alone leaves after this problem's
+    /// smoothing \[N m\]: its standard deviation σ, from the median absolute deviation
+    /// of the recorded torque's first differences over the compared rows
+    /// (1.4826 MAD/√2, which white noise dominates at 10-100 Hz; at coarser rates the
+    /// signal's own steps raise it), times the low pass's gain on white noise,
+    /// √Σh² of its kernel h. A model that reproduces the record leaves about this
+    /// much under the tracked-speed and the controller drives (docs/sweep-and-fit.md,
+    /// 45-54 N m on the recovery benchmark's records of 300 N m noise, where the fits'
+    /// errors are 0.9-1.6 times it and 7.1 on one); under the recorded-speed drive the
+    /// prescribed speed's noise adds far more.
+    pub fn noise_floor_nm(&self) -> f64 {
+        self.noise_floor_nm
     }
 
     /// Cells of the simulations.
@@ -631,6 +673,13 @@ impl Problem {
         Ok(trend)
     }
 
+    /// Simulate with `values` in full: the compared torque ([`Problem::compared_torque`])
+    /// at the record's rows, as the windows' error measures it.
+    pub fn compared_run(&self, values: &[f64]) -> Result<Vec<f64>, FitError> {
+        let trial = self.run_trial(values, f64::INFINITY)?;
+        Ok(self.compared_torque(&trial.time_s, &trial.torque_nm))
+    }
+
     /// Simulate with `values` and measure the error against the record.
     pub fn evaluate(&self, values: &[f64]) -> Result<Evaluation, FitError> {
         self.evaluate_within(values, f64::INFINITY)
@@ -641,6 +690,17 @@ impl Problem {
     /// then incomplete, its objective a lower bound (√(e_i²/2)) and no subsequent
     /// error. Searches use this to spend little on hopeless trial points.
     pub fn evaluate_within(&self, values: &[f64], limit_nm: f64) -> Result<Evaluation, FitError> {
+        let trial = self.run_trial(values, limit_nm)?;
+        if let Some(bound) = trial.stopped {
+            return Ok(bound);
+        }
+        let simulated = self.compared_torque(&trial.time_s, &trial.torque_nm);
+        Ok(self.evaluation(values, &simulated))
+    }
+
+    /// One trial simulation with `values`, sampled every controller period, stopped
+    /// after the initial window when that window alone puts it above `limit_nm`.
+    fn run_trial<'a>(&'a self, values: &'a [f64], limit_nm: f64) -> Result<Trial<'a>, FitError> {
         let case = self.case_with(values)?;
         let mut sim = Simulator::new(&case.model, &case.numerics);
         let ts = case.model.top_drive().controller_period_s();
@@ -661,11 +721,7 @@ impl Problem {
             stopped: None,
         };
         sim.run(samples as u64, &mut trial)?;
-        if let Some(bound) = trial.stopped {
-            return Ok(bound);
-        }
-        let simulated = self.compared_torque(&trial.time_s, &trial.torque_nm);
-        Ok(self.evaluation(values, &simulated))
+        Ok(trial)
     }
 
     /// What [`Problem::evaluate_within`] with `limit_nm` gives, from the complete
@@ -908,6 +964,40 @@ impl Observer for Trial<'_> {
             End::Stopped { .. } => Ok(()),
         }
     }
+}
+
+/// [`Problem::noise_floor_nm`] of `record` over the compared rows of `windows`, with
+/// the low pass of `smoothing_s`.
+fn noise_floor_nm(record: &Trend, windows: &Windows, smoothing_s: f64) -> f64 {
+    let end = windows
+        .initial
+        .end
+        .max(windows.subsequent.end)
+        .min(record.len());
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    let mut steps: Vec<f64> = record.motor_torque_nm[..end]
+        .windows(2)
+        .map(|x| x[1] - x[0])
+        .collect();
+    let centre = median(&mut steps);
+    let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
+    let sigma = 1.4826 * median(&mut deviations) / 2f64.sqrt();
+    // The kernel: the low pass of a unit impulse, on the record's own times around
+    // its middle (far enough from the ends for the whole kernel).
+    let t = &record.time_s;
+    let mid = t.len() / 2;
+    let reach = low_pass_reach_s(t, smoothing_s);
+    let (lo, hi) = (
+        t.partition_point(|&x| x < t[mid] - 2.0 * reach - 1.0),
+        t.partition_point(|&x| x <= t[mid] + 2.0 * reach + 1.0),
+    );
+    let mut impulse = vec![0.0; hi - lo];
+    impulse[mid - lo] = 1.0;
+    let kernel = low_pass(&t[lo..hi], &impulse, smoothing_s);
+    sigma * kernel.iter().map(|h| h * h).sum::<f64>().sqrt()
 }
 
 fn check_record(record: &Trend) -> Result<(), FitError> {

@@ -11,7 +11,8 @@
 
 use crate::problem::interpolate;
 use crate::search::{
-    AT_BOUND_FRACTION, CONVERGED_FRACTION, PINNED_FRACTION, SPREAD_FRACTION, Unpinned,
+    AT_BOUND_FRACTION, CONVERGED_FRACTION, HORIZON_FRACTION, HORIZON_STEP, MISFIT_FACTOR,
+    PINNED_FRACTION, SPREAD_FRACTION, Unpinned,
 };
 use crate::{ErrorMap, Evaluation, FitResult, Parameter, Problem};
 use std::collections::BTreeMap;
@@ -70,6 +71,21 @@ pub enum Warning {
         value: f64,
         /// Why the record does not pin it.
         why: Unpinned,
+    },
+    /// The fit does not reproduce the record ([`FitResult::misfit`]).
+    Misfit {
+        /// The error at the estimates \[N m\].
+        error_nm: f64,
+        /// The record's noise floor \[N m\].
+        noise_floor_nm: f64,
+    },
+    /// The model does not predict the whole record: the windows were cut
+    /// ([`FitResult::compared_until_s`]).
+    Unpredictable {
+        /// Where the windows were cut \[s\].
+        until_s: f64,
+        /// Where they ended before \[s\].
+        windows_end_s: f64,
     },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
@@ -132,6 +148,31 @@ impl fmt::Display for Warning {
                     parameter.name()
                 ),
             },
+            Warning::Misfit {
+                error_nm,
+                noise_floor_nm,
+            } => write!(
+                f,
+                "the fit does not reproduce the record: its error of {error_nm:.0} N m RMS is \
+                 {:.0} times the {noise_floor_nm:.0} N m that the record's torque noise alone \
+                 leaves (more than {MISFIT_FACTOR:.0} times), so no estimate is pinned; look at \
+                 fit.png, check the case against the well, or try --coarse-cells with the \
+                 case's cells",
+                error_nm / noise_floor_nm
+            ),
+            Warning::Unpredictable {
+                until_s,
+                windows_end_s,
+            } => write!(
+                f,
+                "the record is compared up to {until_s:.2} s, not to {windows_end_s:.2} s: \
+                 from there a change of {:.1} % in the static friction coefficient changes the \
+                 simulated torque by more than {:.0} % of its peak, so the model cannot \
+                 follow the record's slips further (they are chaotic) and the fit would \
+                 chase noise",
+                100.0 * HORIZON_STEP,
+                100.0 * HORIZON_FRACTION
+            ),
             Warning::EmptySubsequent {
                 end_s,
                 peak_time_s,
@@ -199,6 +240,18 @@ impl Report {
             }
         }
         let w = problem.windows();
+        if let Some(r) = search.filter(|r| r.misfit) {
+            warnings.push(Warning::Misfit {
+                error_nm: r.best.objective_nm,
+                noise_floor_nm: r.noise_floor_nm,
+            });
+        }
+        if let Some(until_s) = search.and_then(|r| r.compared_until_s) {
+            warnings.push(Warning::Unpredictable {
+                until_s,
+                windows_end_s: w.initial_s.1.max(w.subsequent_s.1),
+            });
+        }
         if w.subsequent.is_empty() {
             warnings.push(Warning::EmptySubsequent {
                 end_s: w.initial_s.1,

@@ -56,6 +56,20 @@
 //!    μ and f_rat (±15 % in ω_c) around its result in parallel, a quadratic fitted
 //!    to E² over them, and its minimum; again around the best point while it lies on
 //!    the box's edge.
+//!
+//!    **When the coarse results disagree on μ** (their spread over the converged
+//!    searches exceeds [`SPREAD_FRACTION`] of the best one's μ on the case's cells),
+//!    the record may hold slips the model cannot predict: past some time a change of a
+//!    fraction of a percent in the friction moves a slip, the error there is a lottery
+//!    and no search can rank the valleys by it. So first the *horizon*: at each of the
+//!    converged coarse results (those the spread is over) on the case's cells, the run
+//!    and the runs with μ changed by ±[`HORIZON_STEP`]; where any two first differ by
+//!    more than [`HORIZON_FRACTION`] of the record's largest torque (never before
+//!    half a period after the break-off peak), both windows end
+//!    ([`Problem::until`], [`FitResult::compared_until_s`]), and the coarse results
+//!    are simulated again on the windows so cut. On recovery record #20 (3790 m,
+//!    36 rpm) the windows end at 25.1 s instead of 47.2 s; over the whole windows the
+//!    exact truth gave 2602 N m and 3 of the 75 points within ±2 % of it 67-117 N m.
 //! 5. **A profile along ω_c** ([`PROFILE_FACTORS`]): the error at 0.6 to 1.6 times the
 //!    refined ω_c with μ and f_rat held, in parallel (as for the race of step 4). The
 //!    error along ω_c has several valleys on some records, each too narrow for the
@@ -64,6 +78,14 @@
 //!    where the profile's point at 1.25 times gives 156 N m. A lower point there is
 //!    refined in turn (on #5 to ω_c 0.83 at 84 N m, the error at the truth 85 N m),
 //!    and the better result goes on.
+//!
+//!    When the coarse results disagree on μ (step 4), then a profile along μ with the
+//!    dynamic coefficient μ f_rat held, at the same factors: the coarse model, whose
+//!    slips differ from the case's cells, sends every search there to one end of the
+//!    valley. A lower point is polished and refined, and the better result goes on.
+//!    On #20 the refinement ends at μ 0.29 (−35 %) at 637 N m; the profile's point at
+//!    1.4 times (92 N m) leads to μ −2.6 % and f_rat +2.7 % at 60 N m, where the
+//!    truth gives 73 N m.
 //! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -75,7 +97,10 @@
 //!    [`SPREAD_FRACTION`] of it, or whose curvature
 //!    is not positive,
 //!    is reported as not pinned by the record ([`Estimate::pinned`]); ω_c often is
-//!    not. The spread of the coarse local searches that converged is reported too
+//!    not. Nor is any parameter when the error at the estimates exceeds
+//!    [`MISFIT_FACTOR`] times the record's noise floor ([`Problem::noise_floor_nm`];
+//!    not under the recorded-speed drive, whose floor the prescribed speed's noise
+//!    raises): the fit then does not reproduce the record ([`FitResult::misfit`]). The spread of the coarse local searches that converged is reported too
 //!    ([`Estimate::start_spread`]).
 
 use crate::error::FitError;
@@ -265,6 +290,30 @@ pub struct FitResult {
     pub grid_simulations: usize,
     /// Simulations that failed (a blown-up run) and were scored as bad.
     pub failed_simulations: usize,
+    /// Record time \[s\] at which both error windows were cut, because a change of
+    /// [`HORIZON_STEP`] in μ changes the simulated torque there by more
+    /// than [`HORIZON_FRACTION`] of its peak: beyond it the model does not predict the
+    /// record from friction known to a fraction of a percent (module docs, step 4).
+    /// `None` when the windows are the problem's own. The error and the estimates are
+    /// those of the problem cut there ([`FitResult::compared_problem`]).
+    pub compared_until_s: Option<f64>,
+    /// The error the record's noise alone leaves ([`Problem::noise_floor_nm`]) \[N m\].
+    pub noise_floor_nm: f64,
+    /// The error at the estimates is more than [`MISFIT_FACTOR`] times the noise
+    /// floor (not checked under the recorded-speed drive): the fit does not reproduce
+    /// the record, and no estimate is reported pinned.
+    pub misfit: bool,
+}
+
+impl FitResult {
+    /// The problem as this fit compared it: `problem` (the one fitted) with its
+    /// windows cut at [`FitResult::compared_until_s`], if the fit cut them.
+    pub fn compared_problem(&self, problem: &Problem) -> Problem {
+        match self.compared_until_s {
+            Some(end_s) => problem.until(end_s),
+            None => problem.clone(),
+        }
+    }
 }
 
 /// Progress of a search, reported as simulations finish.
@@ -815,6 +864,36 @@ pub fn fit(
             (ss / (m - 1) as f64).sqrt()
         })
     };
+    // Step 4, when the converged coarse searches disagree on μ: whether the model
+    // predicts the whole compared record near them; if not, both windows end where
+    // it stops (module docs).
+    let mu_unsettled = mu.zip(best_cell).is_some_and(|(j, best)| {
+        spread(j).is_some_and(|s| s > SPREAD_FRACTION * best.values[j].abs())
+    });
+    let horizon = if mu_unsettled {
+        let j = mu.unwrap_or(0);
+        converged
+            .par_iter()
+            .filter_map(|e| horizon_s(&scorer, problem, &e.values, j))
+            .min_by(f64::total_cmp)
+    } else {
+        None
+    };
+    let cut;
+    let (problem, on_cells) = match horizon {
+        Some(h) => {
+            cut = problem.until(h);
+            let again: Vec<Evaluation> = coarse_best
+                .par_iter()
+                .map(|e| scorer.evaluate(&cut, &e.values, f64::INFINITY))
+                .collect();
+            (&cut, again)
+        }
+        None => (problem, on_cells),
+    };
+    let best_cell = on_cells
+        .iter()
+        .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
     let distinct = |a: &Evaluation, b: &Evaluation| {
         a.values
             .iter()
@@ -840,6 +919,7 @@ pub fn fit(
                 problem,
                 seed,
                 PROFILE_RIVAL_FRACTION * seed.objective_nm,
+                Profile::ThresholdSpeed,
             )
         }),
     };
@@ -884,21 +964,49 @@ pub fn fit(
         .into_iter()
         .min_by(|a, b| a.0.objective_nm.total_cmp(&b.0.objective_nm))
         .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
+    // A lower point of a profile, refined (polished first when `polished`), is the
+    // result when it ends lower than `current`.
+    let descend = |current: (Evaluation, Option<Quadratic>),
+                   lower: Option<Evaluation>,
+                   polished: bool|
+     -> Result<(Evaluation, Option<Quadratic>), FitError> {
+        let Some(start) = lower else {
+            return Ok(current);
+        };
+        let start = if polished {
+            polish(&scorer, problem, &start, settings, true)?
+        } else {
+            start
+        };
+        let moved = refine(&scorer, problem, &start, settings.refinement_rounds);
+        Ok(if moved.0.objective_nm < current.0.objective_nm {
+            moved
+        } else {
+            current
+        })
+    };
     // Step 5: the error along ω_c from the refined point; a lower valley there is
     // refined in turn (module docs).
-    let lower = profile_below(&scorer, problem, &best, best.objective_nm);
-    let (best, quadratic) = match lower {
-        Some(start) => {
-            let moved = refine(&scorer, problem, &start, settings.refinement_rounds);
-            if moved.0.objective_nm < best.objective_nm {
-                moved
-            } else {
-                (best, quadratic)
-            }
-        }
-        None => (best, quadratic),
-    };
+    let lower = profile_below(
+        &scorer,
+        problem,
+        &best,
+        best.objective_nm,
+        Profile::ThresholdSpeed,
+    );
+    let (best, quadratic) = descend((best, quadratic), lower, false)?;
+    // Step 5, with μ unsettled: the error along μ with μ f_rat held; a lower point
+    // there is polished and refined in turn.
+    let lower = mu_unsettled
+        .then(|| profile_below(&scorer, problem, &best, best.objective_nm, Profile::Valley))
+        .flatten();
+    let (best, quadratic) = descend((best, quadratic), lower, true)?;
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
+    // Step 6: a fit far above the record's noise floor does not reproduce the
+    // record, whatever its curvature says (not under the recorded-speed drive, whose
+    // prescribed speed noise sets a floor of its own).
+    let misfit = problem.settings().drive != DriveMode::RecordedSpeed
+        && best.objective_nm > MISFIT_FACTOR * problem.noise_floor_nm();
     let estimates = bounds
         .iter()
         .zip(&best.values)
@@ -913,7 +1021,7 @@ pub fn fit(
                 lower: b.lower,
                 upper: b.upper,
                 at_bound: (value - b.lower).min(b.upper - value) <= AT_BOUND_FRACTION * b.range(),
-                pinned: Unpinned::of(value, se, spread(j)).is_none(),
+                pinned: !misfit && Unpinned::of(value, se, spread(j)).is_none(),
             }
         })
         .collect();
@@ -928,7 +1036,72 @@ pub fn fit(
         simulations: scorer.done.load(Ordering::Relaxed),
         grid_simulations,
         failed_simulations: scorer.failed.load(Ordering::Relaxed),
+        compared_until_s: horizon,
+        noise_floor_nm: problem.noise_floor_nm(),
+        misfit,
     })
+}
+
+/// A fit whose error exceeds this many times the record's noise floor
+/// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step
+/// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, 7.1
+/// on #9 (whose best error near the truth is 7.2 times it); the fits of its #20 with
+/// four other noise seeds, which end 31-39 % off in μ, are 33-42 times it.
+pub const MISFIT_FACTOR: f64 = 10.0;
+
+/// Relative change of μ, up and down, that tells where the model stops predicting the
+/// record (module docs, step 4).
+pub const HORIZON_STEP: f64 = 0.002;
+
+/// The model stops predicting the record where a [`HORIZON_STEP`] change of μ
+/// changes the compared torque by more than this fraction of the record's largest
+/// (compared) torque.
+pub const HORIZON_FRACTION: f64 = 0.05;
+
+/// The record time at which the simulations at `at` and at its μ (parameter `mu`)
+/// changed by ±[`HORIZON_STEP`] first differ by more than [`HORIZON_FRACTION`] of the
+/// record's largest torque, if that is before the end of the compared windows (and
+/// not before the break-off peak and half a period after it).
+fn horizon_s<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    at: &[f64],
+    mu: usize,
+) -> Option<f64> {
+    let mut points = vec![at.to_vec()];
+    for f in [1.0 + HORIZON_STEP, 1.0 - HORIZON_STEP] {
+        let mut v = at.to_vec();
+        v[mu] *= f;
+        points.push(v);
+    }
+    let runs: Vec<Option<Vec<f64>>> = points
+        .par_iter()
+        .map(|v| {
+            let out = problem.compared_run(v).ok();
+            scorer.tick();
+            out
+        })
+        .collect();
+    let base = runs[0].as_ref()?;
+    let target = problem.target_torque_nm();
+    let w = problem.windows();
+    let peak = target[w.initial.clone()]
+        .iter()
+        .chain(&target[w.subsequent.clone()])
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    let end = w.initial.end.max(w.subsequent.end);
+    let t = &problem.record().time_s;
+    let floor_s = w.peak_time_s + 0.5 * w.period_s.unwrap_or(0.0);
+    let first = runs[1..]
+        .iter()
+        .flatten()
+        .filter_map(|b| {
+            (0..end.min(b.len()).min(base.len()))
+                .find(|&i| (b[i] - base[i]).abs() > HORIZON_FRACTION * peak)
+        })
+        .min()?;
+    let h = t[first].max(floor_s);
+    (h < t[end.min(t.len()) - 1]).then_some(h)
 }
 
 /// Why the record does not pin a parameter: the rule of [`Estimate::pinned`], in
@@ -1313,25 +1486,51 @@ fn refine<F: Fn(SearchProgress) + Sync>(
 /// ±0.35 and ±0.5 in its logarithm.
 pub const PROFILE_FACTORS: [f64; 8] = [0.6, 0.7, 0.8, 0.9, 1.12, 1.25, 1.4, 1.6];
 
-/// The lowest point below `bound_nm` of the error along ω_c from `from` with the other
-/// parameters held, at [`PROFILE_FACTORS`] times its value clipped to the bounds (no
-/// point twice, none at `from` itself), simulated in parallel; `None` when there is
-/// none, or no ω_c among the parameters. A point whose initial window alone puts it
-/// above `bound_nm` is stopped there: a point below it runs in full.
+/// The line a profile of the error runs along (module docs, step 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Profile {
+    /// ω_c, the other parameters held.
+    ThresholdSpeed,
+    /// μ with the dynamic coefficient μ f_rat held (the valley of the objective),
+    /// the other parameters held.
+    Valley,
+}
+
+/// The lowest point below `bound_nm` of the error along `line` from `from`, at
+/// [`PROFILE_FACTORS`] times its ω_c (or μ) clipped to the bounds (no point twice,
+/// none at `from` itself), simulated in parallel; `None` when there is none, or the
+/// line's parameters are not among the fitted ones. A point whose initial window
+/// alone puts it above `bound_nm` is stopped there: a point below it runs in full.
 fn profile_below<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
     from: &Evaluation,
     bound_nm: f64,
+    line: Profile,
 ) -> Option<Evaluation> {
     let bounds = problem.parameters();
-    let w = bounds
-        .iter()
-        .position(|b| b.parameter == Parameter::ThresholdSpeed)?;
+    let index = |p: Parameter| bounds.iter().position(|b| b.parameter == p);
+    let moved = |f: f64| -> Option<Vec<f64>> {
+        let mut v = from.values.clone();
+        match line {
+            Profile::ThresholdSpeed => {
+                let w = index(Parameter::ThresholdSpeed)?;
+                v[w] = bounds[w].clamp(v[w] * f);
+            }
+            Profile::Valley => {
+                let (m, r) = (
+                    index(Parameter::StaticCoefficient)?,
+                    index(Parameter::DynamicRatio)?,
+                );
+                v[m] = bounds[m].clamp(v[m] * f);
+                v[r] = bounds[r].clamp(from.values[m] * from.values[r] / v[m]);
+            }
+        }
+        Some(v)
+    };
     let mut points: Vec<Vec<f64>> = Vec::new();
     for f in PROFILE_FACTORS {
-        let mut v = from.values.clone();
-        v[w] = bounds[w].clamp(v[w] * f);
+        let v = moved(f)?;
         if v != from.values && !points.contains(&v) {
             points.push(v);
         }

@@ -1,6 +1,7 @@
-//! What the fit says it cannot pin, on two records of the recovery benchmark under the
-//! default (tracked-speed) drive: one it fits far off, one it fits exactly; and two
-//! that only the profile along ω_c brings to the truth.
+//! What the fit says it cannot pin, on records of the recovery benchmark under the
+//! default (tracked-speed) drive: a chaotic one that only the cut windows and the
+//! profile along μ bring to the truth, one it fits exactly; and two that only the
+//! profile along ω_c brings to the truth.
 
 use stickslip_fit::search::Unpinned;
 use stickslip_fit::synthetic::benchmark_scenarios;
@@ -9,7 +10,11 @@ use stickslip_fit::{default_parameters, fit};
 
 /// Benchmark record `i` as a problem under the default drive, and the truth.
 fn problem(i: usize) -> (Problem, [f64; 3]) {
-    let scenario = benchmark_scenarios(24).remove(i);
+    problem_of(&benchmark_scenarios(24).remove(i))
+}
+
+/// A scenario's record as a problem under the default drive, and the truth.
+fn problem_of(scenario: &stickslip_fit::synthetic::Scenario) -> (Problem, [f64; 3]) {
     let record = scenario.record().unwrap();
     let problem = Problem::new(
         &scenario.case(),
@@ -33,32 +38,88 @@ fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
 }
 
 #[test]
-fn a_fit_far_off_the_truth_says_the_record_does_not_pin_mu() {
-    // Record #20 (Well A, 3790 m, 36 rpm): the search ends at μ −30 %, where the
-    // local standard error is 0.1 % of μ. Its 12 coarse results lie within 19 % of
-    // each other on the case's cells with μ from 0.28 to 0.46, a spread of about 19 %
-    // of the estimate: μ is not pinned. Counting only the coarse model's converged
-    // searches, μ was reported pinned.
-    let (result, truth) = fitted(20);
-    let mu = estimate(&result, Parameter::StaticCoefficient);
+fn a_chaotic_record_is_compared_where_the_model_predicts_it_and_mu_is_found_along_the_valley() {
+    // Record #20 (Well A, 3790 m, 36 rpm): from about 27 s on the model does not
+    // predict the record: a 0.2 % change of μ moves a later slip (7 kN m apart), and
+    // the error over the whole windows is a lottery (2602 N m at the exact truth,
+    // 67-117 N m at 3 of the 75 points within ±2 % of it). The 12 coarse results
+    // spread over μ 0.28-0.46 on the case's cells, so μ is not settled: the search
+    // cuts the windows where its best results stop predicting the record and, after
+    // the refinement, profiles the error along μ with μ f_rat held, which leads from
+    // μ 0.29 (−35 %) to the truth. Without the cut the search ended at μ −30 %
+    // (1095 N m), without the profile at μ −35 % (637 N m on the cut windows).
+    let (problem, truth) = problem(20);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let w = problem.windows();
+    let until = result.compared_until_s.expect("the windows are cut");
+    let t0 = problem.record().time_s[0];
     println!(
-        "mu {} (true {}), s.e. {:?}, spread {:?}, {} converged",
-        mu.value, truth[0], mu.local_standard_error, mu.start_spread, result.converged_starts
+        "compared until {:.2} s of {:.2} (break-off {:.2} s)",
+        until - t0,
+        w.subsequent_s.1 - t0,
+        w.peak_time_s - t0
     );
-    assert!((mu.value / truth[0] - 1.0).abs() > 0.2, "{}", mu.value);
+    assert!(until > w.peak_time_s && until < w.subsequent_s.1 - 10.0);
+    let compared = result.compared_problem(&problem);
+    let at_truth = compared.evaluate(&truth).unwrap().objective_nm;
+    let mu = estimate(&result, Parameter::StaticCoefficient);
+    let ratio = estimate(&result, Parameter::DynamicRatio);
+    println!(
+        "mu {} (true {}), f_rat {} (true {}), error {:.0} N m, at the truth {at_truth:.0}",
+        mu.value, truth[0], ratio.value, truth[1], result.best.objective_nm
+    );
+    assert!((mu.value / truth[0] - 1.0).abs() < 0.05, "{}", mu.value);
+    assert!(
+        (ratio.value / truth[1] - 1.0).abs() < 0.05,
+        "{}",
+        ratio.value
+    );
+    assert!(result.best.objective_nm < 1.1 * at_truth);
+    // The coarse results disagreed on μ all the same (a spread of 15 % of it): the
+    // fit still says so.
     assert!(!mu.pinned);
     let why = Unpinned::of(mu.value, mu.local_standard_error, mu.start_spread);
     assert!(
-        matches!(why, Some(Unpinned::Spread { spread, .. }) if spread > 0.15 * mu.value),
+        matches!(why, Some(Unpinned::Spread { spread, .. }) if spread > 0.1 * mu.value),
         "{why:?}"
     );
-    assert!(result.converged_starts >= 10, "{}", result.converged_starts);
+}
+
+#[test]
+fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
+    // Record #20 with another noise seed: the coarse results agree on μ near 0.29
+    // (−35 %), so nothing warns the search, and it ends there at about 1650 N m, where
+    // the truth gives 135 N m; μ and f_rat were reported pinned. The record's noise
+    // alone leaves about 50 N m: the error is 33 times that.
+    let mut scenario = benchmark_scenarios(24).remove(20);
+    scenario.seed += 1000;
+    let (problem, truth) = problem_of(&scenario);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let mu = estimate(&result, Parameter::StaticCoefficient);
+    let floor = result.noise_floor_nm;
+    println!(
+        "mu {} (true {}), error {:.0} N m, noise floor {floor:.1} N m",
+        mu.value, truth[0], result.best.objective_nm
+    );
+    assert!((40.0..60.0).contains(&floor), "{floor}");
+    assert!(result.best.objective_nm > 20.0 * floor);
+    assert!(result.misfit);
+    assert!(result.estimates.iter().all(|e| !e.pinned));
 }
 
 #[test]
 fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
-    // Record #6 (Well A, 3090 m, 32 rpm): μ +0.02 %, f_rat +0.01 %.
+    // Record #6 (Well A, 3090 m, 32 rpm): μ +0.02 %, f_rat +0.01 %, the windows
+    // compared whole.
     let (result, truth) = fitted(6);
+    assert_eq!(result.compared_until_s, None);
+    // At the record's noise floor (56 N m against 50): it reproduces the record.
+    println!(
+        "error {:.0} N m, noise floor {:.1} N m",
+        result.best.objective_nm, result.noise_floor_nm
+    );
+    assert!(!result.misfit);
+    assert!(result.best.objective_nm < 1.3 * result.noise_floor_nm);
     for (p, t) in [
         (Parameter::StaticCoefficient, truth[0]),
         (Parameter::DynamicRatio, truth[1]),
@@ -80,7 +141,11 @@ fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
 fn recovers(i: usize, within: [f64; 3]) {
     let (problem, truth) = problem(i);
     let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
-    let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
+    let at_truth = result
+        .compared_problem(&problem)
+        .evaluate(&truth)
+        .unwrap()
+        .objective_nm;
     let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
     println!(
         "#{i}: {values:?} (true {truth:?}), error {:.0} N m, at the truth {at_truth:.0}",

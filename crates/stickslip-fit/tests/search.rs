@@ -188,3 +188,57 @@ fn the_initial_window_alone_is_the_full_problems_initial_error_from_a_shorter_ru
         assert_eq!(a.rms_subsequent_nm, None);
     }
 }
+
+#[test]
+fn windows_cut_at_a_time_compare_only_the_rows_before_it_from_a_shorter_run() {
+    // The search cuts both windows where the model stops predicting a record (its
+    // step 4): the cut problem's error must be that of the full problem's compared
+    // torque over the rows before the cut, window by window, from a run that stops
+    // after them.
+    let sc = small(3);
+    let full = problem_of(&sc, 100);
+    let w = full.windows();
+    let t = &full.record().time_s;
+    let rms = |sim: &[f64], rows: std::ops::Range<usize>| -> f64 {
+        let n = rows.len() as f64;
+        let ss: f64 = rows
+            .map(|i| (sim[i] - full.target_torque_nm()[i]).powi(2))
+            .sum();
+        (ss / n).sqrt()
+    };
+    let values = sc.truth();
+    let sim = full.compared_run(&values).unwrap();
+    // Inside the initial window: the subsequent one is empty.
+    let early = 0.5 * (w.peak_time_s + w.initial_s.1);
+    let cut = full.until(early);
+    let rows = t.partition_point(|&x| x < early);
+    assert_eq!(cut.windows().initial, 0..rows);
+    assert!(cut.windows().subsequent.is_empty());
+    println!(
+        "runs of {:.2} s instead of {:.2}",
+        cut.duration_s(),
+        full.duration_s()
+    );
+    assert!(cut.duration_s() < full.duration_s());
+    let e = cut.evaluate(&values).unwrap();
+    println!("cut at {:.2} s: {:.3} N m", early - t[0], e.objective_nm);
+    assert!((e.objective_nm - rms(&sim, 0..rows)).abs() <= 1e-9 * e.objective_nm);
+    // Inside the subsequent window: the initial one whole, the subsequent cut.
+    let late = w.subsequent_s.0 + 0.5 * (w.subsequent_s.1 - w.subsequent_s.0);
+    let cut = full.until(late);
+    let rows = t.partition_point(|&x| x < late);
+    assert_eq!(cut.windows().initial, w.initial);
+    assert_eq!(cut.windows().subsequent, w.subsequent.start..rows);
+    let e = cut.evaluate(&values).unwrap();
+    assert_eq!(
+        e.rms_initial_nm,
+        full.evaluate(&values).unwrap().rms_initial_nm
+    );
+    println!(
+        "cut at {:.2} s: initial {:.3} N m, subsequent {:?}",
+        late - t[0],
+        e.rms_initial_nm,
+        e.rms_subsequent_nm
+    );
+    assert!(e.rms_subsequent_nm.is_some());
+}

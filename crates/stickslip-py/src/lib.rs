@@ -616,11 +616,14 @@ fn fit(
         .iter()
         .map(|b| (b.parameter.name(), b.parameter.case_key()))
         .collect();
+    // The windows as the fit compared them (cut where the model stops predicting
+    // the record, if it does before their end).
+    let compared = result.compared_problem(&problem);
     let mut result = serde_json::json!(result);
     result["drive"] = serde_json::json!(settings.drive);
     let json = serde_json::json!({
         "result": result,
-        "windows": problem.windows(),
+        "windows": compared.windows(),
         "case_keys": keys,
     });
     Ok(json.to_string())

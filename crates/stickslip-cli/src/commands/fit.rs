@@ -38,7 +38,10 @@ use stickslip_study::thread_pool;
 /// its best points on a coarse model (200 cells), then a polish and refinement on the
 /// case's cells with a profile of the error along the threshold speed, whose quadratic
 /// fit of the error gives standard errors and says which parameters the record does
-/// not pin. The torque logged at rest before the
+/// not pin. When the coarse searches disagree on μ, the windows end where the model
+/// stops predicting the record (a 0.2 % change of μ moves the simulated
+/// torque by 5 % of its peak; a warning says so) and a profile along μ follows. The
+/// torque logged at rest before the
 /// start-up is taken as the sensor's zero. With --grid the
 /// error is mapped over (μ, f_rat) for each threshold instead, as the paper's Figs.
 /// 13-14. The case's numerics (scheme, cells) are used as given. Writes DIR/fit.json
@@ -274,6 +277,18 @@ struct FitJson<'a> {
     /// The error at the estimates.
     error: &'a Evaluation,
     windows: &'a Windows,
+    /// Where the fit cut both windows because the model stops predicting the record
+    /// there (record time, s); absent when they are the record's own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compared_until_s: Option<f64>,
+    /// The error the record's torque noise alone leaves after the smoothing, N m
+    /// (search only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    noise_floor_nm: Option<f64>,
+    /// The error exceeds 10 times that floor: the fit does not reproduce the record
+    /// and no estimate is pinned (search only; not under the recorded-speed drive).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    misfit: Option<bool>,
     bounds: &'a [Bounded],
     /// Parameters the record does not pin (`stickslip_fit::search::Unpinned`:
     /// standard error above 25 % of the estimate, spread over the converged starts
@@ -307,8 +322,10 @@ struct FitJson<'a> {
 /// (the coarse results ranked there, the polish, the refinement, the profiles along
 /// ω_c, the uncertainty; 220 on recovery record #5) and 450-650 on the coarse model of
 /// 200 cells, which cost about 1/25 each, at most about 260 full-size simulations in
-/// all; a map at most a few hundred points.
-pub(crate) const PLANNED_TRIALS: usize = 300;
+/// all. A record whose coarse results disagree on μ costs about 170 more at the
+/// case's cells (the horizon, the profile along μ and its polish and refinement;
+/// recovery record #20), on windows cut shorter; a map at most a few hundred points.
+pub(crate) const PLANNED_TRIALS: usize = 400;
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -417,6 +434,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let fitted = problem
         .simulate(&best.values)
         .context("simulating the fitted case")?;
+    // The windows as the search compared them: cut where the model stops predicting
+    // the record, if it does before their end (the plot shows the whole record).
+    let compared = search
+        .as_ref()
+        .map_or_else(|| problem.clone(), |r| r.compared_problem(&problem));
 
     let names: Vec<&'static str> = parameters.iter().map(|b| b.parameter.name()).collect();
     let report = Report::new(&problem, &best, search.as_ref(), map.as_ref());
@@ -449,7 +471,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         at_bound: report.at_bound.clone(),
         set: report.set.clone(),
         error: &best,
-        windows: problem.windows(),
+        windows: compared.windows(),
+        compared_until_s: search.as_ref().and_then(|r| r.compared_until_s),
+        noise_floor_nm: search.as_ref().map(|r| r.noise_floor_nm),
+        misfit: search.as_ref().map(|r| r.misfit),
         bounds: problem.parameters(),
         not_pinned: search.as_ref().map(|r| {
             r.estimates
@@ -477,7 +502,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // The record as compared: up to the end of the error windows (a long record is
     // cut there, so the plot shows what was fitted).
     let recorded = problem.record();
-    let marks = report::window_marks_s(&problem);
+    let marks = report::window_marks_s(&compared);
     let mut title = String::from("Fitted");
     for (b, v) in parameters.iter().zip(&best.values) {
         let _ = write!(title, " {} = {v:.3},", b.parameter.symbol());

@@ -282,6 +282,9 @@ struct StartupJson {
     not_pinned: Vec<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     rms_error_nm: Option<f64>,
+    /// Where the fit cut its windows (the model stops predicting the record there).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    compared_until_s: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     simulations: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -308,6 +311,7 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
         at_bound: vec![],
         not_pinned: vec![],
         rms_error_nm: None,
+        compared_until_s: None,
         simulations: None,
         wall_time_s: row.map(|r| r.wall_time_s),
         reasons: c.reasons.iter().map(|r| r.code()).collect(),
@@ -331,6 +335,7 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
                 }
             }
             j.rms_error_nm = Some(f.rms_error_nm);
+            j.compared_until_s = f.compared_until_s;
             j.simulations = Some(f.simulations);
         }
         Some((r, None)) => {
@@ -622,7 +627,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 "Start-up {} at {:.1} s, bit {:.0} m: μ = {:.3}, f_rat = {:.3}, ω_c = {:.3}",
                 r.startup, candidates[r.startup].rise_time_s, r.bit_depth_m, v[0], v[1], v[2]
             );
-            let marks = report::window_marks_s(p);
+            // The windows as the fit compared them (cut where the model stops
+            // predicting the record, if the fit cut them).
+            let compared = r
+                .fitted()
+                .and_then(|f| f.compared_until_s)
+                .map(|t| p.until(t));
+            let marks = report::window_marks_s(compared.as_ref().unwrap_or(p));
             let plot = FitPlot {
                 title: &title,
                 record: p.record(),

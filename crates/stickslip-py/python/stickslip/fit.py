@@ -35,9 +35,14 @@ class FitResult:
         everything else, as in ``fit.json``: per estimate its local standard error,
         spread over the starts, bounds and whether it is at a bound; the error at the
         estimates (``best``, its ``objective_nm`` the paper's RMS torque error); the correlation; the simulations run;
-        the ``drive``;
+        the ``drive``; ``noise_floor_nm`` (the error the record's torque noise alone
+        leaves) and ``misfit`` (the error is more than 10 times it: the fit does not
+        reproduce the record, and no estimate is ``pinned``); ``compared_until_s``
+        (where the windows were cut because the model stops predicting the record, or
+        ``None``);
     ``windows``
-        the record windows compared (first cycle and a half, subsequent cycles).
+        the record windows compared (first cycle and a half, subsequent cycles; cut at
+        ``compared_until_s`` when the fit cut them).
     """
 
     def __init__(self, case: Case, raw: Mapping[str, Any]) -> None:

@@ -51,7 +51,7 @@ pub const PARAMETERS: [Parameter; 3] = [
 ];
 
 /// Columns of the table of finished fits (`fits.csv`), in order.
-pub const FIT_COLUMNS: [&str; 20] = [
+pub const FIT_COLUMNS: [&str; 21] = [
     "startup",
     "start_time_s",
     "end_time_s",
@@ -69,6 +69,7 @@ pub const FIT_COLUMNS: [&str; 20] = [
     "at_bound",
     "not_pinned",
     "rms_error_nm",
+    "compared_until_s",
     "simulations",
     "wall_time_s",
     "error",
@@ -153,6 +154,10 @@ pub struct Fitted {
     pub parameters: [ParameterFit; 3],
     /// The fit's objective at the estimates (RMS torque error over the windows) \[N m\].
     pub rms_error_nm: f64,
+    /// Where the fit cut the windows, because the model stops predicting the record
+    /// there (log time) \[s\]; `None` when it compared them whole
+    /// ([`stickslip_fit::FitResult::compared_until_s`]).
+    pub compared_until_s: Option<f64>,
     /// Simulations the fit ran.
     pub simulations: usize,
 }
@@ -160,7 +165,8 @@ pub struct Fitted {
 impl Fitted {
     /// The cells of a fit in `fits.csv` and `startups.csv`: per parameter its value,
     /// local standard error and spread over the starts, then the parameters at a
-    /// bound, those the record does not pin, the RMS error and the simulations.
+    /// bound, those the record does not pin, the RMS error, where the windows were
+    /// cut (empty: not cut) and the simulations.
     fn push_cells(&self, cells: &mut Vec<String>) {
         let sci = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.4e}"));
         for p in &self.parameters {
@@ -183,6 +189,10 @@ impl Fitted {
             .collect();
         cells.push(not_pinned.join(";"));
         cells.push(Fixed(self.rms_error_nm, 3).to_string());
+        cells.push(
+            self.compared_until_s
+                .map_or(String::new(), |t| Fixed(t, 3).to_string()),
+        );
         cells.push(self.simulations.to_string());
     }
 }
@@ -259,7 +269,7 @@ impl FitRow {
                 cells.push(String::new());
             }
             FitOutcome::Failed(e) => {
-                cells.extend(std::iter::repeat_n(String::new(), 13));
+                cells.extend(std::iter::repeat_n(String::new(), 14));
                 cells.push(Fixed(self.wall_time_s, 3).to_string());
                 cells.push(csv::quote(&e.replace(['\n', '\r'], " ")));
             }
@@ -308,19 +318,20 @@ impl FitRow {
                         pinned: !not_pinned.contains(&p.name()),
                     });
                 }
-                let simulations = cells[17]
+                let simulations = cells[18]
                     .parse::<usize>()
-                    .map_err(|_| format!("simulations = `{}` is not a count", cells[17]))?;
+                    .map_err(|_| format!("simulations = `{}` is not a count", cells[18]))?;
                 let parameters: [ParameterFit; 3] = parameters
                     .try_into()
                     .map_err(|_| "three parameters".to_string())?;
                 FitOutcome::Fitted(Fitted {
                     parameters,
                     rms_error_nm: number(16)?,
+                    compared_until_s: optional(17)?,
                     simulations,
                 })
             }
-            "failed" if !cells[19].is_empty() => FitOutcome::Failed(cells[19].clone()),
+            "failed" if !cells[20].is_empty() => FitOutcome::Failed(cells[20].clone()),
             "failed" => return Err("a failed fit without its error".into()),
             other => return Err(format!("status `{other}` is not fitted or failed")),
         };
@@ -330,7 +341,7 @@ impl FitRow {
             end_time_s: number(2)?,
             bit_depth_m: number(3)?,
             outcome,
-            wall_time_s: number(18)?,
+            wall_time_s: number(19)?,
         })
     }
 }
@@ -510,6 +521,7 @@ impl<'a> Scan<'a> {
                     .try_into()
                     .map_err(|_| "three parameters".to_string())?,
                 rms_error_nm: r.best.objective_nm,
+                compared_until_s: r.compared_until_s,
                 simulations: r.simulations,
             })
         });
@@ -679,7 +691,7 @@ impl<'a> Scan<'a> {
              static_coefficient,static_coefficient_se,static_coefficient_spread,\
              dynamic_ratio,dynamic_ratio_se,dynamic_ratio_spread,threshold_speed_rad_s,\
              threshold_speed_rad_s_se,threshold_speed_rad_s_spread,at_bound,not_pinned,\
-             rms_error_nm,simulations,reason\n",
+             rms_error_nm,compared_until_s,simulations,reason\n",
         );
         for c in &self.candidates {
             let row = rows.iter().find(|r| r.startup == c.index);
@@ -705,7 +717,7 @@ impl<'a> Scan<'a> {
                 }
                 None => {
                     // The fit's cells (Fitted::push_cells), empty.
-                    cells.extend(std::iter::repeat_n(String::new(), 13));
+                    cells.extend(std::iter::repeat_n(String::new(), 14));
                     let reason = match row.map(|r| &r.outcome) {
                         Some(FitOutcome::Failed(e)) => e.clone(),
                         _ => c.reason_text(),
@@ -789,6 +801,7 @@ mod tests {
                         },
                     ],
                     rms_error_nm: 412.5,
+                    compared_until_s: Some(1234.5),
                     simulations: 640,
                 })
             },
@@ -804,7 +817,7 @@ mod tests {
             line,
             "3,30.250,80.500,2000.125,fitted,0.312500,1.2500e-4,,0.650000,,1.2500e-2,\
              1.500000,2.5000e-3,2.5000e-1,dynamic_ratio;threshold_speed_rad_s,\
-             threshold_speed_rad_s,412.500,640,3.500,"
+             threshold_speed_rad_s,412.500,1234.500,640,3.500,"
         );
         assert_eq!(FitRow::parse(&line).unwrap(), r);
         let f = row(4, true);
