@@ -13,7 +13,9 @@
 //! summary: records with μ and f_rat within 5 %, records whose error is more than
 //! 20 % above that yardstick, and the median and largest wall time.
 //!
-//! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those;
+//! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those; `SEED=K` makes
+//! every record with another noise (its seed shifted by 1000 K: the same start-ups,
+//! another realisation of the noise, the torque offset and rest unchanged);
 //! `SKIP_NEIGHBOURHOOD=1` skips the yardstick. The fits run under the default drive,
 //! the recorded torque held on the recorded speed (`BANDWIDTH=K` its feedback's
 //! bandwidth in rad/s); `DRIVE=recorded-speed` prescribes the recorded speed instead,
@@ -54,10 +56,15 @@ fn main() {
     let only: Option<Vec<usize>> = std::env::var("ONLY")
         .ok()
         .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
-    for (i, sc) in benchmark_scenarios(n).iter().enumerate() {
+    let reseed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|k| k.parse().ok())
+        .unwrap_or(0);
+    for (i, sc) in benchmark_scenarios(n).iter_mut().enumerate() {
         if only.as_ref().is_some_and(|o| !o.contains(&i)) {
             continue;
         }
+        sc.seed += 1000 * reseed;
         let record = sc.record().expect("the scenario runs");
         let case = if controller {
             sc.case_as_logged()
