@@ -530,30 +530,26 @@ impl Problem {
 
     /// The same problem comparing the initial window alone: the subsequent window
     /// empty, the objective the initial window's error, and every trial simulated
-    /// only as far as that window and its smoothing need.
+    /// only as far as that window and its smoothing need ([`Problem::until`] its end).
     pub fn initial_window_only(&self) -> Self {
-        let mut out = self.clone();
-        let w = &mut out.windows;
-        let start = w.subsequent.start;
-        w.subsequent = start..start;
-        w.subsequent_s = (w.subsequent_s.0, w.subsequent_s.0);
-        let ts = self.sample_period_s;
-        let end_s = w.initial_s.1 - self.record.time_s[0]
-            + 2.0 * low_pass_reach_s(&self.record.time_s, self.settings.smoothing_s)
-            + 1.0;
-        out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
-        out
+        self.until(self.windows.initial_s.1)
     }
 
     /// The same problem with both windows ending by `end_s` (record time): the
     /// initial window cut there, the subsequent window cut there too (empty if it
     /// would start after it), and every trial simulated only that far and the
-    /// smoothing's and alignment's reach beyond.
+    /// smoothing's reach beyond (and the alignment's half period either way, while a
+    /// subsequent window is left).
     pub fn until(&self, end_s: f64) -> Self {
         let mut out = self.clone();
         let t = &self.record.time_s;
         let w = &mut out.windows;
-        let cut = t.partition_point(|&x| x < end_s).max(1);
+        // The rows before `end_s`; all of them from the last row's time on.
+        let cut = if end_s >= t[t.len() - 1] {
+            t.len()
+        } else {
+            t.partition_point(|&x| x < end_s).max(1)
+        };
         let time_at = |i: usize| if i < t.len() { t[i] } else { t[t.len() - 1] };
         w.initial = 0..w.initial.end.min(cut);
         w.initial_s.1 = time_at(w.initial.end);
@@ -561,9 +557,14 @@ impl Problem {
         w.subsequent = w.initial.end..sub_end;
         w.subsequent_s = (time_at(w.subsequent.start), time_at(sub_end));
         let ts = self.sample_period_s;
+        let alignment_s = if w.subsequent.is_empty() {
+            0.0
+        } else {
+            w.period_s.unwrap_or(0.0)
+        };
         let end_s = time_at(w.initial.end.max(sub_end)) - t[0]
             + 2.0 * low_pass_reach_s(t, self.settings.smoothing_s)
-            + w.period_s.unwrap_or(0.0)
+            + alignment_s
             + 1.0;
         out.duration_s = self.duration_s.min((end_s / ts).ceil() * ts);
         out
