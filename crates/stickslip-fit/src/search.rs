@@ -1589,8 +1589,7 @@ fn uncertainty<F: Fn(SearchProgress) + Sync>(
             (j, v[j] - best.values[j], e2)
         })
         .collect();
-    let residuals = problem.simulate(&best.values).ok().map(|trend| {
-        let sim = problem.compared_torque(&trend.time_s, &trend.motor_torque_nm);
+    let residuals = problem.compared_run(&best.values).ok().map(|sim| {
         let weights = problem.residual_weights();
         sim.iter()
             .zip(problem.target_torque_nm())
