@@ -107,11 +107,16 @@ impl Setpoint {
         unit: &str,
         check_time: fn(At, f64) -> Result<f64, ModelError>,
     ) -> Result<Self, ModelError> {
-        let mut out: Vec<(f64, f64)> = Vec::new();
+        // A row's key is built only for the message of a row that fails: a fit
+        // checks the recorded series of every trial, thousands of rows each.
+        let check = |i: usize, column: usize, check: fn(At, f64) -> Result<f64, ModelError>, v| {
+            check(At::from(Path::root()), v)
+                .or_else(|_| check(At::column(key.clone().index(i), columns[column]), v))
+        };
+        let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.size_hint().0);
         for (i, (t, w)) in rows.enumerate() {
-            let row = key.clone().index(i);
-            let t = check_time(At::column(row.clone(), columns[0]), t)?;
-            let w = finite(At::column(row, columns[1]), w)?;
+            let t = check(i, 0, check_time, t)?;
+            let w = check(i, 1, finite, w)?;
             if let Some(&(tp, _)) = out.last()
                 && t <= tp
             {
