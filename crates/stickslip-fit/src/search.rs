@@ -86,6 +86,15 @@
 //!    On #20 the refinement ends at μ 0.29 (−35 %) at 637 N m; the profile's point at
 //!    1.4 times (92 N m) leads to μ −2.6 % and f_rat +2.7 % at 60 N m, where the
 //!    truth gives 73 N m.
+//!
+//!    When the result, with the windows whole, is still more than [`RETRY_FACTOR`]
+//!    times the record's noise floor (not under the recorded-speed drive), the horizon
+//!    of step 4 is looked for at the result itself; if there is one, both windows end
+//!    there, the result is refined on what is left and both profiles run again. On
+//!    recovery record #6 made with another noise seed the coarse results agree on μ
+//!    and the search ends at μ +6.7 %, ω_c 0.81 (the truth 1.16) at 822 N m, 17 times
+//!    the floor; on the windows cut at its horizon the profile along ω_c leads to
+//!    μ −1.7 % at 109 N m, where the truth gives 136 N m.
 //! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -966,7 +975,8 @@ pub fn fit(
         .ok_or_else(|| FitError::Optimiser("no coarse result to refine".into()))?;
     // A lower point of a profile, refined (polished first when `polished`), is the
     // result when it ends lower than `current`.
-    let descend = |current: (Evaluation, Option<Quadratic>),
+    let descend = |problem: &Problem,
+                   current: (Evaluation, Option<Quadratic>),
                    lower: Option<Evaluation>,
                    polished: bool|
      -> Result<(Evaluation, Option<Quadratic>), FitError> {
@@ -994,13 +1004,49 @@ pub fn fit(
         best.objective_nm,
         Profile::ThresholdSpeed,
     );
-    let (best, quadratic) = descend((best, quadratic), lower, false)?;
+    let (best, quadratic) = descend(problem, (best, quadratic), lower, false)?;
     // Step 5, with μ unsettled: the error along μ with μ f_rat held; a lower point
     // there is polished and refined in turn.
     let lower = mu_unsettled
         .then(|| profile_below(&scorer, problem, &best, best.objective_nm, Profile::Valley))
         .flatten();
-    let (best, quadratic) = descend((best, quadratic), lower, true)?;
+    let (best, quadratic) = descend(problem, (best, quadratic), lower, true)?;
+    // Step 5, far above the noise floor with the windows whole: whether the model
+    // predicts the record near the result; if not, both windows end where it stops,
+    // and the result is refined and both profiles run again on what is left.
+    let floor_nm = problem.noise_floor_nm();
+    let far = horizon.is_none()
+        && problem.settings().drive != DriveMode::RecordedSpeed
+        && best.objective_nm > RETRY_FACTOR * floor_nm;
+    let late = mu
+        .filter(|_| far)
+        .and_then(|j| horizon_s(&scorer, problem, &best.values, j));
+    let late_cut;
+    let (problem, horizon, (best, quadratic)) = match late {
+        Some(h) => {
+            late_cut = problem.until(h);
+            let cut = &late_cut;
+            let again = scorer.evaluate(cut, &best.values, f64::INFINITY);
+            let current = refine(&scorer, cut, &again, settings.refinement_rounds);
+            let lower = profile_below(
+                &scorer,
+                cut,
+                &current.0,
+                current.0.objective_nm,
+                Profile::ThresholdSpeed,
+            );
+            let current = descend(cut, current, lower, false)?;
+            let lower = profile_below(
+                &scorer,
+                cut,
+                &current.0,
+                current.0.objective_nm,
+                Profile::Valley,
+            );
+            (cut, Some(h), descend(cut, current, lower, true)?)
+        }
+        None => (problem, horizon, (best, quadratic)),
+    };
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     // Step 6: a fit far above the record's noise floor does not reproduce the
     // record, whatever its curvature says (not under the recorded-speed drive, whose
@@ -1041,6 +1087,13 @@ pub fn fit(
         misfit,
     })
 }
+
+/// A fit whose error, with the windows whole, exceeds this many times the record's
+/// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result
+/// (module docs, step 5). On the recovery benchmark's own noise that is #9 alone (7.1
+/// times; its best error within ±2 % of the truth 7.2 times), with other noise the
+/// fits that end 2-7 % off in μ (3-17 times).
+pub const RETRY_FACTOR: f64 = 3.0;
 
 /// A fit whose error exceeds this many times the record's noise floor
 /// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step

@@ -138,8 +138,17 @@ fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
 /// The default fit of benchmark record `i` against the truth: each of μ, f_rat and
 /// ω_c within its fraction of the truth (`within`), and the error found below 1.1
 /// times the error at the truth.
-fn recovers(i: usize, within: [f64; 3]) {
-    let (problem, truth) = problem(i);
+fn recovers(i: usize, within: [f64; 3]) -> FitResult {
+    recovers_from(&benchmark_scenarios(24).remove(i), i, within)
+}
+
+/// [`recovers`] on a scenario (benchmark record `i`, its noise perhaps reseeded).
+fn recovers_from(
+    scenario: &stickslip_fit::synthetic::Scenario,
+    i: usize,
+    within: [f64; 3],
+) -> FitResult {
+    let (problem, truth) = problem_of(scenario);
     let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
     let at_truth = result
         .compared_problem(&problem)
@@ -155,6 +164,29 @@ fn recovers(i: usize, within: [f64; 3]) {
         assert!((v / t - 1.0).abs() < w, "#{i}: {v} vs {t}");
     }
     assert!(result.best.objective_nm < 1.1 * at_truth);
+    result
+}
+
+#[test]
+fn a_fit_far_above_the_noise_floor_is_compared_where_the_model_predicts_it_near_its_result() {
+    // Record #6 (Well A, 3090 m, 32 rpm) with another noise seed: the coarse results
+    // agree on μ, and the search ends at μ +6.7 %, f_rat −6.6 % and ω_c 0.81 (the
+    // truth 1.16) at 822 N m, 17 times the record's noise floor. There a 0.2 % change
+    // of μ moves the slips from half a period after the break-off on, so the windows
+    // end there, and on what is left the profile along ω_c (at 1.4 times: 144 N m)
+    // leads the refinement to the truth.
+    let mut scenario = benchmark_scenarios(24).remove(6);
+    scenario.seed += 1000;
+    let result = recovers_from(&scenario, 6, [0.025, 0.025, 0.05]);
+    let (problem, _) = problem_of(&scenario);
+    let w = problem.windows();
+    let until = result.compared_until_s.expect("the windows are cut");
+    println!(
+        "compared until {until:.2} s, break-off {:.2} s, period {:?}",
+        w.peak_time_s, w.period_s
+    );
+    assert!(until < w.subsequent_s.1 - 10.0);
+    assert!(!result.misfit);
 }
 
 #[test]

@@ -324,7 +324,9 @@ struct FitJson<'a> {
 /// 200 cells, which cost about 1/25 each, at most about 260 full-size simulations in
 /// all. A record whose coarse results disagree on μ costs about 170 more at the
 /// case's cells (the horizon, the profile along μ and its polish and refinement;
-/// recovery record #20), on windows cut shorter; a map at most a few hundred points.
+/// recovery record #20), on windows cut shorter; a result far above the noise floor
+/// about 100 more, on windows cut at its horizon (recovery record #6 with another
+/// noise seed); a map at most a few hundred points.
 pub(crate) const PLANNED_TRIALS: usize = 400;
 
 /// Run the command.
