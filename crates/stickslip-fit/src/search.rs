@@ -95,6 +95,18 @@
 //!    and the search ends at μ +6.7 %, ω_c 0.81 (the truth 1.16) at 822 N m, 17 times
 //!    the floor; on the windows cut at its horizon the profile along ω_c leads to
 //!    μ −1.7 % at 109 N m, where the truth gives 136 N m.
+//!
+//!    When there is no horizon there (the model predicts the record near the result),
+//!    a continuation in the windows' length: the result is polished
+//!    ([`STAGE_POLISH_EVALUATIONS`] trials) on the initial window alone, whose error
+//!    on the case's cells is smooth where the whole windows' is a patchwork of slips,
+//!    then on windows half a period longer at a time, each polish from the last; the
+//!    end is polished and refined on the whole windows, and a lower result goes on.
+//!    On recovery record #14 made with another noise seed the search ends at μ −6.9 %,
+//!    f_rat +8.1 % at 379 N m; on the line to the truth the initial window's error
+//!    falls smoothly from 193 to 56 N m while the whole windows' jumps between 85 and
+//!    1420 N m. The continuation ends at μ −0.8 %, f_rat +0.1 % at 122 N m (the truth
+//!    85).
 //! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -1047,6 +1059,32 @@ pub fn fit(
         }
         None => (problem, horizon, (best, quadratic)),
     };
+    // Step 5, still far above the noise floor where the model predicts the whole
+    // record: a continuation in the windows' length. The initial window alone on the
+    // case's cells has a smooth error where the whole windows' is a patchwork of
+    // slips, so the result is polished on it, then on windows half a period longer
+    // at a time, each from the last; the end is polished and refined on the whole
+    // windows, and a lower result goes on.
+    let (best, quadratic) = if far && late.is_none() {
+        let w = problem.windows();
+        let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
+        let stage_settings = SearchSettings {
+            polish_evaluations: STAGE_POLISH_EVALUATIONS,
+            ..settings.clone()
+        };
+        let mut led = best.values.clone();
+        let mut end_s = w.initial_s.1;
+        while end_s < w.subsequent_s.1 {
+            let stage = problem.until(end_s);
+            let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
+            led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
+            end_s += half_period_s;
+        }
+        let start = scorer.evaluate(problem, &led, f64::INFINITY);
+        descend(problem, (best, quadratic), Some(start), true)?
+    } else {
+        (best, quadratic)
+    };
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     // Step 6: a fit far above the record's noise floor does not reproduce the
     // record, whatever its curvature says (not under the recorded-speed drive, whose
@@ -1089,17 +1127,24 @@ pub fn fit(
 }
 
 /// A fit whose error, with the windows whole, exceeds this many times the record's
-/// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result
+/// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result,
+/// and where there is none goes through the continuation in the windows' length
 /// (module docs, step 5). On the recovery benchmark's own noise that is #9 alone (7.1
-/// times; its best error within ±2 % of the truth 7.2 times), with other noise the
-/// fits that end 2-7 % off in μ (3-17 times).
+/// times; its best error within ±2 % of the truth 7.2 times; it has a horizon), with
+/// other noise the fits that end 2-7 % off in μ (3-17 times). At 2 times, tried,
+/// `SEED=1`'s #8 ends further from the truth on windows cut at its horizon.
 pub const RETRY_FACTOR: f64 = 3.0;
+
+/// Trials of each polish of the continuation in the windows' length on the case's
+/// cells, for a result far above the noise floor that the model predicts (module
+/// docs, step 5).
+pub const STAGE_POLISH_EVALUATIONS: usize = 40;
 
 /// A fit whose error exceeds this many times the record's noise floor
 /// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step
 /// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, 7.1
 /// on #9 (whose best error near the truth is 7.2 times it); the fits of its #20 with
-/// four other noise seeds, which end 31-39 % off in μ, are 33-42 times it.
+/// four other noise seeds, which end 11-37 % off in μ, are 19-40 times it.
 pub const MISFIT_FACTOR: f64 = 10.0;
 
 /// Relative change of μ, up and down, that tells where the model stops predicting the

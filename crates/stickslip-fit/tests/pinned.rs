@@ -88,9 +88,10 @@ fn a_chaotic_record_is_compared_where_the_model_predicts_it_and_mu_is_found_alon
 #[test]
 fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
     // Record #20 with another noise seed: the coarse results agree on μ near 0.29
-    // (−35 %), so nothing warns the search, and it ends there at about 1650 N m, where
-    // the truth gives 135 N m; μ and f_rat were reported pinned. The record's noise
-    // alone leaves about 50 N m: the error is 33 times that.
+    // (−35 %), so nothing warns the search, and it ended there at about 1650 N m, where
+    // the truth gives 135 N m; μ and f_rat were reported pinned. The continuation in
+    // the windows' length (search step 5) brings it to 955 N m, still at μ −31 %. The
+    // record's noise alone leaves about 50 N m: the error is 19 times that.
     let mut scenario = benchmark_scenarios(24).remove(20);
     scenario.seed += 1000;
     let (problem, truth) = problem_of(&scenario);
@@ -102,7 +103,7 @@ fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
         mu.value, truth[0], result.best.objective_nm
     );
     assert!((40.0..60.0).contains(&floor), "{floor}");
-    assert!(result.best.objective_nm > 20.0 * floor);
+    assert!(result.best.objective_nm > 15.0 * floor);
     assert!(result.misfit);
     assert!(result.estimates.iter().all(|e| !e.pinned));
 }
@@ -208,4 +209,33 @@ fn the_profile_along_the_threshold_speed_gives_the_polish_a_rival_valley() {
     // the polish's seed gives a rival, polished beside it, that ends at μ +0.76 %,
     // f_rat −0.34 % and ω_c −2.4 % at 56 N m, below the truth's 64 N m.
     recovers(15, [0.02, 0.015, 0.1]);
+}
+
+#[test]
+fn a_fit_far_above_the_noise_floor_that_the_model_predicts_is_led_to_the_truth_by_growing_windows()
+{
+    // Record #14 (Well A, 2430 m, 47 rpm) with another noise seed: the search ends at
+    // μ −6.9 %, f_rat +8.1 % at 379 N m, 7 times the record's noise floor, and the
+    // model predicts the record there (no horizon). On the line from there to the
+    // truth the initial window's error falls smoothly from 193 to 56 N m, while the
+    // whole windows' error jumps between 85 and 1420 N m; the initial window alone has
+    // a valley along which μ and ω_c trade off (its polish ends at 52 N m, ω_c +3 %,
+    // μ −6.4 %). Polished on it, then on windows half a period longer at a time, each
+    // from the last, the fit comes within 1 % of μ and f_rat.
+    let mut scenario = benchmark_scenarios(24).remove(14);
+    scenario.seed += 1000;
+    let (problem, truth) = problem_of(&scenario);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    println!(
+        "{values:?} (true {truth:?}), error {:.0} N m, at the truth {at_truth:.0}, floor {:.0}",
+        result.best.objective_nm, result.noise_floor_nm
+    );
+    assert!(result.compared_until_s.is_none());
+    for (v, t) in values.iter().zip(truth).take(2) {
+        assert!((v / t - 1.0).abs() < 0.025, "{v} vs {t}");
+    }
+    assert!(result.best.objective_nm < 2.0 * at_truth);
+    assert!(!result.misfit);
 }

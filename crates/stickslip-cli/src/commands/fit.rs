@@ -325,9 +325,10 @@ struct FitJson<'a> {
 /// all. A record whose coarse results disagree on μ costs about 170 more at the
 /// case's cells (the horizon, the profile along μ and its polish and refinement;
 /// recovery record #20), on windows cut shorter; a result far above the noise floor
-/// about 100 more, on windows cut at its horizon (recovery record #6 with another
-/// noise seed); a map at most a few hundred points.
-pub(crate) const PLANNED_TRIALS: usize = 400;
+/// about 100 more on windows cut at its horizon (recovery record #6 with another
+/// noise seed), or where there is none about 320 more, most on windows shortened by
+/// the continuation (#14 with another noise seed); a map at most a few hundred points.
+pub(crate) const PLANNED_TRIALS: usize = 500;
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
