@@ -11,7 +11,8 @@
 //! yardstick of a search, since noise and the drive move the optimum a little off the
 //! exact truth; and the parameters the fit itself reports as not pinned. Then the
 //! summary: records with μ and f_rat within 5 %, records whose error is more than
-//! 20 % above that yardstick, and the median and largest wall time.
+//! 20 % above that yardstick, records on which the fit reports μ and f_rat pinned and
+//! how many of those are within 5 %, and the median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those; `SEED=K` makes
 //! every record with another noise (its seed shifted by 1000 K: the same start-ups,
@@ -30,7 +31,9 @@ use rayon::prelude::*;
 use std::time::Instant;
 use stickslip_fit::search::product;
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{DriveMode, Problem, ProblemSettings, SearchSettings, default_parameters, fit};
+use stickslip_fit::{
+    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
+};
 
 fn main() {
     let n: usize = std::env::var("RECORDS")
@@ -53,6 +56,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
+    let (mut pinned, mut pinned_within) = (0, 0);
     let only: Option<Vec<usize>> = std::env::var("ONLY")
         .ok()
         .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
@@ -121,6 +125,20 @@ fn main() {
         let d = |j: usize| 100.0 * (v[j] - truth[j]) / truth[j];
         let ok = d(0).abs() <= 5.0 && d(1).abs() <= 5.0;
         within += usize::from(ok);
+        // What the fit claims: μ and f_rat pinned by the record, and then how often
+        // that claim holds.
+        let claimed = result
+            .estimates
+            .iter()
+            .filter(|e| {
+                matches!(
+                    e.parameter,
+                    Parameter::StaticCoefficient | Parameter::DynamicRatio
+                )
+            })
+            .all(|e| e.pinned);
+        pinned += usize::from(claimed);
+        pinned_within += usize::from(claimed && ok);
         // The yardstick on the objective the fit minimised: its windows, cut where
         // the fit found the model stops predicting the record (search step 4a).
         let problem = result.compared_problem(&problem);
@@ -187,8 +205,9 @@ fn main() {
     walls.sort_by(f64::total_cmp);
     println!(
         "\n{fitted} records fitted on {threads} threads: μ and f_rat within 5 % on {within}; \
-         error more than 20 % above the best within ±2 % of the truth on {above}; wall \
-         time median {:.1} s, largest {:.1} s",
+         error more than 20 % above the best within ±2 % of the truth on {above}; μ and \
+         f_rat reported pinned on {pinned}, of which within 5 % {pinned_within}; wall time \
+         median {:.1} s, largest {:.1} s",
         walls.get(walls.len() / 2).copied().unwrap_or(f64::NAN),
         walls.last().copied().unwrap_or(f64::NAN)
     );

@@ -96,12 +96,13 @@
 //!    the floor; on the windows cut at its horizon the profile along ω_c leads to
 //!    μ −1.7 % at 109 N m, where the truth gives 136 N m.
 //!
-//!    When there is no horizon there (the model predicts the record near the result),
-//!    a continuation in the windows' length: the result is polished
-//!    ([`STAGE_POLISH_EVALUATIONS`] trials) on the initial window alone, whose error
-//!    on the case's cells is smooth where the whole windows' is a patchwork of slips,
-//!    then on windows half a period longer at a time, each polish from the last; the
-//!    end is polished and refined on the whole windows, and a lower result goes on.
+//!    Then, when the result (on the whole windows, or on those cut at that horizon)
+//!    is still more than [`CONTINUATION_FACTOR`] times the floor, a continuation in
+//!    the windows' length: the result is polished ([`STAGE_POLISH_EVALUATIONS`]
+//!    trials) on the initial window alone, whose error on the case's cells is smooth
+//!    where the whole windows' is a patchwork of slips, then on windows half a period
+//!    longer at a time, each polish from the last; the end is polished and refined on
+//!    the compared windows, and a lower result goes on.
 //!    On recovery record #14 made with another noise seed the search ends at μ −6.9 %,
 //!    f_rat +8.1 % at 379 N m; on the line to the truth the initial window's error
 //!    falls smoothly from 193 to 56 N m while the whole windows' jumps between 85 and
@@ -1027,9 +1028,8 @@ pub fn fit(
     // predicts the record near the result; if not, both windows end where it stops,
     // and the result is refined and both profiles run again on what is left.
     let floor_nm = problem.noise_floor_nm();
-    let far = horizon.is_none()
-        && problem.settings().drive != DriveMode::RecordedSpeed
-        && best.objective_nm > RETRY_FACTOR * floor_nm;
+    let whole = horizon.is_none() && problem.settings().drive != DriveMode::RecordedSpeed;
+    let far = whole && best.objective_nm > RETRY_FACTOR * floor_nm;
     let late = mu
         .filter(|_| far)
         .and_then(|j| horizon_s(&scorer, problem, &best.values, j));
@@ -1059,32 +1059,33 @@ pub fn fit(
         }
         None => (problem, horizon, (best, quadratic)),
     };
-    // Step 5, still far above the noise floor where the model predicts the whole
-    // record: a continuation in the windows' length. The initial window alone on the
-    // case's cells has a smooth error where the whole windows' is a patchwork of
-    // slips, so the result is polished on it, then on windows half a period longer
-    // at a time, each from the last; the end is polished and refined on the whole
-    // windows, and a lower result goes on.
-    let (best, quadratic) = if far && late.is_none() {
-        let w = problem.windows();
-        let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
-        let stage_settings = SearchSettings {
-            polish_evaluations: STAGE_POLISH_EVALUATIONS,
-            ..settings.clone()
+    // Step 5, still above the noise floor (on the whole windows, or on those cut at
+    // the late horizon): a continuation in the windows' length. The initial window
+    // alone on the case's cells has a smooth error where the whole windows' is a
+    // patchwork of slips, so the result is polished on it, then on windows half a
+    // period longer at a time, each from the last; the end is polished and refined on
+    // the compared windows, and a lower result goes on.
+    let (best, quadratic) =
+        if whole && best.objective_nm > CONTINUATION_FACTOR * problem.noise_floor_nm() {
+            let w = problem.windows();
+            let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
+            let stage_settings = SearchSettings {
+                polish_evaluations: STAGE_POLISH_EVALUATIONS,
+                ..settings.clone()
+            };
+            let mut led = best.values.clone();
+            let mut end_s = w.initial_s.1;
+            while end_s < w.subsequent_s.1 {
+                let stage = problem.until(end_s);
+                let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
+                led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
+                end_s += half_period_s;
+            }
+            let start = scorer.evaluate(problem, &led, f64::INFINITY);
+            descend(problem, (best, quadratic), Some(start), true)?
+        } else {
+            (best, quadratic)
         };
-        let mut led = best.values.clone();
-        let mut end_s = w.initial_s.1;
-        while end_s < w.subsequent_s.1 {
-            let stage = problem.until(end_s);
-            let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
-            led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
-            end_s += half_period_s;
-        }
-        let start = scorer.evaluate(problem, &led, f64::INFINITY);
-        descend(problem, (best, quadratic), Some(start), true)?
-    } else {
-        (best, quadratic)
-    };
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     // Step 6: a fit far above the record's noise floor does not reproduce the
     // record, whatever its curvature says (not under the recorded-speed drive, whose
@@ -1127,17 +1128,24 @@ pub fn fit(
 }
 
 /// A fit whose error, with the windows whole, exceeds this many times the record's
-/// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result,
-/// and where there is none goes through the continuation in the windows' length
+/// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result
 /// (module docs, step 5). On the recovery benchmark's own noise that is #9 alone (7.1
 /// times; its best error within ±2 % of the truth 7.2 times; it has a horizon), with
 /// other noise the fits that end 2-7 % off in μ (3-17 times). At 2 times, tried,
 /// `SEED=1`'s #8 ends further from the truth on windows cut at its horizon.
 pub const RETRY_FACTOR: f64 = 3.0;
 
+/// A fit whose error, with the windows whole or cut at the late horizon, still
+/// exceeds this many times the record's noise floor goes through the continuation in
+/// the windows' length (module docs, step 5). On the recovery benchmark's own noise
+/// the fits end at 0.9-1.6 times the floor, but for #9 (3.5 times, on windows cut at
+/// its horizon, where its best error within ±2 % of the truth is 5.5 times); with other noise
+/// the fits that end in a valley beside the truth's at 1.9-7 times (`SEED=2`'s #15 at
+/// 1.92 times, μ −4.1 %: the continuation brings it to −0.05 %).
+pub const CONTINUATION_FACTOR: f64 = 1.8;
+
 /// Trials of each polish of the continuation in the windows' length on the case's
-/// cells, for a result far above the noise floor that the model predicts (module
-/// docs, step 5).
+/// cells (module docs, step 5).
 pub const STAGE_POLISH_EVALUATIONS: usize = 40;
 
 /// A fit whose error exceeds this many times the record's noise floor

@@ -92,10 +92,7 @@ fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
     // the truth gives 135 N m; μ and f_rat were reported pinned. The continuation in
     // the windows' length (search step 5) brings it to 955 N m, still at μ −31 %. The
     // record's noise alone leaves about 50 N m: the error is 19 times that.
-    let mut scenario = benchmark_scenarios(24).remove(20);
-    scenario.seed += 1000;
-    let (problem, truth) = problem_of(&scenario);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let (_, result, _, truth) = fitted_with_noise(20, 1);
     let mu = estimate(&result, Parameter::StaticCoefficient);
     let floor = result.noise_floor_nm;
     println!(
@@ -211,6 +208,30 @@ fn the_profile_along_the_threshold_speed_gives_the_polish_a_rival_valley() {
     recovers(15, [0.02, 0.015, 0.1]);
 }
 
+/// The default fit of benchmark record `i` made with its noise seed shifted by
+/// 1000 `k` (the recovery benchmark's `SEED=k`): the problem, the result, its μ,
+/// f_rat and ω_c, and the truth.
+fn fitted_with_noise(i: usize, k: u64) -> (Problem, FitResult, Vec<f64>, [f64; 3]) {
+    let mut scenario = benchmark_scenarios(24).remove(i);
+    scenario.seed += 1000 * k;
+    let (problem, truth) = problem_of(&scenario);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    println!(
+        "#{i}, SEED={k}: {values:?} (true {truth:?}), error {:.0} N m, floor {:.0}, \
+         compared until {:?}",
+        result.best.objective_nm, result.noise_floor_nm, result.compared_until_s
+    );
+    (problem, result, values, truth)
+}
+
+/// μ and f_rat of `values` within `within` (a fraction) of the truth.
+fn assert_friction_within(values: &[f64], truth: [f64; 3], within: f64) {
+    for (v, t) in values.iter().zip(truth).take(2) {
+        assert!((v / t - 1.0).abs() < within, "{v} vs {t}");
+    }
+}
+
 #[test]
 fn a_fit_far_above_the_noise_floor_that_the_model_predicts_is_led_to_the_truth_by_growing_windows()
 {
@@ -222,20 +243,37 @@ fn a_fit_far_above_the_noise_floor_that_the_model_predicts_is_led_to_the_truth_b
     // a valley along which μ and ω_c trade off (its polish ends at 52 N m, ω_c +3 %,
     // μ −6.4 %). Polished on it, then on windows half a period longer at a time, each
     // from the last, the fit comes within 1 % of μ and f_rat.
-    let mut scenario = benchmark_scenarios(24).remove(14);
-    scenario.seed += 1000;
-    let (problem, truth) = problem_of(&scenario);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let (problem, result, values, truth) = fitted_with_noise(14, 1);
     let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
-    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
-    println!(
-        "{values:?} (true {truth:?}), error {:.0} N m, at the truth {at_truth:.0}, floor {:.0}",
-        result.best.objective_nm, result.noise_floor_nm
-    );
+    println!("at the truth {at_truth:.0} N m");
     assert!(result.compared_until_s.is_none());
-    for (v, t) in values.iter().zip(truth).take(2) {
-        assert!((v / t - 1.0).abs() < 0.025, "{v} vs {t}");
-    }
+    assert_friction_within(&values, truth, 0.025);
     assert!(result.best.objective_nm < 2.0 * at_truth);
     assert!(!result.misfit);
+}
+
+#[test]
+fn a_fit_led_by_growing_windows_may_start_on_windows_cut_at_its_horizon() {
+    // Record #8 (Well A, 3550 m, 58 rpm) with another noise seed: the search ends at
+    // μ −3.3 % at 539 N m, 7.9 times its best error within ±2 % of the truth; the
+    // windows cut at the late horizon leave it at 296 N m, still 5.8 times the noise
+    // floor of 51 N m there. The continuation in the windows' length on the cut
+    // windows brings it to μ +0.2 %, f_rat −0.3 %.
+    let (_, result, values, truth) = fitted_with_noise(8, 2);
+    assert!(result.compared_until_s.is_some());
+    assert_friction_within(&values, truth, 0.01);
+    assert!(result.best.objective_nm < 1.2 * result.noise_floor_nm);
+}
+
+#[test]
+fn a_fit_twice_the_noise_floor_is_led_to_the_truth_by_growing_windows() {
+    // Record #15 (Well B, 2660 m, 59 rpm) with another noise seed: the search ends at
+    // μ −4.1 %, f_rat +3.5 % at 121 N m, 1.9 times the record's noise floor of 63 N m
+    // (on the benchmark's own noise the fits end at 0.9-1.6 times it). Above 1.8 times
+    // the continuation in the windows' length runs, and ends within 0.1 % of μ and
+    // f_rat.
+    let (_, result, values, truth) = fitted_with_noise(15, 2);
+    assert!(result.compared_until_s.is_none());
+    assert_friction_within(&values, truth, 0.005);
+    assert!(result.best.objective_nm < result.noise_floor_nm);
 }
