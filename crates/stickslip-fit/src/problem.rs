@@ -461,14 +461,29 @@ impl Problem {
             }
         };
         let mut target_nm = low_pass(&record.time_s, &zeroed, s.smoothing_s);
-        let mut string_torque_nm = string_torque(
-            &record.time_s,
-            &zeroed,
-            &record.top_drive_speed_rad_s,
-            case.model.top_drive().inertia_kg_m2(),
-            s.smoothing_s.max(STRING_TORQUE_SMOOTHING_S),
-        );
-        let windows = Windows::find(record, &string_torque_nm, settings);
+        let width_s = s.smoothing_s.max(STRING_TORQUE_SMOOTHING_S);
+        let torque_of = |ends| {
+            string_torque(
+                &record.time_s,
+                &zeroed,
+                &record.top_drive_speed_rad_s,
+                case.model.top_drive().inertia_kg_m2(),
+                width_s,
+                ends,
+            )
+        };
+        let mut string_torque_nm = torque_of(Ends::Differenced);
+        let mut windows = Windows::find(record, &string_torque_nm, settings);
+        // A break-off within half the smoothing width of either end is the speed's
+        // noise over one sample there (`Ends`): look for it again with the
+        // acceleration held at the ends.
+        let (first_s, last_s) = (record.time_s[0], record.time_s[record.len() - 1]);
+        if windows.peak_time_s < first_s + 0.5 * width_s
+            || windows.peak_time_s > last_s - 0.5 * width_s
+        {
+            string_torque_nm = torque_of(Ends::Held);
+            windows = Windows::find(record, &string_torque_nm, settings);
+        }
         check_start_up(record, &target_nm, &windows)?;
         // Only the rows up to the end of the compared windows matter, with room for
         // the smoothing and the alignment's shift of half a period: a long record is
@@ -1130,22 +1145,51 @@ pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
         .then(|| record.motor_torque_nm[..rows].iter().sum::<f64>() / rows as f64)
 }
 
+/// How [`string_torque`] takes the acceleration within half its smoothing width of
+/// a record's ends, where the moving average narrows to the row itself and its
+/// difference quotient is the speed's noise over one sample time (0.3 rpm at 100 Hz
+/// and 2900 kg m²: ±9 kN m, more than many a break-off).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ends {
+    /// Central differences there too (one-sided at the first and last row): the
+    /// break-off is looked for on this first. Holding the ends on every record moves
+    /// the rise to the break-off, the period and the windows wherever the spike was
+    /// the record's largest torque (docs/sweep-and-fit.md, "What this shows").
+    Differenced,
+    /// The acceleration held from the nearest row whose whole window fits: for a
+    /// record whose break-off would otherwise be found at such an end.
+    Held,
+}
+
 /// τ − I_TD dω/dt of a record, both smoothed over `width_s` first (a linear filter
 /// commutes with d/dt, so this is the smoothed string torque), the derivative by
-/// central differences (one-sided at the ends).
+/// central differences, at the ends as `ends` says.
 pub fn string_torque(
     t: &[f64],
     torque_nm: &[f64],
     speed_rad_s: &[f64],
     inertia_kg_m2: f64,
     width_s: f64,
+    ends: Ends,
 ) -> Vec<f64> {
     let tau = moving_average(t, torque_nm, width_s);
     let w = moving_average(t, speed_rad_s, width_s);
     let n = t.len();
+    let half = 0.5 * width_s;
+    let first = t.partition_point(|&x| x < t[0] + half);
+    let last = t.partition_point(|&x| x <= t[n - 1] - half);
+    // Rows [first, last) have the whole window, and the differences between rows
+    // first + 1 and last - 2 use only those; a record too short for that keeps the
+    // plain differences.
+    let (first, last) = if ends == Ends::Held && first + 3 <= last {
+        (first + 1, last - 2)
+    } else {
+        (0, n - 1)
+    };
     (0..n)
         .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let j = i.clamp(first, last);
+            let (a, b) = (j.saturating_sub(1), (j + 1).min(n - 1));
             let dwdt = if b > a {
                 (w[b] - w[a]) / (t[b] - t[a])
             } else {
@@ -1266,6 +1310,33 @@ fn partition_from(ts: &[f64], from: usize, below: impl Fn(f64) -> bool) -> usize
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_string_torque_with_its_ends_held_is_not_the_speed_noise_over_one_sample() {
+        // 100 Hz, a steady 4.5 rad/s with ±0.03 rad/s of noise alternating from row
+        // to row, 1000 N m: the string torque is 1000 N m wherever the window fits;
+        // with the ends differenced it becomes ±0.06/0.01 × 2900 ≈ 17 kN m in the last
+        // rows, where the window narrows to the row itself (which put the
+        // "break-off" of a noisy record at its first or last row).
+        let n = 2000;
+        let t: Vec<f64> = (0..n).map(|i| 0.01 * i as f64).collect();
+        let w: Vec<f64> = (0..n)
+            .map(|i| 4.5 + if i % 2 == 0 { 0.03 } else { -0.03 })
+            .collect();
+        let tau = vec![1000.0; n];
+        let worst = |ends| {
+            string_torque(&t, &tau, &w, 2900.0, 0.5, ends)
+                .iter()
+                .map(|x| (x - 1000.0).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(worst(Ends::Held) < 20.0, "{}", worst(Ends::Held));
+        assert!(
+            worst(Ends::Differenced) > 5000.0,
+            "{}",
+            worst(Ends::Differenced)
+        );
+    }
 
     #[test]
     fn moving_average_keeps_a_ramp_and_its_ends() {

@@ -277,3 +277,20 @@ fn a_fit_twice_the_noise_floor_is_led_to_the_truth_by_growing_windows() {
     assert_friction_within(&values, truth, 0.005);
     assert!(result.best.objective_nm < result.noise_floor_nm);
 }
+
+#[test]
+fn a_break_off_found_at_the_records_end_is_looked_for_again_away_from_it() {
+    // Record #22 (Well A, 1770 m, 61 rpm): in the last row the moving average of the
+    // speed narrows to the row itself, and I_TD times its noise over one sample made
+    // the string torque's largest value there. Taken for the break-off, it refused the
+    // record ("no torque peak followed by a drop"); with the acceleration held at the
+    // ends the break-off is found after the rise, and μ and f_rat come within 0.4 %.
+    let (result, truth) = fitted(22);
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    println!(
+        "{values:?} (true {truth:?}), error {:.0} N m",
+        result.best.objective_nm
+    );
+    assert_friction_within(&values, truth, 0.015);
+    assert!(result.best.objective_nm < 1.2 * result.noise_floor_nm);
+}
