@@ -1560,7 +1560,15 @@ fn refine<F: Fn(SearchProgress) + Sync>(
             .collect();
         all.extend(round);
         let fitted = Quadratic::fit(&centre, &steps, &all);
-        if let Some(v) = fitted.as_ref().and_then(|q| q.minimum(2.0))
+        // The quadratic's minimum, within 2 steps of the centre and inside the bounds
+        // (at a bound the minimum of the model lies beyond it).
+        let minimum = fitted.as_ref().and_then(|q| q.minimum(2.0)).map(|v| {
+            v.iter()
+                .zip(bounds)
+                .map(|(&x, b)| b.clamp(x))
+                .collect::<Vec<f64>>()
+        });
+        if let Some(v) = minimum
             && !all.iter().any(|e| e.values == v)
         {
             all.push(scorer.evaluate(problem, &v, f64::INFINITY));

@@ -294,3 +294,31 @@ fn a_break_off_found_at_the_records_end_is_looked_for_again_away_from_it() {
     assert_friction_within(&values, truth, 0.015);
     assert!(result.best.objective_nm < 1.2 * result.noise_floor_nm);
 }
+
+#[test]
+fn a_fit_that_the_record_does_not_pin_stays_inside_its_bounds() {
+    // Record #10 (Well A, 1520 m, 83 rpm): the string hangs almost vertical (the
+    // build starts at 1500 m), and the error is at the record's noise floor from μ 0.7
+    // to 2 (the truth 0.52). The search ends at ω_c's upper bound of 3 rad/s, where
+    // the refinement's quadratic has its minimum beyond the bound (at 3.32, once
+    // reported as the estimate). Every estimate is inside its bounds, and none is
+    // reported pinned.
+    let (problem, truth) = problem(10);
+    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    println!(
+        "{values:?} (true {truth:?}), error {:.0} N m",
+        result.best.objective_nm
+    );
+    for (e, b) in result.estimates.iter().zip(problem.parameters()) {
+        assert!(
+            (b.lower..=b.upper).contains(&e.value),
+            "{}: {} outside {}..{}",
+            e.parameter,
+            e.value,
+            b.lower,
+            b.upper
+        );
+        assert!(!e.pinned, "{} reported pinned", e.parameter);
+    }
+}
