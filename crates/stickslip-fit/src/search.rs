@@ -1008,22 +1008,25 @@ pub fn fit(
             current
         })
     };
-    // Step 5: the error along ω_c from the refined point; a lower valley there is
-    // refined in turn (module docs).
-    let lower = profile_below(
-        &scorer,
-        problem,
-        &best,
-        best.objective_nm,
-        Profile::ThresholdSpeed,
-    );
-    let (best, quadratic) = descend(problem, (best, quadratic), lower, false)?;
-    // Step 5, with μ unsettled: the error along μ with μ f_rat held; a lower point
-    // there is polished and refined in turn.
-    let lower = mu_unsettled
-        .then(|| profile_below(&scorer, problem, &best, best.objective_nm, Profile::Valley))
-        .flatten();
-    let (best, quadratic) = descend(problem, (best, quadratic), lower, true)?;
+    // Step 5: the error along ω_c from the refined point, a lower valley there
+    // refined in turn; then, `along_mu`, the error along μ with μ f_rat held, a lower
+    // point there polished and refined in turn (module docs).
+    let profiles = |problem: &Problem,
+                    current: (Evaluation, Option<Quadratic>),
+                    along_mu: bool|
+     -> Result<(Evaluation, Option<Quadratic>), FitError> {
+        let at = |c: &(Evaluation, Option<Quadratic>), along| {
+            profile_below(&scorer, problem, &c.0, c.0.objective_nm, along)
+        };
+        let lower = at(&current, Profile::ThresholdSpeed);
+        let current = descend(problem, current, lower, false)?;
+        if !along_mu {
+            return Ok(current);
+        }
+        let lower = at(&current, Profile::Valley);
+        descend(problem, current, lower, true)
+    };
+    let (best, quadratic) = profiles(problem, (best, quadratic), mu_unsettled)?;
     // Step 5, far above the noise floor with the windows whole: whether the model
     // predicts the record near the result; if not, both windows end where it stops,
     // and the result is refined and both profiles run again on what is left.
@@ -1040,22 +1043,7 @@ pub fn fit(
             let cut = &late_cut;
             let again = scorer.evaluate(cut, &best.values, f64::INFINITY);
             let current = refine(&scorer, cut, &again, settings.refinement_rounds);
-            let lower = profile_below(
-                &scorer,
-                cut,
-                &current.0,
-                current.0.objective_nm,
-                Profile::ThresholdSpeed,
-            );
-            let current = descend(cut, current, lower, false)?;
-            let lower = profile_below(
-                &scorer,
-                cut,
-                &current.0,
-                current.0.objective_nm,
-                Profile::Valley,
-            );
-            (cut, Some(h), descend(cut, current, lower, true)?)
+            (cut, Some(h), profiles(cut, current, true)?)
         }
         None => (problem, horizon, (best, quadratic)),
     };
