@@ -343,7 +343,9 @@ impl FitResult {
 pub struct SearchProgress {
     /// Simulations done.
     pub done: usize,
-    /// The most the search will run (all its stages).
+    /// The most the search will run: the stages every search runs, and those it has
+    /// decided to run so far (steps 4 and 5 add theirs when they begin, so that
+    /// `done / planned` can step back then).
     pub planned: usize,
 }
 
@@ -352,7 +354,7 @@ pub struct SearchProgress {
 struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
     done: AtomicUsize,
     failed: AtomicUsize,
-    planned: usize,
+    planned: AtomicUsize,
     progress: &'a F,
 }
 
@@ -379,8 +381,13 @@ impl<F: Fn(SearchProgress) + Sync> Scorer<'_, F> {
         let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         (self.progress)(SearchProgress {
             done,
-            planned: self.planned,
+            planned: self.planned.load(Ordering::Relaxed),
         });
+    }
+
+    /// A stage of at most `simulations` more is to run.
+    fn plan(&self, simulations: usize) {
+        self.planned.fetch_add(simulations, Ordering::Relaxed);
     }
 }
 
@@ -783,21 +790,26 @@ pub fn fit(
         1
     };
     let starts = settings.starts.min(points.len() * per_point);
+    // The simulations of a refinement, a polish, a profile and a horizon (the point
+    // and μ either side): the plan of every search, and what the stages of steps 4
+    // and 5 add to it when they run.
+    let refinement = settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1);
+    let (polishing, profile, horizon_runs) =
+        (settings.polish_evaluations + 1, PROFILE_FACTORS.len(), 3);
     let scorer = Scorer {
         done: AtomicUsize::new(FIRST_GUESS_SIMULATIONS),
         failed: AtomicUsize::new(0),
-        planned: FIRST_GUESS_SIMULATIONS
-            + points.len() * per_point
-            + starts * settings.max_evaluations
-            + starts
-            + (settings.refinements + 1) * settings.polish_evaluations
-            + settings.refinements
-                * settings.refinement_rounds
-                * (3usize.pow(bounds.len() as u32) + 1)
-            + 2 * PROFILE_FACTORS.len()
-            + settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1)
-            + 2 * bounds.len()
-            + 1,
+        planned: AtomicUsize::new(
+            FIRST_GUESS_SIMULATIONS
+                + points.len() * per_point
+                + starts * settings.max_evaluations
+                + starts
+                + (settings.refinements + 1) * settings.polish_evaluations
+                + (settings.refinements + 1) * refinement
+                + 2 * profile
+                + 2 * bounds.len()
+                + 1,
+        ),
         progress,
     };
 
@@ -893,6 +905,9 @@ pub fn fit(
         spread(j).is_some_and(|s| s > SPREAD_FRACTION * best.values[j].abs())
     });
     let horizon = if mu_unsettled {
+        scorer.plan(
+            horizon_runs * converged.len() + coarse_best.len() + profile + polishing + refinement,
+        );
         let j = mu.unwrap_or(0);
         converged
             .par_iter()
@@ -1033,6 +1048,9 @@ pub fn fit(
     let floor_nm = problem.noise_floor_nm();
     let whole = horizon.is_none() && problem.settings().drive != DriveMode::RecordedSpeed;
     let far = whole && best.objective_nm > RETRY_FACTOR * floor_nm;
+    if far {
+        scorer.plan(horizon_runs + 1 + 3 * refinement + 2 * profile + polishing);
+    }
     let late = mu
         .filter(|_| far)
         .and_then(|j| horizon_s(&scorer, problem, &best.values, j));
@@ -1061,6 +1079,10 @@ pub fn fit(
                 polish_evaluations: STAGE_POLISH_EVALUATIONS,
                 ..settings.clone()
             };
+            let stages = ((w.subsequent_s.1 - w.initial_s.1) / half_period_s)
+                .ceil()
+                .max(0.0) as usize;
+            scorer.plan(stages * (1 + STAGE_POLISH_EVALUATIONS + 1) + 1 + polishing + refinement);
             let mut led = best.values.clone();
             let mut end_s = w.initial_s.1;
             while end_s < w.subsequent_s.1 {

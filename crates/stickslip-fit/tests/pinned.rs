@@ -3,9 +3,12 @@
 //! profile along μ bring to the truth, one it fits exactly; and two that only the
 //! profile along ω_c brings to the truth.
 
+use std::sync::Mutex;
 use stickslip_fit::search::Unpinned;
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{FitResult, Parameter, Problem, ProblemSettings, SearchSettings};
+use stickslip_fit::{
+    FitResult, Parameter, Problem, ProblemSettings, SearchProgress, SearchSettings,
+};
 use stickslip_fit::{default_parameters, fit};
 
 /// Benchmark record `i` as a problem under the default drive, and the truth.
@@ -26,11 +29,33 @@ fn problem_of(scenario: &stickslip_fit::synthetic::Scenario) -> (Problem, [f64; 
     (problem, scenario.truth())
 }
 
+/// The default fit of `problem`. Its progress reports a plan that holds every
+/// simulation run so far: the stages of search steps 4 and 5 add theirs when they
+/// begin (before they did, `SEED=2`'s #15 went past its plan of 949 simulations).
+fn fit_of(problem: &Problem) -> FitResult {
+    let overrun = Mutex::new(None);
+    let result = fit(problem, &SearchSettings::default(), &|p: SearchProgress| {
+        if p.done > p.planned {
+            overrun.lock().unwrap().get_or_insert(p);
+        }
+    })
+    .unwrap();
+    let overrun = overrun.into_inner().unwrap();
+    assert!(overrun.is_none(), "progress beyond the plan: {overrun:?}");
+    result
+}
+
+/// Benchmark record `i`'s scenario with its noise seed shifted by 1000 `k`.
+fn with_noise(i: usize, k: u64) -> stickslip_fit::synthetic::Scenario {
+    let mut scenario = benchmark_scenarios(24).remove(i);
+    scenario.seed += 1000 * k;
+    scenario
+}
+
 /// The default fit of benchmark record `i`, and the truth.
 fn fitted(i: usize) -> (FitResult, [f64; 3]) {
     let (problem, truth) = problem(i);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
-    (result, truth)
+    (fit_of(&problem), truth)
 }
 
 fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
@@ -49,7 +74,7 @@ fn a_chaotic_record_is_compared_where_the_model_predicts_it_and_mu_is_found_alon
     // μ 0.29 (−35 %) to the truth. Without the cut the search ended at μ −30 %
     // (1095 N m), without the profile at μ −35 % (637 N m on the cut windows).
     let (problem, truth) = problem(20);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let result = fit_of(&problem);
     let w = problem.windows();
     let until = result.compared_until_s.expect("the windows are cut");
     let t0 = problem.record().time_s[0];
@@ -137,17 +162,14 @@ fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
 /// ω_c within its fraction of the truth (`within`), and the error found below 1.1
 /// times the error at the truth.
 fn recovers(i: usize, within: [f64; 3]) -> FitResult {
-    recovers_from(&benchmark_scenarios(24).remove(i), i, within)
+    recovers_with_noise(i, 0, within)
 }
 
-/// [`recovers`] on a scenario (benchmark record `i`, its noise perhaps reseeded).
-fn recovers_from(
-    scenario: &stickslip_fit::synthetic::Scenario,
-    i: usize,
-    within: [f64; 3],
-) -> FitResult {
-    let (problem, truth) = problem_of(scenario);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+/// [`recovers`] on benchmark record `i` made with its noise seed shifted by 1000 `k`
+/// (the recovery benchmark's `SEED=k`).
+fn recovers_with_noise(i: usize, k: u64, within: [f64; 3]) -> FitResult {
+    let (problem, truth) = problem_of(&with_noise(i, k));
+    let result = fit_of(&problem);
     let at_truth = result
         .compared_problem(&problem)
         .evaluate(&truth)
@@ -173,10 +195,8 @@ fn a_fit_far_above_the_noise_floor_is_compared_where_the_model_predicts_it_near_
     // of μ moves the slips from half a period after the break-off on, so the windows
     // end there, and on what is left the profile along ω_c (at 1.4 times: 144 N m)
     // leads the refinement to the truth.
-    let mut scenario = benchmark_scenarios(24).remove(6);
-    scenario.seed += 1000;
-    let result = recovers_from(&scenario, 6, [0.025, 0.025, 0.05]);
-    let (problem, _) = problem_of(&scenario);
+    let result = recovers_with_noise(6, 1, [0.025, 0.025, 0.05]);
+    let (problem, _) = problem_of(&with_noise(6, 1));
     let w = problem.windows();
     let until = result.compared_until_s.expect("the windows are cut");
     println!(
@@ -212,10 +232,8 @@ fn the_profile_along_the_threshold_speed_gives_the_polish_a_rival_valley() {
 /// 1000 `k` (the recovery benchmark's `SEED=k`): the problem, the result, its μ,
 /// f_rat and ω_c, and the truth.
 fn fitted_with_noise(i: usize, k: u64) -> (Problem, FitResult, Vec<f64>, [f64; 3]) {
-    let mut scenario = benchmark_scenarios(24).remove(i);
-    scenario.seed += 1000 * k;
-    let (problem, truth) = problem_of(&scenario);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let (problem, truth) = problem_of(&with_noise(i, k));
+    let result = fit_of(&problem);
     let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
     println!(
         "#{i}, SEED={k}: {values:?} (true {truth:?}), error {:.0} N m, floor {:.0}, \
@@ -304,7 +322,7 @@ fn a_fit_that_the_record_does_not_pin_stays_inside_its_bounds() {
     // reported as the estimate). Every estimate is inside its bounds, and none is
     // reported pinned.
     let (problem, truth) = problem(10);
-    let result = fit(&problem, &SearchSettings::default(), &|_| {}).unwrap();
+    let result = fit_of(&problem);
     let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
     println!(
         "{values:?} (true {truth:?}), error {:.0} N m",
