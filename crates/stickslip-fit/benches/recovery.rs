@@ -9,10 +9,12 @@
 //! true values, the fit's wall time and simulations, its error, and the best error
 //! within ±2 % of the truth (a 5 × 5 × 3 grid on μ, f_rat and ω_c around it): the
 //! yardstick of a search, since noise and the drive move the optimum a little off the
-//! exact truth; and the parameters the fit itself reports as not pinned. Then the
-//! summary: records with μ and f_rat within 5 %, records whose error is more than
-//! 20 % above that yardstick, records on which the fit reports μ and f_rat pinned and
-//! how many of those are within 5 %, and the median and largest wall time.
+//! exact truth; the parameters the fit itself reports as not pinned, and the
+//! standard errors it gives μ and f_rat. Then the summary: records with μ and f_rat
+//! within 5 %, records whose error is more than 20 % above that yardstick, records
+//! on which the fit reports μ and f_rat pinned and how many of those are within 5 %,
+//! how often the truth lies within two of the reported standard errors, and the
+//! median and largest wall time.
 //!
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those; `SEED=K` makes
 //! every record with another noise (its seed shifted by 1000 K: the same start-ups,
@@ -52,11 +54,12 @@ fn main() {
     }
     let threads = rayon::current_num_threads();
     println!(
-        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned |"
+        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned | s.e. μ / f_rat % |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
     let (mut pinned, mut pinned_within) = (0, 0);
+    let (mut with_error, mut covered) = (0, 0);
     let only: Option<Vec<usize>> = std::env::var("ONLY")
         .ok()
         .map(|v| v.split(',').filter_map(|x| x.trim().parse().ok()).collect());
@@ -139,6 +142,24 @@ fn main() {
             .all(|e| e.pinned);
         pinned += usize::from(claimed);
         pinned_within += usize::from(claimed && ok);
+        // Whether the standard errors the fit reports are honest: the truth within
+        // two of them, for μ and f_rat where the fit gives one.
+        let errors: Vec<Option<f64>> = result.estimates[..2]
+            .iter()
+            .map(|e| e.local_standard_error)
+            .collect();
+        for (j, se) in errors.iter().enumerate() {
+            if let Some(se) = se {
+                with_error += 1;
+                covered += usize::from((v[j] - truth[j]).abs() <= 2.0 * se);
+            }
+        }
+        let error_cell = errors
+            .iter()
+            .zip(&v)
+            .map(|(se, x)| se.map_or("-".into(), |se| format!("{:.1}", 100.0 * se / x)))
+            .collect::<Vec<String>>()
+            .join(" / ");
         // The yardstick on the objective the fit minimised: its windows, cut where
         // the fit found the model stops predicting the record (search step 4a).
         let problem = result.compared_problem(&problem);
@@ -183,7 +204,7 @@ fn main() {
             above += 1;
         }
         println!(
-            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} | {} |",
+            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} | {} | {error_cell} |",
             sc.well,
             sc.bit_depth_m,
             sc.rpm,
@@ -206,8 +227,9 @@ fn main() {
     println!(
         "\n{fitted} records fitted on {threads} threads: μ and f_rat within 5 % on {within}; \
          error more than 20 % above the best within ±2 % of the truth on {above}; μ and \
-         f_rat reported pinned on {pinned}, of which within 5 % {pinned_within}; wall time \
-         median {:.1} s, largest {:.1} s",
+         f_rat reported pinned on {pinned}, of which within 5 % {pinned_within}; the truth \
+         within two reported standard errors of μ or f_rat on {covered} of {with_error}; \
+         wall time median {:.1} s, largest {:.1} s",
         walls.get(walls.len() / 2).copied().unwrap_or(f64::NAN),
         walls.last().copied().unwrap_or(f64::NAN)
     );

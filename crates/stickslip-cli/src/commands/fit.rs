@@ -551,7 +551,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .local_standard_errors
                 .get(n)
                 .map_or(String::new(), |s| {
-                    format!(" ± {s:.2e} (local standard error)")
+                    format!(" (local standard error {s:.2e}: a lower bound on its uncertainty)")
                 });
             let spread = json.start_spread.get(n).map_or(String::new(), |s| {
                 format!(
