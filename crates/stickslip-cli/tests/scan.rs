@@ -80,8 +80,10 @@ fn write_log(path: &Path) {
 }
 
 /// The arguments of the scans that test the scan itself (start-ups found, rejected,
-/// resumed): two starts under the recorded-speed drive unless `extra` names one; that
-/// drive finds this 10 Hz log's friction within 1 % with them. The default tracked-speed drive needs its 12 starts
+/// resumed): four starts under the recorded-speed drive unless `extra` names one; that
+/// drive finds this 10 Hz log's friction within 1.6 % with them (with two, the
+/// second start-up ended at μ +12 % along the μ f_rat valley, at 793 N m where four
+/// find 660 N m). The default tracked-speed drive needs its 12 starts
 /// and still misses this log's second start-up
 /// (`a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive`).
 fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
@@ -94,7 +96,7 @@ fn scan_args<'a>(log: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> 
         "--set",
         "simulation.cells=120",
         "--starts",
-        "2",
+        "4",
     ];
     if !extra.contains(&"--drive") {
         v.extend(["--drive", "recorded-speed"]);
@@ -167,8 +169,8 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
         let got_mu: f64 = row["static_coefficient"].parse().unwrap();
         let got_ratio: f64 = row["dynamic_ratio"].parse().unwrap();
         println!("depth {depth}: mu {got_mu} (true {mu}), f_rat {got_ratio} (true {ratio})");
-        // Measured: μ within 0.7-0.8 %, f_rat within 0.9 % (the log's own numerics,
-        // --starts 2); the limits are about five times that.
+        // Measured: μ −1.3 % and +1.2 %, f_rat +0.5 % and −1.6 % (the log's own
+        // numerics, --starts 4); the limits are about three times that.
         assert!((got_mu - mu).abs() < 0.04 * mu, "mu {got_mu} vs {mu}");
         assert!(
             (got_ratio - ratio).abs() < 0.05 * ratio,
@@ -326,7 +328,7 @@ fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() 
     let case = example("well-b-reference.toml");
     let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
-    // Its own search's 12 starts, not the other tests' 2.
+    // Its own search's 12 starts, not the other tests' 4.
     let args = [
         "scan",
         &case,

@@ -13,9 +13,10 @@
 //! own controller ([`DriveMode::Controller`]) are the others.
 //!
 //! **Windows.** With P the limit-cycle period of the record (the autocorrelation of
-//! its torque from the rise to the break-off peak on, [`stickslip::Metrics`]) and t_pk the break-off
-//! peak (the largest torque within one period of the torque first reaching half its
-//! maximum), the *initial* window runs from the start of the record to t_pk + P (the
+//! its torque from the rise to the break-off peak on, [`stickslip::Metrics`]) and
+//! t_pk the break-off peak (the largest string torque within one period of the
+//! string torque first reaching half its [`BREAK_OFF_QUANTILE`], so that no spike of
+//! the record sets it), the *initial* window runs from the start of the record to t_pk + P (the
 //! build-up, the break-off peak, the drop-off and the next release: the first cycle
 //! and a half) and the *subsequent* window from there to the end, or over a given
 //! number of cycles. Without a period (no oscillation) the whole record is the
@@ -239,14 +240,17 @@ pub struct Windows {
 
 impl Windows {
     /// Find the windows of `record`, with `string_torque_nm` the record's torque
-    /// without the top drive's inertia term ([`Problem::string_torque_nm`]), whose
-    /// largest value is the break-off and not the top drive's start-up spike.
+    /// without the top drive's inertia term ([`Problem::string_torque_nm`]), in
+    /// which the break-off, not the top drive's start-up spike, is the peak: the
+    /// largest torque within one period of the torque first reaching half its
+    /// [`BREAK_OFF_QUANTILE`] (not half its maximum, which one spike of the record
+    /// anywhere would set).
     pub fn find(record: &Trend, string_torque_nm: &[f64], settings: &ProblemSettings) -> Self {
         let t = &record.time_s;
         let tau = string_torque_nm;
         let n = t.len();
-        let max = tau.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let rise = tau.iter().position(|&x| x >= 0.5 * max).unwrap_or(0);
+        let level = quantile(tau, BREAK_OFF_QUANTILE);
+        let rise = tau.iter().position(|&x| x >= 0.5 * level).unwrap_or(0);
         let period_s = settings
             .period_s
             .or_else(|| record_period_s(record, t[rise]));
@@ -275,6 +279,19 @@ impl Windows {
             subsequent: split..end,
         }
     }
+}
+
+/// The quantile of the string torque whose half marks the rise to the break-off
+/// ([`Windows::find`]): the largest torque once the highest 1 % of rows (0.45 s of a
+/// 45 s record) are set aside, so that a spike shorter than that anywhere in the
+/// record moves neither the rise, nor the period taken from it, nor the windows.
+pub const BREAK_OFF_QUANTILE: f64 = 0.99;
+
+/// The `q`-quantile of `values` (the nearest rank; `values` not empty).
+fn quantile(values: &[f64], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    let k = ((q * (v.len() - 1) as f64).round() as usize).min(v.len() - 1);
+    *v.select_nth_unstable_by(k, f64::total_cmp).1
 }
 
 /// The limit-cycle period of a record from the autocorrelation of its torque from
@@ -462,28 +479,14 @@ impl Problem {
         };
         let mut target_nm = low_pass(&record.time_s, &zeroed, s.smoothing_s);
         let width_s = s.smoothing_s.max(STRING_TORQUE_SMOOTHING_S);
-        let torque_of = |ends| {
-            string_torque(
-                &record.time_s,
-                &zeroed,
-                &record.top_drive_speed_rad_s,
-                case.model.top_drive().inertia_kg_m2(),
-                width_s,
-                ends,
-            )
-        };
-        let mut string_torque_nm = torque_of(Ends::Differenced);
-        let mut windows = Windows::find(record, &string_torque_nm, settings);
-        // A break-off within half the smoothing width of either end is the speed's
-        // noise over one sample there (`Ends`): look for it again with the
-        // acceleration held at the ends.
-        let (first_s, last_s) = (record.time_s[0], record.time_s[record.len() - 1]);
-        if windows.peak_time_s < first_s + 0.5 * width_s
-            || windows.peak_time_s > last_s - 0.5 * width_s
-        {
-            string_torque_nm = torque_of(Ends::Held);
-            windows = Windows::find(record, &string_torque_nm, settings);
-        }
+        let mut string_torque_nm = string_torque(
+            &record.time_s,
+            &zeroed,
+            &record.top_drive_speed_rad_s,
+            case.model.top_drive().inertia_kg_m2(),
+            width_s,
+        );
+        let windows = Windows::find(record, &string_torque_nm, settings);
         check_start_up(record, &target_nm, &windows)?;
         // Only the rows up to the end of the compared windows matter, with room for
         // the smoothing and the alignment's shift of half a period: a long record is
@@ -1145,32 +1148,19 @@ pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
         .then(|| record.motor_torque_nm[..rows].iter().sum::<f64>() / rows as f64)
 }
 
-/// How [`string_torque`] takes the acceleration within half its smoothing width of
-/// a record's ends, where the moving average narrows to the row itself and its
-/// difference quotient is the speed's noise over one sample time (0.3 rpm at 100 Hz
-/// and 2900 kg m²: ±9 kN m, more than many a break-off).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ends {
-    /// Central differences there too (one-sided at the first and last row): the
-    /// break-off is looked for on this first. Holding the ends on every record moves
-    /// the rise to the break-off, the period and the windows wherever the spike was
-    /// the record's largest torque (docs/sweep-and-fit.md, "What this shows").
-    Differenced,
-    /// The acceleration held from the nearest row whose whole window fits: for a
-    /// record whose break-off would otherwise be found at such an end.
-    Held,
-}
-
 /// τ − I_TD dω/dt of a record, both smoothed over `width_s` first (a linear filter
 /// commutes with d/dt, so this is the smoothed string torque), the derivative by
-/// central differences, at the ends as `ends` says.
+/// central differences. Within half the width of either end the moving average
+/// narrows to the row itself, and its difference quotient would be the speed's
+/// noise over one sample time (0.3 rpm at 100 Hz on 2900 kg m²: ±9 kN m, more than
+/// many a break-off); there the acceleration is held from the nearest row whose
+/// whole window fits.
 pub fn string_torque(
     t: &[f64],
     torque_nm: &[f64],
     speed_rad_s: &[f64],
     inertia_kg_m2: f64,
     width_s: f64,
-    ends: Ends,
 ) -> Vec<f64> {
     let tau = moving_average(t, torque_nm, width_s);
     let w = moving_average(t, speed_rad_s, width_s);
@@ -1181,7 +1171,7 @@ pub fn string_torque(
     // Rows [first, last) have the whole window, and the differences between rows
     // first + 1 and last - 2 use only those; a record too short for that keeps the
     // plain differences.
-    let (first, last) = if ends == Ends::Held && first + 3 <= last {
+    let (first, last) = if first + 3 <= last {
         (first + 1, last - 2)
     } else {
         (0, n - 1)
@@ -1312,11 +1302,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_string_torque_with_its_ends_held_is_not_the_speed_noise_over_one_sample() {
+    fn the_string_torque_at_the_records_ends_is_not_the_speed_noise_over_one_sample() {
         // 100 Hz, a steady 4.5 rad/s with ±0.03 rad/s of noise alternating from row
         // to row, 1000 N m: the string torque is 1000 N m wherever the window fits;
-        // with the ends differenced it becomes ±0.06/0.01 × 2900 ≈ 17 kN m in the last
-        // rows, where the window narrows to the row itself (which put the
+        // with the ends differenced it would become ±0.06/0.01 × 2900 ≈ 17 kN m in
+        // the last rows, where the window narrows to the row itself (which put the
         // "break-off" of a noisy record at its first or last row).
         let n = 2000;
         let t: Vec<f64> = (0..n).map(|i| 0.01 * i as f64).collect();
@@ -1324,18 +1314,11 @@ mod tests {
             .map(|i| 4.5 + if i % 2 == 0 { 0.03 } else { -0.03 })
             .collect();
         let tau = vec![1000.0; n];
-        let worst = |ends| {
-            string_torque(&t, &tau, &w, 2900.0, 0.5, ends)
-                .iter()
-                .map(|x| (x - 1000.0).abs())
-                .fold(0.0, f64::max)
-        };
-        assert!(worst(Ends::Held) < 20.0, "{}", worst(Ends::Held));
-        assert!(
-            worst(Ends::Differenced) > 5000.0,
-            "{}",
-            worst(Ends::Differenced)
-        );
+        let worst = string_torque(&t, &tau, &w, 2900.0, 0.5)
+            .iter()
+            .map(|x| (x - 1000.0).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 20.0, "{worst}");
     }
 
     #[test]

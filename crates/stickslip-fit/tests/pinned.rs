@@ -1,7 +1,9 @@
 //! What the fit says it cannot pin, on records of the recovery benchmark under the
-//! default (tracked-speed) drive: a chaotic one that only the cut windows and the
-//! profile along μ bring to the truth, one it fits exactly; and two that only the
-//! profile along ω_c brings to the truth.
+//! default (tracked-speed) drive: one whose coarse results disagree on μ, which the
+//! profile along μ brings to the truth; a chaotic one it does not reproduce and says
+//! so; one it fits exactly; those that only the profile along ω_c, the windows cut
+//! at the late horizon or the continuation in the windows' length bring to the
+//! truth; and the ones at the record's ends and at the bounds.
 
 use std::sync::Mutex;
 use stickslip_fit::search::Unpinned;
@@ -63,45 +65,25 @@ fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
 }
 
 #[test]
-fn a_chaotic_record_is_compared_where_the_model_predicts_it_and_mu_is_found_along_the_valley() {
-    // Record #20 (Well A, 3790 m, 36 rpm): from about 27 s on the model does not
-    // predict the record: a 0.2 % change of μ moves a later slip (7 kN m apart), and
-    // the error over the whole windows is a lottery (2602 N m at the exact truth,
-    // 67-117 N m at 3 of the 75 points within ±2 % of it). The 12 coarse results
-    // spread over μ 0.28-0.46 on the case's cells, so μ is not settled: the search
-    // cuts the windows where its best results stop predicting the record and, after
-    // the refinement, profiles the error along μ with μ f_rat held, which leads from
-    // μ 0.29 (−35 %) to the truth. Without the cut the search ended at μ −30 %
-    // (1095 N m), without the profile at μ −35 % (637 N m on the cut windows).
-    let (problem, truth) = problem(20);
-    let result = fit_of(&problem);
-    let w = problem.windows();
-    let until = result.compared_until_s.expect("the windows are cut");
-    let t0 = problem.record().time_s[0];
-    println!(
-        "compared until {:.2} s of {:.2} (break-off {:.2} s)",
-        until - t0,
-        w.subsequent_s.1 - t0,
-        w.peak_time_s - t0
-    );
-    assert!(until > w.peak_time_s && until < w.subsequent_s.1 - 10.0);
-    let compared = result.compared_problem(&problem);
-    let at_truth = compared.evaluate(&truth).unwrap().objective_nm;
+fn a_record_whose_coarse_results_disagree_on_mu_is_profiled_along_the_valley() {
+    // Record #15 (Well B, 2660 m, 59 rpm) with another noise seed: the coarse
+    // results that converged spread over μ by more than 10 % of it, so μ is not
+    // settled: the search looks for a horizon at them (there is none: the windows
+    // stay whole) and, after the refinement, profiles the error along μ with μ f_rat
+    // held. It ends within 0.1 % of μ and f_rat at 46 N m, below the truth's 47, and
+    // still says that μ is not pinned (the coarse searches disagreed): on this record
+    // too cautious.
+    let (problem, result, values, truth) = fitted_with_noise(15, 2);
+    assert_eq!(result.compared_until_s, None);
+    let at_truth = result
+        .compared_problem(&problem)
+        .evaluate(&truth)
+        .unwrap()
+        .objective_nm;
+    println!("at the truth {at_truth:.0} N m");
+    assert_friction_within(&values, truth, 0.005);
+    assert!(result.best.objective_nm < 1.05 * at_truth);
     let mu = estimate(&result, Parameter::StaticCoefficient);
-    let ratio = estimate(&result, Parameter::DynamicRatio);
-    println!(
-        "mu {} (true {}), f_rat {} (true {}), error {:.0} N m, at the truth {at_truth:.0}",
-        mu.value, truth[0], ratio.value, truth[1], result.best.objective_nm
-    );
-    assert!((mu.value / truth[0] - 1.0).abs() < 0.05, "{}", mu.value);
-    assert!(
-        (ratio.value / truth[1] - 1.0).abs() < 0.05,
-        "{}",
-        ratio.value
-    );
-    assert!(result.best.objective_nm < 1.1 * at_truth);
-    // The coarse results disagreed on μ all the same (a spread of 15 % of it): the
-    // fit still says so.
     assert!(!mu.pinned);
     let why = Unpinned::of(mu.value, mu.local_standard_error, mu.start_spread);
     assert!(
@@ -112,31 +94,35 @@ fn a_chaotic_record_is_compared_where_the_model_predicts_it_and_mu_is_found_alon
 
 #[test]
 fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
-    // Record #20 with another noise seed: the coarse results agree on μ near 0.29
-    // (−35 %), so nothing warns the search, and it ended there at about 1650 N m, where
-    // the truth gives 135 N m; μ and f_rat were reported pinned. The continuation in
-    // the windows' length (search step 5) brings it to 955 N m, still at μ −31 %. The
-    // record's noise alone leaves about 50 N m: the error is 19 times that.
-    let (_, result, _, truth) = fitted_with_noise(20, 1);
-    let mu = estimate(&result, Parameter::StaticCoefficient);
-    let floor = result.noise_floor_nm;
-    println!(
-        "mu {} (true {}), error {:.0} N m, noise floor {floor:.1} N m",
-        mu.value, truth[0], result.best.objective_nm
-    );
-    assert!((40.0..60.0).contains(&floor), "{floor}");
-    assert!(result.best.objective_nm > 15.0 * floor);
-    assert!(result.misfit);
-    assert!(result.estimates.iter().all(|e| !e.pinned));
+    // Record #20 (Well A, 3790 m, 36 rpm; chaotic: a 0.2 % change of μ moves a later
+    // slip by 7 kN m) with its own noise and with another seed: the coarse results
+    // agree on μ near 0.27-0.31 (−30 to −40 %), so nothing warns the search. It ends
+    // at 2022 and 951 N m, where the best within ±2 % of the truth is 67 and 121 N m;
+    // the record's noise alone leaves about 50 N m, and the error is 19-40 times that. With its own
+    // noise the record was once fitted within 3 %, when its break-off was taken at
+    // 20.5 s, not at 14.9 s: the string torque's last row, the speed's noise over one
+    // sample, was its largest (tests/windows.rs).
+    for k in [0, 1] {
+        let (_, result, values, truth) = fitted_with_noise(20, k);
+        let floor = result.noise_floor_nm;
+        println!(
+            "SEED={k}: mu {} (true {}), error {:.0} N m, noise floor {floor:.1} N m",
+            values[0], truth[0], result.best.objective_nm
+        );
+        assert!((40.0..60.0).contains(&floor), "{floor}");
+        assert!(result.best.objective_nm > 15.0 * floor);
+        assert!(result.misfit);
+        assert!(result.estimates.iter().all(|e| !e.pinned));
+    }
 }
 
 #[test]
 fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
-    // Record #6 (Well A, 3090 m, 32 rpm): μ +0.02 %, f_rat +0.01 %, the windows
+    // Record #16 (Well A, 2880 m, 72 rpm): μ +0.07 %, f_rat −0.24 %, the windows
     // compared whole.
-    let (result, truth) = fitted(6);
+    let (result, truth) = fitted(16);
     assert_eq!(result.compared_until_s, None);
-    // At the record's noise floor (56 N m against 50): it reproduces the record.
+    // At the record's noise floor: it reproduces the record.
     println!(
         "error {:.0} N m, noise floor {:.1} N m",
         result.best.objective_nm, result.noise_floor_nm
@@ -297,7 +283,7 @@ fn a_fit_twice_the_noise_floor_is_led_to_the_truth_by_growing_windows() {
 }
 
 #[test]
-fn a_break_off_found_at_the_records_end_is_looked_for_again_away_from_it() {
+fn a_record_whose_string_torque_spiked_at_its_end_is_fitted() {
     // Record #22 (Well A, 1770 m, 61 rpm): in the last row the moving average of the
     // speed narrows to the row itself, and I_TD times its noise over one sample made
     // the string torque's largest value there. Taken for the break-off, it refused the

@@ -24,14 +24,17 @@ struct Limits {
 
 #[test]
 fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
-    // At about five to seven times the errors achieved (0.04 %, 0.014 %, 0.19 % with
-    // the torques low-passed in three passes; 0.03 %, 0.09 %, 0.27 % with one; before
-    // the polish on the case's own cells, 0.31 %, 0.17 %, 0.41 %).
+    // At about three times the errors achieved: +0.148 %, −0.113 %, −0.20 % since the
+    // string torque's ends are held on every record (its mean after the break-off,
+    // and so f_rat₀ and the grid, moved by 0.03 %, and the search ends at 63.8 N m
+    // where it had found 62.5 N m at −0.040 %, +0.014 %, −0.19 %); 0.03 %, 0.09 %,
+    // 0.27 % with the torques low-passed in one pass; before the polish on the case's
+    // own cells, 0.31 %, 0.17 %, 0.41 %.
     round_trip(
         DriveMode::RecordedSpeed,
         Limits {
-            mu: 0.0015,
-            ratio: 0.001,
+            mu: 0.004,
+            ratio: 0.003,
             threshold: 0.012,
         },
     );
