@@ -1,7 +1,8 @@
 //! `fit` refuses records it cannot fit to (a window that starts with the top drive
 //! turning, one too short to hold the break-off and a cycle), always writes
-//! `at_bound`, warns about estimates on a bound, and names its drive (and the
-//! tracked-speed drive's bandwidth) as fit.json does.
+//! `at_bound`, warns about estimates on a bound, names its drive (and the
+//! tracked-speed drive's bandwidth) as fit.json does, and repairs and reports a row
+//! whose speed the log lost.
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -11,6 +12,14 @@ use common::{example, ok, stickslip};
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch("fit-checks", name)
+}
+
+/// The bundled Well B case and its start-up record.
+fn bundled() -> (String, String) {
+    (
+        example("well-b-reference.toml"),
+        example("well-b-startup-record.csv"),
+    )
 }
 
 /// `fit` of the bundled Well B record with `extra` arguments, at 100 cells.
@@ -46,10 +55,7 @@ const ONE_POINT: [&str; 9] = [
 /// and writes no output folder.
 fn rejected(window: &str, wanted: &[&str]) {
     let dir = scratch(&window.replace(':', "-"));
-    let (case, record) = (
-        example("well-b-reference.toml"),
-        example("well-b-startup-record.csv"),
-    );
+    let (case, record) = bundled();
     let out = dir.join("out");
     let out_s = out.to_str().unwrap();
     let run = stickslip(&fit_args(&record, &case, out_s, &["--window", window]));
@@ -101,10 +107,7 @@ fn a_window_too_short_for_the_break_off_and_a_cycle_is_refused() {
 #[test]
 fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
     let dir = scratch("at-bound");
-    let (case, record) = (
-        example("well-b-reference.toml"),
-        example("well-b-startup-record.csv"),
-    );
+    let (case, record) = bundled();
 
     // One point of a map: nothing is searched, nothing is at a bound.
     let grid = dir.join("grid");
@@ -157,10 +160,7 @@ fn at_bound_is_always_written_and_an_estimate_on_a_bound_is_warned_about() {
 #[test]
 fn the_tracked_speed_drive_is_named_with_its_bandwidth_and_a_bad_bandwidth_is_refused() {
     let dir = scratch("tracked");
-    let (case, record) = (
-        example("well-b-reference.toml"),
-        example("well-b-startup-record.csv"),
-    );
+    let (case, record) = bundled();
     let mut point = ONE_POINT.to_vec();
     point.extend(["--drive", "tracked-speed"]);
     let out = dir.join("point");
@@ -184,4 +184,58 @@ fn the_tracked_speed_drive_is_named_with_its_bandwidth_and_a_bad_bandwidth_is_re
         "{err}"
     );
     assert!(!bad.exists());
+}
+
+#[test]
+fn a_row_whose_speed_the_log_lost_is_repaired_and_said() {
+    // The bundled record with its speed reading zero for one row at 20 s: the fit
+    // warns, names the row in fit.json, and the error at the truth (a map of one
+    // point) is the record's own (unrepaired: 338.0 N m for 334.9 at 100 cells).
+    let dir = scratch("dropout");
+    let (case, record) = bundled();
+    let text = std::fs::read_to_string(&record).unwrap();
+    let dropped: String = text
+        .lines()
+        .map(|l| match l.split_once(',') {
+            Some(("20.00", rest)) => {
+                let (_, tail) = rest.split_once(',').unwrap();
+                format!("20.00,0.000,{tail}\n")
+            }
+            _ => format!("{l}\n"),
+        })
+        .collect();
+    assert_ne!(dropped, text);
+    let lost = dir.join("dropout.csv");
+    std::fs::write(&lost, dropped).unwrap();
+    let error_at_truth = |data: &str, out: &str| {
+        let run = stickslip(&fit_args(data, &case, out, &ONE_POINT));
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let json: Value = serde_json::from_str(
+            &std::fs::read_to_string(PathBuf::from(out).join("fit.json")).unwrap(),
+        )
+        .unwrap();
+        (json, String::from_utf8_lossy(&run.stderr).to_string())
+    };
+    let (out_a, out_b) = (dir.join("clean"), dir.join("lost"));
+    let (clean, clean_err) = error_at_truth(&record, out_a.to_str().unwrap());
+    let (repaired, err) = error_at_truth(lost.to_str().unwrap(), out_b.to_str().unwrap());
+    assert!(clean.get("speed_dropouts").is_none(), "{clean}");
+    assert!(!clean_err.contains("dropout"), "{clean_err}");
+    assert!(
+        err.contains("the top-drive speed of 1 row (the first at 20.00 s: 0.0 rpm")
+            && err.contains("taken for a dropout of the log"),
+        "{err}"
+    );
+    assert_eq!(repaired["speed_dropouts"][0]["time_s"], 20.0, "{repaired}");
+    let e = |j: &Value| j["error"]["objective_nm"].as_f64().unwrap();
+    println!(
+        "error at the truth {:.1} N m, with the row lost and repaired {:.1}",
+        e(&clean),
+        e(&repaired)
+    );
+    assert!((e(&repaired) / e(&clean) - 1.0).abs() < 0.002);
 }

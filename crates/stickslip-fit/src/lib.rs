@@ -42,5 +42,5 @@ pub mod synthetic;
 pub use error::FitError;
 pub use map::{ErrorMap, MapAxes, error_map};
 pub use parameter::{Bounded, Parameter, linspace};
-pub use problem::{DriveMode, Evaluation, Problem, ProblemSettings, Windows};
+pub use problem::{DriveMode, Dropout, Evaluation, Problem, ProblemSettings, Windows};
 pub use search::{Estimate, FitResult, SearchProgress, SearchSettings, default_parameters, fit};

@@ -15,12 +15,20 @@
 //! **Windows.** With P the limit-cycle period of the record (the autocorrelation of
 //! its torque from the rise to the break-off peak on, [`stickslip::Metrics`]) and
 //! t_pk the break-off peak (the largest string torque within one period of the
-//! string torque first reaching half its [`BREAK_OFF_QUANTILE`], so that no spike of
-//! the record sets it), the *initial* window runs from the start of the record to t_pk + P (the
-//! build-up, the break-off peak, the drop-off and the next release: the first cycle
-//! and a half) and the *subsequent* window from there to the end, or over a given
-//! number of cycles. Without a period (no oscillation) the whole record is the
+//! string torque first reaching half its [`BREAK_OFF_QUANTILE`], so that a short
+//! spike elsewhere does not set it), the *initial* window runs from the start of the record to
+//! t_pk + P (the build-up, the break-off peak, the drop-off and the next release: the
+//! first cycle and a half) and the *subsequent* window from there to the end, or over
+//! a given number of cycles. Without a period (no oscillation) the whole record is the
 //! initial window.
+//!
+//! **Dropouts.** A log loses a sample now and then, and its speed reads zero (or
+//! anything) for a row. That row would drive the model's top drive and set
+//! I_TD dω/dt in the string torque by tens of kN m; a row whose speed departs from the
+//! median of the five rows around it by more than [`DROPOUT_SIGMAS`] times the
+//! speed's noise and at least [`DROPOUT_MIN_RPM`] is taken for one and replaced by
+//! that median ([`Problem::speed_dropouts`] lists them). The torque is not repaired:
+//! at 10 Hz a break-off peak may be one sample wide.
 //!
 //! **What a record must hold.** The model starts from rest, so the record must start
 //! with the top drive at rest ([`REST_FRACTION`] of its top speed), be at least
@@ -283,11 +291,14 @@ impl Windows {
 
 /// The quantile of the string torque whose half marks the rise to the break-off
 /// ([`Windows::find`]): the largest torque once the highest 1 % of rows (0.45 s of a
-/// 45 s record) are set aside, so that a spike shorter than that anywhere in the
-/// record moves neither the rise, nor the period taken from it, nor the windows.
+/// 45 s record) are set aside, so that a spike shorter than that moves neither the
+/// rise nor the period taken from it. (One within a period after the rise is still
+/// the largest torque there, and so the break-off; the record's speed dropouts are
+/// repaired before, [`speed_dropouts`].)
 pub const BREAK_OFF_QUANTILE: f64 = 0.99;
 
-/// The `q`-quantile of `values` (the nearest rank; `values` not empty).
+/// The `q`-quantile of `values`: the value of rank q (n − 1) rounded, counted from
+/// 0 in increasing order (`values` not empty).
 fn quantile(values: &[f64], q: f64) -> f64 {
     let mut v = values.to_vec();
     let k = ((q * (v.len() - 1) as f64).round() as usize).min(v.len() - 1);
@@ -373,6 +384,8 @@ pub struct Problem {
     sample_period_s: f64,
     /// See [`Problem::noise_floor_nm`].
     noise_floor_nm: f64,
+    /// See [`Problem::speed_dropouts`].
+    speed_dropouts: Vec<Dropout>,
 }
 
 impl Problem {
@@ -386,6 +399,20 @@ impl Problem {
         settings: &ProblemSettings,
     ) -> Result<Self, FitError> {
         check_record(record)?;
+        // A row whose speed the log lost (module docs, "Dropouts") would drive the
+        // model and set the string torque: it is replaced by its neighbours' median.
+        let speed_dropouts = speed_dropouts(record);
+        let repaired;
+        let record = if speed_dropouts.is_empty() {
+            record
+        } else {
+            let mut r = record.clone();
+            for d in &speed_dropouts {
+                r.top_drive_speed_rad_s[d.row] = d.neighbours_rpm * RPM;
+            }
+            repaired = r;
+            &repaired
+        };
         if parameters.is_empty() {
             return Err(FitError::BadParameters("none given".into()));
         }
@@ -534,6 +561,7 @@ impl Problem {
             duration_s,
             sample_period_s: ts,
             noise_floor_nm,
+            speed_dropouts,
         })
     }
 
@@ -600,6 +628,13 @@ impl Problem {
     /// prescribed speed's noise adds far more.
     pub fn noise_floor_nm(&self) -> f64 {
         self.noise_floor_nm
+    }
+
+    /// The rows of the record whose top-drive speed was taken as a dropout and
+    /// replaced by the median of its neighbours (module docs, "Dropouts"); empty for
+    /// most records.
+    pub fn speed_dropouts(&self) -> &[Dropout] {
+        &self.speed_dropouts
     }
 
     /// Cells of the simulations.
@@ -1064,6 +1099,72 @@ fn check_record(record: &Trend) -> Result<(), FitError> {
     Ok(())
 }
 
+/// A row of a record whose top-drive speed the log lost: it departs from the median
+/// of the [`DROPOUT_ROWS`] rows around it by more than [`DROPOUT_SIGMAS`] times the
+/// speed's noise and at least [`DROPOUT_MIN_RPM`] (not looked for in the first and
+/// last two rows, which have no rows on one side).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Dropout {
+    /// Row of the record (from 0, the record as given).
+    pub row: usize,
+    /// Its time \[s, record time\].
+    pub time_s: f64,
+    /// The speed the row reads \[rpm\].
+    pub read_rpm: f64,
+    /// The median of the rows around it, which replaces it \[rpm\].
+    pub neighbours_rpm: f64,
+}
+
+/// Rows of the median a row's speed is compared with (itself and two either side,
+/// so that two lost rows in a row are found too).
+pub const DROPOUT_ROWS: usize = 5;
+
+/// A speed this many times the record's speed noise from its neighbours' median is
+/// a dropout (with at least [`DROPOUT_MIN_RPM`]): for Gaussian noise a false alarm
+/// far below once in 10¹⁰ rows.
+pub const DROPOUT_SIGMAS: f64 = 10.0;
+
+/// The least departure from the neighbours' median taken for a dropout \[rpm\]: a
+/// top drive of a few tonnes m² does not change its speed by that within a sample
+/// and back (a monotone change, however fast, is its own median).
+pub const DROPOUT_MIN_RPM: f64 = 5.0;
+
+/// The rows of `record` whose top-drive speed is a dropout ([`Dropout`]). The speed's
+/// noise is σ = 1.4826 MAD(Δω)/√2 from its differences from row to row (the signal
+/// changes little over one sample, white noise by √2 σ).
+pub fn speed_dropouts(record: &Trend) -> Vec<Dropout> {
+    let w = &record.top_drive_speed_rad_s;
+    let n = w.len();
+    if n < DROPOUT_ROWS {
+        return Vec::new();
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut steps: Vec<f64> = w.windows(2).map(|x| x[1] - x[0]).collect();
+    let centre = median(&mut steps);
+    let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
+    let sigma = 1.4826 * median(&mut deviations) / 2f64.sqrt();
+    let limit = (DROPOUT_SIGMAS * sigma).max(DROPOUT_MIN_RPM * RPM);
+    // Only rows with their whole window: at a record's first and last rows a speed
+    // that starts to change (a top drive being stopped) cannot be told from a lost
+    // sample.
+    let half = DROPOUT_ROWS / 2;
+    (half..n - half)
+        .filter_map(|i| {
+            let mut around = w[i - half..=i + half].to_vec();
+            let m = median(&mut around);
+            ((w[i] - m).abs() > limit).then(|| Dropout {
+                row: i,
+                time_s: record.time_s[i],
+                read_rpm: w[i] / RPM,
+                neighbours_rpm: m / RPM,
+            })
+        })
+        .collect()
+}
+
 /// A record the model can be fitted to starts with the top drive at rest (the model
 /// starts from rest), is at least [`MIN_DURATION_S`] long, and holds a break-off:
 /// a torque peak that the smoothed torque `target_nm` falls from afterwards by at
@@ -1107,7 +1208,7 @@ fn check_start_up(record: &Trend, target_nm: &[f64], windows: &Windows) -> Resul
             start_s,
             end_s,
             what: format!(
-                "has no torque peak followed by a drop (its largest torque, {:.0} N m at \
+                "has no torque peak followed by a drop (its break-off peak, {:.0} N m at \
                  {:.2} s, rises {:.0} N m and falls by {:.0} N m after it, less than {:.0} % \
                  of the rise)",
                 peak_nm,
@@ -1300,6 +1401,22 @@ fn partition_from(ts: &[f64], from: usize, below: impl Fn(f64) -> bool) -> usize
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_quantile_is_the_value_of_the_rounded_rank() {
+        let v: Vec<f64> = (0..101).rev().map(f64::from).collect();
+        assert_eq!(quantile(&v, 0.99), 99.0);
+        assert_eq!(quantile(&v, 1.0), 100.0);
+        assert_eq!(quantile(&v, 0.0), 0.0);
+        assert_eq!(quantile(&[7.0], 0.99), 7.0);
+        // One spike of 201 rows is set aside; 3 of them are not.
+        let mut spiky = vec![1.0; 201];
+        spiky[100] = 1e6;
+        assert_eq!(quantile(&spiky, 0.99), 1.0);
+        spiky[101] = 1e6;
+        spiky[102] = 1e6;
+        assert_eq!(quantile(&spiky, 0.99), 1e6);
+    }
 
     #[test]
     fn the_string_torque_at_the_records_ends_is_not_the_speed_noise_over_one_sample() {

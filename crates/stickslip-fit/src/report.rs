@@ -9,7 +9,7 @@
 //! off their results ([`FitResult`], [`ErrorMap`], [`Problem`]'s windows); nothing in
 //! it is about files or the terminal.
 
-use crate::problem::interpolate;
+use crate::problem::{DROPOUT_MIN_RPM, DROPOUT_SIGMAS, interpolate};
 use crate::search::{
     AT_BOUND_FRACTION, CONVERGED_FRACTION, HORIZON_FRACTION, HORIZON_STEP, MISFIT_FACTOR,
     PINNED_FRACTION, SPREAD_FRACTION, Unpinned,
@@ -86,6 +86,18 @@ pub enum Warning {
         until_s: f64,
         /// Where they ended before \[s\].
         windows_end_s: f64,
+    },
+    /// Rows whose top-drive speed was taken for the log's dropouts and replaced by
+    /// their neighbours' median ([`Problem::speed_dropouts`]).
+    SpeedDropouts {
+        /// How many rows.
+        rows: usize,
+        /// The first one's time \[s, record time\].
+        time_s: f64,
+        /// The speed it reads \[rpm\].
+        read_rpm: f64,
+        /// The median of the rows around it \[rpm\].
+        neighbours_rpm: f64,
     },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
@@ -173,6 +185,20 @@ impl fmt::Display for Warning {
                 100.0 * HORIZON_STEP,
                 100.0 * HORIZON_FRACTION
             ),
+            Warning::SpeedDropouts {
+                rows,
+                time_s,
+                read_rpm,
+                neighbours_rpm,
+            } => write!(
+                f,
+                "the top-drive speed of {rows} row{} (the first at {time_s:.2} s: {read_rpm:.1} \
+                 rpm where the rows around it read {neighbours_rpm:.1}) departs from its \
+                 neighbours' median by more than {DROPOUT_SIGMAS:.0} times the speed's noise \
+                 and {DROPOUT_MIN_RPM:.0} rpm: taken for a dropout of the log and replaced by \
+                 that median (fit.json, speed_dropouts)",
+                if rows == 1 { "" } else { "s" }
+            ),
             Warning::EmptySubsequent {
                 end_s,
                 peak_time_s,
@@ -250,6 +276,14 @@ impl Report {
             warnings.push(Warning::Unpredictable {
                 until_s,
                 windows_end_s: w.initial_s.1.max(w.subsequent_s.1),
+            });
+        }
+        if let Some(d) = problem.speed_dropouts().first() {
+            warnings.push(Warning::SpeedDropouts {
+                rows: problem.speed_dropouts().len(),
+                time_s: d.time_s,
+                read_rpm: d.read_rpm,
+                neighbours_rpm: d.neighbours_rpm,
             });
         }
         if w.subsequent.is_empty() {

@@ -68,7 +68,9 @@
 //!    half a period after the break-off peak), both windows end
 //!    ([`Problem::until`], [`FitResult::compared_until_s`]), and the coarse results
 //!    are simulated again on the windows so cut. On recovery record #20 (3790 m,
-//!    36 rpm) the windows end at 25.1 s instead of 47.2 s; over the whole windows the
+//!    36 rpm), on the windows it had before the break-off was found from the string
+//!    torque's 99th percentile ([`crate::problem::BREAK_OFF_QUANTILE`]), the windows
+//!    end at 25.1 s instead of 47.2 s; over the whole windows the
 //!    exact truth gave 2602 N m and 3 of the 75 points within ±2 % of it 67-117 N m.
 //! 5. **A profile along ω_c** ([`PROFILE_FACTORS`]): the error at 0.6 to 1.6 times the
 //!    refined ω_c with μ and f_rat held, in parallel (as for the race of step 4). The
@@ -83,9 +85,9 @@
 //!    dynamic coefficient μ f_rat held, at the same factors: the coarse model, whose
 //!    slips differ from the case's cells, sends every search there to one end of the
 //!    valley. A lower point is polished and refined, and the better result goes on.
-//!    On #20 the refinement ends at μ 0.29 (−35 %) at 637 N m; the profile's point at
-//!    1.4 times (92 N m) leads to μ −2.6 % and f_rat +2.7 % at 60 N m, where the
-//!    truth gives 73 N m.
+//!    On #20 (those earlier windows) the refinement ends at μ 0.29 (−35 %) at 637 N m;
+//!    the profile's point at 1.4 times (92 N m) leads to μ −2.6 % and f_rat +2.7 % at
+//!    60 N m, where the truth gives 73 N m.
 //!
 //!    When the result, with the windows whole, is still more than [`RETRY_FACTOR`]
 //!    times the record's noise floor (not under the recorded-speed drive), the horizon
@@ -145,7 +147,8 @@ pub const CONVERGED_FRACTION: f64 = 0.1;
 /// searches whose result, simulated on the case's own cells, comes within this
 /// fraction above the best there count as converged too ([`Estimate::start_spread`]):
 /// the case's cells do not tell them apart before the polish. On the recovery
-/// benchmark that takes in, on #20 (μ 30 % off), 12 coarse results within 19 % of
+/// benchmark that took in, on #20 (μ 30 % off; on its windows before the break-off
+/// was found from the 99th percentile), 12 coarse results within 19 % of
 /// each other on the case's cells whose μ runs from 0.28 to 0.46 (the truth 0.445), so
 /// that μ and f_rat are reported not pinned there. f_rat is flagged on #15 too, whose
 /// coarse results spread as widely although its polish ends within 1 % of the truth;
@@ -792,10 +795,15 @@ pub fn fit(
     let starts = settings.starts.min(points.len() * per_point);
     // The simulations of a refinement, a polish, a profile and a horizon (the point
     // and μ either side): the plan of every search, and what the stages of steps 4
-    // and 5 add to it when they run.
+    // and 5 add to it when they run. A polish that speculates runs up to twice its
+    // trials (a trial beside each one, used or not) and its start.
     let refinement = settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1);
-    let (polishing, profile, horizon_runs) =
-        (settings.polish_evaluations + 1, PROFILE_FACTORS.len(), 3);
+    let polish_runs = |trials: usize| 2 * trials + 1;
+    let (polishing, profile, horizon_runs) = (
+        polish_runs(settings.polish_evaluations),
+        PROFILE_FACTORS.len(),
+        3,
+    );
     let scorer = Scorer {
         done: AtomicUsize::new(FIRST_GUESS_SIMULATIONS),
         failed: AtomicUsize::new(0),
@@ -1071,31 +1079,35 @@ pub fn fit(
     // patchwork of slips, so the result is polished on it, then on windows half a
     // period longer at a time, each from the last; the end is polished and refined on
     // the compared windows, and a lower result goes on.
-    let (best, quadratic) =
-        if whole && best.objective_nm > CONTINUATION_FACTOR * problem.noise_floor_nm() {
-            let w = problem.windows();
-            let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
-            let stage_settings = SearchSettings {
-                polish_evaluations: STAGE_POLISH_EVALUATIONS,
-                ..settings.clone()
-            };
-            let stages = ((w.subsequent_s.1 - w.initial_s.1) / half_period_s)
-                .ceil()
-                .max(0.0) as usize;
-            scorer.plan(stages * (1 + STAGE_POLISH_EVALUATIONS + 1) + 1 + polishing + refinement);
-            let mut led = best.values.clone();
-            let mut end_s = w.initial_s.1;
-            while end_s < w.subsequent_s.1 {
-                let stage = problem.until(end_s);
-                let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
-                led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
-                end_s += half_period_s;
-            }
-            let start = scorer.evaluate(problem, &led, f64::INFINITY);
-            descend(problem, (best, quadratic), Some(start), true)?
-        } else {
-            (best, quadratic)
+    let (best, quadratic) = if whole
+        && best.objective_nm > CONTINUATION_FACTOR * problem.noise_floor_nm()
+    {
+        let w = problem.windows();
+        let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
+        let stage_settings = SearchSettings {
+            polish_evaluations: STAGE_POLISH_EVALUATIONS,
+            ..settings.clone()
         };
+        let mut ends_s = vec![];
+        let mut end_s = w.initial_s.1;
+        while end_s < w.subsequent_s.1 {
+            ends_s.push(end_s);
+            end_s += half_period_s;
+        }
+        scorer.plan(
+            ends_s.len() * (1 + polish_runs(STAGE_POLISH_EVALUATIONS)) + 1 + polishing + refinement,
+        );
+        let mut led = best.values.clone();
+        for &end_s in &ends_s {
+            let stage = problem.until(end_s);
+            let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
+            led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
+        }
+        let start = scorer.evaluate(problem, &led, f64::INFINITY);
+        descend(problem, (best, quadratic), Some(start), true)?
+    } else {
+        (best, quadratic)
+    };
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     // Step 6: a fit far above the record's noise floor does not reproduce the
     // record, whatever its curvature says (not under the recorded-speed drive, whose
@@ -1161,8 +1173,9 @@ pub const STAGE_POLISH_EVALUATIONS: usize = 40;
 /// A fit whose error exceeds this many times the record's noise floor
 /// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step
 /// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, 7.1
-/// on #9 (whose best error near the truth is 7.2 times it); the fits of its #20 with
-/// four other noise seeds, which end 11-37 % off in μ, are 19-40 times it.
+/// on #9 (whose best error near the truth is 7.2 times it) and 7.6 on #6 (μ +12 %,
+/// nothing pinned: below this factor); the fits of its #20 with its own noise and
+/// other seeds, which end 28-40 % off in μ, are 19-40 times it.
 pub const MISFIT_FACTOR: f64 = 10.0;
 
 /// Relative change of μ, up and down, that tells where the model stops predicting the

@@ -1,9 +1,9 @@
 //! What the fit says it cannot pin, on records of the recovery benchmark under the
-//! default (tracked-speed) drive: one whose coarse results disagree on μ, which the
-//! profile along μ brings to the truth; a chaotic one it does not reproduce and says
-//! so; one it fits exactly; those that only the profile along ω_c, the windows cut
-//! at the late horizon or the continuation in the windows' length bring to the
-//! truth; and the ones at the record's ends and at the bounds.
+//! default (tracked-speed) drive: a chaotic one it does not reproduce and says so;
+//! one it fits exactly; those that only the profile along ω_c, the windows cut at
+//! the late horizon or the continuation in the windows' length bring to the truth
+//! (one of them with coarse results that disagree on μ); and the ones at the
+//! record's ends and at the bounds.
 
 use std::sync::Mutex;
 use stickslip_fit::search::Unpinned;
@@ -62,34 +62,6 @@ fn fitted(i: usize) -> (FitResult, [f64; 3]) {
 
 fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
     result.estimates.iter().find(|e| e.parameter == p).unwrap()
-}
-
-#[test]
-fn a_record_whose_coarse_results_disagree_on_mu_is_profiled_along_the_valley() {
-    // Record #15 (Well B, 2660 m, 59 rpm) with another noise seed: the coarse
-    // results that converged spread over μ by more than 10 % of it, so μ is not
-    // settled: the search looks for a horizon at them (there is none: the windows
-    // stay whole) and, after the refinement, profiles the error along μ with μ f_rat
-    // held. It ends within 0.1 % of μ and f_rat at 46 N m, below the truth's 47, and
-    // still says that μ is not pinned (the coarse searches disagreed): on this record
-    // too cautious.
-    let (problem, result, values, truth) = fitted_with_noise(15, 2);
-    assert_eq!(result.compared_until_s, None);
-    let at_truth = result
-        .compared_problem(&problem)
-        .evaluate(&truth)
-        .unwrap()
-        .objective_nm;
-    println!("at the truth {at_truth:.0} N m");
-    assert_friction_within(&values, truth, 0.005);
-    assert!(result.best.objective_nm < 1.05 * at_truth);
-    let mu = estimate(&result, Parameter::StaticCoefficient);
-    assert!(!mu.pinned);
-    let why = Unpinned::of(mu.value, mu.local_standard_error, mu.start_spread);
-    assert!(
-        matches!(why, Some(Unpinned::Spread { spread, .. }) if spread > 0.1 * mu.value),
-        "{why:?}"
-    );
 }
 
 #[test]
@@ -199,8 +171,10 @@ fn the_profile_along_the_threshold_speed_finds_its_lower_valley() {
     // (at the fitted μ and f_rat: 185, 306, 476, 418, 389, 318, 127, 441, 581 N m from
     // ω_c 0.51 to 0.86). The refinement stops in the one at ω_c 0.51 (the truth 0.86)
     // with 184 N m; the profile's point at 1.25 times (156 N m) leads the refinement
-    // to ω_c 0.826 (−4 %) at 84 N m, μ +0.12 % and f_rat −0.56 %. The exact truth
-    // gives 85 N m, the best of the ±2 % neighbourhood.
+    // to ω_c 0.826 (−4 %) at 84 N m, μ +0.12 % and f_rat −0.56 %, where the exact
+    // truth gives 85 N m, the best of the ±2 % neighbourhood (on the windows before
+    // the break-off was found from the 99th percentile; on today's the continuation
+    // takes it on to ω_c 0.830 at 62 N m, μ +0.48 %, f_rat −0.56 %).
     recovers(5, [0.02, 0.02, 0.1]);
 }
 
@@ -271,15 +245,32 @@ fn a_fit_led_by_growing_windows_may_start_on_windows_cut_at_its_horizon() {
 
 #[test]
 fn a_fit_twice_the_noise_floor_is_led_to_the_truth_by_growing_windows() {
-    // Record #15 (Well B, 2660 m, 59 rpm) with another noise seed: the search ends at
-    // μ −4.1 %, f_rat +3.5 % at 121 N m, 1.9 times the record's noise floor of 63 N m
-    // (on the benchmark's own noise the fits end at 0.9-1.6 times it). Above 1.8 times
-    // the continuation in the windows' length runs, and ends within 0.1 % of μ and
-    // f_rat.
-    let (_, result, values, truth) = fitted_with_noise(15, 2);
+    // Record #15 (Well B, 2660 m, 59 rpm) with another noise seed: the search ended
+    // at μ −4.1 %, f_rat +3.5 % at 121 N m, 1.9 times the record's noise floor of
+    // 63 N m (on the benchmark's own noise the fits end at 0.9-1.6 times it; measured
+    // before the break-off was found from the 99th percentile). Above 1.8 times the
+    // continuation in the windows' length runs, and ends within 0.1 % of μ and f_rat
+    // at 46 N m, below the truth's 47. The coarse results that converged spread over
+    // μ by more than 10 % of it, so the search also looked for a horizon (there is
+    // none: the windows stay whole) and profiled along μ, and the fit still says that
+    // μ is not pinned: on this record too cautious.
+    let (problem, result, values, truth) = fitted_with_noise(15, 2);
     assert!(result.compared_until_s.is_none());
     assert_friction_within(&values, truth, 0.005);
     assert!(result.best.objective_nm < result.noise_floor_nm);
+    let at_truth = result
+        .compared_problem(&problem)
+        .evaluate(&truth)
+        .unwrap()
+        .objective_nm;
+    assert!(result.best.objective_nm < 1.05 * at_truth, "{at_truth}");
+    let mu = estimate(&result, Parameter::StaticCoefficient);
+    assert!(!mu.pinned);
+    let why = Unpinned::of(mu.value, mu.local_standard_error, mu.start_spread);
+    assert!(
+        matches!(why, Some(Unpinned::Spread { spread, .. }) if spread > 0.1 * mu.value),
+        "{why:?}"
+    );
 }
 
 #[test]

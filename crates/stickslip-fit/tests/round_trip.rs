@@ -42,9 +42,9 @@ fn a_noisy_record_is_fitted_back_with_every_parameter_pinned() {
 
 #[test]
 fn a_noisy_record_is_fitted_back_under_the_default_tracked_drive() {
-    // At about five times the errors achieved (+0.089 %, −0.057 %, −0.37 %; the
-    // recorded-speed drive does better on this 200-cell record, whose coarse model
-    // is the case's own).
+    // At about five times the errors achieved (+0.072 %, −0.054 %, −0.32 %; before
+    // the string torque's ends were held on every record, +0.089 %, −0.057 %,
+    // −0.37 %, when the recorded-speed drive did better on this 200-cell record).
     round_trip(
         DriveMode::default(),
         Limits {

@@ -281,6 +281,11 @@ struct FitJson<'a> {
     /// there (record time, s); absent when they are the record's own.
     #[serde(skip_serializing_if = "Option::is_none")]
     compared_until_s: Option<f64>,
+    /// Rows whose top-drive speed was taken for dropouts of the log and replaced by
+    /// the median of the rows around them (`stickslip_fit::problem::speed_dropouts`);
+    /// absent when there are none.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    speed_dropouts: &'a [stickslip_fit::Dropout],
     /// The error the record's torque noise alone leaves after the smoothing, N m
     /// (search only).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -324,10 +329,14 @@ struct FitJson<'a> {
 /// 200 cells, which cost about 1/25 each, at most about 260 full-size simulations in
 /// all. A record whose coarse results disagree on μ costs about 170 more at the
 /// case's cells (the horizon, the profile along μ and its polish and refinement;
-/// recovery record #20), on windows cut shorter; a result far above the noise floor
+/// recovery record #20 on the windows it had before the break-off was found from the
+/// 99th percentile), on windows cut shorter; a result far above the noise floor
 /// about 100 more on windows cut at its horizon (recovery record #6 with another
 /// noise seed), or where there is none about 320 more, most on windows shortened by
 /// the continuation (#14 with another noise seed); a map at most a few hundred points.
+/// The work so planned holds: the example log's scan plans 1.1e11 cell-updates for
+/// its four start-ups (one of them running the continuation, 1116 simulations) and
+/// takes 28 s on 2 threads, at most 5.4e10 at the kernel's 0.97e9 a second a thread.
 pub(crate) const PLANNED_TRIALS: usize = 500;
 
 /// Run the command.
@@ -476,6 +485,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         error: &best,
         windows: compared.windows(),
         compared_until_s: search.as_ref().and_then(|r| r.compared_until_s),
+        speed_dropouts: problem.speed_dropouts(),
         noise_floor_nm: search.as_ref().map(|r| r.noise_floor_nm),
         misfit: search.as_ref().map(|r| r.misfit),
         bounds: problem.parameters(),
@@ -551,7 +561,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .local_standard_errors
                 .get(n)
                 .map_or(String::new(), |s| {
-                    format!(" (local standard error {s:.2e}: a lower bound on its uncertainty)")
+                    format!(" (local standard error {s:.2e}, which understates its uncertainty)")
                 });
             let spread = json.start_spread.get(n).map_or(String::new(), |s| {
                 format!(
