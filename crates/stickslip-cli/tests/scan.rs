@@ -272,6 +272,48 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
 }
 
 #[test]
+fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
+    // The test log with the top-drive speed reading zero for one row 10 s into the
+    // first start-up: that start-up is fitted as without it (μ within 4 %), and its
+    // reason cell says what was repaired; the second one's stays empty.
+    let dir = scratch("dropout");
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let text = std::fs::read_to_string(&log).unwrap();
+    let mut changed = 0;
+    let lost: String = text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            if cells[0] == "23.00" {
+                cells[1] = "0.00".into();
+                changed += 1;
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    assert_eq!(changed, 1);
+    std::fs::write(&log, lost).unwrap();
+    let case = example("well-b-reference.toml");
+    let out = dir.join("scan");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &[]);
+    args.insert(1, &case);
+    ok(&args);
+    let rows = startups(&out);
+    assert_eq!(rows[0]["status"], "fitted", "{:?}", rows[0]);
+    assert!(
+        rows[0]["reason"].contains("the top-drive speed of 1 row taken for a dropout")
+            && rows[0]["reason"].contains("the first at 23.00 s: 0.0 rpm"),
+        "{:?}",
+        rows[0]
+    );
+    assert_eq!(rows[1]["reason"], "", "{:?}", rows[1]);
+    let mu: f64 = rows[0]["static_coefficient"].parse().unwrap();
+    assert!((mu / TRUTH[0].1 - 1.0).abs() < 0.04, "mu {mu}");
+}
+
+#[test]
 fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let dir = scratch("bad");
     let case = example("well-b-reference.toml");

@@ -1134,7 +1134,22 @@ pub const DROPOUT_MIN_RPM: f64 = 5.0;
 /// changes little over one sample, white noise by √2 σ).
 pub fn speed_dropouts(record: &Trend) -> Vec<Dropout> {
     let w = &record.top_drive_speed_rad_s;
-    let n = w.len();
+    dropouts(w, DROPOUT_MIN_RPM * RPM)
+        .into_iter()
+        .map(|(row, m)| Dropout {
+            row,
+            time_s: record.time_s[row],
+            read_rpm: w[row] / RPM,
+            neighbours_rpm: m / RPM,
+        })
+        .collect()
+}
+
+/// The rows of a series `values` (a speed, in any unit) that depart from the median
+/// of the [`DROPOUT_ROWS`] rows around them by more than [`DROPOUT_SIGMAS`] times its
+/// noise and `min_jump` (in its unit), with that median; the rule of [`Dropout`].
+pub fn dropouts(values: &[f64], min_jump: f64) -> Vec<(usize, f64)> {
+    let n = values.len();
     if n < DROPOUT_ROWS {
         return Vec::new();
     }
@@ -1142,25 +1157,20 @@ pub fn speed_dropouts(record: &Trend) -> Vec<Dropout> {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let mut steps: Vec<f64> = w.windows(2).map(|x| x[1] - x[0]).collect();
+    let mut steps: Vec<f64> = values.windows(2).map(|x| x[1] - x[0]).collect();
     let centre = median(&mut steps);
     let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
     let sigma = 1.4826 * median(&mut deviations) / 2f64.sqrt();
-    let limit = (DROPOUT_SIGMAS * sigma).max(DROPOUT_MIN_RPM * RPM);
+    let limit = (DROPOUT_SIGMAS * sigma).max(min_jump);
     // Only rows with their whole window: at a record's first and last rows a speed
     // that starts to change (a top drive being stopped) cannot be told from a lost
     // sample.
     let half = DROPOUT_ROWS / 2;
     (half..n - half)
         .filter_map(|i| {
-            let mut around = w[i - half..=i + half].to_vec();
+            let mut around = values[i - half..=i + half].to_vec();
             let m = median(&mut around);
-            ((w[i] - m).abs() > limit).then(|| Dropout {
-                row: i,
-                time_s: record.time_s[i],
-                read_rpm: w[i] / RPM,
-                neighbours_rpm: m / RPM,
-            })
+            ((values[i] - m).abs() > limit).then_some((i, m))
         })
         .collect()
 }

@@ -2,9 +2,10 @@
 //! fit can use (bit off bottom, no axial motion, a steady setpoint held long enough)
 //! from the others, each with its reason. One pass over the log, O(n).
 //!
-//! **Rest and rise.** The top-drive speed is smoothed by a centred moving average
-//! ([`DetectSettings::smoothing_s`], so that the log's noise does not make rest
-//! flicker). The top drive is at rest where the smoothed speed is at most
+//! **Rest and rise.** The top-drive speed's dropouts (rows the log lost, by the rule
+//! of [`stickslip_fit::Dropout`]) read their neighbours' median, and the speed is
+//! smoothed by a centred moving average ([`DetectSettings::smoothing_s`], so that the
+//! log's noise does not make rest flicker). The top drive is at rest where the smoothed speed is at most
 //! [`DetectSettings::rest_rpm`] in magnitude. A *rise* is the first row above it
 //! after a stretch at rest; the rotation runs until the smoothed speed is at rest
 //! again (or the log ends). Every rise is a candidate.
@@ -29,6 +30,7 @@
 
 use stickslip::RPM;
 use stickslip_case::log::RigLog;
+use stickslip_fit::problem::{DROPOUT_MIN_RPM, dropouts};
 
 /// How start-ups are found and checked (module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -363,7 +365,12 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
     if n == 0 {
         return vec![];
     }
-    let raw_rpm: Vec<f64> = log.top_drive_speed_rad_s.iter().map(|w| w / RPM).collect();
+    let mut raw_rpm: Vec<f64> = log.top_drive_speed_rad_s.iter().map(|w| w / RPM).collect();
+    // A row the log lost would end a start-up: it reads its neighbours' median here
+    // (the fit repairs and reports it in the record, `stickslip_fit::problem`).
+    for (row, m) in dropouts(&raw_rpm, DROPOUT_MIN_RPM) {
+        raw_rpm[row] = m;
+    }
     let speed = moving_average(t, &raw_rpm, s.smoothing_s);
     let at_rest = |i: usize| speed[i].abs() <= s.rest_rpm;
     let mut out = Vec::new();

@@ -160,9 +160,39 @@ pub struct Fitted {
     pub compared_until_s: Option<f64>,
     /// Simulations the fit ran.
     pub simulations: usize,
+    /// What the fit repaired in the record (its speed dropouts,
+    /// [`stickslip_fit::Problem::speed_dropouts`]); empty when nothing. It fills the
+    /// `reason` cell of a fitted row.
+    pub note: String,
+}
+
+/// The note of a fit that repaired `dropouts` in its record; empty for none.
+fn dropout_note(dropouts: &[stickslip_fit::Dropout]) -> String {
+    match dropouts {
+        [] => String::new(),
+        [d, ..] => format!(
+            "the top-drive speed of {} row{} taken for a dropout of the log and replaced \
+             by its neighbours' median (the first at {:.2} s: {:.1} rpm where they read \
+             {:.1})",
+            dropouts.len(),
+            if dropouts.len() == 1 { "" } else { "s" },
+            d.time_s,
+            d.read_rpm,
+            d.neighbours_rpm
+        ),
+    }
 }
 
 impl Fitted {
+    /// The note as a CSV cell: empty, or quoted.
+    fn note_cell(&self) -> String {
+        if self.note.is_empty() {
+            String::new()
+        } else {
+            csv::quote(&self.note)
+        }
+    }
+
     /// The cells of a fit in `fits.csv` and `startups.csv`: per parameter its value,
     /// local standard error and spread over the starts, then the parameters at a
     /// bound, those the record does not pin, the RMS error, where the windows were
@@ -266,7 +296,7 @@ impl FitRow {
             FitOutcome::Fitted(f) => {
                 f.push_cells(&mut cells);
                 cells.push(Fixed(self.wall_time_s, 3).to_string());
-                cells.push(String::new());
+                cells.push(f.note_cell());
             }
             FitOutcome::Failed(e) => {
                 cells.extend(std::iter::repeat_n(String::new(), 14));
@@ -329,6 +359,7 @@ impl FitRow {
                     rms_error_nm: number(16)?,
                     compared_until_s: optional(17)?,
                     simulations,
+                    note: cells[20].clone(),
                 })
             }
             "failed" if !cells[20].is_empty() => FitOutcome::Failed(cells[20].clone()),
@@ -523,6 +554,7 @@ impl<'a> Scan<'a> {
                 rms_error_nm: r.best.objective_nm,
                 compared_until_s: r.compared_until_s,
                 simulations: r.simulations,
+                note: dropout_note(p.speed_dropouts()),
             })
         });
         FitRow {
@@ -684,7 +716,8 @@ impl<'a> Scan<'a> {
     /// `startups.csv`: every candidate, in log order, with its status (`fitted`,
     /// `failed` or `rejected`), its times, setpoint and depth, the estimates with
     /// their local standard errors and spread over the starts, the parameters at a
-    /// bound and those the record does not pin, and the reason.
+    /// bound and those the record does not pin, and the reason (for a fitted
+    /// start-up, what the fit repaired in its record, [`Fitted::note`]).
     pub fn startups_csv(&self, rows: &[FitRow]) -> String {
         let mut s = String::from(
             "startup,status,rise_time_s,start_time_s,end_time_s,setpoint_rpm,bit_depth_m,\
@@ -713,7 +746,7 @@ impl<'a> Scan<'a> {
             match row.and_then(FitRow::fitted) {
                 Some(f) => {
                     f.push_cells(&mut cells);
-                    cells.push(String::new());
+                    cells.push(f.note_cell());
                 }
                 None => {
                     // The fit's cells (Fitted::push_cells), empty.
@@ -803,6 +836,7 @@ mod tests {
                     rms_error_nm: 412.5,
                     compared_until_s: Some(1234.5),
                     simulations: 640,
+                    note: String::new(),
                 })
             },
             wall_time_s: 3.5,
@@ -820,6 +854,17 @@ mod tests {
              threshold_speed_rad_s,412.500,1234.500,640,3.500,"
         );
         assert_eq!(FitRow::parse(&line).unwrap(), r);
+        // A fit that repaired its record says so in the last cell, and reads back.
+        let mut noted = r.clone();
+        if let FitOutcome::Fitted(f) = &mut noted.outcome {
+            f.note = "1 row repaired, \"a\"".into();
+        }
+        let line = noted.csv_line();
+        assert!(
+            line.ends_with(",3.500,\"1 row repaired, \"\"a\"\"\""),
+            "{line}"
+        );
+        assert_eq!(FitRow::parse(&line).unwrap(), noted);
         let f = row(4, true);
         let line = f.csv_line();
         assert!(
