@@ -1028,17 +1028,7 @@ fn noise_floor_nm(record: &Trend, windows: &Windows, smoothing_s: f64) -> f64 {
         .end
         .max(windows.subsequent.end)
         .min(record.len());
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(0.0)
-    };
-    let mut steps: Vec<f64> = record.motor_torque_nm[..end]
-        .windows(2)
-        .map(|x| x[1] - x[0])
-        .collect();
-    let centre = median(&mut steps);
-    let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
-    let sigma = 1.4826 * median(&mut deviations) / 2f64.sqrt();
+    let sigma = white_noise_sigma(&record.motor_torque_nm[..end]);
     // The kernel: the low pass of a unit impulse, on the record's own times around
     // its middle (far enough from the ends for the whole kernel).
     let t = &record.time_s;
@@ -1129,9 +1119,8 @@ pub const DROPOUT_SIGMAS: f64 = 10.0;
 /// and back (a monotone change, however fast, is its own median).
 pub const DROPOUT_MIN_RPM: f64 = 5.0;
 
-/// The rows of `record` whose top-drive speed is a dropout ([`Dropout`]). The speed's
-/// noise is σ = 1.4826 MAD(Δω)/√2 from its differences from row to row (the signal
-/// changes little over one sample, white noise by √2 σ).
+/// The rows of `record` whose top-drive speed is a dropout ([`Dropout`]), the speed's
+/// noise taken from its differences from row to row (`white_noise_sigma`).
 pub fn speed_dropouts(record: &Trend) -> Vec<Dropout> {
     let w = &record.top_drive_speed_rad_s;
     dropouts(w, DROPOUT_MIN_RPM * RPM)
@@ -1153,26 +1142,33 @@ pub fn dropouts(values: &[f64], min_jump: f64) -> Vec<(usize, f64)> {
     if n < DROPOUT_ROWS {
         return Vec::new();
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let mut steps: Vec<f64> = values.windows(2).map(|x| x[1] - x[0]).collect();
-    let centre = median(&mut steps);
-    let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
-    let sigma = 1.4826 * median(&mut deviations) / 2f64.sqrt();
-    let limit = (DROPOUT_SIGMAS * sigma).max(min_jump);
+    let limit = (DROPOUT_SIGMAS * white_noise_sigma(values)).max(min_jump);
     // Only rows with their whole window: at a record's first and last rows a speed
     // that starts to change (a top drive being stopped) cannot be told from a lost
     // sample.
     let half = DROPOUT_ROWS / 2;
     (half..n - half)
         .filter_map(|i| {
-            let mut around = values[i - half..=i + half].to_vec();
-            let m = median(&mut around);
+            let m = median(&mut values[i - half..=i + half].to_vec());
             ((values[i] - m).abs() > limit).then_some((i, m))
         })
         .collect()
+}
+
+/// The median of `v` (the upper one of an even count; 0 for none), sorting it.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// The standard deviation of the white noise on a sampled signal `values`, from its
+/// differences from row to row (the signal changes little over one sample, white
+/// noise by √2 σ): σ = 1.4826 MAD(Δ)/√2, robust to the signal's own jumps.
+fn white_noise_sigma(values: &[f64]) -> f64 {
+    let mut steps: Vec<f64> = values.windows(2).map(|x| x[1] - x[0]).collect();
+    let centre = median(&mut steps);
+    let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
+    1.4826 * median(&mut deviations) / 2f64.sqrt()
 }
 
 /// A record the model can be fitted to starts with the top drive at rest (the model
