@@ -303,8 +303,8 @@ fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
     let rows = startups(&out);
     assert_eq!(rows[0]["status"], "fitted", "{:?}", rows[0]);
     assert!(
-        rows[0]["reason"].contains("the top-drive speed of 1 row taken for a dropout")
-            && rows[0]["reason"].contains("the first at 23.00 s: 0.0 rpm"),
+        rows[0]["reason"].contains("the top-drive speed of 1 row (the first at 23.00 s: 0.0 rpm")
+            && rows[0]["reason"].contains("taken for a dropout of the log"),
         "{:?}",
         rows[0]
     );

@@ -9,7 +9,7 @@
 //! off their results ([`FitResult`], [`ErrorMap`], [`Problem`]'s windows); nothing in
 //! it is about files or the terminal.
 
-use crate::problem::{DROPOUT_MIN_RPM, DROPOUT_SIGMAS, interpolate};
+use crate::problem::{DROPOUT_MIN_RPM, DROPOUT_SIGMAS, Dropout, interpolate};
 use crate::search::{
     AT_BOUND_FRACTION, CONVERGED_FRACTION, HORIZON_FRACTION, HORIZON_STEP, MISFIT_FACTOR,
     PINNED_FRACTION, SPREAD_FRACTION, Unpinned,
@@ -110,6 +110,19 @@ pub enum Warning {
     },
 }
 
+impl Warning {
+    /// The warning about the speed dropouts a fit repaired in its record; `None`
+    /// when there were none.
+    pub fn of_dropouts(dropouts: &[Dropout]) -> Option<Self> {
+        dropouts.first().map(|d| Warning::SpeedDropouts {
+            rows: dropouts.len(),
+            time_s: d.time_s,
+            read_rpm: d.read_rpm,
+            neighbours_rpm: d.neighbours_rpm,
+        })
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -196,7 +209,7 @@ impl fmt::Display for Warning {
                  rpm where the rows around it read {neighbours_rpm:.1}) departs from its \
                  neighbours' median by more than {DROPOUT_SIGMAS:.0} times the speed's noise \
                  and {DROPOUT_MIN_RPM:.0} rpm: taken for a dropout of the log and replaced by \
-                 that median (fit.json, speed_dropouts)",
+                 that median",
                 if rows == 1 { "" } else { "s" }
             ),
             Warning::EmptySubsequent {
@@ -278,14 +291,7 @@ impl Report {
                 windows_end_s: w.initial_s.1.max(w.subsequent_s.1),
             });
         }
-        if let Some(d) = problem.speed_dropouts().first() {
-            warnings.push(Warning::SpeedDropouts {
-                rows: problem.speed_dropouts().len(),
-                time_s: d.time_s,
-                read_rpm: d.read_rpm,
-                neighbours_rpm: d.neighbours_rpm,
-            });
-        }
+        warnings.extend(Warning::of_dropouts(problem.speed_dropouts()));
         if w.subsequent.is_empty() {
             warnings.push(Warning::EmptySubsequent {
                 end_s: w.initial_s.1,

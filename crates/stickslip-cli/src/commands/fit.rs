@@ -462,6 +462,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 Parameter::ThresholdSpeed => "; widen --threshold-bounds",
                 Parameter::LockedTorqueFraction => "",
             },
+            Warning::SpeedDropouts { .. } => " (fit.json, speed_dropouts)",
             _ => "",
         };
         eprintln!("warning: {w}{option}");

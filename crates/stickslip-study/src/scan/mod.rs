@@ -166,23 +166,6 @@ pub struct Fitted {
     pub note: String,
 }
 
-/// The note of a fit that repaired `dropouts` in its record; empty for none.
-fn dropout_note(dropouts: &[stickslip_fit::Dropout]) -> String {
-    match dropouts {
-        [] => String::new(),
-        [d, ..] => format!(
-            "the top-drive speed of {} row{} taken for a dropout of the log and replaced \
-             by its neighbours' median (the first at {:.2} s: {:.1} rpm where they read \
-             {:.1})",
-            dropouts.len(),
-            if dropouts.len() == 1 { "" } else { "s" },
-            d.time_s,
-            d.read_rpm,
-            d.neighbours_rpm
-        ),
-    }
-}
-
 impl Fitted {
     /// The note as a CSV cell: empty, or quoted.
     fn note_cell(&self) -> String {
@@ -554,7 +537,8 @@ impl<'a> Scan<'a> {
                 rms_error_nm: r.best.objective_nm,
                 compared_until_s: r.compared_until_s,
                 simulations: r.simulations,
-                note: dropout_note(p.speed_dropouts()),
+                note: stickslip_fit::report::Warning::of_dropouts(p.speed_dropouts())
+                    .map_or(String::new(), |w| w.to_string()),
             })
         });
         FitRow {
