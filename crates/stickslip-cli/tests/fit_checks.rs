@@ -1,8 +1,8 @@
 //! `fit` refuses records it cannot fit to (a window that starts with the top drive
 //! turning, one too short to hold the break-off and a cycle), always writes
 //! `at_bound`, warns about estimates on a bound, names its drive (and the
-//! tracked-speed drive's bandwidth) as fit.json does, and repairs and reports a row
-//! whose speed the log lost.
+//! tracked-speed drive's bandwidth) as fit.json does, repairs and reports a row
+//! whose speed the log lost, and writes the refits' uncertainty with `--refits`.
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -238,4 +238,79 @@ fn a_row_whose_speed_the_log_lost_is_repaired_and_said() {
         e(&repaired)
     );
     assert!((e(&repaired) / e(&clean) - 1.0).abs() < 0.002);
+}
+
+#[test]
+fn refits_measure_the_uncertainty_and_are_refused_with_a_map_or_too_many() {
+    // The bundled record at 100 cells with two refits: fit.json holds both and the
+    // root mean square of their departures; the console gives it per parameter.
+    let dir = scratch("refits");
+    let (case, record) = bundled();
+    let out = dir.join("two");
+    let stdout = ok(&fit_args(
+        &record,
+        &case,
+        out.to_str().unwrap(),
+        &["--refits", "2"],
+    ));
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("fit.json")).unwrap()).unwrap();
+    let refits = &json["refits"];
+    assert_eq!(refits["count"], 2, "{json}");
+    let values = refits["values"].as_array().unwrap();
+    assert_eq!(values.len(), 2);
+    for (j, name) in [
+        "static_coefficient",
+        "dynamic_ratio",
+        "threshold_speed_rad_s",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let estimate = json["estimates"][name].as_f64().unwrap();
+        let rms = (values
+            .iter()
+            .map(|v| (v[j].as_f64().unwrap() - estimate).powi(2))
+            .sum::<f64>()
+            / 2.0)
+            .sqrt();
+        let u = refits["uncertainty"][name].as_f64().unwrap();
+        assert!(
+            u > 0.0 && (u / rms - 1.0).abs() < 1e-9,
+            "{name}: {u} against {rms}"
+        );
+        assert!(
+            stdout.contains(&format!("{name} = {estimate:.4} ± {u:.2e} (from 2 refits")),
+            "{stdout}"
+        );
+    }
+    // The record's own noise, added again: the bundled record has about 130 N m.
+    let noise = refits["torque_noise_nm"].as_f64().unwrap();
+    assert!((100.0..160.0).contains(&noise), "{noise}");
+    // Without --refits, none.
+    let plain = dir.join("none");
+    ok(&fit_args(
+        &record,
+        &case,
+        plain.to_str().unwrap(),
+        &ONE_POINT,
+    ));
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(plain.join("fit.json")).unwrap()).unwrap();
+    assert!(json.get("refits").is_none());
+
+    for (extra, wanted) in [
+        (vec!["--refits", "2", "--grid"], "--grid"),
+        (vec!["--refits", "65"], "0..=64"),
+    ] {
+        let bad = dir.join("bad");
+        let run = stickslip(&fit_args(&record, &case, bad.to_str().unwrap(), &extra));
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(
+            err.contains("--refits") && err.contains(wanted),
+            "{extra:?}: {err}"
+        );
+        assert!(!bad.exists());
+    }
 }

@@ -416,3 +416,51 @@ fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() 
     );
     assert!(!refused.exists());
 }
+
+#[test]
+fn a_scan_with_refits_writes_their_uncertainty() {
+    // The test log with two refits of each start-up: startups.csv and scan.json give
+    // the refits' uncertainty of each fitted start-up (the friction trend's error
+    // bars); a rejected start-up has none.
+    let dir = scratch("refits");
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let case = example("well-b-reference.toml");
+    let out = dir.join("scan");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &["--refits", "2", "--no-plots"]);
+    args.insert(1, &case);
+    ok(&args);
+    let rows = startups(&out);
+    let fitted: Vec<_> = rows.iter().filter(|r| r["status"] == "fitted").collect();
+    assert_eq!(fitted.len(), 2, "{rows:?}");
+    for r in &rows {
+        for name in [
+            "static_coefficient",
+            "dynamic_ratio",
+            "threshold_speed_rad_s",
+        ] {
+            let cell = &r[&format!("{name}_refit_uncertainty")];
+            if r["status"] == "fitted" {
+                let u: f64 = cell.parse().unwrap();
+                let v: f64 = r[name].parse().unwrap();
+                assert!(u > 0.0 && u < 0.5 * v, "{name}: {u} for {v}: {r:?}");
+            } else {
+                assert!(cell.is_empty(), "{r:?}");
+            }
+        }
+    }
+    let j = json(&out);
+    let first = j["startups"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["status"] == "fitted")
+        .unwrap();
+    assert_eq!(
+        first["refit_uncertainty"]["static_coefficient"]
+            .as_f64()
+            .map(|u| format!("{u:.4e}")),
+        Some(fitted[0]["static_coefficient_refit_uncertainty"].clone())
+    );
+}

@@ -19,6 +19,9 @@
 //! `RECORDS=N` fits only the first N records, `ONLY=3,8` only those; `SEED=K` makes
 //! every record with another noise (its seed shifted by 1000 K: the same start-ups,
 //! another realisation of the noise, the torque offset and rest unchanged);
+//! `REFITS=N` also measures each fit's uncertainty by N refits with the record's
+//! noise added again ([`stickslip_fit::refits()`]) and counts how often the truth lies within two
+//! of it; `NOISE=x` scales both noises by x (`NOISE=0`: what the fit does without noise);
 //! `SKIP_NEIGHBOURHOOD=1` skips the yardstick. The fits run under the default drive,
 //! the recorded torque held on the recorded speed (`BANDWIDTH=K` its feedback's
 //! bandwidth in rad/s); `DRIVE=recorded-speed` prescribes the recorded speed instead,
@@ -34,7 +37,7 @@ use std::time::Instant;
 use stickslip_fit::search::product;
 use stickslip_fit::synthetic::benchmark_scenarios;
 use stickslip_fit::{
-    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit,
+    DriveMode, Parameter, Problem, ProblemSettings, SearchSettings, default_parameters, fit, refits,
 };
 
 fn main() {
@@ -54,9 +57,12 @@ fn main() {
     }
     let threads = rayon::current_num_threads();
     println!(
-        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned | s.e. μ / f_rat % |"
+        "| # | well | depth m | rpm | true μ | f_rat | ω_c | fitted μ | f_rat | ω_c | Δμ % | Δf_rat % | error N m | best ±2 % N m | ratio | sims | wall s | not pinned | s.e. μ / f_rat % | refits μ / f_rat % |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let refit_count: Option<usize> = std::env::var("REFITS").ok().and_then(|k| k.parse().ok());
+    let (mut refit_total, mut refit_covered, mut refit_walls) = (0, 0, Vec::new());
+    let (mut refit_pinned_total, mut refit_pinned_covered) = (0, 0);
     let (mut within, mut above, mut fitted, mut walls) = (0, 0, 0, Vec::new());
     let (mut pinned, mut pinned_within) = (0, 0);
     let (mut with_error, mut covered) = (0, 0);
@@ -67,11 +73,17 @@ fn main() {
         .ok()
         .and_then(|k| k.parse().ok())
         .unwrap_or(0);
+    let noise_scale: f64 = std::env::var("NOISE")
+        .ok()
+        .and_then(|k| k.parse().ok())
+        .unwrap_or(1.0);
     for (i, sc) in benchmark_scenarios(n).iter_mut().enumerate() {
         if only.as_ref().is_some_and(|o| !o.contains(&i)) {
             continue;
         }
         sc.seed += 1000 * reseed;
+        sc.torque_noise_nm *= noise_scale;
+        sc.speed_noise_rad_s *= noise_scale;
         let record = sc.record().expect("the scenario runs");
         let case = if controller {
             sc.case_as_logged()
@@ -162,7 +174,7 @@ fn main() {
             .join(" / ");
         // The yardstick on the objective the fit minimised: its windows, cut where
         // the fit found the model stops predicting the record (search step 4a).
-        let problem = result.compared_problem(&problem);
+        let compared = result.compared_problem(&problem);
         let yardstick = neighbourhood.then(|| {
             let axes = [
                 [-0.02, -0.01, 0.0, 0.01, 0.02]
@@ -176,7 +188,7 @@ fn main() {
             product(&axes)
                 .par_iter()
                 .map(|p| {
-                    problem
+                    compared
                         .evaluate(p)
                         .map_or(f64::INFINITY, |e| e.objective_nm)
                 })
@@ -192,6 +204,25 @@ fn main() {
             );
         }
         let ratio = yardstick.map(|y| result.best.objective_nm / y);
+        // The uncertainty measured by refits with the record's noise added again,
+        // and whether the truth lies within two of it.
+        let refit_cell = refit_count.map_or("-".into(), |count| {
+            let start = Instant::now();
+            let r = refits(&problem, &result, &search, count, &|_| {}).expect("the refits run");
+            refit_walls.push(start.elapsed().as_secs_f64());
+            for j in 0..2 {
+                let hit = usize::from((v[j] - truth[j]).abs() <= 2.0 * r.uncertainty[j]);
+                refit_total += 1;
+                refit_covered += hit;
+                refit_pinned_total += usize::from(claimed);
+                refit_pinned_covered += hit * usize::from(claimed);
+            }
+            format!(
+                "{:.1} / {:.1}",
+                100.0 * r.uncertainty[0] / v[0],
+                100.0 * r.uncertainty[1] / v[1]
+            )
+        });
         // What the fit itself says it cannot pin (its warnings), by symbol.
         let not_pinned = result
             .estimates
@@ -204,7 +235,7 @@ fn main() {
             above += 1;
         }
         println!(
-            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} | {} | {error_cell} |",
+            "| {i} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} | {:.3} | {:+.2} | {:+.2} | {:.0} | {} | {} | {} | {wall:.1} | {} | {error_cell} | {refit_cell} |",
             sc.well,
             sc.bit_depth_m,
             sc.rpm,
@@ -224,6 +255,20 @@ fn main() {
         );
     }
     walls.sort_by(f64::total_cmp);
+    if let Some(count) = refit_count {
+        refit_walls.sort_by(f64::total_cmp);
+        println!(
+            "\n{count} refits with the record's noise added again: the truth within two of their uncertainty \
+             for μ or f_rat on {refit_covered} of {refit_total}, on {refit_pinned_covered} of \
+             {refit_pinned_total} where the fit reports both pinned; their wall time median \
+             {:.1} s, largest {:.1} s",
+            refit_walls
+                .get(refit_walls.len() / 2)
+                .copied()
+                .unwrap_or(f64::NAN),
+            refit_walls.last().copied().unwrap_or(f64::NAN)
+        );
+    }
     println!(
         "\n{fitted} records fitted on {threads} threads: μ and f_rat within 5 % on {within}; \
          error more than 20 % above the best within ±2 % of the truth on {above}; μ and \

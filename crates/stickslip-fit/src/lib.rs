@@ -11,6 +11,7 @@
 //! * [`Problem`]: base case + record + drive mode + the two error windows (first cycle
 //!   and a half, subsequent cycles); [`Problem::evaluate`] is one simulation.
 //! * [`fit`]: coarse grid, Nelder-Mead from its best points, local standard errors and the spread over the starts.
+//! * [`refits()`]: the estimates' uncertainty from refits with the record's noise added again.
 //! * [`error_map`]: the error over a (μ, f_rat) grid per threshold (paper Figs. 13-14).
 //! * [`synthetic`]: records simulated with known friction plus noise, for tests.
 //!
@@ -35,6 +36,7 @@ pub mod map;
 mod nelder_mead;
 pub mod parameter;
 pub mod problem;
+pub mod refits;
 pub mod report;
 pub mod search;
 pub mod synthetic;
@@ -43,4 +45,5 @@ pub use error::FitError;
 pub use map::{ErrorMap, MapAxes, error_map};
 pub use parameter::{Bounded, Parameter, linspace};
 pub use problem::{DriveMode, Dropout, Evaluation, Problem, ProblemSettings, Windows};
+pub use refits::{Refits, refits};
 pub use search::{Estimate, FitResult, SearchProgress, SearchSettings, default_parameters, fit};

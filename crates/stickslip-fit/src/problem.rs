@@ -1164,7 +1164,7 @@ fn median(v: &mut [f64]) -> f64 {
 /// The standard deviation of the white noise on a sampled signal `values`, from its
 /// differences from row to row (the signal changes little over one sample, white
 /// noise by √2 σ): σ = 1.4826 MAD(Δ)/√2, robust to the signal's own jumps.
-fn white_noise_sigma(values: &[f64]) -> f64 {
+pub(crate) fn white_noise_sigma(values: &[f64]) -> f64 {
     let mut steps: Vec<f64> = values.windows(2).map(|x| x[1] - x[0]).collect();
     let centre = median(&mut steps);
     let mut deviations: Vec<f64> = steps.iter().map(|x| (x - centre).abs()).collect();
@@ -1304,7 +1304,7 @@ pub fn interpolate(ts: &[f64], y: &[f64], t: f64) -> f64 {
 
 /// As [`interpolate`], for times close to each other: the search for the interval
 /// starts from `cursor` (the one found last) and leaves it at the one found now.
-fn interpolate_from(ts: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
+pub(crate) fn interpolate_from(ts: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
     let i = if *cursor == 0 {
         ts.partition_point(|&x| x <= t)
     } else {

@@ -354,7 +354,7 @@ pub struct SearchProgress {
 
 /// Counts simulations and reports progress; a failed run is scored as very bad
 /// rather than stopping the search.
-struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
+pub(crate) struct Scorer<'a, F: Fn(SearchProgress) + Sync> {
     done: AtomicUsize,
     failed: AtomicUsize,
     planned: AtomicUsize,
@@ -368,8 +368,23 @@ const ABORT_FACTOR: f64 = 2.0;
 /// Error given to a simulation that failed \[N m\].
 const FAILED_NM: f64 = 1e30;
 
-impl<F: Fn(SearchProgress) + Sync> Scorer<'_, F> {
-    fn evaluate(&self, problem: &Problem, values: &[f64], limit_nm: f64) -> Evaluation {
+impl<'a, F: Fn(SearchProgress) + Sync> Scorer<'a, F> {
+    /// A scorer that plans `planned` simulations and reports to `progress`.
+    pub(crate) fn new(planned: usize, progress: &'a F) -> Self {
+        Self {
+            done: AtomicUsize::new(0),
+            failed: AtomicUsize::new(0),
+            planned: AtomicUsize::new(planned),
+            progress,
+        }
+    }
+
+    /// Simulations done.
+    pub(crate) fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+
+    pub(crate) fn evaluate(&self, problem: &Problem, values: &[f64], limit_nm: f64) -> Evaluation {
         let out = problem
             .evaluate_within(values, limit_nm)
             .unwrap_or_else(|_| {
@@ -1366,7 +1381,7 @@ fn local_search<F: Fn(SearchProgress) + Sync>(
 /// these cells), with a simplex of the refinement's steps, for at most
 /// `settings.polish_evaluations` simulations: the best point found (`start` if none
 /// is better).
-fn polish<F: Fn(SearchProgress) + Sync>(
+pub(crate) fn polish<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
     start: &Evaluation,
@@ -1433,7 +1448,7 @@ const REFINE_STEPS: [f64; 4] = [0.02, 0.02, 0.15, 0.05];
 
 /// A quadratic model of E² around a centre, in the offsets z_j = (θ_j − c_j)/s_j.
 #[derive(Debug, Clone)]
-struct Quadratic {
+pub(crate) struct Quadratic {
     centre: Vec<f64>,
     steps: Vec<f64>,
     /// Gradient of E² in z at the centre \[N² m²\].
@@ -1547,7 +1562,7 @@ impl Quadratic {
 /// new round around the best point while that best lies on the box's edge, up to
 /// `rounds`. `seed`, when complete, is the centre's evaluation and is not simulated
 /// again. Returns the best point and the last quadratic.
-fn refine<F: Fn(SearchProgress) + Sync>(
+pub(crate) fn refine<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
     seed: &Evaluation,

@@ -3,6 +3,7 @@
 //! and speed, as a rig would log it (no bit speed).
 
 use crate::error::FitError;
+use crate::{Problem, ProblemSettings, default_parameters};
 use stickslip::{Case, CaseSpec, Trend, simulate};
 
 /// Deterministic normal noise: xorshift64* uniforms through Box-Muller, so a record
@@ -157,6 +158,17 @@ impl Scenario {
             self.dynamic_ratio,
             self.threshold_speed_rad_s,
         ]
+    }
+
+    /// The problem of fitting μ, f_rat and ω_c of [`Scenario::case`] to
+    /// [`Scenario::record`] from the default bounds, set up with `settings`.
+    pub fn problem(&self, settings: &ProblemSettings) -> Result<Problem, FitError> {
+        Problem::new(
+            &self.case(),
+            &self.record()?,
+            &default_parameters(false),
+            settings,
+        )
     }
 
     /// The record as a rig would log it (type docs).

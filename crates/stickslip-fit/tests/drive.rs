@@ -4,7 +4,7 @@
 //! magnitude higher.
 
 use stickslip_fit::synthetic::benchmark_scenarios;
-use stickslip_fit::{DriveMode, Problem, ProblemSettings, default_parameters};
+use stickslip_fit::{DriveMode, ProblemSettings};
 
 #[test]
 fn the_tracked_speed_drive_puts_the_truth_at_the_noise_floor() {
@@ -20,13 +20,7 @@ fn the_tracked_speed_drive_puts_the_truth_at_the_noise_floor() {
             drive,
             ..ProblemSettings::default()
         };
-        let problem = Problem::new(
-            &sc.case(),
-            &sc.record().unwrap(),
-            &default_parameters(false),
-            &settings,
-        )
-        .unwrap();
+        let problem = sc.problem(&settings).unwrap();
         problem.evaluate(&sc.truth()).unwrap().objective_nm
     };
     let floor = truth_error(false, DriveMode::TrackedSpeed);

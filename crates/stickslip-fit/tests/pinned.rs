@@ -6,12 +6,12 @@
 //! record's ends and at the bounds.
 
 use std::sync::Mutex;
+use stickslip_fit::fit;
 use stickslip_fit::search::Unpinned;
 use stickslip_fit::synthetic::benchmark_scenarios;
 use stickslip_fit::{
     FitResult, Parameter, Problem, ProblemSettings, SearchProgress, SearchSettings,
 };
-use stickslip_fit::{default_parameters, fit};
 
 /// Benchmark record `i` as a problem under the default drive, and the truth.
 fn problem(i: usize) -> (Problem, [f64; 3]) {
@@ -20,14 +20,7 @@ fn problem(i: usize) -> (Problem, [f64; 3]) {
 
 /// A scenario's record as a problem under the default drive, and the truth.
 fn problem_of(scenario: &stickslip_fit::synthetic::Scenario) -> (Problem, [f64; 3]) {
-    let record = scenario.record().unwrap();
-    let problem = Problem::new(
-        &scenario.case(),
-        &record,
-        &default_parameters(false),
-        &ProblemSettings::default(),
-    )
-    .unwrap();
+    let problem = scenario.problem(&ProblemSettings::default()).unwrap();
     (problem, scenario.truth())
 }
 

@@ -48,13 +48,7 @@ fn the_torque_at_rest_is_taken_as_the_sensors_zero() {
         remove_offset: false,
         ..ProblemSettings::default()
     };
-    let p = Problem::new(
-        &sc.case(),
-        &sc.record().unwrap(),
-        &default_parameters(false),
-        &settings,
-    )
-    .unwrap();
+    let p = sc.problem(&settings).unwrap();
     assert_eq!(p.torque_offset_nm(), None);
 }
 

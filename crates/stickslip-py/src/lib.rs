@@ -526,11 +526,12 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
 /// `drive` is `tracked-speed` (with `tracking_bandwidth_rad_s`), `recorded-speed` or
 /// `controller`; `bounds` maps parameter names
 /// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
-/// upper)`; `jobs` threads (default: the cores). The GIL is released. Returns the JSON
-/// of the result (`estimates`, `best`, `correlation`, ...), the windows compared and
-/// the parameters' case keys.
+/// upper)`; `jobs` threads (default: the cores); `refits` refits with the record's
+/// noise added again (`stickslip_fit::refits`), 0 for none. The GIL is released.
+/// Returns the JSON of the result (`estimates`, `best`, `correlation`, ...), the
+/// windows compared, the parameters' case keys and the refits (or null).
 #[pyfunction]
-#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="tracked-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0))]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="tracked-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0, refits=0))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -546,6 +547,7 @@ fn fit(
     smoothing_s: f64,
     jobs: Option<usize>,
     tracking_bandwidth_rad_s: f64,
+    refits: usize,
 ) -> PyResult<String> {
     let option = |key: &str, e: String| {
         raise(
@@ -581,6 +583,9 @@ fn fit(
     if jobs == Some(0) {
         return Err(option("jobs", "0: at least 1 thread".into()));
     }
+    if refits > 64 {
+        return Err(option("refits", format!("{refits}: at most 64")));
+    }
     let n = time_s.len();
     let record = Trend {
         top_drive_speed_rad_s: speed_rpm.iter().map(|v| v * RPM).collect(),
@@ -609,8 +614,23 @@ fn fit(
     let search = SearchSettings::for_drive_with_starts(drive, starts);
     let (pool, _) =
         stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let result = py
-        .detach(|| pool.install(|| stickslip_fit::fit(&problem, &search, &|_| {})))
+    let (result, refitted) = py
+        .detach(|| {
+            pool.install(|| {
+                let result = stickslip_fit::fit(&problem, &search, &|_| {})?;
+                let refitted = match refits {
+                    0 => None,
+                    n => Some(stickslip_fit::refits(
+                        &problem,
+                        &result,
+                        &search,
+                        n,
+                        &|_| {},
+                    )?),
+                };
+                Ok((result, refitted))
+            })
+        })
         .map_err(|e| fit_error(py, &e))?;
     let keys: HashMap<&str, &str> = parameters
         .iter()
@@ -625,6 +645,7 @@ fn fit(
         "result": result,
         "windows": compared.windows(),
         "case_keys": keys,
+        "refits": refitted,
     });
     Ok(json.to_string())
 }

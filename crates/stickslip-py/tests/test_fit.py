@@ -66,18 +66,24 @@ def test_the_fit_equals_the_command_lines(cli, record, tmp_path):
     _, path = record
     case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
     ours = stickslip.fit(case, path, time_column="Time", speed_column="RPM",
-                         torque_column="TQ", torque_unit="kN.m", starts=3, jobs=2)
+                         torque_column="TQ", torque_unit="kN.m", starts=3, jobs=2, refits=2)
     out = tmp_path / "fit"
     sets = [a for k, v in BASE.items() for a in ("--set", f"{k}={v}")]
     run_cli(cli, "fit", str(EXAMPLES / "well-b-reference.toml"), "--data", str(path),
             "--time-column", "Time", "--speed-column", "RPM", "--torque-column", "TQ",
-            "--torque-unit", "kN.m", "--starts", "3", "--jobs", "2", "--out", str(out),
+            "--torque-unit", "kN.m", "--starts", "3", "--jobs", "2", "--refits", "2",
+            "--out", str(out),
             "--quiet", *sets)
     theirs = json.loads((out / "fit.json").read_text())
     for name, value in ours.estimates.items():
         assert value == pytest.approx(theirs["estimates"][name], rel=1e-9), name
     assert ours.result["best"]["objective_nm"] == pytest.approx(
         theirs["error"]["objective_nm"], rel=1e-9)
+    # The refits' uncertainty, the same on both sides.
+    assert theirs["refits"]["count"] == 2 and len(ours.refits["values"]) == 2
+    for name, u in ours.uncertainty.items():
+        assert u > 0
+        assert u == pytest.approx(theirs["refits"]["uncertainty"][name], rel=1e-9), name
 
 
 def test_a_bad_record_names_the_column(record, tmp_path):
@@ -100,6 +106,10 @@ def test_a_bad_record_names_the_column(record, tmp_path):
         stickslip.fit(case, path, time_column="Time", speed_column="RPM",
                       torque_column="TQ", bounds={"mu": (0.1, 0.5)})
     assert e.value.key == "bounds"
+    with pytest.raises(stickslip.OptionError) as e:
+        stickslip.fit(case, path, time_column="Time", speed_column="RPM",
+                      torque_column="TQ", refits=65)
+    assert e.value.key == "refits" and "at most 64" in str(e.value)
     with pytest.raises(stickslip.FitError):
         # Ten seconds, stopping before the break-off: nothing to fit.
         stickslip.fit(case, path, time_column="Time", speed_column="RPM",

@@ -19,7 +19,7 @@ use stickslip_case::record::{self, ExplicitUnits, RecordFormat, SpeedUnit, Torqu
 use stickslip_fit::report::{self, Report, Warning};
 use stickslip_fit::{
     Bounded, DriveMode, Evaluation, MapAxes, Parameter, Problem, ProblemSettings, SearchSettings,
-    Windows, default_parameters, error_map, fit,
+    Windows, default_parameters, error_map, fit, refits,
 };
 use stickslip_study::thread_pool;
 
@@ -152,6 +152,11 @@ pub struct Args {
     /// with `--drive recorded-speed` or `controller`).
     #[arg(long, value_name = "N")]
     pub starts: Option<usize>,
+    /// Measure the estimates' uncertainty by N refits, each on the record with fresh
+    /// white noise of its own level added (0: only the local standard errors, which
+    /// understate it; 8 give a figure good to about a quarter).
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=64), conflicts_with = "grid")]
+    pub refits: u16,
 
     /// Map the error over a (μ, f_rat) grid per threshold (paper Figs. 13-14) instead
     /// of searching for the optimum.
@@ -259,6 +264,12 @@ struct FitJson<'a> {
     /// error several times even on an exact record; not a confidence interval.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     local_standard_errors: BTreeMap<&'static str, f64>,
+    /// With `--refits N`: the N refits on the record with fresh white noise of its own
+    /// level added (`stickslip_fit::refits`), and by parameter name the root mean
+    /// square of their departures from the estimates: the uncertainty the record's
+    /// noise gives the estimates. A bias the record has without noise is not in it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    refits: Option<RefitsJson>,
     /// Standard deviation of each estimate over the local searches that ended within
     /// 10 % of the best error (`converged_starts` of them), by parameter name: a more
     /// honest spread than the local standard errors. Empty with fewer than two.
@@ -320,6 +331,20 @@ struct FitJson<'a> {
     threads: usize,
     cells: usize,
     scheme: String,
+}
+
+/// `fit.json`'s `refits`.
+#[derive(Debug, Serialize)]
+struct RefitsJson {
+    count: usize,
+    uncertainty: BTreeMap<&'static str, f64>,
+    /// The white noise added for each refit: torque N m, speed rad/s.
+    torque_noise_nm: f64,
+    speed_noise_rad_s: f64,
+    /// The refits' estimates, a row each in the order of `bounds`.
+    values: Vec<Vec<f64>>,
+    simulations: usize,
+    wall_time_s: f64,
 }
 
 /// Trials at the case's cells a fit is planned for, when checking its cost before it
@@ -413,7 +438,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut trial = loaded.clone();
     let ts = trial.case.model.top_drive().controller_period_s();
     trial.case.run = RunSettings::new(problem.duration_s(), ts, &[], ts)?;
-    args.case.check(&trial, PLANNED_TRIALS, threads)?;
+    let search_settings = SearchSettings {
+        coarse_cells: args.coarse_cells,
+        ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
+    };
+    let refit_count = usize::from(args.refits);
+    let refit_trials = match refit_count {
+        0 => 0,
+        n => stickslip_fit::refits::planned_simulations(&search_settings, parameters.len(), n),
+    };
+    args.case
+        .check(&trial, PLANNED_TRIALS + refit_trials, threads)?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },
         args.output.quiet,
@@ -432,17 +467,32 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .context("every simulation of the map failed")?;
         (best, None, Some(map))
     } else {
-        let search = SearchSettings {
-            coarse_cells: args.coarse_cells,
-            ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
-        };
-        let result = pool.install(|| fit(&problem, &search, &|p| report(p.done, p.planned)))?;
+        let result =
+            pool.install(|| fit(&problem, &search_settings, &|p| report(p.done, p.planned)))?;
         (result.best.clone(), Some(result), None)
     };
     let wall = start.elapsed().as_secs_f64();
     if let Ok(p) = progress.lock() {
         p.finish();
     }
+    let refitted = match (&search, refit_count) {
+        (Some(result), n) if n > 0 => {
+            let progress = Mutex::new(Progress::new("refitting", args.output.quiet));
+            let start = Instant::now();
+            let r = pool.install(|| {
+                refits(&problem, result, &search_settings, n, &|p| {
+                    if let Ok(mut bar) = progress.lock() {
+                        bar.update(p.done as f64 / p.planned.max(1) as f64);
+                    }
+                })
+            })?;
+            if let Ok(p) = progress.lock() {
+                p.finish();
+            }
+            Some((r, start.elapsed().as_secs_f64()))
+        }
+        _ => None,
+    };
     let fitted = problem
         .simulate(&best.values)
         .context("simulating the fitted case")?;
@@ -479,6 +529,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         tracking_bandwidth_rad_s: settings.tracking_bandwidth(),
         estimates: report.estimates.clone(),
         local_standard_errors: report.local_standard_errors.clone(),
+        refits: refitted.as_ref().map(|(r, wall_time_s)| RefitsJson {
+            count: r.values.len(),
+            uncertainty: names
+                .iter()
+                .copied()
+                .zip(r.uncertainty.iter().copied())
+                .collect(),
+            torque_noise_nm: r.noise.0,
+            speed_noise_rad_s: r.noise.1,
+            values: r.values.clone(),
+            simulations: r.simulations,
+            wall_time_s: *wall_time_s,
+        }),
         start_spread: report.start_spread.clone(),
         converged_starts: report.converged_starts,
         at_bound: report.at_bound.clone(),
@@ -557,12 +620,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             best.rms_subsequent_nm
                 .map_or("-".into(), |v| format!("{v:.0}"))
         );
-        for (n, v) in names.iter().zip(&best.values) {
+        for (j, (n, v)) in names.iter().zip(&best.values).enumerate() {
+            let refit = refitted.as_ref().map_or(String::new(), |(r, _)| {
+                format!(
+                    " ± {:.2e} (from {} refits with the record's noise added again)",
+                    r.uncertainty[j],
+                    r.values.len()
+                )
+            });
             let se = json
                 .local_standard_errors
                 .get(n)
-                .map_or(String::new(), |s| {
-                    format!(" (local standard error {s:.2e}, which understates its uncertainty)")
+                .map_or(String::new(), |s| match refitted {
+                    Some(_) => format!(" (local standard error {s:.2e})"),
+                    None => format!(
+                        " (local standard error {s:.2e}, which understates its uncertainty: \
+                         --refits 8 measures it)"
+                    ),
                 });
             let spread = json.start_spread.get(n).map_or(String::new(), |s| {
                 format!(
@@ -570,7 +644,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     json.converged_starts.unwrap_or(0)
                 )
             });
-            println!("  {n} = {v:.4}{se}{spread}");
+            println!("  {n} = {v:.4}{refit}{se}{spread}");
         }
         if let Some(c) = json.converged_starts
             && c < 2

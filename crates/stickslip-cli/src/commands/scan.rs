@@ -142,6 +142,13 @@ pub struct Args {
     /// with `--drive recorded-speed`).
     #[arg(long, value_name = "N")]
     pub starts: Option<usize>,
+    /// Refit each start-up N times with the record's noise added again, and give the
+    /// root mean square of the refits' departures as the estimates' uncertainty
+    /// (startups.csv's `*_refit_uncertainty`, the error bars of friction-trend.png);
+    /// 0: none, the error bars are the larger of the local standard error and the
+    /// spread over the starts.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=64))]
+    pub refits: u16,
 
     /// Simulations run at once (default: the available cores).
     #[arg(long, value_name = "N", value_parser = super::jobs_number)]
@@ -276,6 +283,9 @@ struct StartupJson {
     local_standard_errors: BTreeMap<&'static str, f64>,
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     start_spread: BTreeMap<&'static str, f64>,
+    /// With `--refits N`: the uncertainty from the refits, by parameter name.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    refit_uncertainty: BTreeMap<&'static str, f64>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     at_bound: Vec<&'static str>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -308,6 +318,7 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
         estimates: BTreeMap::new(),
         local_standard_errors: BTreeMap::new(),
         start_spread: BTreeMap::new(),
+        refit_uncertainty: BTreeMap::new(),
         at_bound: vec![],
         not_pinned: vec![],
         rms_error_nm: None,
@@ -326,6 +337,9 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
                 }
                 if let Some(s) = p.start_spread {
                     j.start_spread.insert(q.name(), s);
+                }
+                if let Some(u) = p.refit_uncertainty {
+                    j.refit_uncertainty.insert(q.name(), u);
                 }
                 if p.at_bound {
                     j.at_bound.push(q.name());
@@ -462,7 +476,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ..ProblemSettings::default()
         },
         search: SearchSettings::for_drive_with_starts(args.drive, args.starts),
+        refits: usize::from(args.refits),
     };
+    // The work of each start-up: its search, and its refits at the case's cells.
+    let per_startup = PLANNED_TRIALS
+        + match settings.refits {
+            0 => 0,
+            n => stickslip_fit::refits::planned_simulations(&settings.search, PARAMETERS.len(), n),
+        };
     if args.starts == Some(0) {
         return Err(BadOption {
             option: "--starts 0".into(),
@@ -477,7 +498,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let accepted = scan.accepted();
     let candidates = scan.candidates();
     let (pool, threads) = thread_pool(args.jobs).context("starting the simulation threads")?;
-    // The work: every accepted start-up's trial simulation, PLANNED_TRIALS of each.
+    // The work: every accepted start-up's trial simulation, per_startup of each.
     let estimates = pool.install(|| scan.estimates(&accepted));
     let combined = Estimate::combine(&estimates);
     let duration = log.time_s.last().copied().unwrap_or(0.0) - log.time_s[0];
@@ -498,13 +519,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 .sum::<f64>()
                 / accepted.len().max(1) as f64;
             println!(
-                "  at most the work of {} simulations at {} cells ({PLANNED_TRIALS} per \
-                 start-up, most of them run on a coarse model at a fraction of the cost; \
-                 records of {mean_s:.0} s on average, each trial simulating up to the end of \
-                 its error windows): at most {:.1e} cell-updates",
-                estimates.len() * PLANNED_TRIALS,
+                "  at most the work of {} simulations at {} cells ({per_startup} per \
+                 start-up, most of the search's run on a coarse model at a fraction of the \
+                 cost; records of {mean_s:.0} s on average, each trial simulating up to the \
+                 end of its error windows): at most {:.1e} cell-updates",
+                estimates.len() * per_startup,
                 e.cells,
-                e.cell_updates * (estimates.len() * PLANNED_TRIALS) as f64
+                e.cell_updates * (estimates.len() * per_startup) as f64
             );
         }
         for c in candidates.iter().filter(|c| !c.accepted()) {
@@ -519,7 +540,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 
     if let Some(worst) = &combined {
         worst
-            .check(estimates.len() * PLANNED_TRIALS, threads, &limits)
+            .check(estimates.len() * per_startup, threads, &limits)
             .map_err(|source| CaseError::Model {
                 at: Box::new(Location::file(&args.data)),
                 source,
@@ -658,12 +679,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     depth_m: r.bit_depth_m,
                     mu: (
                         f.parameters[0].value,
-                        f.parameters[0].spread(),
+                        f.parameters[0].error_bar(),
                         f.parameters[0].pinned,
                     ),
                     ratio: (
                         f.parameters[1].value,
-                        f.parameters[1].spread(),
+                        f.parameters[1].error_bar(),
                         f.parameters[1].pinned,
                     ),
                 })
@@ -679,6 +700,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             &FrictionTrendPlot {
                 title: &title,
                 points: &points,
+                bars: &match args.refits {
+                    0 => "larger of local s.e. and spread over starts".to_string(),
+                    n => format!("uncertainty of {n} refits"),
+                },
             },
             &out.path_of("friction-trend.png"),
             &out.path_of("friction-trend.svg"),

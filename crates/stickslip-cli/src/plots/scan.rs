@@ -1,7 +1,7 @@
 //! The figure of `stickslip scan`: `friction-trend.png`, the fitted static
 //! coefficient μ and dynamic ratio f_rat of every start-up against its bit depth,
-//! with error bars of the larger of the local standard error and the spread over the
-//! starts; an estimate the record does not pin is a hollow circle (the per-start-up
+//! with error bars of ± the refits' uncertainty (`--refits N`), or else of the
+//! larger of the local standard error and the spread over the starts; an estimate the record does not pin is a hollow circle (the per-start-up
 //! plots are the fit's, [`super::FitPlot`]).
 
 use super::{Axes, DrawResult, Figure, padded_range, panel};
@@ -28,6 +28,8 @@ pub struct FrictionTrendPlot<'a> {
     pub title: &'a str,
     /// The fitted start-ups.
     pub points: &'a [TrendPoint],
+    /// What the error bars are, for the panels' captions.
+    pub bars: &'a str,
 }
 
 /// Write `friction-trend.png` and its SVG twin.
@@ -56,7 +58,8 @@ impl Figure for FrictionTrendPlot<'_> {
             (&left, "Static friction coefficient", "μ", |p| p.mu),
             (&right, "Dynamic ratio", "f_rat", |p| p.ratio),
         ];
-        for (area, caption, y_desc, pick) in panels {
+        for (area, name, y_desc, pick) in panels {
+            let caption = format!("{name} (bars: ± {})", self.bars);
             let ends = self.points.iter().flat_map(|p| {
                 let (v, e, _) = pick(p);
                 let e = e.filter(|e| e.is_finite()).unwrap_or(0.0);
@@ -66,7 +69,7 @@ impl Figure for FrictionTrendPlot<'_> {
             let mut chart = panel(
                 area,
                 Axes {
-                    caption,
+                    caption: &caption,
                     x: depths.clone(),
                     y,
                     x_desc: "bit depth (m)",
@@ -135,6 +138,7 @@ mod tests {
         let plot = FrictionTrendPlot {
             title: "test",
             points: &points,
+            bars: "test bars",
         };
         write_friction_trend(&plot, &png, &dir.join("trend.svg")).unwrap();
         std::fs::read(png).unwrap()

@@ -65,6 +65,7 @@ def fit(
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
     tracking_bandwidth_rad_s: float = 3.0,
+    refits: int = 0,
 ) -> str: ...
 
 class NativePlan:

@@ -42,7 +42,13 @@ class FitResult:
         ``None``);
     ``windows``
         the record windows compared (first cycle and a half, subsequent cycles; cut at
-        ``compared_until_s`` when the fit cut them).
+        ``compared_until_s`` when the fit cut them);
+    ``uncertainty``
+        with ``refits=N``: by name, the root mean square of the N refits' departures
+        from the estimates, each refit on the record with fresh white noise of its own
+        level added (the local standard errors understate the uncertainty several
+        times); ``None`` without refits. ``refits`` holds them all (``values``, the
+        ``noise`` added, ``simulations``), or ``None``.
     """
 
     def __init__(self, case: Case, raw: Mapping[str, Any]) -> None:
@@ -54,6 +60,11 @@ class FitResult:
         }
         self.set: Dict[str, float] = {keys[k]: v for k, v in self.estimates.items()}
         self.case: Case = case.with_set(self.set)
+        self.refits: Optional[Dict[str, Any]] = raw.get("refits")
+        self.uncertainty: Optional[Dict[str, float]] = None
+        if self.refits is not None:
+            names = [e["parameter"] for e in self.result["estimates"]]
+            self.uncertainty = dict(zip(names, self.refits["uncertainty"]))
 
     def __repr__(self) -> str:
         text = ", ".join(f"{k}={v:.4g}" for k, v in self.estimates.items())
@@ -102,6 +113,7 @@ def fit(
     smoothing_s: float = 0.2,
     jobs: Optional[int] = None,
     tracking_bandwidth_rad_s: float = 3.0,
+    refits: int = 0,
 ) -> FitResult:
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
@@ -118,7 +130,9 @@ def fit(
     ``tracking_bandwidth_rad_s`` (the speed's noise reaches the string only
     low-passed), ``"recorded-speed"`` with the recorded speed prescribed,
     ``"controller"`` with the case's controller. ``bounds`` narrows the search,
-    e.g. ``{"static_coefficient": (0.2, 0.5)}``.
+    e.g. ``{"static_coefficient": (0.2, 0.5)}``. ``refits=N`` (at most 64) refits N
+    times with the record's noise added again and gives the scatter as
+    ``uncertainty`` (8 give it to about a quarter).
     """
     read = dict(
         time_column=time_column,
@@ -134,6 +148,6 @@ def fit(
         case._native, t, speed, torque, bit, drive, fit_locked_torque,
         None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
         None if starts is None else int(starts), float(smoothing_s), jobs,
-        float(tracking_bandwidth_rad_s),
+        float(tracking_bandwidth_rad_s), int(refits),
     )
     return FitResult(case, json.loads(raw))

@@ -38,6 +38,7 @@ use stickslip_case::output::Fixed;
 use stickslip_case::{CaseError, Location, csv};
 use stickslip_fit::{
     Parameter, Problem, ProblemSettings, SearchProgress, SearchSettings, default_parameters, fit,
+    refits,
 };
 
 /// Most start-ups one scan fits.
@@ -51,7 +52,7 @@ pub const PARAMETERS: [Parameter; 3] = [
 ];
 
 /// Columns of the table of finished fits (`fits.csv`), in order.
-pub const FIT_COLUMNS: [&str; 21] = [
+pub const FIT_COLUMNS: [&str; 24] = [
     "startup",
     "start_time_s",
     "end_time_s",
@@ -60,12 +61,15 @@ pub const FIT_COLUMNS: [&str; 21] = [
     "static_coefficient",
     "static_coefficient_se",
     "static_coefficient_spread",
+    "static_coefficient_refit_uncertainty",
     "dynamic_ratio",
     "dynamic_ratio_se",
     "dynamic_ratio_spread",
+    "dynamic_ratio_refit_uncertainty",
     "threshold_speed_rad_s",
     "threshold_speed_rad_s_se",
     "threshold_speed_rad_s_spread",
+    "threshold_speed_rad_s_refit_uncertainty",
     "at_bound",
     "not_pinned",
     "rms_error_nm",
@@ -74,6 +78,10 @@ pub const FIT_COLUMNS: [&str; 21] = [
     "wall_time_s",
     "error",
 ];
+
+/// The columns of a fit's own cells (what a fitted row writes), in `fits.csv` and
+/// `startups.csv`: from the estimates to the simulations.
+pub const FIT_CELLS: std::ops::Range<usize> = 5..22;
 
 /// What a scan does besides the case and the log.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,6 +94,9 @@ pub struct ScanSettings {
     pub problem: ProblemSettings,
     /// The search of each fit.
     pub search: SearchSettings,
+    /// Refits of each fit with the record's noise added again, whose scatter is the
+    /// estimates' uncertainty ([`stickslip_fit::refits()`]); 0 for none.
+    pub refits: usize,
 }
 
 impl Default for ScanSettings {
@@ -95,6 +106,7 @@ impl Default for ScanSettings {
             depth_column: "bit_depth_m".into(),
             problem: ProblemSettings::default(),
             search: SearchSettings::default(),
+            refits: 0,
         }
     }
 }
@@ -129,6 +141,9 @@ pub struct ParameterFit {
     /// Standard deviation over the converged local searches; `None` with fewer than
     /// two.
     pub start_spread: Option<f64>,
+    /// The uncertainty from the refits with the record's noise added again
+    /// ([`ScanSettings::refits`]); `None` without refits.
+    pub refit_uncertainty: Option<f64>,
     /// On a search bound.
     pub at_bound: bool,
     /// Pinned by the record: a local standard error at most a quarter of the value
@@ -137,9 +152,13 @@ pub struct ParameterFit {
 }
 
 impl ParameterFit {
-    /// The larger of the two spreads (the error bar of the friction trend); `None`
-    /// when neither is known.
-    pub fn spread(&self) -> Option<f64> {
+    /// The error bar of the friction trend: the refits' uncertainty where there is
+    /// one, or else the larger of the local standard error and the spread over the
+    /// starts; `None` when none is known.
+    pub fn error_bar(&self) -> Option<f64> {
+        if let Some(u) = self.refit_uncertainty {
+            return Some(u);
+        }
         match (self.local_standard_error, self.start_spread) {
             (Some(a), Some(b)) => Some(a.max(b)),
             (a, b) => a.or(b),
@@ -176,8 +195,9 @@ impl Fitted {
         }
     }
 
-    /// The cells of a fit in `fits.csv` and `startups.csv`: per parameter its value,
-    /// local standard error and spread over the starts, then the parameters at a
+    /// The cells of a fit in `fits.csv` and `startups.csv` (the columns
+    /// [`FIT_CELLS`]): per parameter its value, local standard error, spread over the
+    /// starts and refits' uncertainty, then the parameters at a
     /// bound, those the record does not pin, the RMS error, where the windows were
     /// cut (empty: not cut) and the simulations.
     fn push_cells(&self, cells: &mut Vec<String>) {
@@ -186,6 +206,7 @@ impl Fitted {
             cells.push(Fixed(p.value, 6).to_string());
             cells.push(sci(p.local_standard_error));
             cells.push(sci(p.start_spread));
+            cells.push(sci(p.refit_uncertainty));
         }
         let at_bound: Vec<&str> = PARAMETERS
             .iter()
@@ -223,6 +244,8 @@ impl Fitted {
 
 /// A fitted start-up, or why the fit refused or failed.
 #[derive(Debug, Clone, PartialEq)]
+// At most MAX_STARTUPS rows of about 250 bytes: no need to box the fit.
+#[allow(clippy::large_enum_variant)]
 pub enum FitOutcome {
     /// Fitted.
     Fitted(Fitted),
@@ -282,7 +305,7 @@ impl FitRow {
                 cells.push(f.note_cell());
             }
             FitOutcome::Failed(e) => {
-                cells.extend(std::iter::repeat_n(String::new(), 14));
+                cells.extend(std::iter::repeat_n(String::new(), FIT_CELLS.len()));
                 cells.push(Fixed(self.wall_time_s, 3).to_string());
                 cells.push(csv::quote(&e.replace(['\n', '\r'], " ")));
             }
@@ -319,33 +342,34 @@ impl FitRow {
             .map_err(|_| format!("startup = `{}` is not a whole number", cells[0]))?;
         let outcome = match cells[4].as_str() {
             "fitted" => {
-                let at_bound: Vec<&str> = cells[14].split(';').collect();
-                let not_pinned: Vec<&str> = cells[15].split(';').collect();
+                let at_bound: Vec<&str> = cells[17].split(';').collect();
+                let not_pinned: Vec<&str> = cells[18].split(';').collect();
                 let mut parameters = Vec::with_capacity(3);
                 for (k, p) in PARAMETERS.iter().enumerate() {
                     parameters.push(ParameterFit {
-                        value: number(5 + 3 * k)?,
-                        local_standard_error: optional(6 + 3 * k)?,
-                        start_spread: optional(7 + 3 * k)?,
+                        value: number(5 + 4 * k)?,
+                        local_standard_error: optional(6 + 4 * k)?,
+                        start_spread: optional(7 + 4 * k)?,
+                        refit_uncertainty: optional(8 + 4 * k)?,
                         at_bound: at_bound.contains(&p.name()),
                         pinned: !not_pinned.contains(&p.name()),
                     });
                 }
-                let simulations = cells[18]
+                let simulations = cells[21]
                     .parse::<usize>()
-                    .map_err(|_| format!("simulations = `{}` is not a count", cells[18]))?;
+                    .map_err(|_| format!("simulations = `{}` is not a count", cells[21]))?;
                 let parameters: [ParameterFit; 3] = parameters
                     .try_into()
                     .map_err(|_| "three parameters".to_string())?;
                 FitOutcome::Fitted(Fitted {
                     parameters,
-                    rms_error_nm: number(16)?,
-                    compared_until_s: optional(17)?,
+                    rms_error_nm: number(19)?,
+                    compared_until_s: optional(20)?,
                     simulations,
-                    note: cells[20].clone(),
+                    note: cells[23].clone(),
                 })
             }
-            "failed" if !cells[20].is_empty() => FitOutcome::Failed(cells[20].clone()),
+            "failed" if !cells[23].is_empty() => FitOutcome::Failed(cells[23].clone()),
             "failed" => return Err("a failed fit without its error".into()),
             other => return Err(format!("status `{other}` is not fitted or failed")),
         };
@@ -355,7 +379,7 @@ impl FitRow {
             end_time_s: number(2)?,
             bit_depth_m: number(3)?,
             outcome,
-            wall_time_s: number(19)?,
+            wall_time_s: number(22)?,
         })
     }
 }
@@ -401,6 +425,7 @@ impl<'a> Scan<'a> {
             "depth_column": settings.depth_column,
             "problem": format!("{:?}", settings.problem),
             "search": format!("{:?}", settings.search),
+            "refits": settings.refits,
             "version": env!("CARGO_PKG_VERSION"),
         });
         Ok(Self {
@@ -515,6 +540,13 @@ impl<'a> Scan<'a> {
         let outcome = self.problem(c).and_then(|p| {
             let r = fit(&p, &self.settings.search, progress)
                 .map_err(|e| format!("the fit failed: {e}"))?;
+            let refitted = match self.settings.refits {
+                0 => None,
+                n => Some(
+                    refits(&p, &r, &self.settings.search, n, &|_| {})
+                        .map_err(|e| format!("the refits failed: {e}"))?,
+                ),
+            };
             let mut parameters = Vec::with_capacity(3);
             for q in PARAMETERS {
                 let e = r
@@ -526,6 +558,10 @@ impl<'a> Scan<'a> {
                     value: e.value,
                     local_standard_error: e.local_standard_error,
                     start_spread: e.start_spread,
+                    refit_uncertainty: refitted.as_ref().and_then(|f| {
+                        let j = r.estimates.iter().position(|x| x.parameter == q)?;
+                        f.uncertainty.get(j).copied()
+                    }),
                     at_bound: e.at_bound,
                     pinned: e.pinned,
                 });
@@ -703,12 +739,9 @@ impl<'a> Scan<'a> {
     /// bound and those the record does not pin, and the reason (for a fitted
     /// start-up, what the fit repaired in its record, [`Fitted::note`]).
     pub fn startups_csv(&self, rows: &[FitRow]) -> String {
-        let mut s = String::from(
-            "startup,status,rise_time_s,start_time_s,end_time_s,setpoint_rpm,bit_depth_m,\
-             static_coefficient,static_coefficient_se,static_coefficient_spread,\
-             dynamic_ratio,dynamic_ratio_se,dynamic_ratio_spread,threshold_speed_rad_s,\
-             threshold_speed_rad_s_se,threshold_speed_rad_s_spread,at_bound,not_pinned,\
-             rms_error_nm,compared_until_s,simulations,reason\n",
+        let mut s = format!(
+            "startup,status,rise_time_s,start_time_s,end_time_s,setpoint_rpm,bit_depth_m,{},reason\n",
+            FIT_COLUMNS[FIT_CELLS].join(",")
         );
         for c in &self.candidates {
             let row = rows.iter().find(|r| r.startup == c.index);
@@ -734,7 +767,7 @@ impl<'a> Scan<'a> {
                 }
                 None => {
                     // The fit's cells (Fitted::push_cells), empty.
-                    cells.extend(std::iter::repeat_n(String::new(), 14));
+                    cells.extend(std::iter::repeat_n(String::new(), FIT_CELLS.len()));
                     let reason = match row.map(|r| &r.outcome) {
                         Some(FitOutcome::Failed(e)) => e.clone(),
                         _ => c.reason_text(),
@@ -799,6 +832,7 @@ mod tests {
                             value: 0.3125,
                             local_standard_error: Some(1.25e-4),
                             start_spread: None,
+                            refit_uncertainty: Some(2.5e-3),
                             at_bound: false,
                             pinned: true,
                         },
@@ -806,6 +840,7 @@ mod tests {
                             value: 0.65,
                             local_standard_error: None,
                             start_spread: Some(0.0125),
+                            refit_uncertainty: None,
                             at_bound: true,
                             pinned: true,
                         },
@@ -813,6 +848,7 @@ mod tests {
                             value: 1.5,
                             local_standard_error: Some(2.5e-3),
                             start_spread: Some(0.25),
+                            refit_uncertainty: Some(0.125),
                             at_bound: true,
                             pinned: false,
                         },
@@ -833,8 +869,8 @@ mod tests {
         let line = r.csv_line();
         assert_eq!(
             line,
-            "3,30.250,80.500,2000.125,fitted,0.312500,1.2500e-4,,0.650000,,1.2500e-2,\
-             1.500000,2.5000e-3,2.5000e-1,dynamic_ratio;threshold_speed_rad_s,\
+            "3,30.250,80.500,2000.125,fitted,0.312500,1.2500e-4,,2.5000e-3,0.650000,,1.2500e-2,,\
+             1.500000,2.5000e-3,2.5000e-1,1.2500e-1,dynamic_ratio;threshold_speed_rad_s,\
              threshold_speed_rad_s,412.500,1234.500,640,3.500,"
         );
         assert_eq!(FitRow::parse(&line).unwrap(), r);
