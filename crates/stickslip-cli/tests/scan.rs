@@ -434,19 +434,30 @@ fn a_scan_with_refits_writes_their_uncertainty() {
     let rows = startups(&out);
     let fitted: Vec<_> = rows.iter().filter(|r| r["status"] == "fitted").collect();
     assert_eq!(fitted.len(), 2, "{rows:?}");
+    // μ and f_rat: 0.7-1.3 % of the estimates, the truth within 2.1 of them; ω_c,
+    // not pinned, 4-24 %.
     for r in &rows {
-        for name in [
+        let k = fitted.iter().position(|f| f["startup"] == r["startup"]);
+        for (j, name) in [
             "static_coefficient",
             "dynamic_ratio",
             "threshold_speed_rad_s",
-        ] {
+        ]
+        .iter()
+        .enumerate()
+        {
             let cell = &r[&format!("{name}_refit_uncertainty")];
-            if r["status"] == "fitted" {
-                let u: f64 = cell.parse().unwrap();
-                let v: f64 = r[name].parse().unwrap();
-                assert!(u > 0.0 && u < 0.5 * v, "{name}: {u} for {v}: {r:?}");
-            } else {
+            let Some(k) = k else {
                 assert!(cell.is_empty(), "{r:?}");
+                continue;
+            };
+            let u: f64 = cell.parse().unwrap();
+            let v: f64 = r[*name].parse().unwrap();
+            assert!(u > 0.0 && u < 0.5 * v, "{name}: {u} for {v}: {r:?}");
+            let truth = [TRUTH[k].1, TRUTH[k].2];
+            if let Some(t) = truth.get(j) {
+                assert!(u < 0.03 * v, "{name}: {u} for {v}");
+                assert!((v - t).abs() <= 3.0 * u, "{name}: {v} against {t}, ± {u}");
             }
         }
     }

@@ -22,14 +22,16 @@
 //! (docs/sweep-and-fit.md, "Refits").
 //!
 //! What it cannot see: a bias the record has without any noise (the tracked-speed
-//! drive's own: the benchmark's noiseless records are fitted up to 1.2 % off in μ,
-//! docs/sweep-and-fit.md), and valleys of the objective that no refit from the
-//! estimates reaches.
+//! drive's own: on the benchmark's noiseless records up to 1.2 % in μ, #10 and #20
+//! apart, docs/sweep-and-fit.md "Without noise"), and valleys of the objective that
+//! no refit from the estimates reaches.
 
 use crate::problem::white_noise_sigma;
-use crate::search::{FitResult, Scorer, SearchSettings, polish, refine};
+use crate::search::{
+    FitResult, Scorer, SearchSettings, polish, polish_runs, refine, refinement_runs,
+};
 use crate::synthetic::Noise;
-use crate::{FitError, Problem, SearchProgress};
+use crate::{FitError, Problem, ProblemSettings, SearchProgress};
 use rayon::prelude::*;
 use serde::Serialize;
 use stickslip::Trend;
@@ -82,16 +84,18 @@ pub fn record_with_noise_added(problem: &Problem, noise: (f64, f64), seed: u64) 
 }
 
 /// The most simulations [`refits`] runs for `count` refits of `parameters`
-/// parameters: per refit the model at the estimates, the start, a polish that
-/// speculates (twice its trials) and the refinement's rounds of 3ᵖ + 1.
+/// parameters: per refit the start (the estimates on the record with the noise
+/// added), a polish that speculates and the refinement.
 pub fn planned_simulations(settings: &SearchSettings, parameters: usize, count: usize) -> usize {
-    let refinement = settings.refinement_rounds * (3usize.pow(parameters as u32) + 1);
-    count * (2 + 2 * settings.polish_evaluations + 1 + refinement)
+    count
+        * (1 + polish_runs(settings.polish_evaluations)
+            + refinement_runs(settings.refinement_rounds, parameters))
 }
 
 /// Fit `result` (a fit of `problem`) again `count` times, each on the record with
-/// fresh noise added (module docs), in parallel; `progress` is called after every simulation. The result does
-/// not depend on the number of threads.
+/// fresh noise of its own level added (module docs), in parallel; `progress` is
+/// called after every simulation. The result does not depend on the number of
+/// threads. Refused when the record's torque shows no white noise.
 pub fn refits(
     problem: &Problem,
     result: &FitResult,
@@ -99,18 +103,22 @@ pub fn refits(
     count: usize,
     progress: &(impl Fn(SearchProgress) + Sync),
 ) -> Result<Refits, FitError> {
-    refits_with_noise(
-        problem,
-        result,
-        settings,
-        count,
-        record_noise(problem),
-        progress,
-    )
+    let noise = record_noise(problem);
+    if !(noise.0 > 0.0 && noise.0.is_finite() && noise.1 >= 0.0 && noise.1.is_finite()) {
+        return Err(FitError::BadSetting {
+            name: "refits' torque noise (N m)",
+            value: noise.0,
+            allowed: "the record's torque shows no white noise (more than half of its \
+                      row-to-row steps are equal, as on a log rounded coarsely or held \
+                      between updates): refits would not move, so they cannot measure \
+                      the uncertainty",
+        });
+    }
+    refits_with_noise(problem, result, settings, count, noise, progress)
 }
 
 /// [`refits`] with `noise` (torque N m, speed rad/s) added to the record for each
-/// refit instead of the record's own.
+/// refit instead of the record's own (none at all: the refits repeat the fit).
 pub fn refits_with_noise(
     problem: &Problem,
     result: &FitResult,
@@ -133,16 +141,15 @@ pub fn refits_with_noise(
         .into_par_iter()
         .map(|k| -> Result<Vec<f64>, FitError> {
             let noisier = record_with_noise_added(problem, noise, SEED + k as u64);
-            let again = Problem::new(
-                problem.base(),
-                &noisier,
-                problem.parameters(),
-                problem.settings(),
-            )?;
-            let again = match result.compared_until_s {
-                Some(end_s) => again.until(end_s),
-                None => again,
+            // The period as the fit's windows had it: the record kept by the problem
+            // ends a margin after its windows, too short to find it again as a
+            // whole record does.
+            let set_up = ProblemSettings {
+                period_s: problem.windows().period_s.or(problem.settings().period_s),
+                ..problem.settings().clone()
             };
+            let again = Problem::new(problem.base(), &noisier, problem.parameters(), &set_up)?;
+            let again = result.compared_problem(&again);
             let start = scorer.evaluate(&again, &values, f64::INFINITY);
             let polished = polish(&scorer, &again, &start, settings, true)?;
             Ok(

@@ -745,6 +745,18 @@ pub fn product(axes: &[Vec<f64>]) -> Vec<Vec<f64>> {
     })
 }
 
+/// The most simulations a polish of `trials` trials runs: its start, and a trial
+/// beside each one when it speculates (used or not).
+pub(crate) fn polish_runs(trials: usize) -> usize {
+    2 * trials + 1
+}
+
+/// The simulations of `rounds` rounds of the refinement of `parameters` parameters:
+/// the 3ᵖ points of its box and the quadratic's minimum, each round.
+pub(crate) fn refinement_runs(rounds: usize, parameters: usize) -> usize {
+    rounds * (3usize.pow(parameters as u32) + 1)
+}
+
 /// Fit the problem's parameters to its record (module docs), running simulations in
 /// parallel on rayon's current pool. `progress` is called after every simulation.
 /// The result does not depend on the number of threads.
@@ -812,8 +824,7 @@ pub fn fit(
     // and μ either side): the plan of every search, and what the stages of steps 4
     // and 5 add to it when they run. A polish that speculates runs up to twice its
     // trials (a trial beside each one, used or not) and its start.
-    let refinement = settings.refinement_rounds * (3usize.pow(bounds.len() as u32) + 1);
-    let polish_runs = |trials: usize| 2 * trials + 1;
+    let refinement = refinement_runs(settings.refinement_rounds, bounds.len());
     let (polishing, profile, horizon_runs) = (
         polish_runs(settings.polish_evaluations),
         PROFILE_FACTORS.len(),

@@ -77,7 +77,7 @@ fn the_noise_is_added_to_the_record_itself() {
 #[test]
 fn refits_without_noise_added_stay_at_the_estimates() {
     // Benchmark record #3 on 200 cells: with no noise added, each refit sets the
-    // record up as the fit did (windows, offset, the cut) and stays at its estimates.
+    // record up as the fit did (windows, offset) and stays at its estimates.
     let (_, p) = problem(3, 1.0, 200);
     let result = fitted(&p);
     let v: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
@@ -104,6 +104,30 @@ fn refits_without_noise_added_stay_at_the_estimates() {
 }
 
 #[test]
+fn refits_of_a_record_without_white_noise_are_refused() {
+    // Benchmark record #3 with its torque rounded to 5 kN m (a log that rounds):
+    // most row-to-row steps are 0, the noise measures 0 and refits could not move.
+    let (scenario, _) = problem(3, 1.0, 100);
+    let mut record = scenario.record().unwrap();
+    for t in &mut record.motor_torque_nm {
+        *t = (*t / 5e3).round() * 5e3;
+    }
+    let p = Problem::new(
+        &scenario.case(),
+        &record,
+        &stickslip_fit::default_parameters(false),
+        &ProblemSettings::default(),
+    )
+    .unwrap()
+    .with_cells(100)
+    .unwrap();
+    assert_eq!(record_noise(&p).0, 0.0);
+    let result = fitted(&p);
+    let e = refits(&p, &result, &SearchSettings::default(), 2, &|_| {}).unwrap_err();
+    assert!(e.to_string().contains("shows no white noise"), "{e}");
+}
+
+#[test]
 fn refits_do_not_depend_on_the_number_of_threads() {
     let (_, p) = problem(5, 1.0, 200);
     let result = fitted(&p);
@@ -126,7 +150,7 @@ fn refits_do_not_depend_on_the_number_of_threads() {
 #[test]
 fn refits_cover_the_truth_where_the_local_standard_errors_do_not() {
     // Benchmark records #2 and #14 with their own noise, on the case's cells: the fit
-    // ends 1.8-2.6 % off in μ and f_rat, 10-50 local standard errors away; the
+    // ends 1.4-2.6 % off in μ and f_rat, 7-500 local standard errors away; the
     // refits' uncertainty (1.4-2.6 %) puts the truth within two of it.
     for i in [2, 14] {
         let (scenario, p) = problem(i, 1.0, 1000);
@@ -154,7 +178,7 @@ fn refits_cover_the_truth_where_the_local_standard_errors_do_not() {
                 "#{i} {}: {off:.2e} off, refits {u:.2e}",
                 e.parameter
             );
-            assert!(u < 0.05 * e.value, "#{i} {}: refits {u:.2e}", e.parameter);
+            assert!(u < 0.035 * e.value, "#{i} {}: refits {u:.2e}", e.parameter);
         }
     }
 }

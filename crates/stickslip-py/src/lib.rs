@@ -547,7 +547,7 @@ fn fit(
     smoothing_s: f64,
     jobs: Option<usize>,
     tracking_bandwidth_rad_s: f64,
-    refits: usize,
+    refits: i64,
 ) -> PyResult<String> {
     let option = |key: &str, e: String| {
         raise(
@@ -583,9 +583,12 @@ fn fit(
     if jobs == Some(0) {
         return Err(option("jobs", "0: at least 1 thread".into()));
     }
-    if refits > 64 {
-        return Err(option("refits", format!("{refits}: at most 64")));
-    }
+    let Some(refits) = usize::try_from(refits).ok().filter(|&n| n <= 64) else {
+        return Err(option(
+            "refits",
+            format!("{refits}: from 0 to 64, at most 64"),
+        ));
+    };
     let n = time_s.len();
     let record = Trend {
         top_drive_speed_rad_s: speed_rpm.iter().map(|v| v * RPM).collect(),
@@ -618,6 +621,7 @@ fn fit(
         .detach(|| {
             pool.install(|| {
                 let result = stickslip_fit::fit(&problem, &search, &|_| {})?;
+                // A refit that fails leaves the fit as it is: its error is returned.
                 let refitted = match refits {
                     0 => None,
                     n => Some(stickslip_fit::refits(
@@ -626,7 +630,7 @@ fn fit(
                         &search,
                         n,
                         &|_| {},
-                    )?),
+                    )),
                 };
                 Ok((result, refitted))
             })
@@ -645,7 +649,8 @@ fn fit(
         "result": result,
         "windows": compared.windows(),
         "case_keys": keys,
-        "refits": refitted,
+        "refits": refitted.as_ref().and_then(|r| r.as_ref().ok()),
+        "refits_error": refitted.as_ref().and_then(|r| r.as_ref().err()).map(|e| e.to_string()),
     });
     Ok(json.to_string())
 }

@@ -110,6 +110,10 @@ def test_a_bad_record_names_the_column(record, tmp_path):
         stickslip.fit(case, path, time_column="Time", speed_column="RPM",
                       torque_column="TQ", refits=65)
     assert e.value.key == "refits" and "at most 64" in str(e.value)
+    with pytest.raises(stickslip.OptionError) as e:
+        stickslip.fit(case, path, time_column="Time", speed_column="RPM",
+                      torque_column="TQ", refits=-1)
+    assert e.value.key == "refits" and "from 0 to 64" in str(e.value)
     with pytest.raises(stickslip.FitError):
         # Ten seconds, stopping before the break-off: nothing to fit.
         stickslip.fit(case, path, time_column="Time", speed_column="RPM",

@@ -443,10 +443,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
     };
     let refit_count = usize::from(args.refits);
-    let refit_trials = match refit_count {
-        0 => 0,
-        n => stickslip_fit::refits::planned_simulations(&search_settings, parameters.len(), n),
-    };
+    let refit_trials =
+        stickslip_fit::refits::planned_simulations(&search_settings, parameters.len(), refit_count);
     args.case
         .check(&trial, PLANNED_TRIALS + refit_trials, threads)?;
     let progress = Mutex::new(Progress::new(
@@ -485,11 +483,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         bar.update(p.done as f64 / p.planned.max(1) as f64);
                     }
                 })
-            })?;
+            });
             if let Ok(p) = progress.lock() {
                 p.finish();
             }
-            Some((r, start.elapsed().as_secs_f64()))
+            // A refit that fails leaves the fit as it is, without refits.
+            match r {
+                Ok(r) => Some((r, start.elapsed().as_secs_f64())),
+                Err(e) => {
+                    eprintln!("warning: the refits failed, fit.json has none: {e}");
+                    None
+                }
+            }
         }
         _ => None,
     };

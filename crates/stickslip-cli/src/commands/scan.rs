@@ -49,8 +49,8 @@ use stickslip_study::{Fingerprint, fingerprint_path, thread_pool};
 /// accepted start-up is fitted as `stickslip fit` does (tracked-speed drive or
 /// --drive, μ, f_rat, ω_c) with the case's bit depth replaced by the log's median bit depth over
 /// the start-up. Writes DIR/startups.csv (every start-up found: status, times, depth,
-/// estimates with their local standard errors and spread over starts, RMS error,
-/// reason), DIR/scan.json, DIR/startups/NNN.png (recorded against fitted torque and
+/// estimates with their local standard errors, spread over starts and with --refits N
+/// the refits' uncertainty, RMS error, reason), DIR/scan.json, DIR/startups/NNN.png (recorded against fitted torque and
 /// speed) and DIR/friction-trend.png (μ and f_rat against bit depth). Finished fits
 /// are kept as they finish: run the same command again after an interruption and
 /// only the start-ups not yet fitted are fitted. DIR appears complete or not at all.
@@ -480,10 +480,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     // The work of each start-up: its search, and its refits at the case's cells.
     let per_startup = PLANNED_TRIALS
-        + match settings.refits {
-            0 => 0,
-            n => stickslip_fit::refits::planned_simulations(&settings.search, PARAMETERS.len(), n),
-        };
+        + stickslip_fit::refits::planned_simulations(
+            &settings.search,
+            PARAMETERS.len(),
+            settings.refits,
+        );
     if args.starts == Some(0) {
         return Err(BadOption {
             option: "--starts 0".into(),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from typing import Any, Dict, Mapping, Optional, Tuple, Union
 
 import numpy as np
@@ -61,6 +62,8 @@ class FitResult:
         self.set: Dict[str, float] = {keys[k]: v for k, v in self.estimates.items()}
         self.case: Case = case.with_set(self.set)
         self.refits: Optional[Dict[str, Any]] = raw.get("refits")
+        if raw.get("refits_error"):
+            warnings.warn(f"the refits failed, the fit has none: {raw['refits_error']}")
         self.uncertainty: Optional[Dict[str, float]] = None
         if self.refits is not None:
             names = [e["parameter"] for e in self.result["estimates"]]

@@ -177,11 +177,11 @@ pub struct Fitted {
     /// there (log time) \[s\]; `None` when it compared them whole
     /// ([`stickslip_fit::FitResult::compared_until_s`]).
     pub compared_until_s: Option<f64>,
-    /// Simulations the fit ran.
+    /// Simulations the fit ran, and its refits.
     pub simulations: usize,
     /// What the fit repaired in the record (its speed dropouts,
-    /// [`stickslip_fit::Problem::speed_dropouts`]); empty when nothing. It fills the
-    /// `reason` cell of a fitted row.
+    /// [`stickslip_fit::Problem::speed_dropouts`]) and why its refits failed, if
+    /// they did; empty when nothing. It fills the `reason` cell of a fitted row.
     pub note: String,
 }
 
@@ -540,12 +540,13 @@ impl<'a> Scan<'a> {
         let outcome = self.problem(c).and_then(|p| {
             let r = fit(&p, &self.settings.search, progress)
                 .map_err(|e| format!("the fit failed: {e}"))?;
-            let refitted = match self.settings.refits {
-                0 => None,
-                n => Some(
-                    refits(&p, &r, &self.settings.search, n, &|_| {})
-                        .map_err(|e| format!("the refits failed: {e}"))?,
-                ),
+            // A refit that fails leaves the fit as it is, without refits, and says so.
+            let (refitted, refit_note) = match self.settings.refits {
+                0 => (None, None),
+                n => match refits(&p, &r, &self.settings.search, n, &|_| {}) {
+                    Ok(f) => (Some(f), None),
+                    Err(e) => (None, Some(format!("the refits failed: {e}"))),
+                },
             };
             let mut parameters = Vec::with_capacity(3);
             for q in PARAMETERS {
@@ -572,9 +573,13 @@ impl<'a> Scan<'a> {
                     .map_err(|_| "three parameters".to_string())?,
                 rms_error_nm: r.best.objective_nm,
                 compared_until_s: r.compared_until_s,
-                simulations: r.simulations,
+                simulations: r.simulations + refitted.as_ref().map_or(0, |f| f.simulations),
                 note: stickslip_fit::report::Warning::of_dropouts(p.speed_dropouts())
-                    .map_or(String::new(), |w| w.to_string()),
+                    .map(|w| w.to_string())
+                    .into_iter()
+                    .chain(refit_note)
+                    .collect::<Vec<_>>()
+                    .join("; "),
             })
         });
         FitRow {
