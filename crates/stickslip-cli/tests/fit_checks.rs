@@ -284,6 +284,13 @@ fn refits_measure_the_uncertainty_and_are_refused_with_a_map_or_too_many() {
             "{stdout}"
         );
     }
+    // A fit that does not reproduce the record says its refits measure the noise
+    // alone (at 100 cells the bundled record, made at 1000, is such a misfit).
+    assert_eq!(json["misfit"], true, "{json}");
+    assert!(
+        stdout.contains("the refits' scatter is the noise's alone"),
+        "{stdout}"
+    );
     // The record's own noise, added again: the bundled record has about 130 N m.
     let noise = refits["torque_noise_nm"].as_f64().unwrap();
     assert!((100.0..160.0).contains(&noise), "{noise}");

@@ -651,6 +651,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             });
             println!("  {n} = {v:.4}{refit}{se}{spread}");
         }
+        if refitted.is_some() && json.misfit == Some(true) {
+            println!(
+                "  (the fit does not reproduce the record: the refits' scatter is the noise's \
+                 alone, not the estimates' error)"
+            );
+        }
         if let Some(c) = json.converged_starts
             && c < 2
         {
