@@ -1304,7 +1304,7 @@ pub fn interpolate(ts: &[f64], y: &[f64], t: f64) -> f64 {
 
 /// As [`interpolate`], for times close to each other: the search for the interval
 /// starts from `cursor` (the one found last) and leaves it at the one found now.
-pub(crate) fn interpolate_from(ts: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
+fn interpolate_from(ts: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
     let i = if *cursor == 0 {
         ts.partition_point(|&x| x <= t)
     } else {

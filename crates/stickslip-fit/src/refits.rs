@@ -162,7 +162,7 @@ pub fn refits_with_noise(
     let uncertainty = (0..p)
         .map(|j| {
             let ss: f64 = refitted.iter().map(|v| (v[j] - values[j]).powi(2)).sum();
-            (ss / count.max(1) as f64).sqrt()
+            (ss / count as f64).sqrt()
         })
         .collect();
     Ok(Refits {
