@@ -234,6 +234,9 @@ pub struct Windows {
     pub period_s: Option<f64>,
     /// Time of the break-off peak \[s, record time\].
     pub peak_time_s: f64,
+    /// Time the string torque first reaches half its [`BREAK_OFF_QUANTILE`]: the
+    /// rise to the break-off \[s, record time\].
+    pub rise_time_s: f64,
     /// Initial window `[start, end)` \[s, record time\].
     pub initial_s: (f64, f64),
     /// Subsequent window `[start, end)` \[s, record time\]; empty when start = end.
@@ -281,6 +284,7 @@ impl Windows {
         Self {
             period_s,
             peak_time_s,
+            rise_time_s: t[rise],
             initial_s: (t[0], time_at(split)),
             subsequent_s: (time_at(split), time_at(end)),
             initial: 0..split,

@@ -22,9 +22,9 @@
 //! (docs/sweep-and-fit.md, "Refits").
 //!
 //! What it cannot see: a bias the record has without any noise (the tracked-speed
-//! drive's own: on the benchmark's noiseless records up to 1.2 % in μ, #10 and #20
-//! apart, docs/sweep-and-fit.md "Without noise"), and valleys of the objective that
-//! no refit from the estimates reaches.
+//! drive's own: on the benchmark's noiseless records up to 1.2 % in μ, #10 apart,
+//! and before the search on the build-up #20 too; docs/sweep-and-fit.md "Without
+//! noise"), and valleys of the objective that no refit from the estimates reaches.
 
 use crate::problem::white_noise_sigma;
 use crate::search::{

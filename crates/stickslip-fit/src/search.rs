@@ -110,6 +110,25 @@
 //!    falls smoothly from 193 to 56 N m while the whole windows' jumps between 85 and
 //!    1420 N m. The continuation ends at μ −0.8 %, f_rat +0.1 % at 122 N m (the truth
 //!    85).
+//!
+//!    When the result is still more than [`BUILD_UP_FACTOR`] times the floor (not
+//!    under the recorded-speed drive), a search on the *build-up*: the windows end
+//!    where the string torque first reaches half its break-off
+//!    ([`crate::problem::Windows::rise_time_s`]), before any part of the string has
+//!    slipped back, so that the error there is smooth in all three parameters. A grid
+//!    on the coarse model over f_rat and ω_c across their bounds (log-spaced) and the
+//!    dynamic coefficient μ f_rat at [`BUILD_UP_DYNAMIC_FACTORS`] times the result's
+//!    ([`BUILD_UP_POINTS`] points, each simulated only up to that time), then its
+//!    [`BUILD_UP_STARTS`] best distinct point(s) continued as above, from the build-up
+//!    through the break-off peak to the compared windows; the better end is polished
+//!    and refined, and a lower result goes on. The continuation from the result
+//!    cannot leave a valley whose initial window is wrong too: on recovery record #20
+//!    (3790 m, 36 rpm) every step before ends at μ −39.6 %, f_rat +72 %, ω_c at its
+//!    bound 0.1 with 2022 N m, 30 times the best error within ±2 % of the truth
+//!    (67 N m); from the build-up the fit ends at μ −0.3 %, f_rat +0.3 % at 59 N m.
+//!    On #6 (3090 m, 32 rpm) from μ +12.1 % at 381 N m to μ −0.1 % at 52 N m (55).
+//!    It costs some 3000-4000 simulations, most of them a few seconds of record on
+//!    the coarse model, and the continuation's few hundred on the case's cells.
 //! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -965,12 +984,6 @@ pub fn fit(
     let best_cell = on_cells
         .iter()
         .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
-    let distinct = |a: &Evaluation, b: &Evaluation| {
-        a.values
-            .iter()
-            .zip(&b.values)
-            .any(|(x, y)| (x - y).abs() > 2.0 * REFINE_STEPS[0] * x.abs())
-    };
     let mut seeds: Vec<&Evaluation> = Vec::new();
     for e in &on_cells {
         if seeds.iter().all(|s| distinct(s, e)) && seeds.len() < settings.refinements {
@@ -1108,29 +1121,37 @@ pub fn fit(
     let (best, quadratic) = if whole
         && best.objective_nm > CONTINUATION_FACTOR * problem.noise_floor_nm()
     {
-        let w = problem.windows();
-        let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
-        let stage_settings = SearchSettings {
-            polish_evaluations: STAGE_POLISH_EVALUATIONS,
-            ..settings.clone()
-        };
-        let mut ends_s = vec![];
-        let mut end_s = w.initial_s.1;
-        while end_s < w.subsequent_s.1 {
-            ends_s.push(end_s);
-            end_s += half_period_s;
-        }
+        let ends_s = continuation_ends_s(problem, &[]);
         scorer.plan(
             ends_s.len() * (1 + polish_runs(STAGE_POLISH_EVALUATIONS)) + 1 + polishing + refinement,
         );
-        let mut led = best.values.clone();
-        for &end_s in &ends_s {
-            let stage = problem.until(end_s);
-            let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
-            led = polish(&scorer, &stage, &seed, &stage_settings, true)?.values;
-        }
-        let start = scorer.evaluate(problem, &led, f64::INFINITY);
+        let start = continuation(&scorer, problem, &best.values, &ends_s, settings)?;
         descend(problem, (best, quadratic), Some(start), true)?
+    } else {
+        (best, quadratic)
+    };
+    // Step 5, still above twice the floor: a search on the build-up to the break-off,
+    // its best points continued to the compared windows (module docs).
+    let (best, quadratic) = if problem.settings().drive != DriveMode::RecordedSpeed
+        && best.objective_nm > BUILD_UP_FACTOR * problem.noise_floor_nm()
+    {
+        let starts = build_up_starts(&scorer, problem, coarse_cells, &best)?;
+        let ends_s = continuation_ends_s(
+            problem,
+            &[problem.windows().rise_time_s, problem.windows().peak_time_s],
+        );
+        scorer.plan(
+            starts.len() * (ends_s.len() * (1 + polish_runs(STAGE_POLISH_EVALUATIONS)) + 1)
+                + polishing
+                + refinement,
+        );
+        let continued = starts
+            .iter()
+            .map(|start| continuation(&scorer, problem, &start.values, &ends_s, settings))
+            .collect::<Result<Vec<_>, FitError>>()?
+            .into_iter()
+            .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+        descend(problem, (best, quadratic), continued, true)?
     } else {
         (best, quadratic)
     };
@@ -1175,6 +1196,144 @@ pub fn fit(
     })
 }
 
+/// The ends of the windows of a continuation (module docs, step 5): `first` (those
+/// before the initial window's end), then the initial window's end, then half a
+/// period longer at a time up to the compared windows' end.
+fn continuation_ends_s(problem: &Problem, first: &[f64]) -> Vec<f64> {
+    let w = problem.windows();
+    let half_period_s = 0.5 * w.period_s.unwrap_or(f64::INFINITY);
+    let mut ends_s: Vec<f64> = first
+        .iter()
+        .copied()
+        .filter(|&t| t > w.initial_s.0 && t < w.initial_s.1)
+        .collect();
+    let mut end_s = w.initial_s.1;
+    while end_s < w.subsequent_s.1 {
+        ends_s.push(end_s);
+        end_s += half_period_s;
+    }
+    ends_s
+}
+
+/// A continuation in the windows' length (module docs, step 5): `from` polished on
+/// the windows ending at each of `ends_s` in turn, each polish from the last; the end
+/// evaluated on the compared windows.
+fn continuation<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    from: &[f64],
+    ends_s: &[f64],
+    settings: &SearchSettings,
+) -> Result<Evaluation, FitError> {
+    let stage_settings = SearchSettings {
+        polish_evaluations: STAGE_POLISH_EVALUATIONS,
+        ..settings.clone()
+    };
+    let mut led = from.to_vec();
+    for &end_s in ends_s {
+        let stage = problem.until(end_s);
+        let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
+        led = polish(scorer, &stage, &seed, &stage_settings, true)?.values;
+    }
+    Ok(scorer.evaluate(problem, &led, f64::INFINITY))
+}
+
+/// The starts of the search on the build-up (module docs, step 5): a grid on the
+/// coarse model, compared up to the rise to the break-off, over f_rat and ω_c across
+/// their bounds and the dynamic coefficient μ f_rat near `best`'s; its
+/// [`BUILD_UP_STARTS`] best points apart by more than a refinement box. None without
+/// μ and f_rat among the parameters.
+fn build_up_starts<F: Fn(SearchProgress) + Sync>(
+    scorer: &Scorer<'_, F>,
+    problem: &Problem,
+    coarse_cells: usize,
+    best: &Evaluation,
+) -> Result<Vec<Evaluation>, FitError> {
+    let bounds = problem.parameters();
+    let index = |p: Parameter| bounds.iter().position(|b| b.parameter == p);
+    let (Some(mu), Some(ratio)) = (
+        index(Parameter::StaticCoefficient),
+        index(Parameter::DynamicRatio),
+    ) else {
+        return Ok(vec![]);
+    };
+    let threshold = index(Parameter::ThresholdSpeed);
+    let log_axis = |b: &Bounded, n: usize| -> Vec<f64> {
+        if b.lower > 0.0 {
+            linspace(b.lower.ln(), b.upper.ln(), n)
+                .into_iter()
+                .map(f64::exp)
+                .collect()
+        } else {
+            linspace(b.lower, b.upper, n)
+        }
+    };
+    let ratios = log_axis(&bounds[ratio], BUILD_UP_POINTS[1]);
+    let speeds = threshold.map_or(vec![f64::NAN], |k| log_axis(&bounds[k], BUILD_UP_POINTS[2]));
+    let dynamic = best.values[mu] * best.values[ratio];
+    let mut points = vec![];
+    for &d in &BUILD_UP_DYNAMIC_FACTORS {
+        for &f in &ratios {
+            for &w in &speeds {
+                let mut v = best.values.clone();
+                v[ratio] = f;
+                v[mu] = d * dynamic / f;
+                if let Some(k) = threshold {
+                    v[k] = w;
+                }
+                if (bounds[mu].lower..=bounds[mu].upper).contains(&v[mu]) {
+                    points.push(v);
+                }
+            }
+        }
+    }
+    let coarse = problem
+        .with_cells(coarse_cells)?
+        .until(problem.windows().rise_time_s);
+    scorer.plan(points.len());
+    let mut grid: Vec<Evaluation> = points
+        .par_iter()
+        .map(|v| scorer.evaluate(&coarse, v, f64::INFINITY))
+        .collect();
+    grid.sort_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
+    let mut starts: Vec<Evaluation> = vec![];
+    for e in grid {
+        if starts.len() == BUILD_UP_STARTS {
+            break;
+        }
+        if starts.iter().all(|s| distinct(s, &e)) {
+            starts.push(e);
+        }
+    }
+    Ok(starts)
+}
+
+/// Whether two points lie apart by more than a refinement box in some parameter.
+fn distinct(a: &Evaluation, b: &Evaluation) -> bool {
+    a.values
+        .iter()
+        .zip(&b.values)
+        .any(|(x, y)| (x - y).abs() > 2.0 * REFINE_STEPS[0] * x.abs())
+}
+
+/// A fit whose error still exceeds this many times the record's noise floor after
+/// the continuation is searched again on the build-up to the break-off (module
+/// docs, step 5). On the recovery benchmark's own noise that is #6, #9 and #20; at 5
+/// times, tried, `SEED=1`'s #14 stays at 1.44 times its best error within ±2 % of the
+/// truth (μ −0.8 %), where at 2 it ends at 0.8 times (μ +0.1 %).
+pub const BUILD_UP_FACTOR: f64 = 2.0;
+
+/// The build-up grid's points in (μ f_rat, f_rat, ω_c) (module docs, step 5).
+pub const BUILD_UP_POINTS: [usize; 3] = [5, 20, 40];
+
+/// The build-up grid's dynamic coefficients μ f_rat, as factors of the fit's.
+pub const BUILD_UP_DYNAMIC_FACTORS: [f64; BUILD_UP_POINTS[0]] = [0.94, 0.97, 1.0, 1.03, 1.06];
+
+/// The build-up grid's best points continued to the compared windows. Two, tried,
+/// gave the same results on the benchmark's #6 and #20 with its own noise and
+/// `SEED=1`, at 2-4 s more each.
+pub const BUILD_UP_STARTS: usize = 1;
+
 /// A fit whose error, with the windows whole, exceeds this many times the record's
 /// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result
 /// (module docs, step 5). On the recovery benchmark's own noise that is #9 alone (7.1
@@ -1198,10 +1357,11 @@ pub const STAGE_POLISH_EVALUATIONS: usize = 40;
 
 /// A fit whose error exceeds this many times the record's noise floor
 /// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step
-/// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, 7.1
-/// on #9 (whose best error near the truth is 7.2 times it) and 7.6 on #6 (μ +12 %,
-/// nothing pinned: below this factor); the fits of its #20 with its own noise and
-/// other seeds, which end 28-40 % off in μ, are 19-40 times it.
+/// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, but
+/// #9's (whose best error near the truth is 7.2 times it); before the search on the
+/// build-up, the fits of its #20 with its own noise and other seeds, which ended
+/// 28-40 % off in μ, were 19-40 times it. Its #16 given a case with the bit 580 m
+/// short is 45 times it.
 pub const MISFIT_FACTOR: f64 = 10.0;
 
 /// Relative change of μ, up and down, that tells where the model stops predicting the

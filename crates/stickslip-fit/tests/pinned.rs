@@ -1,9 +1,10 @@
 //! What the fit says it cannot pin, on records of the recovery benchmark under the
-//! default (tracked-speed) drive: a chaotic one it does not reproduce and says so;
-//! one it fits exactly; those that only the profile along ω_c, the windows cut at
-//! the late horizon or the continuation in the windows' length bring to the truth
-//! (one of them with coarse results that disagree on μ); and the ones at the
-//! record's ends and at the bounds.
+//! default (tracked-speed) drive: one given a case with the wrong bit depth, which
+//! it does not reproduce and says so; one it fits exactly; those that only the
+//! profile along ω_c, the windows cut at the late horizon, the continuation in the
+//! windows' length or the search on the build-up bring to the truth (one of them
+//! with coarse results that disagree on μ); and the ones at the record's ends and
+//! at the bounds.
 
 use std::sync::Mutex;
 use stickslip_fit::fit;
@@ -59,25 +60,48 @@ fn estimate(result: &FitResult, p: Parameter) -> &stickslip_fit::Estimate {
 
 #[test]
 fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
+    // Record #16 (Well A, 2880 m, 72 rpm) given to a case whose bit is at 2300 m, as
+    // a user who took the wrong depth would: no friction makes the shorter string's
+    // period and slips those of the record, and every step of the search ends far
+    // above the record's noise floor.
+    let scenario = benchmark_scenarios(24).remove(16);
+    let mut case = scenario.case();
+    case.well.bit_depth_m = 2300.0;
+    let problem = Problem::new(
+        &case,
+        &scenario.record().unwrap(),
+        &stickslip_fit::default_parameters(false),
+        &ProblemSettings::default(),
+    )
+    .unwrap();
+    let result = fit_of(&problem);
+    let floor = result.noise_floor_nm;
+    println!(
+        "{:?}, error {:.0} N m, noise floor {floor:.1} N m",
+        result.estimates.iter().map(|e| e.value).collect::<Vec<_>>(),
+        result.best.objective_nm
+    );
+    assert!((40.0..60.0).contains(&floor), "{floor}");
+    assert!(result.best.objective_nm > 10.0 * floor);
+    assert!(result.misfit);
+    assert!(result.estimates.iter().all(|e| !e.pinned));
+}
+
+#[test]
+fn a_misfit_after_the_continuation_is_led_to_the_truth_from_its_build_up() {
     // Record #20 (Well A, 3790 m, 36 rpm; chaotic: a 0.2 % change of μ moves a later
     // slip by 7 kN m) with its own noise and with another seed: the coarse results
-    // agree on μ near 0.27-0.31 (−30 to −40 %), so nothing warns the search. It ends
-    // at 2022 and 951 N m, where the best within ±2 % of the truth is 67 and 121 N m;
-    // the record's noise alone leaves about 50 N m, and the error is 19-40 times that. With its own
-    // noise the record was once fitted within 3 %, when its break-off was taken at
-    // 20.5 s, not at 14.9 s: the string torque's last row, the speed's noise over one
-    // sample, was its largest (tests/windows.rs).
+    // agree on μ near 0.27-0.31 (−30 to −40 %), and every step before the search on
+    // the build-up ends there, at 2022 and 951 N m, 19-40 times the record's noise
+    // floor of about 50 N m (the best within ±2 % of the truth 67 and 121 N m). The
+    // grid on the build-up to the break-off, before any slip, and the continuation
+    // from its best point end within 2 % of μ and f_rat at 59 and 74 N m (the exact
+    // truth gives 2279 N m with the record's own noise: its slips are a lottery).
     for k in [0, 1] {
         let (_, result, values, truth) = fitted_with_noise(20, k);
-        let floor = result.noise_floor_nm;
-        println!(
-            "SEED={k}: mu {} (true {}), error {:.0} N m, noise floor {floor:.1} N m",
-            values[0], truth[0], result.best.objective_nm
-        );
-        assert!((40.0..60.0).contains(&floor), "{floor}");
-        assert!(result.best.objective_nm > 15.0 * floor);
-        assert!(result.misfit);
-        assert!(result.estimates.iter().all(|e| !e.pinned));
+        assert_friction_within(&values, truth, 0.025);
+        assert!(result.best.objective_nm < 1.6 * result.noise_floor_nm);
+        assert!(!result.misfit);
     }
 }
 
@@ -213,13 +237,16 @@ fn a_fit_far_above_the_noise_floor_that_the_model_predicts_is_led_to_the_truth_b
     // whole windows' error jumps between 85 and 1420 N m; the initial window alone has
     // a valley along which μ and ω_c trade off (its polish ends at 52 N m, ω_c +3 %,
     // μ −6.4 %). Polished on it, then on windows half a period longer at a time, each
-    // from the last, the fit comes within 1 % of μ and f_rat.
+    // from the last, the fit comes to μ −0.8 % at 122 N m, 2.3 times the floor of
+    // 53 N m (1.44 times the best error within ±2 % of the truth), and the search on
+    // the build-up takes it on to μ +0.1 %, f_rat +0.2 % at 68 N m.
     let (problem, result, values, truth) = fitted_with_noise(14, 1);
     let at_truth = problem.evaluate(&truth).unwrap().objective_nm;
     println!("at the truth {at_truth:.0} N m");
     assert!(result.compared_until_s.is_none());
-    assert_friction_within(&values, truth, 0.025);
-    assert!(result.best.objective_nm < 2.0 * at_truth);
+    assert_friction_within(&values, truth, 0.01);
+    assert!(result.best.objective_nm < 1.5 * result.noise_floor_nm);
+    assert!(result.best.objective_nm < at_truth);
     assert!(!result.misfit);
 }
 

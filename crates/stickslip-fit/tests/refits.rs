@@ -77,7 +77,11 @@ fn the_noise_is_added_to_the_record_itself() {
 #[test]
 fn refits_without_noise_added_stay_at_the_estimates() {
     // Benchmark record #3 on 200 cells: with no noise added, each refit sets the
-    // record up as the fit did (windows, offset) and stays at its estimates.
+    // record up as the fit did (windows, offset) and stays at its estimates: within
+    // 0.05 %, where a record set up otherwise moves them by more. Not exactly: since
+    // the search on the build-up (search step 5) runs on this record, its result is
+    // no longer a fixed point of the refits' polish and refinement, which move it by
+    // 0.02 % in μ (0.20513 to 0.20508).
     let (_, p) = problem(3, 1.0, 200);
     let result = fitted(&p);
     let v: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
@@ -91,13 +95,19 @@ fn refits_without_noise_added_stay_at_the_estimates() {
     )
     .unwrap();
     for refit in &none.values {
-        assert_eq!(refit, &v);
+        for (r, e) in refit.iter().zip(&v) {
+            assert!((r / e - 1.0).abs() < 5e-4, "{refit:?} against {v:?}");
+        }
     }
-    assert!(none.uncertainty.iter().all(|&u| u == 0.0));
+    assert!(
+        none.uncertainty.iter().zip(&v).all(|(u, e)| *u < 5e-4 * e),
+        "{:?}",
+        none.uncertainty
+    );
     // With the record's own noise added, they move.
     let own = refits(&p, &result, &SearchSettings::default(), 2, &|_| {}).unwrap();
     assert!(
-        own.uncertainty.iter().all(|&u| u > 0.0),
+        own.uncertainty.iter().zip(&v).all(|(u, e)| *u > 5e-4 * e),
         "{:?}",
         own.uncertainty
     );
