@@ -255,7 +255,9 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     resume_args.insert(1, &case);
     let resumed = ok(&resume_args);
     assert!(
-        resumed.contains("1 start-ups already fitted, 1 to fit"),
+        resumed.contains("1 start-up already fitted, 1 to fit")
+            && resumed.contains("1 start-up fitted in ")
+            && resumed.contains(" s on 1 thread (1 already done; "),
         "{resumed}"
     );
     assert_eq!(json(&out2)["resumed"], 1);

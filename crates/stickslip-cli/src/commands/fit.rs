@@ -2,7 +2,7 @@
 //! coefficient, the dynamic ratio and the threshold speed (and optionally the
 //! locked-in torque) from a recorded start-up (paper section 5.2).
 
-use super::CaseArgs;
+use super::{CaseArgs, counted};
 use crate::plots::{self, ErrorMapsPlot, FitPlot};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -615,9 +615,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let dir = out.commit()?;
     if !args.output.quiet {
         println!(
-            "{} simulations in {wall:.1} s on {threads} threads ({} cells, {} drive); error {:.0} N m RMS \
+            "{} in {wall:.1} s on {} ({} cells, {} drive); error {:.0} N m RMS \
              (initial {:.0}, subsequent {})",
-            json.simulations,
+            counted(json.simulations, "simulation", "simulations"),
+            counted(threads, "thread", "threads"),
             spec.cells,
             args.drive,
             best.objective_nm,

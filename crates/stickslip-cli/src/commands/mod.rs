@@ -138,6 +138,12 @@ pub fn jobs_number(arg: &str) -> Result<usize, String> {
     }
 }
 
+/// `n` and its noun, singular for one: `counted(1, "thread", "threads")` is
+/// "1 thread".
+pub fn counted(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// A bad command-line option found after parsing: exit code 2.
 #[derive(Debug, thiserror::Error)]
 #[error("{option}: {message}")]

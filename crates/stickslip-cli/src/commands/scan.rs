@@ -9,7 +9,7 @@
 //! interruption; DIR itself is written whole at the end (with a copy of that table,
 //! so that a rerun into a finished DIR refits nothing), and the side folder removed.
 
-use super::{BadOption, CaseArgs, OutputArgs};
+use super::{BadOption, CaseArgs, OutputArgs, counted};
 use crate::plots::{self, FitPlot, FrictionTrendPlot, TrendPoint};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -595,8 +595,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map_err(|source| table_error(&table_path, "open", source))?;
     if !args.output.quiet && !done.is_empty() {
         println!(
-            "  {} start-ups already fitted, {} to fit",
-            done.len(),
+            "  {} already fitted, {} to fit",
+            counted(done.len(), "start-up", "start-ups"),
             pending.len()
         );
     }
@@ -764,9 +764,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     if !args.output.quiet {
         println!(
-            "{} start-ups fitted in {fit_wall:.1} s on {threads} threads ({} were already \
-             done; {} cells)",
-            pending.len(),
+            "{} fitted in {fit_wall:.1} s on {} ({} already done; \
+             {} cells)",
+            counted(pending.len(), "start-up", "start-ups"),
+            counted(threads, "thread", "threads"),
             done.len(),
             loaded.spec.simulation.cells
         );

@@ -5,7 +5,7 @@
 //! The plan, the rows, the table's format, the fingerprint and the resume are
 //! `stickslip-study`'s; this module reads and writes the files.
 
-use super::{BadOption, CaseArgs, OutputArgs};
+use super::{BadOption, CaseArgs, OutputArgs, counted};
 use crate::plots::{self, SweepPlot};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -223,9 +223,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .filter(|r| r.status() != Status::Ok)
             .count();
         println!(
-            "{} runs in {wall:.1} s on {threads} threads ({} were already done); {} of {} rows in \
+            "{} in {wall:.1} s on {} ({} already done); {} of {} rows in \
              stick-slip, {failed} failed",
-            pending.len(),
+            counted(pending.len(), "run", "runs"),
+            counted(threads, "thread", "threads"),
             done.len(),
             in_stick_slip,
             table.rows.len()
