@@ -1243,19 +1243,31 @@ pub const MIN_REST_FOR_OFFSET_S: f64 = 0.2;
 /// torque rises before the speed does) \[s\].
 pub const OFFSET_MARGIN_S: f64 = 0.2;
 
+/// Width of the average of the top-drive speed that tells rest from rotation for the
+/// torque offset \[s\].
+pub const REST_SPEED_AVERAGE_S: f64 = 0.1;
+
 /// The mean torque logged at rest before the start-up: over the rows before the
-/// top-drive speed, averaged over 0.1 s, first exceeds [`REST_FLOOR_RPM`], less
-/// [`OFFSET_MARGIN_S`]; `None` when that rest is shorter than
+/// top-drive speed, averaged over [`REST_SPEED_AVERAGE_S`], first exceeds
+/// [`REST_FLOOR_RPM`], less [`OFFSET_MARGIN_S`]; `None` when that rest is shorter than
 /// [`MIN_REST_FOR_OFFSET_S`].
+///
+/// The rise is looked for from the first row whose whole average fits in the record.
+/// Before it, [`moving_average`] narrows to the first row alone, whose noise exceeds
+/// the floor on one record in ten at 0.3 rpm: on the recovery benchmark that left
+/// the offset in 8 of the 96 records of its four noises, among them #20 of `SEED=3`,
+/// a misfit with 418 N m of offset left, and #0 of `SEED=2`, 26 % off in μ.
 pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
     let t = &record.time_s;
     let w = &record.top_drive_speed_rad_s;
-    let smooth = moving_average(t, w, 0.1);
+    let smooth = moving_average(t, w, REST_SPEED_AVERAGE_S);
     let limit = REST_FLOOR_RPM * RPM;
-    let rise = smooth.iter().position(|v| v.abs() > limit)?;
+    let t0 = *t.first()?;
+    let whole = t.partition_point(|&x| x < t0 + 0.5 * REST_SPEED_AVERAGE_S - 1e-12);
+    let rise = whole + smooth[whole..].iter().position(|v| v.abs() > limit)?;
     let end_s = t[rise] - OFFSET_MARGIN_S;
     let rows = t.partition_point(|&x| x < end_s);
-    (rows >= 5 && end_s - t[0] >= MIN_REST_FOR_OFFSET_S)
+    (rows >= 5 && end_s - t0 >= MIN_REST_FOR_OFFSET_S)
         .then(|| record.motor_torque_nm[..rows].iter().sum::<f64>() / rows as f64)
 }
 

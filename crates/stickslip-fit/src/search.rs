@@ -93,7 +93,8 @@
 //!    times the record's noise floor (not under the recorded-speed drive), the horizon
 //!    of step 4 is looked for at the result itself; if there is one, both windows end
 //!    there, the result is refined on what is left and both profiles run again. On
-//!    recovery record #6 made with another noise seed the coarse results agree on μ
+//!    recovery record #6 made with another noise seed (`SEED=1`, before its torque
+//!    offset was found, [`crate::problem::rest_offset_nm`]) the coarse results agree on μ
 //!    and the search ends at μ +6.7 %, ω_c 0.81 (the truth 1.16) at 822 N m, 17 times
 //!    the floor; on the windows cut at its horizon the profile along ω_c leads to
 //!    μ −1.7 % at 109 N m, where the truth gives 136 N m.
@@ -1336,9 +1337,11 @@ pub const BUILD_UP_STARTS: usize = 1;
 
 /// A fit whose error, with the windows whole, exceeds this many times the record's
 /// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result
-/// (module docs, step 5). On the recovery benchmark's own noise that is #9 alone (7.1
+/// (module docs, step 5). On the recovery benchmark's own noise that was #9 alone (7.1
 /// times; its best error within ±2 % of the truth 7.2 times; it has a horizon), with
-/// other noise the fits that end 2-7 % off in μ (3-17 times). At 2 times, tried,
+/// other noise the fits that end 2-7 % off in μ (3-17 times). Those figures of #9
+/// date from before its torque offset was found ([`crate::problem::rest_offset_nm`]);
+/// since then it ends at 6.9 times, its best error within ±2 % of the truth 7.3 times. At 2 times, tried,
 /// `SEED=1`'s #8 ends further from the truth on windows cut at its horizon.
 pub const RETRY_FACTOR: f64 = 3.0;
 
@@ -1346,7 +1349,8 @@ pub const RETRY_FACTOR: f64 = 3.0;
 /// exceeds this many times the record's noise floor goes through the continuation in
 /// the windows' length (module docs, step 5). On the recovery benchmark's own noise
 /// the fits end at 0.9-1.6 times the floor, but for #9 (3.5 times, on windows cut at
-/// its horizon, where its best error within ±2 % of the truth is 5.5 times); with other noise
+/// its horizon, where its best error within ±2 % of the truth is 5.5 times, before its
+/// torque offset was found; since, 6.9 and 7.3 times); with other noise
 /// the fits that end in a valley beside the truth's at 1.9-7 times (`SEED=2`'s #15 at
 /// 1.92 times, μ −4.1 %: the continuation brings it to −0.05 %).
 pub const CONTINUATION_FACTOR: f64 = 1.8;
@@ -1358,7 +1362,7 @@ pub const STAGE_POLISH_EVALUATIONS: usize = 40;
 /// A fit whose error exceeds this many times the record's noise floor
 /// ([`Problem::noise_floor_nm`]) does not reproduce the record (module docs, step
 /// 6). On the recovery benchmark the fits' errors are 0.9-1.6 times the floor, but
-/// #9's (whose best error near the truth is 7.2 times it); before the search on the
+/// #9's (whose best error near the truth is 7.3 times it); before the search on the
 /// build-up, the fits of its #20 with its own noise and other seeds, which ended
 /// 28-40 % off in μ, were 19-40 times it. Its #16 given a case with the bit 580 m
 /// short is 45 times it.

@@ -164,14 +164,14 @@ fn recovers_with_noise(i: usize, k: u64, within: [f64; 3]) -> FitResult {
 
 #[test]
 fn a_fit_far_above_the_noise_floor_is_compared_where_the_model_predicts_it_near_its_result() {
-    // Record #6 (Well A, 3090 m, 32 rpm) with another noise seed: the coarse results
-    // agree on μ, and the search ends at μ +6.7 %, f_rat −6.6 % and ω_c 0.81 (the
-    // truth 1.16) at 822 N m, 17 times the record's noise floor. There a 0.2 % change
-    // of μ moves the slips from half a period after the break-off on, so the windows
-    // end there, and on what is left the profile along ω_c (at 1.4 times: 144 N m)
-    // leads the refinement to the truth.
-    let result = recovers_with_noise(6, 1, [0.025, 0.025, 0.05]);
-    let (problem, _) = problem_of(&with_noise(6, 1));
+    // Record #6 (Well A, 3090 m, 32 rpm) with another noise seed: a 0.2 % change of μ
+    // moves the slips from half a period after the break-off on, so the windows end
+    // there (4.1 s after the break-off, 20.7 s before the windows' end), and on what
+    // is left the fit ends at μ −0.70 %, f_rat +0.62 %, ω_c −0.68 % at 45 N m (the
+    // truth 46). With `SEED=1` (here until its torque offset was found past a noisy
+    // first row) its windows are now cut only 9.4 s before their end.
+    let result = recovers_with_noise(6, 3, [0.025, 0.025, 0.05]);
+    let (problem, _) = problem_of(&with_noise(6, 3));
     let w = problem.windows();
     let until = result.compared_until_s.expect("the windows are cut");
     println!(

@@ -1,6 +1,7 @@
 //! The search's parts: the torque offset, the string torque at the break-off, grids
 //! inside tight bounds, and a result that does not depend on the number of threads.
 
+use stickslip::RPM;
 use stickslip_fit::search::{FirstGuess, coarse_grid};
 use stickslip_fit::synthetic::benchmark_scenarios;
 use stickslip_fit::{
@@ -42,6 +43,25 @@ fn the_torque_at_rest_is_taken_as_the_sensors_zero() {
             sc.torque_offset_nm
         );
     }
+    // A first row whose speed noise exceeds the rest floor (0.5 rpm against 0.3 rpm
+    // of noise: one record in ten) is still rest: the moving average narrows to that
+    // row alone at the record's start, so the rise is looked for past it. Before,
+    // benchmark record #20 with this noise (seed shifted by 3000) kept its 418 N m of
+    // offset and ended a misfit, 20 % off in μ; found now within 10 N m.
+    let mut sc = small(20);
+    sc.seed += 3000;
+    let record = sc.record().unwrap();
+    assert!(
+        record.top_drive_speed_rad_s[0].abs() > stickslip_fit::problem::REST_FLOOR_RPM * RPM,
+        "the first row is a spike of noise above the floor: {:.2} rpm",
+        record.top_drive_speed_rad_s[0] / RPM
+    );
+    let found = stickslip_fit::problem::rest_offset_nm(&record).expect("an offset");
+    assert!(
+        (found - sc.torque_offset_nm).abs() < 30.0,
+        "offset {found:.0} N m, true {}",
+        sc.torque_offset_nm
+    );
     // Without the offset removed, the same record keeps it.
     let sc = small(1);
     let settings = ProblemSettings {
