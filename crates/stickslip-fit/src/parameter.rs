@@ -192,6 +192,19 @@ impl Bounded {
     }
 }
 
+/// `n` values from `a` to `b` evenly spaced in their logarithm, or evenly spaced
+/// ([`linspace`]) where `a` is not positive.
+pub fn log_spaced(a: f64, b: f64, n: usize) -> Vec<f64> {
+    if a > 0.0 {
+        linspace(a.ln(), b.ln(), n)
+            .into_iter()
+            .map(f64::exp)
+            .collect()
+    } else {
+        linspace(a, b, n)
+    }
+}
+
 /// `n` evenly spaced values from `a` to `b` (`a` alone for `n = 1`).
 pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     match n {

@@ -149,7 +149,7 @@
 
 use crate::error::FitError;
 use crate::nelder_mead::{self, Objective};
-use crate::parameter::{Bounded, Parameter, linspace};
+use crate::parameter::{Bounded, Parameter, linspace, log_spaced};
 use crate::problem::{DriveMode, Evaluation, Problem};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -670,10 +670,7 @@ pub fn coarse_grid(problem: &Problem, guess: &FirstGuess) -> Vec<Vec<f64>> {
             };
             match points {
                 1 => vec![0.5 * (lo + hi)],
-                n if log && lo > 0.0 => linspace(lo.ln(), hi.ln(), n)
-                    .into_iter()
-                    .map(f64::exp)
-                    .collect(),
+                n if log => log_spaced(lo, hi, n),
                 n => linspace(lo, hi, n),
             }
         })
@@ -1259,16 +1256,7 @@ fn build_up_starts<F: Fn(SearchProgress) + Sync>(
         return Ok(vec![]);
     };
     let threshold = index(Parameter::ThresholdSpeed);
-    let log_axis = |b: &Bounded, n: usize| -> Vec<f64> {
-        if b.lower > 0.0 {
-            linspace(b.lower.ln(), b.upper.ln(), n)
-                .into_iter()
-                .map(f64::exp)
-                .collect()
-        } else {
-            linspace(b.lower, b.upper, n)
-        }
-    };
+    let log_axis = |b: &Bounded, n: usize| log_spaced(b.lower, b.upper, n);
     let ratios = log_axis(&bounds[ratio], BUILD_UP_POINTS[1]);
     let speeds = threshold.map_or(vec![f64::NAN], |k| log_axis(&bounds[k], BUILD_UP_POINTS[2]));
     let dynamic = best.values[mu] * best.values[ratio];
@@ -1341,8 +1329,9 @@ pub const BUILD_UP_STARTS: usize = 1;
 /// times; its best error within ±2 % of the truth 7.2 times; it has a horizon), with
 /// other noise the fits that end 2-7 % off in μ (3-17 times). Those figures of #9
 /// date from before its torque offset was found ([`crate::problem::rest_offset_nm`]);
-/// since then it ends at 6.9 times, its best error within ±2 % of the truth 7.3 times. At 2 times, tried,
-/// `SEED=1`'s #8 ends further from the truth on windows cut at its horizon.
+/// since then it ends at 6.9 times, its best error within ±2 % of the truth 7.3
+/// times. At 2 times, tried, `SEED=1`'s #8 ends further from the truth on windows
+/// cut at its horizon.
 pub const RETRY_FACTOR: f64 = 3.0;
 
 /// A fit whose error, with the windows whole or cut at the late horizon, still
