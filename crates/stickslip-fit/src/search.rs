@@ -120,7 +120,9 @@
 //!    on the coarse model over f_rat and ω_c across their bounds (log-spaced) and the
 //!    dynamic coefficient μ f_rat at [`BUILD_UP_DYNAMIC_FACTORS`] times the result's
 //!    ([`BUILD_UP_POINTS`] points, each simulated only up to that time), then its
-//!    [`BUILD_UP_STARTS`] best distinct point(s) continued as above, from the build-up
+//!    [`BUILD_UP_STARTS`] best distinct point(s), where on the case's cells they fit
+//!    the build-up about as well as the result does ([`BUILD_UP_ADMISSION`]: the
+//!    coarse model misranks some points), continued as above, from the build-up
 //!    through the break-off peak to the compared windows; the better end is polished
 //!    and refined, and a lower result goes on. The continuation from the result
 //!    cannot leave a valley whose initial window is wrong too: on recovery record #20
@@ -130,6 +132,11 @@
 //!    On #6 (3090 m, 32 rpm) from μ +12.1 % at 381 N m to μ −0.1 % at 52 N m (55).
 //!    It costs some 3000-4000 simulations, most of them a few seconds of record on
 //!    the coarse model, and the continuation's few hundred on the case's cells.
+//!    Where a result to be continued misfits the build-up itself (its error there
+//!    more than [`BUILD_UP_LEAD_FACTOR`] times the floor, as on #20 and #6), it lies
+//!    in a wrong valley from the start: the search on the build-up goes first, and
+//!    the continuation from its result follows only if that is still more than
+//!    [`CONTINUATION_FACTOR`] times the floor.
 //! 6. **Uncertainty from the objective actually minimised**: the Hessian H of that
 //!    quadratic of E² (weighted windows, aligned subsequent window, as minimised),
 //!    with N compared rows, σ² the best E² and g = 1 + 2 Σ ρ_k the residuals'
@@ -1116,24 +1123,32 @@ pub fn fit(
     // patchwork of slips, so the result is polished on it, then on windows half a
     // period longer at a time, each from the last; the end is polished and refined on
     // the compared windows, and a lower result goes on.
-    let (best, quadratic) = if whole
-        && best.objective_nm > CONTINUATION_FACTOR * problem.noise_floor_nm()
-    {
+    let continue_from = |current: (Evaluation, Option<Quadratic>)| {
         let ends_s = continuation_ends_s(problem, &[]);
         scorer.plan(
             ends_s.len() * (1 + polish_runs(STAGE_POLISH_EVALUATIONS)) + 1 + polishing + refinement,
         );
-        let start = continuation(&scorer, problem, &best.values, &ends_s, settings)?;
-        descend(problem, (best, quadratic), Some(start), true)?
-    } else {
-        (best, quadratic)
+        let start = continuation(&scorer, problem, &current.0.values, &ends_s, settings)?;
+        descend(problem, current, Some(start), true)
     };
-    // Step 5, still above twice the floor: a search on the build-up to the break-off,
-    // its best points continued to the compared windows (module docs).
-    let (best, quadratic) = if problem.settings().drive != DriveMode::RecordedSpeed
-        && best.objective_nm > BUILD_UP_FACTOR * problem.noise_floor_nm()
-    {
-        let starts = build_up_starts(&scorer, problem, coarse_cells, &best)?;
+    // Step 5, a search on the build-up to the break-off, its best points continued to
+    // the compared windows (module docs).
+    let on_build_up = problem.until(problem.windows().rise_time_s);
+    let build_up_error = |values: &[f64]| {
+        scorer.plan(1);
+        scorer
+            .evaluate(&on_build_up, values, f64::INFINITY)
+            .objective_nm
+    };
+    let build_up_from = |current: (Evaluation, Option<Quadratic>), own_nm: f64| {
+        let starts = build_up_starts(
+            &scorer,
+            problem,
+            &on_build_up,
+            coarse_cells,
+            &current.0,
+            own_nm,
+        )?;
         let ends_s = continuation_ends_s(
             problem,
             &[problem.windows().rise_time_s, problem.windows().peak_time_s],
@@ -1149,10 +1164,31 @@ pub fn fit(
             .collect::<Result<Vec<_>, FitError>>()?
             .into_iter()
             .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
-        descend(problem, (best, quadratic), continued, true)?
-    } else {
-        (best, quadratic)
+        descend(problem, current, continued, true)
     };
+    let floor_nm = problem.noise_floor_nm();
+    let built_up = problem.settings().drive != DriveMode::RecordedSpeed;
+    let mut current = (best, quadratic);
+    // A result that misfits the build-up itself lies in a wrong valley from the
+    // start, which the continuation from it does not leave: the search on the
+    // build-up goes first.
+    let continuing = whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm;
+    let lead = match continuing && built_up {
+        true => Some(build_up_error(&current.0.values))
+            .filter(|&own_nm| own_nm > BUILD_UP_LEAD_FACTOR * floor_nm),
+        false => None,
+    };
+    if let Some(own_nm) = lead {
+        current = build_up_from(current, own_nm)?;
+    }
+    if whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm {
+        current = continue_from(current)?;
+    }
+    if lead.is_none() && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
+        let own_nm = build_up_error(&current.0.values);
+        current = build_up_from(current, own_nm)?;
+    }
+    let (best, quadratic) = current;
     let (errors, correlation) = uncertainty(&scorer, problem, &best, quadratic.as_ref());
     // Step 6: a fit far above the record's noise floor does not reproduce the
     // record, whatever its curvature says (not under the recorded-speed drive, whose
@@ -1239,13 +1275,17 @@ fn continuation<F: Fn(SearchProgress) + Sync>(
 /// The starts of the search on the build-up (module docs, step 5): a grid on the
 /// coarse model, compared up to the rise to the break-off, over f_rat and ω_c across
 /// their bounds and the dynamic coefficient μ f_rat near `best`'s; its
-/// [`BUILD_UP_STARTS`] best points apart by more than a refinement box. None without
-/// μ and f_rat among the parameters.
+/// [`BUILD_UP_STARTS`] best points apart by more than a refinement box, kept where on
+/// the case's cells (`on_build_up`, the problem compared up to the rise) they fit the
+/// build-up within [`BUILD_UP_ADMISSION`] times `best`'s error there, `own_nm`. None
+/// without μ and f_rat among the parameters.
 fn build_up_starts<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
+    on_build_up: &Problem,
     coarse_cells: usize,
     best: &Evaluation,
+    own_nm: f64,
 ) -> Result<Vec<Evaluation>, FitError> {
     let bounds = problem.parameters();
     let index = |p: Parameter| bounds.iter().position(|b| b.parameter == p);
@@ -1294,7 +1334,19 @@ fn build_up_starts<F: Fn(SearchProgress) + Sync>(
             starts.push(e);
         }
     }
-    Ok(starts)
+    // The coarse model misranks some points: a start that does not fit the build-up
+    // on the case's cells about as well as `best` does (`own_nm`) is no lead.
+    scorer.plan(starts.len());
+    let on_cells: Vec<Evaluation> = starts
+        .par_iter()
+        .map(|s| scorer.evaluate(on_build_up, &s.values, f64::INFINITY))
+        .collect();
+    Ok(starts
+        .into_iter()
+        .zip(on_cells)
+        .filter(|(_, e)| e.objective_nm <= BUILD_UP_ADMISSION * own_nm)
+        .map(|(s, _)| s)
+        .collect())
 }
 
 /// Whether two points lie apart by more than a refinement box in some parameter.
@@ -1312,6 +1364,14 @@ fn distinct(a: &Evaluation, b: &Evaluation) -> bool {
 /// truth (μ −0.8 %), where at 2 it ends at 0.8 times (μ +0.1 %).
 pub const BUILD_UP_FACTOR: f64 = 2.0;
 
+/// A result to be continued (more than [`CONTINUATION_FACTOR`] times the floor) whose
+/// error on the build-up alone, on the case's cells, exceeds this many times the
+/// record's noise floor is searched on the build-up before it is continued (module
+/// docs, step 5). On the recovery benchmark with four noises that is #20 on each
+/// (10.9-11.4 times) and #6 of its own noise (5.1 times), which only the build-up
+/// brings in; of the results continued, the rest give 0.7-2.6 times.
+pub const BUILD_UP_LEAD_FACTOR: f64 = 4.0;
+
 /// The build-up grid's points in (μ f_rat, f_rat, ω_c) (module docs, step 5).
 pub const BUILD_UP_POINTS: [usize; 3] = [5, 20, 40];
 
@@ -1322,6 +1382,16 @@ pub const BUILD_UP_DYNAMIC_FACTORS: [f64; BUILD_UP_POINTS[0]] = [0.94, 0.97, 1.0
 /// gave the same results on the benchmark's #6 and #20 with its own noise and
 /// `SEED=1`, at 2-4 s more each.
 pub const BUILD_UP_STARTS: usize = 1;
+
+/// A start of the search on the build-up is continued only when on the case's cells
+/// its error on the build-up is at most this many times the fit's own there (module
+/// docs, step 5). On #9 of the recovery benchmark (3770 m, 70 rpm; the tracked
+/// drive's bias keeps every fit of it at 2-7 times the floor) the build-up grid's
+/// best point, at ω_c 0.17-0.18, gives 1.6-5.7 times the fit's error on the case's
+/// cells with each of the four noises, and its continuation, 2-4 s, never ended
+/// lower. Of the starts that did lead somewhere, `SEED=1`'s #14 lies closest, at 1.08
+/// times (43 N m against 40), and ends at μ +0.1 % from the fit's −0.8 %.
+pub const BUILD_UP_ADMISSION: f64 = 1.25;
 
 /// A fit whose error, with the windows whole, exceeds this many times the record's
 /// noise floor ([`Problem::noise_floor_nm`]) is checked for a horizon at its result

@@ -88,19 +88,21 @@ fn a_fit_far_above_the_noise_floor_says_it_does_not_reproduce_the_record() {
 }
 
 #[test]
-fn a_misfit_after_the_continuation_is_led_to_the_truth_from_its_build_up() {
+fn a_misfit_on_the_build_up_is_led_to_the_truth_from_the_build_up() {
     // Record #20 (Well A, 3790 m, 36 rpm; chaotic: a 0.2 % change of μ moves a later
     // slip by 7 kN m) with its own noise and with another seed: the coarse results
     // agree on μ near 0.27-0.31 (−30 to −40 %), and every step before the search on
-    // the build-up ends there, at 2022 and 951 N m, 19-40 times the record's noise
-    // floor of about 50 N m (the best within ±2 % of the truth 67 and 121 N m). The
-    // grid on the build-up to the break-off, before any slip, and the continuation
-    // from its best point end within 2 % of μ and f_rat at 59 and 74 N m (the exact
-    // truth gives 2279 N m with the record's own noise: its slips are a lottery).
+    // the build-up ends there, at 2022 and 1649 N m, 33-40 times the record's noise
+    // floor of about 50 N m (the best within ±2 % of the truth 67 and 121 N m). Its
+    // error on the build-up alone is 11 times that floor, so the search on the
+    // build-up to the break-off, before any slip, goes first, and the continuation
+    // from its best point ends within 2 % of μ and f_rat at 59 and 83 N m, below the
+    // 1.8 times the floor that would continue the search (the exact truth gives
+    // 2279 N m with the record's own noise: its slips are a lottery).
     for k in [0, 1] {
         let (_, result, values, truth) = fitted_with_noise(20, k);
         assert_friction_within(&values, truth, 0.025);
-        assert!(result.best.objective_nm < 1.6 * result.noise_floor_nm);
+        assert!(result.best.objective_nm < 1.8 * result.noise_floor_nm);
         assert!(!result.misfit);
     }
 }
