@@ -488,6 +488,7 @@ impl Problem {
                 &record.time_s,
                 &record.top_drive_speed_rad_s,
                 s.speed_smoothing_s,
+                Ends::Shrink,
             ))
         };
         let mut drive = match s.drive {
@@ -1260,7 +1261,7 @@ pub const REST_SPEED_AVERAGE_S: f64 = 0.1;
 pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
     let t = &record.time_s;
     let w = &record.top_drive_speed_rad_s;
-    let smooth = moving_average(t, w, REST_SPEED_AVERAGE_S);
+    let smooth = moving_average(t, w, REST_SPEED_AVERAGE_S, Ends::Shrink);
     let limit = REST_FLOOR_RPM * RPM;
     let t0 = *t.first()?;
     let whole = t.partition_point(|&x| x < t0 + 0.5 * REST_SPEED_AVERAGE_S - 1e-12);
@@ -1285,8 +1286,8 @@ pub fn string_torque(
     inertia_kg_m2: f64,
     width_s: f64,
 ) -> Vec<f64> {
-    let tau = moving_average(t, torque_nm, width_s);
-    let w = moving_average(t, speed_rad_s, width_s);
+    let tau = moving_average(t, torque_nm, width_s, Ends::Shrink);
+    let w = moving_average(t, speed_rad_s, width_s, Ends::Shrink);
     let n = t.len();
     let half = 0.5 * width_s;
     let first = t.partition_point(|&x| x < t[0] + half);
@@ -1366,9 +1367,9 @@ pub fn smoothing_passes(t: &[f64], width_s: f64) -> usize {
 /// The comparison's low-pass filter (module docs): [`moving_average`] of `width_s`
 /// applied [`smoothing_passes`] times, a kernel that many times `width_s` wide.
 pub fn low_pass(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
-    let mut out = moving_average(t, y, width_s);
+    let mut out = moving_average(t, y, width_s, Ends::Shrink);
     for _ in 1..smoothing_passes(t, width_s) {
-        out = moving_average(t, &out, width_s);
+        out = moving_average(t, &out, width_s, Ends::Shrink);
     }
     out
 }
@@ -1379,10 +1380,22 @@ pub fn low_pass_reach_s(t: &[f64], width_s: f64) -> f64 {
     0.5 * smoothing_passes(t, width_s) as f64 * width_s
 }
 
-/// Centred moving average of `y` over a window `width_s` wide (shrunk to fit at the
-/// ends of the record, so a start from rest stays at rest). Prefix sums keep it
-/// linear in the length.
-pub fn moving_average(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
+/// How a centred moving average meets the ends of a record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ends {
+    /// The window shrinks to the half width that fits on both sides of the row, so a
+    /// ramp keeps its shape and a start from rest stays at rest (the fit's records and
+    /// drive).
+    Shrink,
+    /// The window keeps its width and averages what of it lies in the record (the
+    /// scan's detection, which looks at levels, not at shapes).
+    Truncate,
+}
+
+/// Centred moving average of `y` over a window `width_s` wide, at the times `t`
+/// (increasing), with the ends treated as `ends` says. Prefix sums keep it linear in
+/// the length.
+pub fn moving_average(t: &[f64], y: &[f64], width_s: f64, ends: Ends) -> Vec<f64> {
     if width_s <= 0.0 || t.len() < 3 {
         return y.to_vec();
     }
@@ -1398,8 +1411,11 @@ pub fn moving_average(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
     let (mut lo, mut hi) = (0, 0);
     (0..n)
         .map(|i| {
-            // The half width that fits on both sides of row i.
-            let h = half.min(t[i] - t[0]).min(t[n - 1] - t[i]);
+            let h = match ends {
+                // The half width that fits on both sides of row i.
+                Ends::Shrink => half.min(t[i] - t[0]).min(t[n - 1] - t[i]),
+                Ends::Truncate => half,
+            };
             lo = partition_from(t, lo, |x| x < t[i] - h - 1e-12);
             hi = partition_from(t, hi, |x| x <= t[i] + h + 1e-12);
             (prefix[hi] - prefix[lo]) / (hi - lo) as f64
@@ -1464,12 +1480,26 @@ mod tests {
     fn moving_average_keeps_a_ramp_and_its_ends() {
         let t: Vec<f64> = (0..101).map(|i| i as f64 * 0.01).collect();
         let y: Vec<f64> = t.iter().map(|x| 3.0 * x).collect();
-        let s = moving_average(&t, &y, 0.2);
+        let s = moving_average(&t, &y, 0.2, Ends::Shrink);
         for (a, b) in s.iter().zip(&y) {
             assert!((a - b).abs() < 1e-9, "{a} vs {b}");
         }
-        let rest = moving_average(&t, &vec![0.0; 101], 0.2);
+        let rest = moving_average(&t, &vec![0.0; 101], 0.2, Ends::Shrink);
         assert!(rest.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn the_truncated_moving_average_averages_what_is_there_at_the_ends() {
+        let t: Vec<f64> = (0..11).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = t.iter().map(|x| 3.0 * x).collect();
+        let s = moving_average(&t, &y, 0.2, Ends::Truncate);
+        // Inside: the mean of three rows of a ramp is the middle one.
+        for i in 1..10 {
+            assert!((s[i] - y[i]).abs() < 1e-12, "{i}: {} vs {}", s[i], y[i]);
+        }
+        // At the ends the window holds the two rows there.
+        assert!((s[0] - 0.15).abs() < 1e-12);
+        assert!((s[10] - 2.85).abs() < 1e-12);
     }
 
     /// RMS of the low-passed and of the once-averaged derivative of white noise, the
@@ -1486,7 +1516,10 @@ mod tests {
             let inner = &y[n / 10..n - n / 10];
             (inner.iter().map(|v| v * v).sum::<f64>() / inner.len() as f64).sqrt()
         };
-        (rms(low_pass(&t, &d, 0.2)), rms(moving_average(&t, &d, 0.2)))
+        (
+            rms(low_pass(&t, &d, 0.2)),
+            rms(moving_average(&t, &d, 0.2, Ends::Shrink)),
+        )
     }
 
     #[test]

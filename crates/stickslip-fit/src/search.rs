@@ -748,7 +748,12 @@ fn surface_peak_nm(problem: &Problem, trend: &stickslip::Trend) -> Option<f64> {
         .settings()
         .smoothing_s
         .max(crate::problem::STRING_TORQUE_SMOOTHING_S);
-    let smooth = crate::problem::moving_average(&trend.time_s, &trend.surface_torque_nm, width);
+    let smooth = crate::problem::moving_average(
+        &trend.time_s,
+        &trend.surface_torque_nm,
+        width,
+        crate::problem::Ends::Shrink,
+    );
     let end = problem.windows().initial_s.1;
     let rows = trend.time_s.partition_point(|&x| x <= end);
     smooth[..rows].iter().copied().reduce(f64::max)

@@ -313,7 +313,12 @@ fn startup_json(c: &Candidate, row: Option<&FitRow>) -> StartupJson {
         rise_time_s: c.rise_time_s,
         start_time_s: c.start_time_s,
         end_time_s: c.end_time_s,
-        setpoint_rpm: c.setpoint_rpm,
+        // To the 0.001 rpm of startups.csv: a median of averaged rows, whose last
+        // digits are the averages' rounding.
+        setpoint_rpm: stickslip_case::output::Fixed(c.setpoint_rpm, 3)
+            .to_string()
+            .parse()
+            .unwrap_or(c.setpoint_rpm),
         bit_depth_m: row.map(|r| r.bit_depth_m).or(c.bit_depth_m),
         estimates: BTreeMap::new(),
         local_standard_errors: BTreeMap::new(),

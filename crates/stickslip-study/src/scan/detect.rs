@@ -30,7 +30,7 @@
 
 use stickslip::RPM;
 use stickslip_case::log::RigLog;
-use stickslip_fit::problem::{DROPOUT_MIN_RPM, dropouts};
+use stickslip_fit::problem::{DROPOUT_MIN_RPM, Ends, dropouts, moving_average};
 
 /// How start-ups are found and checked (module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -314,31 +314,6 @@ impl Candidate {
     }
 }
 
-/// Centred moving average of `y` over `width_s` (at the ends, of what lies within the
-/// window), two pointers: O(n) for increasing times.
-pub fn moving_average(t: &[f64], y: &[f64], width_s: f64) -> Vec<f64> {
-    let n = t.len();
-    if n == 0 || width_s <= 0.0 {
-        return y.to_vec();
-    }
-    let half = 0.5 * width_s;
-    let (mut lo, mut hi) = (0usize, 0usize);
-    let mut sum = 0.0;
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        while hi < n && t[hi] <= t[i] + half + 1e-12 {
-            sum += y[hi];
-            hi += 1;
-        }
-        while t[lo] < t[i] - half - 1e-12 {
-            sum -= y[lo];
-            lo += 1;
-        }
-        out.push(sum / (hi - lo) as f64);
-    }
-    out
-}
-
 fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -371,7 +346,7 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
     for (row, m) in dropouts(&raw_rpm, DROPOUT_MIN_RPM) {
         raw_rpm[row] = m;
     }
-    let speed = moving_average(t, &raw_rpm, s.smoothing_s);
+    let speed = moving_average(t, &raw_rpm, s.smoothing_s, Ends::Truncate);
     let at_rest = |i: usize| speed[i].abs() <= s.rest_rpm;
     let mut out = Vec::new();
     // Start of the current stretch at rest (None: the log starts turning).
@@ -443,7 +418,14 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
         }
         .max(first + 1);
         let rows = first..end;
-        let smooth = |v: &[f64]| moving_average(&t[rows.clone()], &v[rows.clone()], s.smoothing_s);
+        let smooth = |v: &[f64]| {
+            moving_average(
+                &t[rows.clone()],
+                &v[rows.clone()],
+                s.smoothing_s,
+                Ends::Truncate,
+            )
+        };
         let bit = log.bit_depth_m.as_deref().map(smooth);
         if let (Some(bit), Some(hole)) = (&bit, log.hole_depth_m.as_deref().map(smooth)) {
             let closest =
@@ -729,18 +711,5 @@ mod tests {
             "{}",
             found[2].reason_text()
         );
-    }
-
-    #[test]
-    fn the_moving_average_is_centred_and_linear_time() {
-        let t: Vec<f64> = (0..11).map(|i| i as f64 * 0.1).collect();
-        let y: Vec<f64> = t.iter().map(|x| 3.0 * x).collect();
-        let s = moving_average(&t, &y, 0.2);
-        // Inside: the mean of three rows of a ramp is the middle one.
-        for i in 1..10 {
-            assert!((s[i] - y[i]).abs() < 1e-12, "{i}: {} vs {}", s[i], y[i]);
-        }
-        // At the ends the window holds what is there.
-        assert!((s[0] - 0.15).abs() < 1e-12);
     }
 }

@@ -4,7 +4,6 @@
 //! off bottom with their own friction, and drilling on bottom, with noise on every
 //! channel, as a rig logs them.
 
-use crate::scan::detect::moving_average;
 use stickslip::spec::{BitSpec, BitStateSpec};
 use stickslip::{Case, CaseSpec, ModelError, RPM, simulate};
 use stickslip_case::log::RigLog;
@@ -277,5 +276,5 @@ pub fn log_csv(log: &RigLog, comment: &[String]) -> String {
 
 /// The mean of `v` over a centred window (for checks of a synthetic log).
 pub fn smoothed(t: &[f64], v: &[f64], width_s: f64) -> Vec<f64> {
-    moving_average(t, v, width_s)
+    stickslip_fit::problem::moving_average(t, v, width_s, stickslip_fit::problem::Ends::Truncate)
 }
