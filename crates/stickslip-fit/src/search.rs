@@ -1373,7 +1373,7 @@ pub const BUILD_UP_FACTOR: f64 = 2.0;
 /// error on the build-up alone, on the case's cells, exceeds this many times the
 /// record's noise floor is searched on the build-up before it is continued (module
 /// docs, step 5). On the recovery benchmark with four noises that is #20 on each
-/// (10.9-11.4 times) and #6 of its own noise (5.1 times), which only the build-up
+/// (11.1-11.4 times) and #6 of its own noise (5.1 times), which only the build-up
 /// brings in; of the results continued, the rest give 0.7-2.6 times.
 pub const BUILD_UP_LEAD_FACTOR: f64 = 4.0;
 
