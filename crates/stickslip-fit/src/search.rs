@@ -1178,19 +1178,24 @@ pub fn fit(
     // start, which the continuation from it does not leave: the search on the
     // build-up goes first.
     let continuing = whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm;
-    let lead = match continuing && built_up {
-        true => Some(build_up_error(&current.0.values))
-            .filter(|&own_nm| own_nm > BUILD_UP_LEAD_FACTOR * floor_nm),
-        false => None,
-    };
-    if let Some(own_nm) = lead {
-        current = build_up_from(current, own_nm)?;
+    let before = (continuing && built_up)
+        .then(|| (current.0.values.clone(), build_up_error(&current.0.values)));
+    let lead = before
+        .as_ref()
+        .is_some_and(|(_, own_nm)| *own_nm > BUILD_UP_LEAD_FACTOR * floor_nm);
+    if let (true, Some((_, own_nm))) = (lead, &before) {
+        current = build_up_from(current, *own_nm)?;
     }
     if whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm {
         current = continue_from(current)?;
     }
-    if lead.is_none() && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
-        let own_nm = build_up_error(&current.0.values);
+    if !lead && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
+        // The result's error on the build-up, known already if the continuation
+        // left it where it was.
+        let own_nm = match &before {
+            Some((values, own_nm)) if *values == current.0.values => *own_nm,
+            _ => build_up_error(&current.0.values),
+        };
         current = build_up_from(current, own_nm)?;
     }
     let (best, quadratic) = current;
