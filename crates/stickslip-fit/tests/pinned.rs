@@ -108,6 +108,24 @@ fn a_misfit_on_the_build_up_is_led_to_the_truth_from_the_build_up() {
 }
 
 #[test]
+fn a_start_that_the_coarse_model_misranks_is_not_continued() {
+    // Record #9 (Well B, 3770 m, 70 rpm) with another noise seed: the tracked
+    // drive's bias keeps the fit at 2.4 times the floor, μ −1.3 %, so the search on
+    // the build-up runs. Its grid's best point on the coarse model, at ω_c 0.17, fits
+    // the build-up on the case's cells 4 times worse than the result does (247 N m
+    // against 58), and its continuation (241 simulations on the case's cells) never
+    // ended lower: the fit skips it, 4825 simulations instead of 5066, and ends where
+    // it would have.
+    let (_, result, values, truth) = fitted_with_noise(9, 1);
+    assert_friction_within(&values, truth, 0.03);
+    assert!(
+        result.simulations < 4950,
+        "{} simulations",
+        result.simulations
+    );
+}
+
+#[test]
 fn a_fit_at_the_truth_says_the_record_pins_mu_and_the_ratio() {
     // Record #16 (Well A, 2880 m, 72 rpm): μ +0.07 %, f_rat −0.24 %, the windows
     // compared whole.
