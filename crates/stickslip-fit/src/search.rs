@@ -1171,6 +1171,7 @@ pub fn fit(
             .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
         descend(problem, current, continued, true)
     };
+    // The floor of the windows now compared (cut at the late horizon, if any).
     let floor_nm = problem.noise_floor_nm();
     let built_up = problem.settings().drive != DriveMode::RecordedSpeed;
     let mut current = (best, quadratic);
@@ -1182,14 +1183,15 @@ pub fn fit(
         .then(|| (current.0.values.clone(), build_up_error(&current.0.values)));
     let lead = before
         .as_ref()
-        .is_some_and(|(_, own_nm)| *own_nm > BUILD_UP_LEAD_FACTOR * floor_nm);
-    if let (true, Some((_, own_nm))) = (lead, &before) {
-        current = build_up_from(current, *own_nm)?;
+        .map(|(_, own_nm)| *own_nm)
+        .filter(|&own_nm| own_nm > BUILD_UP_LEAD_FACTOR * floor_nm);
+    if let Some(own_nm) = lead {
+        current = build_up_from(current, own_nm)?;
     }
     if whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm {
         current = continue_from(current)?;
     }
-    if !lead && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
+    if lead.is_none() && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
         // The result's error on the build-up, known already if the continuation
         // left it where it was.
         let own_nm = match &before {
