@@ -59,6 +59,21 @@ impl Parameter {
         }
     }
 
+    /// The unit after a value in plot titles and tables: rad/s for ω_c, none for the
+    /// ratios.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Parameter::ThresholdSpeed => " rad/s",
+            _ => "",
+        }
+    }
+
+    /// `value` as plot titles show it: the symbol, three decimals and the unit
+    /// (`ω_c = 1.217 rad/s`).
+    pub fn titled(self, value: f64) -> String {
+        format!("{} = {value:.3}{}", self.symbol(), self.unit())
+    }
+
     /// The key of the case file (for `--set`).
     pub fn case_key(self) -> &'static str {
         match self {

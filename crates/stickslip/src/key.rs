@@ -46,7 +46,14 @@ impl Path {
             let end = rest.find(['.', '[']).unwrap_or(rest.len());
             let key = &rest[..end];
             let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
-            if key.is_empty() || !key.chars().all(bare) {
+            if key.is_empty() {
+                let at: String = rest.chars().take(12).collect();
+                return Err(format!(
+                    "a key name is missing before `{at}`: write keys as `table.key`, \
+                     `table[2].key` for an array's element (no brackets around a table's name)"
+                ));
+            }
+            if !key.chars().all(bare) {
                 return Err(format!(
                     "`{key}` is not a key name (letters, digits, `_` and `-`)"
                 ));
@@ -181,6 +188,17 @@ mod tests {
         assert!(Path::parse("a[x]").is_err());
         assert!(Path::parse("a[1").is_err());
         assert!(Path::parse("a[1]b").is_err());
+        // A table's name in brackets, as in the case file's headers, is named as such.
+        let e = Path::parse("[friction].dynamic_ratio").unwrap_err();
+        assert!(
+            e.contains("missing before `[friction].d`") && e.contains("no brackets"),
+            "{e}"
+        );
+        assert!(
+            Path::parse("é.x")
+                .unwrap_err()
+                .contains("`é` is not a key name")
+        );
     }
 
     #[test]

@@ -8,7 +8,6 @@ use crate::progress::Progress;
 use anyhow::Context;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -585,11 +584,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // cut there, so the plot shows what was fitted).
     let recorded = problem.record();
     let marks = report::window_marks_s(&compared);
-    let mut title = String::from("Fitted");
-    for (b, v) in parameters.iter().zip(&best.values) {
-        let _ = write!(title, " {} = {v:.3},", b.parameter.symbol());
-    }
-    title.pop();
+    let record_name = args.data.file_name().map_or_else(
+        || args.data.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let estimates: Vec<String> = parameters
+        .iter()
+        .zip(&best.values)
+        .map(|(b, &v)| b.parameter.titled(v))
+        .collect();
+    let title = format!("Fitted to {record_name}: {}", estimates.join(", "));
     // The torque as compared: the fitted run smoothed as the record is.
     let shown = report::compared_run(&problem, &fitted);
     let plot = FitPlot {

@@ -650,9 +650,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         for (r, fitted, p) in &shown {
             let v = r.fitted().map(|f| f.values()).unwrap_or_default();
+            let estimates: Vec<String> = PARAMETERS
+                .iter()
+                .zip(&v)
+                .map(|(p, &x)| p.titled(x))
+                .collect();
             let title = format!(
-                "Start-up {} at {:.1} s, bit {:.0} m: μ = {:.3}, f_rat = {:.3}, ω_c = {:.3}",
-                r.startup, candidates[r.startup].rise_time_s, r.bit_depth_m, v[0], v[1], v[2]
+                "Start-up {} at {:.1} s, bit {:.0} m: {}",
+                r.startup,
+                candidates[r.startup].rise_time_s,
+                r.bit_depth_m,
+                estimates.join(", ")
             );
             // The windows as the fit compared them (cut where the model stops
             // predicting the record, if the fit cut them).
@@ -776,21 +784,31 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             done.len(),
             loaded.spec.simulation.cells
         );
-        println!("  start-up   time (s)  depth (m)      μ      f_rat    ω_c   RMS (N m)");
+        println!(
+            "  start-up   time (s)  depth (m)      μ      f_rat  ω_c (rad/s)  RMS (N m)  not pinned"
+        );
         for r in &fits {
             match r.fitted() {
                 Some(f) => {
                     let v = f.values();
-                    println!(
-                        "  {:>8}  {:>9.1}  {:>9.1}  {:.4}  {:.4}  {:.3}  {:>9.0}",
+                    let loose: Vec<&str> = PARAMETERS
+                        .iter()
+                        .zip(&f.parameters)
+                        .filter(|(_, e)| !e.pinned)
+                        .map(|(p, _)| p.symbol())
+                        .collect();
+                    let line = format!(
+                        "  {:>8}  {:>9.1}  {:>9.1}  {:.4}  {:.4}  {:>11.3}  {:>9.0}  {}",
                         r.startup,
                         candidates[r.startup].rise_time_s,
                         r.bit_depth_m,
                         v[0],
                         v[1],
                         v[2],
-                        f.rms_error_nm
+                        f.rms_error_nm,
+                        loose.join(", ")
                     );
+                    println!("{}", line.trim_end());
                 }
                 None => println!(
                     "  {:>8}  {:>9.1}  failed: {}",

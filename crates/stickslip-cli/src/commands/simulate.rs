@@ -166,18 +166,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "{}: {:.1} s simulated in {:.2} s ({} cells, dt = {:.3e} s, {:.3e} cell-updates/s)",
             case.title, r.simulated_s, r.wall_time_s, r.cells, r.dt_s, r.cell_updates_per_second
         );
+        // To the tenth printed, a backspin that rounds to nothing is 0.0, not −0.0.
+        let tenth = |x: f64| (x * 10.0).round() / 10.0 + 0.0;
         println!(
             "break-off torque {:.2} kN m; motor torque up to {:.2} kN m; bit speed {:.1} to {:.1} rpm",
             units::kilo(summary.resolved.break_off_torque_nm),
             units::kilo(summary.trend.max_motor_torque_nm),
-            summary.trend.bit_speed_rpm[0],
-            summary.trend.bit_speed_rpm[1],
+            tenth(summary.trend.bit_speed_rpm[0]),
+            tenth(summary.trend.bit_speed_rpm[1]),
         );
         print!("{}", limit_cycle_report(&summary));
         let files = if args.no_plots {
             "trend.csv, profiles.csv, well.csv, summary.json"
         } else {
-            "trend.csv, profiles.csv, well.csv, summary.json, trend.png, profiles.png, well.png"
+            "trend.csv, profiles.csv, well.csv, summary.json; trend, profiles and well plots (PNG and SVG)"
         };
         println!("wrote {}/: {files}", dir.display());
     }

@@ -137,15 +137,16 @@ impl Figure for FitPlot<'_> {
         series(&mut chart, recorded, RECORDED, Stroke::Solid, "recorded")?;
         series(&mut chart, fitted, FITTED, Stroke::Solid, "fitted")?;
         self.mark_windows(&mut chart, &range)?;
-        legend_row(
-            &strip,
-            &[
-                ("recorded", RECORDED, Stroke::Solid),
-                ("fitted", FITTED, Stroke::Solid),
-                ("bit", BIT, Stroke::Solid),
-                ("error windows", WINDOW, Stroke::Dashed),
-            ],
-        )
+        let mut legend = vec![
+            ("recorded", RECORDED, Stroke::Solid),
+            ("fitted", FITTED, Stroke::Solid),
+            ("bit, fitted", BIT, Stroke::Solid),
+        ];
+        if rec.bit_speed_rad_s.len() == rec.time_s.len() {
+            legend.push(("bit, recorded", BIT, Stroke::Dashed));
+        }
+        legend.push(("end of an error window", WINDOW, Stroke::Dashed));
+        legend_row(&strip, &legend)
     }
 }
 

@@ -240,9 +240,9 @@ impl std::fmt::Display for Reason {
                 tolerance_m,
             } => write!(
                 f,
-                "on-bottom: the bit at {bit_m:.2} m was {:.2} m off the hole depth of \
-                 {hole_m:.2} m, less than {tolerance_m} m: a fit needs the bit off bottom",
-                hole_m - bit_m
+                "on-bottom: the bit came within {tolerance_m} m of the hole bottom (at its \
+                 closest, bit depth {bit_m:.2} m and hole depth {hole_m:.2} m): a fit needs \
+                 the bit off bottom"
             ),
             Reason::AxialMotion {
                 channel,
@@ -680,7 +680,10 @@ mod tests {
         );
         let text = d.reason_text();
         assert!(
-            text.contains("was 0.00 m off the hole depth") && text.contains("less than 0.5 m"),
+            text.contains(
+                "came within 0.5 m of the hole bottom (at its closest, bit depth 2500.00 m and \
+                 hole depth 2500.00 m)"
+            ),
             "{text}"
         );
         // 59 s of drilling in the 60 s record (it starts 1 s before the rise) at
