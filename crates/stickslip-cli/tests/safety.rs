@@ -124,6 +124,27 @@ fn runs_that_would_exhaust_the_machine_are_refused_in_seconds() {
     refused(&o, &["days", "--max-hours"]);
     let dir = scratch("safety", "resources");
     let out = dir.join("run");
+    // A fit is refused for the trials it would run: the record's 45 s (4501 rows at
+    // the controller's 0.01 s), not the case's own 60 s (6001).
+    let o = stickslip(&[
+        "fit",
+        &example("well-b-reference.toml"),
+        "--data",
+        &example("well-b-startup-record.csv"),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "simulation.cells=100000000",
+    ]);
+    refused(
+        &o,
+        &[
+            "memory",
+            "100000000 cells",
+            "4501 trend rows",
+            "--max-memory",
+        ],
+    );
     let o = stickslip(&[
         "simulate",
         &a,

@@ -365,7 +365,8 @@ pub(crate) const PLANNED_TRIALS: usize = 500;
 
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let loaded = args.case.load()?;
+    // Checked below against the trials it runs.
+    let loaded = args.case.load_unchecked()?;
     let default = RecordFormat::default();
     let format = RecordFormat {
         time_column: args.time_column.clone().unwrap_or(default.time_column),

@@ -167,6 +167,13 @@ impl CaseArgs {
         Ok(loaded)
     }
 
+    /// Read, resolve and validate the case without checking a run of it as written:
+    /// for `fit` and `scan`, which never run it so but check the trials they run
+    /// (the record's length, not the case's `simulation.duration_s`).
+    pub fn load_unchecked(&self) -> anyhow::Result<LoadedCase> {
+        Ok(stickslip_case::load(&self.case, &self.overrides)?)
+    }
+
     /// Check `runs` runs of `loaded`, `parallel` at a time, against the limits; the
     /// estimate.
     pub fn check(

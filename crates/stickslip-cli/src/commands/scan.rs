@@ -390,7 +390,8 @@ fn read_optional(path: &Path) -> Result<Option<String>, CaseError> {
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let started = Instant::now();
-    let loaded = args.case.load()?;
+    // Checked below against the trials it runs.
+    let loaded = args.case.load_unchecked()?;
     let limits = args.case.limits.limits();
     // The log's memory, from its size, before it is read.
     let file_bytes = fs::metadata(&args.data)
