@@ -127,6 +127,53 @@ impl Default for LogFormat {
     }
 }
 
+/// Memory a log needs while read: its text, and about 64 bytes a row of values
+/// (seven channels and the line number) for rows of at least 24 bytes of text;
+/// `(bytes, rows)`.
+pub fn reading_memory_bytes(file_bytes: f64) -> (f64, f64) {
+    let rows = file_bytes / 24.0;
+    (file_bytes + 64.0 * rows, rows)
+}
+
+/// Refuse a log at `path` that would need more memory to read than `limits` allow
+/// ([`reading_memory_bytes`] of its size), before it is read; `hint` says how to go
+/// on (the command line's options or the Python arguments).
+pub fn check_size(
+    path: &Path,
+    limits: &stickslip::resources::Limits,
+    hint: &str,
+) -> Result<(), CaseError> {
+    let file_bytes = std::fs::metadata(path)
+        .map_err(|source| CaseError::Read {
+            path: path.to_path_buf(),
+            what: "the log file",
+            source,
+        })?
+        .len() as f64;
+    let (need, rows) = reading_memory_bytes(file_bytes);
+    if need <= limits.max_memory_bytes {
+        return Ok(());
+    }
+    let bytes = stickslip::resources::bytes_text;
+    Err(CaseError::Model {
+        at: Box::new(Location::file(path)),
+        source: stickslip::ModelError::TooLarge {
+            what: "reading this log".into(),
+            needs: format!(
+                "about {} of memory ({} of text, up to {rows:.1e} rows of 7 channels)",
+                bytes(need),
+                bytes(file_bytes)
+            ),
+            limit: format!(
+                "{} ({})",
+                bytes(limits.max_memory_bytes),
+                limits.memory_source
+            ),
+            hint: hint.into(),
+        },
+    })
+}
+
 /// Read the log CSV at `path`.
 pub fn read(path: &Path, format: &LogFormat) -> Result<RigLog, CaseError> {
     parse(path, crate::read_text(path, "the log file")?, format)

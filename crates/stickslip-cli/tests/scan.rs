@@ -139,9 +139,9 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let mut args = scan_args(log_s, out_s, &[]);
     args.insert(1, &case);
-    // The work is estimated before anything is fitted: 500 trials at the case's cells
-    // for each accepted start-up, here about 2.5 s of computing at the nominal 3e8
-    // cell-updates per second, more than 0.36 s.
+    // The work is estimated before anything is fitted: the work of 1000 trials at the
+    // case's cells for each accepted start-up (`PLANNED_SIMULATIONS`), here about 5 s
+    // of computing at the nominal 3e8 cell-updates per second, more than 0.36 s.
     let mut quick = args.clone();
     quick.extend(["--max-hours", "0.0001", "--jobs", "1"]);
     let start = Instant::now();
@@ -149,7 +149,7 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(
-        err.contains("rig.csv: 1000 runs would need about 2.5 s of computing")
+        err.contains("rig.csv: 2000 runs would need about 5.0 s of computing")
             && err.contains("the limit is 0.4 s")
             && err.contains("--max-hours"),
         "{err}"

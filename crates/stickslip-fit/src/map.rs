@@ -21,6 +21,11 @@ pub struct MapAxes {
 }
 
 impl MapAxes {
+    /// The map's points: one simulation each.
+    pub fn points(&self) -> usize {
+        self.static_coefficient.len() * self.dynamic_ratio.len() * self.threshold_speed_rad_s.len()
+    }
+
     /// The parameters a map varies, with bounds that hold their defaults and every
     /// value of the axes (a value the model does not accept fails validation).
     pub fn parameters(&self) -> Result<Vec<Bounded>, FitError> {

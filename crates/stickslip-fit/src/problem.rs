@@ -723,6 +723,25 @@ impl Problem {
         Ok(case)
     }
 
+    /// What one trial simulation costs (cells × steps, memory: the base case's
+    /// friction, this problem's drive and duration, the output at every controller
+    /// sample), for the check of a fit's work before it starts
+    /// ([`crate::search::PLANNED_SIMULATIONS`] of them). Allocates nothing of the
+    /// grid.
+    pub fn trial_estimate(&self) -> Result<stickslip::resources::Estimate, FitError> {
+        let base: Vec<f64> = self
+            .parameters
+            .iter()
+            .map(|b| self.base_value(b.parameter))
+            .collect();
+        let c = self.case_with(&base)?;
+        Ok(stickslip::resources::Estimate::of(
+            &c.model,
+            &c.numerics,
+            &c.run,
+        ))
+    }
+
     /// Simulate the record with `values`: the trend, its times shifted to record time,
     /// sampled every controller period.
     pub fn simulate(&self, values: &[f64]) -> Result<Trend, FitError> {

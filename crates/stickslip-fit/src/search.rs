@@ -227,6 +227,17 @@ pub struct SearchSettings {
     pub converged_on_cells: Option<f64>,
 }
 
+/// The work of one fit's search, in simulations of the whole compared record on the
+/// case's cells, when its cost is checked before it starts
+/// ([`Problem::trial_estimate`] times this, with the refits' on top,
+/// [`crate::refits::planned_simulations`]). On the recovery benchmark (`SEED=0..3`)
+/// a fit's simulations, each counted at its cells squared times its duration (the
+/// coarse model's at about 1/25 of the case's, a stopped trial in full), came to
+/// 140-160 such runs for most records and up to 772 for those that run search step
+/// 5 (`SEED=1`'s #13; #6 620, #9 558, #20 527 with the benchmark's noise): at most
+/// this, with room.
+pub const PLANNED_SIMULATIONS: usize = 1000;
+
 /// Cells of the coarse model by default: a simulation costs about the square of the
 /// cells, so 200 cells run about 25 times faster than 1000.
 pub const DEFAULT_COARSE_CELLS: usize = 200;

@@ -12,10 +12,11 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
-use stickslip::RunSettings;
 use stickslip_case::output::OutputDir;
 use stickslip_case::record::{self, ExplicitUnits, RecordFormat, SpeedUnit, TorqueUnit};
+use stickslip_case::{CaseError, Location};
 use stickslip_fit::report::{self, Report, Warning};
+use stickslip_fit::search::PLANNED_SIMULATIONS;
 use stickslip_fit::{
     Bounded, DriveMode, Evaluation, MapAxes, Parameter, Problem, ProblemSettings, SearchSettings,
     Windows, default_parameters, error_map, fit, refits,
@@ -346,23 +347,6 @@ struct RefitsJson {
     wall_time_s: f64,
 }
 
-/// Trials at the case's cells a fit is planned for, when checking its cost before it
-/// starts: the default search runs about 130-230 simulations at the case's cells
-/// (the coarse results ranked there, the polish, the refinement, the profiles along
-/// ω_c, the uncertainty; 220 on recovery record #5) and 450-650 on the coarse model of
-/// 200 cells, which cost about 1/25 each, at most about 260 full-size simulations in
-/// all. A record whose coarse results disagree on μ costs about 170 more at the
-/// case's cells (the horizon, the profile along μ and its polish and refinement;
-/// recovery record #20 on the windows it had before the break-off was found from the
-/// 99th percentile), on windows cut shorter; a result far above the noise floor
-/// about 100 more on windows cut at its horizon (recovery record #6 with another
-/// noise seed), or where there is none about 320 more, most on windows shortened by
-/// the continuation (#14 with another noise seed); a map at most a few hundred points.
-/// The work so planned holds: the example log's scan plans 1.1e11 cell-updates for
-/// its four start-ups (one of them running the continuation, 1116 simulations) and
-/// takes 28 s on 2 threads, at most 5.4e10 at the kernel's 0.97e9 a second a thread.
-pub(crate) const PLANNED_TRIALS: usize = 500;
-
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     // Checked below against the trials it runs.
@@ -432,12 +416,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let out = OutputDir::create(&args.output.out, "fit", &inputs)?;
     let (pool, threads) = thread_pool(args.jobs).context("starting the simulation threads")?;
     // What the fit will cost: each trial simulates the record up to the end of its
-    // compared windows, recording every controller sample and no profiles
-    // (`Problem::simulate`); a search takes a few hundred trials (at most about
-    // PLANNED_TRIALS), a map one per point.
-    let mut trial = loaded.clone();
-    let ts = trial.case.model.top_drive().controller_period_s();
-    trial.case.run = RunSettings::new(problem.duration_s(), ts, &[], ts)?;
+    // compared windows, recording every controller sample and no profiles; a search
+    // takes at most the work of PLANNED_SIMULATIONS such trials, a map one per point.
+    let trial = problem.trial_estimate()?;
     let search_settings = SearchSettings {
         coarse_cells: args.coarse_cells,
         ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
@@ -445,8 +426,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let refit_count = usize::from(args.refits);
     let refit_trials =
         stickslip_fit::refits::planned_simulations(&search_settings, parameters.len(), refit_count);
-    args.case
-        .check(&trial, PLANNED_TRIALS + refit_trials, threads)?;
+    let runs = if args.grid {
+        map_axes.points()
+    } else {
+        PLANNED_SIMULATIONS + refit_trials
+    };
+    trial
+        .check(runs, threads, &args.case.limits.limits())
+        .map_err(|source| CaseError::Model {
+            at: Box::new(Location::file(&loaded.path)),
+            source,
+        })?;
     let progress = Mutex::new(Progress::new(
         if args.grid { "mapping" } else { "fitting" },
         args.output.quiet,

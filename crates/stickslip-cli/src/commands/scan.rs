@@ -21,14 +21,14 @@ use std::io::{self, BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
-use stickslip::ModelError;
-use stickslip::resources::{Estimate, bytes_text};
+use stickslip::resources::Estimate;
 use stickslip_case::folder::{MANIFEST, WorkFolder, write_atomic};
 use stickslip_case::log::{self, LogFormat};
 use stickslip_case::output::OutputDir;
 use stickslip_case::record::{ExplicitUnits, SpeedUnit, TorqueUnit};
 use stickslip_case::{CaseError, Location, csv};
 use stickslip_fit::report;
+use stickslip_fit::search::PLANNED_SIMULATIONS;
 use stickslip_fit::{DriveMode, ProblemSettings, SearchSettings};
 use stickslip_study::scan::{
     Candidate, DetectSettings, FitRow, PARAMETERS, Scan, ScanError, ScanSettings, fits_header,
@@ -165,16 +165,6 @@ fn parse_speed_unit(arg: &str) -> Result<SpeedUnit, String> {
 
 fn parse_torque_unit(arg: &str) -> Result<TorqueUnit, String> {
     arg.parse()
-}
-
-// Trials at the case's cells a fit of one start-up is planned for: the fit's own.
-use super::fit::PLANNED_TRIALS;
-
-/// Memory a log needs while read: its text, and about 64 bytes a row of values
-/// (seven channels and the line number) for rows of at least 24 bytes of text.
-fn log_memory_bytes(file_bytes: f64) -> (f64, f64) {
-    let rows = file_bytes / 24.0;
-    (file_bytes + 64.0 * rows, rows)
 }
 
 /// The header line of the log (its line number and column names), for a message
@@ -394,35 +384,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let loaded = args.case.load_unchecked()?;
     let limits = args.case.limits.limits();
     // The log's memory, from its size, before it is read.
-    let file_bytes = fs::metadata(&args.data)
-        .map_err(|source| CaseError::Read {
-            path: args.data.clone(),
-            what: "the log file",
-            source,
-        })?
-        .len() as f64;
-    let (need, rows) = log_memory_bytes(file_bytes);
-    if need > limits.max_memory_bytes {
-        return Err(CaseError::Model {
-            at: Box::new(Location::file(&args.data)),
-            source: ModelError::TooLarge {
-                what: "reading this log".into(),
-                needs: format!(
-                    "about {} of memory ({} of text, up to {rows:.1e} rows of 7 channels)",
-                    bytes_text(need),
-                    bytes_text(file_bytes)
-                ),
-                limit: format!(
-                    "{} ({})",
-                    bytes_text(limits.max_memory_bytes),
-                    limits.memory_source
-                ),
-                hint: "scan a part of the log at a time, or raise the limit with --max-memory"
-                    .into(),
-            },
-        }
-        .into());
-    }
+    log::check_size(
+        &args.data,
+        &limits,
+        "scan a part of the log at a time, or raise the limit with --max-memory",
+    )?;
     let depth_column = args
         .depth_column
         .clone()
@@ -485,7 +451,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         refits: usize::from(args.refits),
     };
     // The work of each start-up: its search, and its refits at the case's cells.
-    let per_startup = PLANNED_TRIALS
+    let per_startup = PLANNED_SIMULATIONS
         + stickslip_fit::refits::planned_simulations(
             &settings.search,
             PARAMETERS.len(),

@@ -517,16 +517,10 @@ impl<'a> Scan<'a> {
         startups
             .par_iter()
             .filter_map(|&i| {
-                let p = self.problem(&self.candidates[i]).ok()?;
-                let base: Vec<f64> = p
-                    .parameters()
-                    .iter()
-                    .map(|b| p.base_value(b.parameter))
-                    .collect();
-                let mut spec = p.spec_with(&base);
-                spec.simulation.duration_s = p.duration_s();
-                let c = Case::new(&spec).ok()?;
-                Some(Estimate::of(&c.model, &c.numerics, &c.run))
+                self.problem(&self.candidates[i])
+                    .ok()?
+                    .trial_estimate()
+                    .ok()
             })
             .collect()
     }
