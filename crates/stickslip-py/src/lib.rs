@@ -521,17 +521,77 @@ fn fit_error(py: Python<'_>, e: &FitError) -> PyErr {
     )
 }
 
+/// `stickslip.errors.OptionError` for the argument `key`.
+fn option_error(py: Python<'_>, key: &str, e: String) -> PyErr {
+    raise(
+        py,
+        "OptionError",
+        format!("{key}: {e}"),
+        &[("key", Some(key.into()))],
+    )
+}
+
+/// The search options of `fit` and `scan` checked: the drive, and the refits as a
+/// count.
+fn search_options(
+    py: Python<'_>,
+    drive: &str,
+    starts: Option<usize>,
+    jobs: Option<usize>,
+    refits: i64,
+) -> PyResult<(DriveMode, usize)> {
+    let Some(drive) = DriveMode::parse(drive) else {
+        return Err(option_error(
+            py,
+            "drive",
+            format!("`{drive}`: use {}", DriveMode::names()),
+        ));
+    };
+    if starts == Some(0) {
+        return Err(option_error(
+            py,
+            "starts",
+            "0: at least 1 local search".into(),
+        ));
+    }
+    if jobs == Some(0) {
+        return Err(option_error(py, "jobs", "0: at least 1 thread".into()));
+    }
+    let Some(refits) = usize::try_from(refits).ok().filter(|&n| n <= 64) else {
+        return Err(option_error(
+            py,
+            "refits",
+            format!("{refits}: from 0 to 64, at most 64"),
+        ));
+    };
+    Ok((drive, refits))
+}
+
+/// A refusal of the work estimated for `case` as `stickslip.errors.ResourceError`.
+fn resource_error(py: Python<'_>, case: &NativeCase, source: stickslip::ModelError) -> PyErr {
+    case_error(
+        py,
+        &CaseError::Model {
+            at: Box::new(Location::file(&case.loaded.path)),
+            source,
+        },
+    )
+}
+
 /// Fit the friction of `case` to a recorded start-up (time \[s\], top-drive speed
 /// \[rpm\], torque \[N m\], optionally bit speed \[rpm\]), as `stickslip fit`:
 /// `drive` is `tracked-speed` (with `tracking_bandwidth_rad_s`), `recorded-speed` or
 /// `controller`; `bounds` maps parameter names
 /// (`static_coefficient`, `dynamic_ratio`, `threshold_speed_rad_s`) to `(lower,
 /// upper)`; `jobs` threads (default: the cores); `refits` refits with the record's
-/// noise added again (`stickslip_fit::refits`), 0 for none. The GIL is released.
+/// noise added again (`stickslip_fit::refits`), 0 for none. Refused with
+/// `ResourceError` before it starts when the work planned
+/// ([`stickslip_fit::search::PLANNED_SIMULATIONS`] trials and the refits', `jobs` at a
+/// time) exceeds `max_memory_bytes` or `max_time_s`. The GIL is released.
 /// Returns the JSON of the result (`estimates`, `best`, `correlation`, ...), the
 /// windows compared, the parameters' case keys and the refits (or null).
 #[pyfunction]
-#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm=None, drive="tracked-speed", fit_locked_torque=false, bounds=None, starts=None, smoothing_s=0.2, jobs=None, tracking_bandwidth_rad_s=3.0, refits=0))]
+#[pyo3(signature = (case, time_s, speed_rpm, torque_nm, bit_speed_rpm, drive, fit_locked_torque, bounds, starts, smoothing_s, jobs, tracking_bandwidth_rad_s, refits, max_memory_bytes, memory_source, max_time_s))]
 #[allow(clippy::too_many_arguments)]
 fn fit(
     py: Python<'_>,
@@ -548,21 +608,12 @@ fn fit(
     jobs: Option<usize>,
     tracking_bandwidth_rad_s: f64,
     refits: i64,
+    max_memory_bytes: f64,
+    memory_source: String,
+    max_time_s: f64,
 ) -> PyResult<String> {
-    let option = |key: &str, e: String| {
-        raise(
-            py,
-            "OptionError",
-            format!("{key}: {e}"),
-            &[("key", Some(key.into()))],
-        )
-    };
-    let Some(drive) = DriveMode::parse(drive) else {
-        return Err(option(
-            "drive",
-            format!("`{drive}`: use {}", DriveMode::names()),
-        ));
-    };
+    let option = |key: &str, e: String| option_error(py, key, e);
+    let (drive, refits) = search_options(py, drive, starts, jobs, refits)?;
     let mut parameters = default_parameters(fit_locked_torque);
     for (name, (lo, hi)) in bounds.unwrap_or_default() {
         let Some(b) = parameters.iter_mut().find(|b| b.parameter.name() == name) else {
@@ -577,18 +628,6 @@ fn fit(
         };
         *b = b.with_bounds(lo, hi);
     }
-    if starts == Some(0) {
-        return Err(option("starts", "0: at least 1 local search".into()));
-    }
-    if jobs == Some(0) {
-        return Err(option("jobs", "0: at least 1 thread".into()));
-    }
-    let Some(refits) = usize::try_from(refits).ok().filter(|&n| n <= 64) else {
-        return Err(option(
-            "refits",
-            format!("{refits}: from 0 to 64, at most 64"),
-        ));
-    };
     let n = time_s.len();
     let record = Trend {
         top_drive_speed_rad_s: speed_rpm.iter().map(|v| v * RPM).collect(),
@@ -615,8 +654,20 @@ fn fit(
     let problem = Problem::new(&case.loaded.spec, &record, &parameters, &settings)
         .map_err(|e| fit_error(py, &e))?;
     let search = SearchSettings::for_drive_with_starts(drive, starts);
-    let (pool, _) =
+    let (pool, threads) =
         stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    // The work planned, checked as the command line's `fit` does.
+    let runs = stickslip_fit::search::PLANNED_SIMULATIONS
+        + stickslip_fit::refits::planned_simulations(&search, parameters.len(), refits);
+    problem
+        .trial_estimate()
+        .map_err(|e| fit_error(py, &e))?
+        .check(
+            runs,
+            threads,
+            &limits_of(max_memory_bytes, memory_source, max_time_s),
+        )
+        .map_err(|source| resource_error(py, case, source))?;
     let (result, refitted) = py
         .detach(|| {
             pool.install(|| {
@@ -651,6 +702,114 @@ fn fit(
         "case_keys": keys,
         "refits": refitted.as_ref().and_then(|r| r.as_ref().ok()),
         "refits_error": refitted.as_ref().and_then(|r| r.as_ref().err()).map(|e| e.to_string()),
+    });
+    Ok(json.to_string())
+}
+
+/// Scan a rig log for rotational start-ups from rest with the bit off bottom and fit
+/// each at its bit depth, as `stickslip scan` without its files: the log at `path`
+/// (CSV or LAS 2.0, the rig mnemonics and units recognised as there), its bit depth
+/// in `depth_column` (default `bit_depth_m` and its mnemonics), the start-ups found
+/// with the command line's default detection, fitted on `jobs` threads with the
+/// search of `drive` (`starts` local searches) and `refits` refits each. Refused
+/// with `ResourceError` before it starts when reading the log or the fits' planned
+/// work exceed the limits. The GIL is released. Returns JSON: `startups_csv` (the
+/// text of `startups.csv`), `log_rows`, `candidates`, `accepted`, `warning` (a log
+/// without bit depth: every start-up fitted at the case's) or null.
+#[pyfunction]
+#[pyo3(signature = (case, path, depth_column, drive, starts, jobs, refits, max_memory_bytes, memory_source, max_time_s))]
+#[allow(clippy::too_many_arguments)]
+fn scan(
+    py: Python<'_>,
+    case: &NativeCase,
+    path: PathBuf,
+    depth_column: Option<String>,
+    drive: &str,
+    starts: Option<usize>,
+    jobs: Option<usize>,
+    refits: i64,
+    max_memory_bytes: f64,
+    memory_source: String,
+    max_time_s: f64,
+) -> PyResult<String> {
+    use stickslip_case::log::{self, LogFormat};
+    use stickslip_study::scan::{PARAMETERS, Scan, ScanError, ScanSettings};
+    let (drive, refits) = search_options(py, drive, starts, jobs, refits)?;
+    let limits = limits_of(max_memory_bytes, memory_source, max_time_s);
+    log::check_size(
+        &path,
+        &limits,
+        "scan a part of the log at a time, or raise the limit with max_memory=",
+    )
+    .map_err(|e| case_error(py, &e))?;
+    let depth = depth_column
+        .clone()
+        .unwrap_or_else(|| LogFormat::default().bit_depth_column);
+    let format = LogFormat {
+        bit_depth_column: depth.clone(),
+        ..LogFormat::default()
+    };
+    let rig_log = log::read(&path, &format).map_err(|e| case_error(py, &e))?;
+    let warning = match (&rig_log.bit_depth_m, &depth_column) {
+        (Some(_), _) => None,
+        (None, Some(_)) => {
+            return Err(option_error(
+                py,
+                "depth_column",
+                format!("`{depth}`: {} has no such column", path.display()),
+            ));
+        }
+        (None, None) => Some(format!(
+            "{} has no column `{depth}`: every start-up is fitted at the case's bit depth, \
+             {} m (name the bit depth column with depth_column=)",
+            path.display(),
+            case.loaded.spec.well.bit_depth_m
+        )),
+    };
+    let search = SearchSettings::for_drive_with_starts(drive, starts);
+    let per_startup = stickslip_fit::search::PLANNED_SIMULATIONS
+        + stickslip_fit::refits::planned_simulations(&search, PARAMETERS.len(), refits);
+    let settings = ScanSettings {
+        depth_column: depth,
+        problem: ProblemSettings {
+            drive,
+            ..ProblemSettings::default()
+        },
+        search,
+        refits,
+        ..ScanSettings::default()
+    };
+    let scan = Scan::new(&case.loaded.path, &case.loaded.spec, &rig_log, settings).map_err(
+        |e| match e {
+            ScanError::Setting(s) => option_error(py, "detection", s),
+            other => raise(py, "FitError", other.to_string(), &[]),
+        },
+    )?;
+    let (pool, threads) =
+        stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let accepted = scan.accepted();
+    let estimates = pool.install(|| scan.estimates(&accepted));
+    if let Some(worst) = Estimate::combine(&estimates) {
+        worst
+            .check(estimates.len() * per_startup, threads, &limits)
+            .map_err(|source| resource_error(py, case, source))?;
+    }
+    let rows = std::sync::Mutex::new(Vec::new());
+    py.detach(|| {
+        scan.fit_parallel(&pool, &accepted, |row| {
+            rows.lock().unwrap_or_else(|e| e.into_inner()).push(row);
+            Ok::<(), ()>(())
+        })
+    })
+    .map_err(|()| PyValueError::new_err("the scan's fits stopped"))?;
+    let mut rows = rows.into_inner().unwrap_or_else(|e| e.into_inner());
+    rows.sort_by_key(|r| r.startup);
+    let json = serde_json::json!({
+        "startups_csv": scan.startups_csv(&rows),
+        "log_rows": rig_log.len(),
+        "candidates": scan.candidates().len(),
+        "accepted": accepted.len(),
+        "warning": warning,
     });
     Ok(json.to_string())
 }
@@ -690,6 +849,7 @@ fn _stickslip(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(metrics_json, m)?)?;
     m.add_function(wrap_pyfunction!(read_record, m)?)?;
     m.add_function(wrap_pyfunction!(fit, m)?)?;
+    m.add_function(wrap_pyfunction!(scan, m)?)?;
     m.add_function(wrap_pyfunction!(machine_memory_bytes, m)?)?;
     m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add("DEFAULT_MAX_HOURS", stickslip::resources::DEFAULT_MAX_HOURS)?;

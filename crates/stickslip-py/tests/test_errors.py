@@ -94,6 +94,25 @@ def test_an_absurd_run_is_refused_before_it_starts():
     assert e.value.key == "max_hours"
 
 
+def test_an_absurd_fit_is_refused_before_it_starts():
+    # The fit's own trials are checked: the record's 45 s (4501 rows at the
+    # controller's 0.01 s), as many at once as threads, before a simulation runs.
+    case = stickslip.Case.from_toml(
+        EXAMPLES / "well-b-reference.toml", set={"simulation.cells": 30_000_000}
+    )
+    record = EXAMPLES / "well-b-startup-record.csv"
+    with pytest.raises(stickslip.ResourceError) as e:
+        stickslip.fit(case, record, jobs=2)
+    msg = str(e.value)
+    assert "2 runs at once" in msg and "4501 trend rows" in msg, msg
+    assert "max_memory=" in msg and "--max-memory" not in msg
+    assert e.value.file is not None and e.value.file.endswith("well-b-reference.toml")
+    with pytest.raises(stickslip.ResourceError) as e:
+        stickslip.fit(stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml"), record,
+                      max_hours=1e-4)
+    assert "max_hours=" in str(e.value)
+
+
 def test_options_out_of_range():
     case = stickslip.Case.from_toml(WELL_A)
     with pytest.raises(stickslip.OptionError) as e:

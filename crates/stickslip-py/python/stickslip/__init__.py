@@ -12,7 +12,8 @@ bottom; the same Rust libraries as the ``stickslip`` command.
 * :func:`sweep` runs a grid of key values (a stability map) into the rows of the
   command line's ``sweep.csv``; :func:`stickslip.dask.sweep` runs it on a Dask
   cluster.
-* :func:`fit` estimates the friction from a recorded start-up.
+* :func:`fit` estimates the friction from a recorded start-up; :func:`scan` finds
+  every start-up in a rig log of hours and fits each at its bit depth.
 * Errors are the exceptions of :mod:`stickslip.errors`, carrying the file, line and
   key.
 
@@ -23,6 +24,7 @@ from . import errors
 from ._stickslip import version as _version
 from .case import Case, Run, metrics
 from .fit import FitResult, fit
+from .scan import ScanResult, scan
 from .sweep import Sweep, sweep
 from .sweep import plan as sweep_plan
 from .errors import (
@@ -41,6 +43,8 @@ __all__ = [
     "Run",
     "metrics",
     "fit",
+    "scan",
+    "ScanResult",
     "sweep",
     "Sweep",
     "sweep_plan",

@@ -15,7 +15,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 import numpy as np
 
 from . import _stickslip
-from .case import Case
+from .case import DEFAULT_MAX_HOURS, Case, _limits
 from .errors import OptionError
 
 #: The columns of an in-memory record (a dict of arrays or a DataFrame).
@@ -117,6 +117,8 @@ def fit(
     jobs: Optional[int] = None,
     tracking_bandwidth_rad_s: float = 3.0,
     refits: int = 0,
+    max_memory: Optional[float] = None,
+    max_hours: float = DEFAULT_MAX_HOURS,
 ) -> FitResult:
     """Estimate the static friction coefficient, the dynamic ratio and the threshold
     speed (and with ``fit_locked_torque`` the locked-in torque) of ``case`` from a
@@ -135,8 +137,12 @@ def fit(
     ``"controller"`` with the case's controller. ``bounds`` narrows the search,
     e.g. ``{"static_coefficient": (0.2, 0.5)}``. ``refits=N`` (at most 64) refits N
     times with the record's noise added again and gives the scatter as
-    ``uncertainty`` (8 give it to about a quarter).
+    ``uncertainty`` (8 give it to about a quarter). ``max_memory`` [bytes, default
+    half of this machine's memory] and ``max_hours`` [default 24] bound the fit's
+    planned work (``jobs`` trials at a time): a fit whose estimate exceeds them is
+    refused with :class:`~stickslip.errors.ResourceError` before it starts.
     """
+    memory, source, time_s = _limits(max_memory, max_hours)
     read = dict(
         time_column=time_column,
         speed_column=speed_column,
@@ -151,6 +157,6 @@ def fit(
         case._native, t, speed, torque, bit, drive, fit_locked_torque,
         None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
         None if starts is None else int(starts), float(smoothing_s), jobs,
-        float(tracking_bandwidth_rad_s), int(refits),
+        float(tracking_bandwidth_rad_s), int(refits), memory, source, time_s,
     )
     return FitResult(case, json.loads(raw))
