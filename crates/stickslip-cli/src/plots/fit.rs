@@ -140,6 +140,7 @@ impl Figure for FitPlot<'_> {
         let mut legend = vec![
             ("recorded", RECORDED, Stroke::Solid),
             ("fitted", FITTED, Stroke::Solid),
+            ("top drive, fitted", FITTED, Stroke::Dashed),
             ("bit, fitted", BIT, Stroke::Solid),
         ];
         if rec.bit_speed_rad_s.len() == rec.time_s.len() {
