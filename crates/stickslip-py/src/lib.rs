@@ -753,10 +753,17 @@ fn scan(
     let warning = match (&rig_log.bit_depth_m, &depth_column) {
         (Some(_), _) => None,
         (None, Some(_)) => {
-            return Err(option_error(
+            return Err(raise(
                 py,
-                "depth_column",
-                format!("`{depth}`: {} has no such column", path.display()),
+                "OptionError",
+                format!(
+                    "depth_column: `{depth}`: {} has no such column",
+                    path.display()
+                ),
+                &[
+                    ("key", Some("depth_column".into())),
+                    ("file", Some(path.display().to_string())),
+                ],
             ));
         }
         (None, None) => Some(format!(

@@ -31,8 +31,11 @@ def test_the_scan_finds_the_start_ups_and_their_friction(scanned):
     drilling = scanned.rows[4]
     assert drilling["status"] == "rejected" and drilling["static_coefficient"] is None
     assert "on-bottom" in drilling["reason"] and "hook-load" in drilling["reason"]
-    frame = scanned.to_frame()
+    frame = scanned.to_dataframe()
     assert list(frame["status"]) == ["fitted"] * 4 + ["rejected"]
+    assert frame["static_coefficient"].dtype == "float64"
+    assert frame["static_coefficient"].isna().tolist() == [False] * 4 + [True]
+    assert list(frame["not_pinned"])[0] == "" and frame["startup"].dtype == "int64"
 
 
 def test_the_scan_equals_the_command_line(scanned, cli, tmp_path):
@@ -47,6 +50,7 @@ def test_a_log_without_the_depth_column_named_is_an_option_error(tmp_path):
     with pytest.raises(stickslip.OptionError) as e:
         stickslip.scan(case, LOG, depth_column="DEPTH_NOT_THERE")
     assert e.value.key == "depth_column" and "DEPTH_NOT_THERE" in str(e.value)
+    assert e.value.file == str(LOG)
     with pytest.raises(stickslip.ResourceError) as e:
         stickslip.scan(case, LOG, max_memory=1e5)
     assert "reading this log" in str(e.value) and "max_memory=" in str(e.value)

@@ -3,7 +3,7 @@
     result = stickslip.scan(case, "rig-log.csv")
     result.rows             # one dict per start-up found, as startups.csv
     result.fitted           # the fitted ones
-    result.to_frame()       # a pandas DataFrame (needs pandas)
+    result.to_dataframe()   # a pandas DataFrame, a row per start-up (needs pandas)
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ def _cell(name: str, text: str) -> Any:
 
 
 class ScanResult:
-    """What a scan found.
+    """What a scan found: :func:`scan` returns one (it is not made by hand).
 
     ``rows``
         one dict per rotational start-up from rest found in the log, in log order,
@@ -65,11 +65,23 @@ class ScanResult:
         self.candidates: int = raw["candidates"]
         self.accepted: int = raw["accepted"]
 
-    def to_frame(self) -> Any:
-        """The rows as a pandas DataFrame (needs pandas)."""
-        import pandas as pd
-
-        return pd.DataFrame(self.rows)
+    def to_dataframe(self) -> Any:
+        """Every row, rejected and failed ones too, as a pandas DataFrame with the
+        columns of ``startups.csv`` and a plain index (needs pandas). The number
+        columns are float64 with NaN where a cell is empty (``simulations`` of a
+        rejected start-up, for one), ``startup`` is int64, and the text columns hold
+        ``""`` where empty."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "ScanResult.to_dataframe needs pandas: pip install pandas (or the rows "
+                "are in ScanResult.rows as dicts)"
+            ) from e
+        frame = pd.read_csv(io.StringIO(self.csv), dtype={c: str for c in TEXT_COLUMNS})
+        for column in TEXT_COLUMNS:
+            frame[column] = frame[column].fillna("")
+        return frame
 
     def __repr__(self) -> str:
         return (
@@ -91,18 +103,22 @@ def scan(
     max_hours: float = DEFAULT_MAX_HOURS,
 ) -> ScanResult:
     """Find every rotational start-up from rest with the bit off bottom in the rig
-    log at ``log`` and fit the friction of ``case`` to each at its bit depth, as
-    ``stickslip scan`` does (without writing files): the log a CSV under stickslip's
-    names or the rig mnemonics (TIME, RPMA/SRPM, TQA/STOR, DBTM, DMEA, BPOS, HKLA, with
-    their units in the header or a units row) or a time-indexed LAS 2.0 file; its bit
-    depth in ``depth_column`` (default ``bit_depth_m`` and its mnemonics; without
-    one, every start-up is fitted at the case's bit depth, with a warning). Start-ups
-    with the bit on bottom, the string moving axially or the hook load swinging are
-    rejected with the reason. The fits run on ``jobs`` threads (default: the cores),
-    the GIL released, with ``drive``, ``starts`` and ``refits`` as :func:`fit`'s.
-    ``max_memory`` [bytes] and ``max_hours`` bound the log's reading and the fits'
-    planned work: beyond them the scan is refused with
-    :class:`~stickslip.errors.ResourceError` before it starts.
+    log at ``log``, and fit the friction of ``case`` to each at its bit depth, as
+    ``stickslip scan`` does (without writing files). Returns a :class:`ScanResult`:
+    a row per start-up found, with the columns of ``startups.csv``.
+
+    The log is a CSV under stickslip's names or the rig mnemonics (TIME, RPMA/SRPM,
+    TQA/STOR, DBTM, DMEA, BPOS, HKLA, with their units in the header or a units row),
+    or a time-indexed LAS 2.0 file. Its bit depth is the column ``depth_column``
+    (default ``bit_depth_m`` and its mnemonics); without one, every start-up is
+    fitted at the case's bit depth, with a warning. Start-ups with the bit on bottom,
+    the string moving axially or the hook load swinging are rejected with the
+    reason.
+
+    The fits run on ``jobs`` threads (default: the cores), the GIL released, with
+    ``drive``, ``starts`` and ``refits`` as :func:`fit`'s. ``max_memory`` [bytes] and
+    ``max_hours`` bound the log's reading and the fits' planned work: beyond them the
+    scan is refused with :class:`~stickslip.errors.ResourceError` before it starts.
     """
     memory, source, time_s = _limits(max_memory, max_hours)
     raw = json.loads(
