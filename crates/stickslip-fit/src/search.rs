@@ -238,6 +238,13 @@ pub struct SearchSettings {
 /// this, with room.
 pub const PLANNED_SIMULATIONS: usize = 1000;
 
+/// The simulations a fit of `parameters` parameters with `search` and `refits` refits
+/// is checked for before it starts: [`PLANNED_SIMULATIONS`] and the refits'
+/// ([`crate::refits::planned_simulations`]).
+pub fn planned_fit_simulations(search: &SearchSettings, parameters: usize, refits: usize) -> usize {
+    PLANNED_SIMULATIONS + crate::refits::planned_simulations(search, parameters, refits)
+}
+
 /// Cells of the coarse model by default: a simulation costs about the square of the
 /// cells, so 200 cells run about 25 times faster than 1000.
 pub const DEFAULT_COARSE_CELLS: usize = 200;

@@ -586,8 +586,7 @@ fn resource_error(py: Python<'_>, case: &NativeCase, source: stickslip::ModelErr
 /// upper)`; `jobs` threads (default: the cores); `refits` refits with the record's
 /// noise added again (`stickslip_fit::refits`), 0 for none. Refused with
 /// `ResourceError` before it starts when the work planned
-/// ([`stickslip_fit::search::PLANNED_SIMULATIONS`] trials and the refits', `jobs` at a
-/// time) exceeds `max_memory_bytes` or `max_time_s`. The GIL is released.
+/// ([`stickslip_fit::search::planned_fit_simulations`], `jobs` at a time) exceeds `max_memory_bytes` or `max_time_s`. The GIL is released.
 /// Returns the JSON of the result (`estimates`, `best`, `correlation`, ...), the
 /// windows compared, the parameters' case keys and the refits (or null).
 #[pyfunction]
@@ -657,8 +656,7 @@ fn fit(
     let (pool, threads) =
         stickslip_study::thread_pool(jobs).map_err(|e| PyValueError::new_err(e.to_string()))?;
     // The work planned, checked as the command line's `fit` does.
-    let runs = stickslip_fit::search::PLANNED_SIMULATIONS
-        + stickslip_fit::refits::planned_simulations(&search, parameters.len(), refits);
+    let runs = stickslip_fit::search::planned_fit_simulations(&search, parameters.len(), refits);
     problem
         .trial_estimate()
         .map_err(|e| fit_error(py, &e))?
@@ -774,8 +772,8 @@ fn scan(
         )),
     };
     let search = SearchSettings::for_drive_with_starts(drive, starts);
-    let per_startup = stickslip_fit::search::PLANNED_SIMULATIONS
-        + stickslip_fit::refits::planned_simulations(&search, PARAMETERS.len(), refits);
+    let per_startup =
+        stickslip_fit::search::planned_fit_simulations(&search, PARAMETERS.len(), refits);
     let settings = ScanSettings {
         depth_column: depth,
         problem: ProblemSettings {

@@ -16,7 +16,7 @@ use stickslip_case::output::OutputDir;
 use stickslip_case::record::{self, ExplicitUnits, RecordFormat, SpeedUnit, TorqueUnit};
 use stickslip_case::{CaseError, Location};
 use stickslip_fit::report::{self, Report, Warning};
-use stickslip_fit::search::PLANNED_SIMULATIONS;
+use stickslip_fit::search::planned_fit_simulations;
 use stickslip_fit::{
     Bounded, DriveMode, Evaluation, MapAxes, Parameter, Problem, ProblemSettings, SearchSettings,
     Windows, default_parameters, error_map, fit, refits,
@@ -424,12 +424,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..SearchSettings::for_drive_with_starts(args.drive, args.starts)
     };
     let refit_count = usize::from(args.refits);
-    let refit_trials =
-        stickslip_fit::refits::planned_simulations(&search_settings, parameters.len(), refit_count);
     let runs = if args.grid {
         map_axes.points()
     } else {
-        PLANNED_SIMULATIONS + refit_trials
+        planned_fit_simulations(&search_settings, parameters.len(), refit_count)
     };
     trial
         .check(runs, threads, &args.case.limits.limits())

@@ -28,7 +28,7 @@ use stickslip_case::output::OutputDir;
 use stickslip_case::record::{ExplicitUnits, SpeedUnit, TorqueUnit};
 use stickslip_case::{CaseError, Location, csv};
 use stickslip_fit::report;
-use stickslip_fit::search::PLANNED_SIMULATIONS;
+use stickslip_fit::search::planned_fit_simulations;
 use stickslip_fit::{DriveMode, ProblemSettings, SearchSettings};
 use stickslip_study::scan::{
     Candidate, DetectSettings, FitRow, PARAMETERS, Scan, ScanError, ScanSettings, fits_header,
@@ -451,12 +451,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         refits: usize::from(args.refits),
     };
     // The work of each start-up: its search, and its refits at the case's cells.
-    let per_startup = PLANNED_SIMULATIONS
-        + stickslip_fit::refits::planned_simulations(
-            &settings.search,
-            PARAMETERS.len(),
-            settings.refits,
-        );
+    let per_startup = planned_fit_simulations(&settings.search, PARAMETERS.len(), settings.refits);
     if args.starts == Some(0) {
         return Err(BadOption {
             option: "--starts 0".into(),

@@ -74,6 +74,16 @@ def override_texts(set: Overrides) -> list:
     return [f"{k}={toml_value(v)}" for k, v in set.items()]
 
 
+def _pandas(method: str, instead: str) -> Any:
+    """The pandas module, or an ImportError that says what ``method`` needs and
+    where the data is without it (``instead``)."""
+    try:
+        import pandas
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError(f"{method} needs pandas: pip install pandas (or {instead})") from e
+    return pandas
+
+
 def _limits(max_memory: Optional[float], max_hours: float) -> tuple:
     """(memory bytes, where that limit comes from, seconds) of ``max_memory`` and
     ``max_hours``, the defaults the command line has (``stickslip::resources::Limits``)."""
@@ -252,13 +262,7 @@ class Run:
 
     def to_dataframe(self):
         """The trend as a pandas DataFrame indexed by ``time_s`` (needs pandas)."""
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError(
-                "Run.to_dataframe needs pandas: pip install pandas (or the trend is in "
-                "Run.trend as numpy arrays)"
-            ) from e
+        pd = _pandas("Run.to_dataframe", "the trend is in Run.trend as numpy arrays")
         frame = pd.DataFrame(self.trend)
         frame["setpoint_rpm"] = self.setpoint_rpm
         return frame.set_index("time_s")

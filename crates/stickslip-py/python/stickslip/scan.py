@@ -16,7 +16,7 @@ import warnings
 from typing import Any, Dict, List, Optional, Union
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits
+from .case import DEFAULT_MAX_HOURS, Case, _limits, _pandas
 
 #: The columns of ``startups.csv`` that are text; every other one is a number (or
 #: ``None`` where the file has an empty cell).
@@ -71,13 +71,7 @@ class ScanResult:
         columns are float64 with NaN where a cell is empty (``simulations`` of a
         rejected start-up, for one), ``startup`` is int64, and the text columns hold
         ``""`` where empty."""
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover - depends on the environment
-            raise ImportError(
-                "ScanResult.to_dataframe needs pandas: pip install pandas (or the rows "
-                "are in ScanResult.rows as dicts)"
-            ) from e
+        pd = _pandas("ScanResult.to_dataframe", "the rows are in ScanResult.rows as dicts")
         frame = pd.read_csv(io.StringIO(self.csv), dtype={c: str for c in TEXT_COLUMNS})
         for column in TEXT_COLUMNS:
             frame[column] = frame[column].fillna("")

@@ -15,7 +15,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits, toml_value
+from .case import DEFAULT_MAX_HOURS, Case, _limits, _pandas, toml_value
 from .errors import OptionError
 
 #: ``vary=``: case keys and their values: a list (numbers, words), a numpy array, or
@@ -94,8 +94,7 @@ class Sweep:
 
     def to_dataframe(self):
         """The rows as a pandas DataFrame (needs pandas)."""
-        import pandas as pd
-
+        pd = _pandas("Sweep.to_dataframe", "the rows are in Sweep.rows as dicts")
         return pd.DataFrame(self.rows, columns=self.header)
 
     def __repr__(self) -> str:
