@@ -130,14 +130,14 @@ impl Default for LogFormat {
 /// Memory a log needs while read: its text, and about 64 bytes a row of values
 /// (seven channels and the line number) for rows of at least 24 bytes of text;
 /// `(bytes, rows)`.
-pub fn reading_memory_bytes(file_bytes: f64) -> (f64, f64) {
+fn reading_memory_bytes(file_bytes: f64) -> (f64, f64) {
     let rows = file_bytes / 24.0;
     (file_bytes + 64.0 * rows, rows)
 }
 
 /// Refuse a log at `path` that would need more memory to read than `limits` allow
-/// ([`reading_memory_bytes`] of its size), before it is read; `hint` says how to go
-/// on (the command line's options or the Python arguments).
+/// (its text and about 64 bytes a row of values), before it is read; `hint` says how
+/// to go on (the command line's options or the Python arguments).
 pub fn check_size(
     path: &Path,
     limits: &stickslip::resources::Limits,

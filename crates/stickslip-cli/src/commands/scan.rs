@@ -753,11 +753,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             match r.fitted() {
                 Some(f) => {
                     let v = f.values();
-                    let loose: Vec<&str> = PARAMETERS
-                        .iter()
-                        .zip(&f.parameters)
-                        .filter(|(_, e)| !e.pinned)
-                        .map(|(p, _)| p.symbol())
+                    let loose: Vec<&str> = f
+                        .parameters_where(&|p| !p.pinned)
+                        .map(|p| p.symbol())
                         .collect();
                     let line = format!(
                         "  {:>8}  {:>9.1}  {:>9.1}  {:.4}  {:.4}  {:>11.3}  {:>9.0}  {}",

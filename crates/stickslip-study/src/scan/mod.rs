@@ -208,20 +208,14 @@ impl Fitted {
             cells.push(sci(p.start_spread));
             cells.push(sci(p.refit_uncertainty));
         }
-        let at_bound: Vec<&str> = PARAMETERS
-            .iter()
-            .zip(&self.parameters)
-            .filter(|(_, p)| p.at_bound)
-            .map(|(q, _)| q.name())
-            .collect();
-        cells.push(at_bound.join(";"));
-        let not_pinned: Vec<&str> = PARAMETERS
-            .iter()
-            .zip(&self.parameters)
-            .filter(|(_, p)| !p.pinned)
-            .map(|(q, _)| q.name())
-            .collect();
-        cells.push(not_pinned.join(";"));
+        let names = |which: &dyn Fn(&ParameterFit) -> bool| -> String {
+            self.parameters_where(which)
+                .map(Parameter::name)
+                .collect::<Vec<_>>()
+                .join(";")
+        };
+        cells.push(names(&|p| p.at_bound));
+        cells.push(names(&|p| !p.pinned));
         cells.push(Fixed(self.rms_error_nm, 3).to_string());
         cells.push(
             self.compared_until_s
@@ -232,6 +226,19 @@ impl Fitted {
 }
 
 impl Fitted {
+    /// The parameters (in [`PARAMETERS`] order) whose fit satisfies `which`: e.g.
+    /// those the record does not pin, `|p| !p.pinned`.
+    pub fn parameters_where<'s>(
+        &'s self,
+        which: &'s dyn Fn(&ParameterFit) -> bool,
+    ) -> impl Iterator<Item = Parameter> + 's {
+        PARAMETERS
+            .iter()
+            .zip(&self.parameters)
+            .filter(move |(_, p)| which(p))
+            .map(|(&q, _)| q)
+    }
+
     /// The estimates, in the order of [`PARAMETERS`].
     pub fn values(&self) -> [f64; 3] {
         [
