@@ -119,7 +119,16 @@ fn runs_that_would_exhaust_the_machine_are_refused_in_seconds() {
     let a = example("well-a.toml");
     let start = Instant::now();
     let o = stickslip(&["validate", &a, "--set", "simulation.cells=1000000000"]);
-    refused(&o, &["memory", "1000000000 cells", "--max-memory"]);
+    // A billion cells exceed both limits, and the refusal names both.
+    refused(
+        &o,
+        &[
+            "memory",
+            "1000000000 cells",
+            "of computing",
+            "--max-memory and --max-hours",
+        ],
+    );
     let o = stickslip(&["validate", &a, "--set", "simulation.cells=10000000"]);
     refused(&o, &["days", "--max-hours"]);
     let dir = scratch("safety", "resources");

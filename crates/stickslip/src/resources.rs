@@ -113,42 +113,37 @@ impl Estimate {
     }
 
     /// Check the estimate of `runs` such runs, `parallel` at a time, against
-    /// `limits`.
+    /// `limits`. A refusal names every limit exceeded, memory and time, so that
+    /// raising one does not only bring the other's refusal.
     pub fn check(&self, runs: usize, parallel: usize, limits: &Limits) -> Result<(), ModelError> {
         let parallel = parallel.clamp(1, runs.max(1));
         let memory = self.memory_bytes * parallel as f64;
-        if memory > limits.max_memory_bytes {
-            return Err(ModelError::TooLarge {
-                what: if parallel > 1 {
-                    format!("{parallel} runs at once")
-                } else {
-                    "this run".into()
-                },
-                needs: format!(
+        let time = self.time_s * runs as f64 / parallel as f64;
+        let (over_memory, over_time) = (memory > limits.max_memory_bytes, time > limits.max_time_s);
+        let both = over_memory && over_time;
+        // What is needed, the limit and its option, of each limit exceeded.
+        let mut exceeded: Vec<(String, String, &str)> = Vec::new();
+        if over_memory {
+            exceeded.push((
+                format!(
                     "about {} of memory ({} cells{}, {} trend rows)",
                     bytes_text(memory),
                     self.cells,
                     if parallel > 1 { " each" } else { "" },
                     count_text(self.trend_rows.min(2.0 * MAX_TREND_ROWS as f64)),
                 ),
-                limit: format!(
-                    "{} ({})",
+                format!(
+                    "{} ({}){}",
                     bytes_text(limits.max_memory_bytes),
-                    limits.memory_source
+                    limits.memory_source,
+                    if both { " of memory" } else { "" }
                 ),
-                hint: "use fewer cells (simulation.cells), or raise the limit with --max-memory"
-                    .into(),
-            });
+                "--max-memory",
+            ));
         }
-        let time = self.time_s * runs as f64 / parallel as f64;
-        if time > limits.max_time_s {
-            return Err(ModelError::TooLarge {
-                what: if runs > 1 {
-                    format!("{runs} runs")
-                } else {
-                    "this run".into()
-                },
-                needs: format!(
+        if over_time {
+            exceeded.push((
+                format!(
                     "about {} of computing ({:.3e} cell-updates{} at {:.0e} per second per core)",
                     duration_text(time),
                     self.cell_updates * runs as f64,
@@ -159,13 +154,42 @@ impl Estimate {
                     },
                     NOMINAL_CELL_UPDATES_PER_S
                 ),
-                limit: duration_text(limits.max_time_s),
-                hint: "use fewer cells, a shorter simulation.duration_s or fewer runs, or raise \
-                       the limit with --max-hours"
-                    .into(),
-            });
+                format!(
+                    "{}{}",
+                    duration_text(limits.max_time_s),
+                    if both { " of computing" } else { "" }
+                ),
+                "--max-hours",
+            ));
         }
-        Ok(())
+        if exceeded.is_empty() {
+            return Ok(());
+        }
+        let what = match (over_memory, over_time) {
+            (true, false) if parallel > 1 => format!("{parallel} runs at once"),
+            (true, true) if parallel > 1 => format!("{runs} runs, {parallel} at a time,"),
+            (_, true) if runs > 1 => format!("{runs} runs"),
+            _ => "this run".into(),
+        };
+        let joined = |f: fn(&(String, String, &str)) -> String| {
+            exceeded.iter().map(f).collect::<Vec<_>>().join(" and ")
+        };
+        let options = joined(|e| e.2.to_string());
+        // Fewer cells bring both down; time alone also by a shorter run or fewer runs.
+        let fewer = if over_memory {
+            "use fewer cells (simulation.cells)"
+        } else {
+            "use fewer cells, a shorter simulation.duration_s or fewer runs"
+        };
+        Err(ModelError::TooLarge {
+            what,
+            needs: joined(|e| e.0.clone()),
+            limit: joined(|e| e.1.clone()),
+            hint: format!(
+                "{fewer}, or raise the limit{} with {options}",
+                if both { "s" } else { "" }
+            ),
+        })
     }
 }
 
@@ -236,6 +260,7 @@ pub fn bytes_text(bytes: f64) -> String {
 pub fn duration_text(seconds: f64) -> String {
     match seconds {
         s if s >= 365.25 * 86400.0 * 1e4 => format!("{:.1e} years", s / (365.25 * 86400.0)),
+        s if s >= 2.0 * 365.25 * 86400.0 => format!("{:.0} years", s / (365.25 * 86400.0)),
         s if s >= 2.0 * 86400.0 => format!("{:.0} days", s / 86400.0),
         s if s >= 3600.0 => format!("{:.1} h", s / 3600.0),
         s if s >= 120.0 => format!("{:.1} min", s / 60.0),
@@ -314,6 +339,19 @@ mod tests {
         let slow = Estimate::of(&case.model, &numerics, &case.run);
         let err = slow.check(1, 1, &limits).unwrap_err().to_string();
         assert!(err.contains("days") && err.contains("--max-hours"), "{err}");
+        assert!(!err.contains("memory"), "{err}");
+        // A billion cells for a long run exceed both, and the refusal names both.
+        let mut long_run = case.run.clone();
+        long_run.duration_s *= 1000.0;
+        numerics.cells = 1_000_000_000;
+        let both = Estimate::of(&case.model, &numerics, &long_run);
+        let err = both.check(1, 1, &limits).unwrap_err().to_string();
+        assert!(
+            err.contains("of memory")
+                && err.contains("of computing")
+                && err.contains("raise the limits with --max-memory and --max-hours"),
+            "{err}"
+        );
         // Memory counts the runs in parallel, time the runs over the threads.
         let limits = Limits {
             max_memory_bytes: 1.5 * e.memory_bytes,
@@ -350,5 +388,7 @@ mod tests {
         assert_eq!(duration_text(90.0), "90.0 s");
         assert_eq!(duration_text(7200.0), "2.0 h");
         assert_eq!(duration_text(86400.0 * 30.0), "30 days");
+        assert_eq!(duration_text(86400.0 * 700.0), "700 days");
+        assert_eq!(duration_text(86400.0 * 2607181.0), "7138 years");
     }
 }
