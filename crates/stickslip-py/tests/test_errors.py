@@ -104,8 +104,10 @@ def test_an_absurd_fit_is_refused_before_it_starts():
     with pytest.raises(stickslip.ResourceError) as e:
         stickslip.fit(case, record, jobs=2)
     msg = str(e.value)
-    assert "2 runs at once" in msg and "4501 trend rows" in msg, msg
-    assert "max_memory=" in msg and "--max-memory" not in msg
+    # 30 million cells exceed both limits, and the refusal names both.
+    assert "1000 runs, 2 at a time" in msg and "4501 trend rows" in msg, msg
+    assert "of memory" in msg and "of computing" in msg, msg
+    assert "max_memory= and max_hours=" in msg and "--max-memory" not in msg
     assert e.value.file is not None and e.value.file.endswith("well-b-reference.toml")
     with pytest.raises(stickslip.ResourceError) as e:
         stickslip.fit(stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml"), record,
