@@ -11,6 +11,7 @@ mod progress;
 mod summary;
 
 use clap::{Parser, Subcommand};
+use std::io::Write;
 use std::process::ExitCode;
 
 /// Torsional stick-slip vibrations of a drill string with the bit off bottom.
@@ -58,7 +59,11 @@ fn main() -> ExitCode {
     // that an interrupted run leaves nothing behind (a sweep's table stays resumable).
     let _ = ctrlc::set_handler(|| {
         stickslip_case::folder::remove_partials();
-        eprintln!(
+        // Not eprintln!, which panics when stderr is a pipe whose reader is gone (a
+        // `| tail` stopped by the same signal): the handler's thread then died before
+        // the exit, and a sweep ran on, deaf to every later signal.
+        let _ = writeln!(
+            std::io::stderr(),
             "stickslip: interrupted; partial output removed (a sweep keeps the rows of its \
              finished runs and a scan its finished fits, so that they resume)"
         );

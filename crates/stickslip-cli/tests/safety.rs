@@ -360,6 +360,59 @@ fn an_interrupted_run_leaves_nothing_and_leftovers_are_cleared() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Stopped with its output piped to a reader that is gone (`stickslip sweep … | tail`
+/// with both stopped by the same signal), a run still stops at once, with 130 and
+/// nothing left behind: its message to the closed stderr used to panic the signal
+/// handler before the exit (exit 101 for `simulate`; a sweep ran on, deaf to every
+/// later signal).
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_whose_output_pipe_is_closed_still_stops() {
+    let dir = scratch("safety", "signal-pipe");
+    let out = dir.join("run");
+    let mut child = Command::new(BIN)
+        .args([
+            "simulate",
+            &example("well-a.toml"),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "simulation.duration_s=3000",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = dir.join(format!(".run.partial-{}", child.id()));
+    let start = Instant::now();
+    while !partial.exists() && start.elapsed() < Duration::from_secs(20) {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(partial.exists(), "the run started writing");
+    drop(child.stdout.take());
+    drop(child.stderr.take());
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if start.elapsed() > Duration::from_secs(10) {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    assert_eq!(status.and_then(|s| s.code()), Some(130), "stopped by the signal");
+    assert_eq!(entries(&dir), Vec::<String>::new(), "nothing left behind");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A 4-run sweep of Well A (short runs), in shards of 2 when `shard` is given.
 fn sweep(out: &Path, shard: Option<&str>) -> Output {
     let mut args = vec![
