@@ -14,7 +14,9 @@
 //! else the format's default unit (by default the SI name's: rpm, N m, m, N, s).
 
 use crate::csv;
-use crate::datetime::{parse_clock, parse_date, parse_date_time, parse_hhmmss, parse_yymmdd};
+use crate::datetime::{
+    parse_clock, parse_date, parse_date_time, parse_date_time_parts, parse_hhmmss, parse_yymmdd,
+};
 use crate::error::{CaseError, Location};
 use crate::source::SourceText;
 use std::fmt;
@@ -602,17 +604,24 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
         None => {
             let names = table.names.join(", ");
             let message = if w.by_recognition() {
+                // Where a unit goes: a LAS curve has its own unit field.
+                let units = match table.layout {
+                    Layout::Csv => format!(
+                        "; a unit may follow in brackets, `{} (unit)`, or stand in a units row \
+                         below the header",
+                        w.channel
+                            .mnemonics()
+                            .first()
+                            .unwrap_or(&w.channel.si_name())
+                    ),
+                    Layout::Las { .. } => String::new(),
+                };
                 format!(
-                    "no column for {}: {} {names}; recognised: {} (any case; a unit may follow \
-                     in brackets, `{} (unit)`, or stand in a units row below the header); name \
-                     the column with {} NAME",
+                    "no column for {}: {} {names}; recognised: {} (any case{units}); name the \
+                     column with {} NAME",
                     w.channel.describe(),
                     table.names_are,
                     w.channel.recognised(),
-                    w.channel
-                        .mnemonics()
-                        .first()
-                        .unwrap_or(&w.channel.si_name()),
                     w.option
                 )
             } else {
@@ -733,7 +742,10 @@ pub(crate) fn read(
         Layout::Csv => (None, 0),
     };
     let mut mode: Option<TimeMode> = None;
-    let mut first_abs: Option<f64> = None;
+    // The first row's date (seconds to its midnight) and clock time: each row's time
+    // is the difference of each from it, so that no fraction is lost to the 1.7e9 s
+    // since 1970.
+    let mut first_abs: Option<(f64, f64)> = None;
     let mut previous: Option<(f64, usize)> = None;
     'rows: for &(line, raw) in &table.rows {
         let cells = table.cells(raw);
@@ -813,7 +825,7 @@ pub(crate) fn read(
                 m
             }
         };
-        let t = match m {
+        let t = to_microsecond(match m {
             TimeMode::Seconds(f) => match text.parse::<f64>() {
                 Ok(v) if v.is_finite() => v * f,
                 _ => return Err(not_a_time(table, line, cell, &table.names[time_c])),
@@ -824,11 +836,11 @@ pub(crate) fn read(
                     _ => parse_clock(text),
                 };
                 let abs = match m {
-                    TimeMode::DateTime => parse_date_time(text),
+                    TimeMode::DateTime => parse_date_time_parts(text),
                     TimeMode::Clock(Some(d)) | TimeMode::Hhmmss(Some(d)) => {
                         let date = cells[d].text.trim();
                         match parse_date(date).or_else(|| parse_yymmdd(date)) {
-                            Some(day) => clock(text).map(|s| day + s),
+                            Some(day) => clock(text).map(|s| (day, s)),
                             None => {
                                 return Err(table.fail(
                                     table.at(line, cells[d].column),
@@ -841,7 +853,7 @@ pub(crate) fn read(
                             }
                         }
                     }
-                    _ => clock(text),
+                    _ => clock(text).map(|s| (0.0, s)),
                 };
                 let Some(abs) = abs else {
                     return Err(not_a_time(table, line, cell, &table.names[time_c]));
@@ -854,9 +866,10 @@ pub(crate) fn read(
                         _ => text.to_string(),
                     });
                 }
-                abs - *first_abs.get_or_insert(abs)
+                let (day0, clock0) = *first_abs.get_or_insert(abs);
+                (abs.0 - day0) + (abs.1 - clock0)
             }
-        };
+        });
         if let Some((tp, lp)) = previous
             && t <= tp
         {
@@ -864,9 +877,7 @@ pub(crate) fn read(
                 table.at(line, cell.column),
                 format!(
                     "column {}: time {} s is not after {} s on line {lp}; times must increase",
-                    table.names[time_c],
-                    round(t),
-                    round(tp)
+                    table.names[time_c], t, tp
                 ),
             ));
         }
@@ -888,8 +899,12 @@ pub(crate) fn read(
     Ok(out)
 }
 
-/// A time as a message shows it: to the microsecond, without trailing zeros.
-fn round(t: f64) -> f64 {
+/// A time of a log's index to the microsecond, the resolution every time is read to:
+/// a rig log is sampled at 1 kHz at most, and what lies below a microsecond is the
+/// rounding of date-times and of printed seconds (`0.10000000000582077`), which
+/// otherwise put rows a hair before or after the times a fit's windows and averages
+/// end at. A time written with at most six decimals is read exactly as written.
+fn to_microsecond(t: f64) -> f64 {
     (t * 1e6).round() / 1e6
 }
 

@@ -13,10 +13,18 @@
 /// `T` or blanks, with an optional `Z` or `±hh:mm` / `±hhmm` offset; `None` if it is
 /// not one.
 pub fn parse_date_time(text: &str) -> Option<f64> {
+    parse_date_time_parts(text).map(|(day, clock)| day + clock)
+}
+
+/// [`parse_date_time`] as its two parts: the seconds from 1970-01-01 to the date's
+/// midnight (a whole number) and the seconds since then (the offset taken off).
+/// Their sum, some 1.7e9 s, holds its fraction only to about 2e-7 s; a log's times
+/// are the differences of each part from the first row's, exact to the digits given.
+pub fn parse_date_time_parts(text: &str) -> Option<(f64, f64)> {
     let text = text.trim();
     let split = text.find(['T', 't', ' '])?;
     let (date, time) = (&text[..split], text[split + 1..].trim_start());
-    Some(parse_date(date)? + parse_clock_with_offset(time)?)
+    Some((parse_date(date)?, parse_clock_with_offset(time)?))
 }
 
 /// Seconds since 1970-01-01 of the date `YYYY-MM-DD` or `YYYY/MM/DD`.

@@ -84,11 +84,14 @@ fn a_time_indexed_las_without_the_drilling_channels_names_what_it_has() {
     assert!(
         e.starts_with(&format!(
             "{}, line 19: no column for the top-drive speed: the ~Curve section has ETIM, BFR1, \
-             BSG1; recognised: top_drive_speed_rpm, RPMA, SRPM",
+             BSG1; recognised: top_drive_speed_rpm, RPMA, SRPM (any case); name the column \
+             with --speed-column NAME",
             file.display()
         )),
         "{e}"
     );
+    // A LAS curve's unit has its own field: no advice of brackets or a units row.
+    assert!(!e.contains("units row"), "{e}");
     // Its time index is read when the speed and torque are named, and their units
     // (OHMM and PSIG) refused unless given.
     let mut format = LogFormat {
@@ -147,16 +150,60 @@ fn a_rig_csv_with_mnemonics_a_units_row_and_date_times_is_the_si_record() {
     assert_eq!(rec.trend.len(), t.len());
     assert_eq!(rec.lines[0], 3, "the units row is not a row");
     for i in 0..t.len() {
-        // Across midnight, in milliseconds.
-        assert!(
-            (rec.trend.time_s[i] - (t.time_s[i] - t.time_s[0])).abs() < 1e-6,
-            "{i}"
-        );
+        // Across midnight, in milliseconds: exactly the seconds of the SI record, no
+        // fraction lost to the 1.7e9 s since 1970.
+        assert_eq!(rec.trend.time_s[i], t.time_s[i] - t.time_s[0], "{i}");
         assert!(close(
             rec.trend.top_drive_speed_rad_s[i],
             t.top_drive_speed_rad_s[i]
         ));
         assert!(close(rec.trend.motor_torque_nm[i], t.motor_torque_nm[i]));
+    }
+}
+
+/// A time index read from ISO date-times of 2024, or from seconds printed with float
+/// noise, is the seconds of the SI record exactly: a time a hair off the grid put rows
+/// in or out of the fit's averages and windows (the scan of the example log moved μ
+/// of one start-up by 3 % from it).
+#[test]
+fn date_times_and_noisy_seconds_read_to_the_microsecond() {
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/well-b-startup-record.csv");
+    let si = record::read(&example, &RecordFormat::default()).unwrap();
+    let t = &si.trend;
+    let mut iso = String::from(
+        "DATETIME,RPMA,TQA
+,rpm,kN.m
+",
+    );
+    let mut noisy = String::from(
+        "TIME,RPMA,TQA
+s,rpm,kN.m
+",
+    );
+    for i in 0..t.len() {
+        let ms = (t.time_s[i] * 1000.0).round() as u64 + 12 * 3_600_000;
+        let (rpm, knm) = (
+            t.top_drive_speed_rad_s[i] / RPM,
+            t.motor_torque_nm[i] / 1000.0,
+        );
+        iso.push_str(&format!(
+            "2024-03-01T{:02}:{:02}:{:02}.{:03}Z,{rpm},{knm}\n",
+            ms / 3_600_000,
+            ms / 60_000 % 60,
+            ms / 1000 % 60,
+            ms % 1000
+        ));
+        // What a spreadsheet's sums write: 1e-11 s off, either way.
+        let off = if i % 2 == 0 { 5.8e-12 } else { -2.9e-12 };
+        noisy.push_str(&format!("{},{rpm},{knm}\n", t.time_s[i] + off));
+    }
+    for rig in [iso, noisy] {
+        let rec = record::parse(Path::new("rig.csv"), rig, &RecordFormat::default()).unwrap();
+        assert_eq!(rec.trend.len(), t.len());
+        for i in 0..t.len() {
+            assert_eq!(rec.trend.time_s[i], t.time_s[i] - t.time_s[0], "{i}");
+        }
     }
 }
 
@@ -200,12 +247,7 @@ fn a_wits_numeric_date_and_time_is_the_si_record() {
         let rec = record::parse(Path::new("wits.csv"), rig, &RecordFormat::default()).unwrap();
         assert_eq!(rec.trend.len(), t.len());
         for i in 0..t.len() {
-            assert!(
-                (rec.trend.time_s[i] - (t.time_s[i] - t.time_s[0])).abs() < 1e-6,
-                "{i}: {} against {}",
-                rec.trend.time_s[i],
-                t.time_s[i] - t.time_s[0]
-            );
+            assert_eq!(rec.trend.time_s[i], t.time_s[i] - t.time_s[0], "{i}");
             assert!(close(rec.trend.motor_torque_nm[i], t.motor_torque_nm[i]));
         }
     }

@@ -1283,7 +1283,7 @@ pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
     let smooth = moving_average(t, w, REST_SPEED_AVERAGE_S, Ends::Shrink);
     let limit = REST_FLOOR_RPM * RPM;
     let t0 = *t.first()?;
-    let whole = t.partition_point(|&x| x < t0 + 0.5 * REST_SPEED_AVERAGE_S - 1e-12);
+    let whole = t.partition_point(|&x| x < t0 + 0.5 * REST_SPEED_AVERAGE_S - edge_tolerance_s(t));
     let rise = whole + smooth[whole..].iter().position(|v| v.abs() > limit)?;
     let end_s = t[rise] - OFFSET_MARGIN_S;
     let rows = t.partition_point(|&x| x < end_s);
@@ -1411,14 +1411,34 @@ pub enum Ends {
     Truncate,
 }
 
+/// Rows this close to the edge of a window in time count as on it, as a fraction of
+/// the record's mean sample interval ([`edge_tolerance_s`]).
+pub const EDGE_TOLERANCE: f64 = 1e-3;
+
+/// How close to a window's edge a row of the times `t` counts as on it \[s\]:
+/// [`EDGE_TOLERANCE`] of the mean sample interval. A window as wide as a whole number
+/// of intervals has rows on its edges, and a time index read from date-times (their
+/// fractions held to about 2e-7 s in 1.7e9 s since 1970) or written with rounding
+/// (0.10000000000582077) puts them a hair inside or outside: with a fixed 1e-12 s, a
+/// 10 Hz log whose times were 1e-11 s off had the 0.2 s average of 3 rows on some rows
+/// and 2 on others, and the scan of the example log fitted μ 3 % off.
+pub fn edge_tolerance_s(t: &[f64]) -> f64 {
+    match t {
+        [first, .., last] => EDGE_TOLERANCE * (last - first) / (t.len() - 1) as f64,
+        _ => 0.0,
+    }
+}
+
 /// Centred moving average of `y` over a window `width_s` wide, at the times `t`
-/// (increasing), with the ends treated as `ends` says. Prefix sums keep it linear in
+/// (increasing), with the ends treated as `ends` says; rows within
+/// [`edge_tolerance_s`] of a window's edge are in it. Prefix sums keep it linear in
 /// the length.
 pub fn moving_average(t: &[f64], y: &[f64], width_s: f64, ends: Ends) -> Vec<f64> {
     if width_s <= 0.0 || t.len() < 3 {
         return y.to_vec();
     }
     let n = t.len();
+    let eps = edge_tolerance_s(t);
     let mut prefix = Vec::with_capacity(n + 1);
     prefix.push(0.0);
     for v in y {
@@ -1435,8 +1455,8 @@ pub fn moving_average(t: &[f64], y: &[f64], width_s: f64, ends: Ends) -> Vec<f64
                 Ends::Shrink => half.min(t[i] - t[0]).min(t[n - 1] - t[i]),
                 Ends::Truncate => half,
             };
-            lo = partition_from(t, lo, |x| x < t[i] - h - 1e-12);
-            hi = partition_from(t, hi, |x| x <= t[i] + h + 1e-12);
+            lo = partition_from(t, lo, |x| x < t[i] - h - eps);
+            hi = partition_from(t, hi, |x| x <= t[i] + h + eps);
             (prefix[hi] - prefix[lo]) / (hi - lo) as f64
         })
         .collect()
@@ -1505,6 +1525,26 @@ mod tests {
         }
         let rest = moving_average(&t, &vec![0.0; 101], 0.2, Ends::Shrink);
         assert!(rest.iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn a_window_as_wide_as_whole_intervals_keeps_its_edge_rows_on_times_a_hair_off() {
+        // A 10 Hz record and the 0.2 s average: three rows a window. Times 1e-11 s
+        // off their tenths, either way, average the same rows.
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 0.1).collect();
+        let off: Vec<f64> = t
+            .iter()
+            .enumerate()
+            .map(|(i, x)| x + if i % 2 == 0 { 5.8e-12 } else { -2.9e-12 })
+            .collect();
+        let y: Vec<f64> = (0..50).map(|i| ((i * 7) % 11) as f64).collect();
+        for ends in [Ends::Shrink, Ends::Truncate] {
+            let a = moving_average(&t, &y, 0.2, ends);
+            let b = moving_average(&off, &y, 0.2, ends);
+            assert_eq!(a, b, "{ends:?}");
+        }
+        let mid = moving_average(&off, &y, 0.2, Ends::Shrink);
+        assert_eq!(mid[10], (y[9] + y[10] + y[11]) / 3.0);
     }
 
     #[test]

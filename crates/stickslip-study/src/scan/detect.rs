@@ -32,6 +32,13 @@ use stickslip::RPM;
 use stickslip_case::log::RigLog;
 use stickslip_fit::problem::{DROPOUT_MIN_RPM, Ends, dropouts, moving_average};
 
+/// A row this close to a start-up record's first or last time counts as on it \[s\]:
+/// a log's times read from date-times or written with rounding lie a hair off the
+/// exact 1 s before the rise and the longest record after it (10 Hz rows at 1e-11 s
+/// from their tenths moved the row at the end in or out, and with it the period the
+/// fit finds).
+const TIME_TOLERANCE_S: f64 = 1e-6;
+
 /// How start-ups are found and checked (module docs).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct DetectSettings {
@@ -162,6 +169,15 @@ pub enum Reason {
         /// Tolerance \[m\].
         tolerance_m: f64,
     },
+    /// The bit deeper than the hole by more than the on-bottom tolerance, which no bit
+    /// can be: the two depth channels disagree (one of them in other units than the
+    /// log says, or not the same datum).
+    DepthsDisagree {
+        /// Bit depth where it lies deepest below the hole depth \[m\].
+        bit_m: f64,
+        /// Hole depth there \[m\].
+        hole_m: f64,
+    },
     /// Bit depth or block position ranged over more than the tolerance.
     AxialMotion {
         /// `bit depth` or `block position`.
@@ -186,13 +202,14 @@ pub enum Reason {
 
 impl Reason {
     /// The short code: `not-from-rest`, `not-steady`, `too-short`, `on-bottom`,
-    /// `axial-motion`, `hook-load`.
+    /// `depths-disagree`, `axial-motion`, `hook-load`.
     pub fn code(&self) -> &'static str {
         match self {
             Reason::NotFromRest { .. } => "not-from-rest",
             Reason::NeverSteady { .. } => "not-steady",
             Reason::TooShort { .. } => "too-short",
             Reason::OnBottom { .. } => "on-bottom",
+            Reason::DepthsDisagree { .. } => "depths-disagree",
             Reason::AxialMotion { .. } => "axial-motion",
             Reason::HookLoad { .. } => "hook-load",
         }
@@ -243,6 +260,13 @@ impl std::fmt::Display for Reason {
                 "on-bottom: the bit came within {tolerance_m} m of the hole bottom (at its \
                  closest, bit depth {bit_m:.2} m and hole depth {hole_m:.2} m): a fit needs \
                  the bit off bottom"
+            ),
+            Reason::DepthsDisagree { bit_m, hole_m } => write!(
+                f,
+                "depths-disagree: the bit depth ({bit_m:.2} m) lies {:.2} m below the hole \
+                 depth ({hole_m:.2} m), which no bit can: is one of the two depth columns in \
+                 other units than the log says?",
+                bit_m - hole_m
             ),
             Reason::AxialMotion {
                 channel,
@@ -376,7 +400,7 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
         }
         let first = match rest_from {
             Some(r) => {
-                let want = t[rise] - s.lead_s - 1e-9;
+                let want = t[rise] - s.lead_s - TIME_TOLERANCE_S;
                 let k = r + t[r..rise].partition_point(|&x| x < want);
                 k.min(rise)
             }
@@ -392,7 +416,7 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
         let reach = (rise..stop)
             .take_while(|&k| t[k] <= reach_limit)
             .find(|&k| inside(k));
-        let record_cap = t[first] + s.max_record_s;
+        let record_cap = t[first] + s.max_record_s + TIME_TOLERANCE_S;
         let end = match reach {
             None => {
                 reasons.push(Reason::NeverSteady {
@@ -430,14 +454,19 @@ pub fn detect(log: &RigLog, settings: &DetectSettings) -> Vec<Candidate> {
         if let (Some(bit), Some(hole)) = (&bit, log.hole_depth_m.as_deref().map(smooth)) {
             let closest =
                 (0..bit.len()).min_by(|&a, &b| (hole[a] - bit[a]).total_cmp(&(hole[b] - bit[b])));
-            if let Some(k) = closest
-                && hole[k] - bit[k] < s.on_bottom_m
-            {
-                reasons.push(Reason::OnBottom {
+            match closest {
+                Some(k) if bit[k] - hole[k] > s.on_bottom_m => {
+                    reasons.push(Reason::DepthsDisagree {
+                        bit_m: bit[k],
+                        hole_m: hole[k],
+                    })
+                }
+                Some(k) if hole[k] - bit[k] < s.on_bottom_m => reasons.push(Reason::OnBottom {
                     bit_m: bit[k],
                     hole_m: hole[k],
                     tolerance_m: s.on_bottom_m,
-                });
+                }),
+                _ => {}
             }
         }
         let block = log.block_position_m.as_deref().map(smooth);
@@ -713,6 +742,25 @@ mod tests {
             found[2].reason_text().contains("swung 9"),
             "{}",
             found[2].reason_text()
+        );
+    }
+
+    #[test]
+    fn a_bit_below_the_hole_bottom_is_depths_that_disagree_not_on_bottom() {
+        // The bit depth logged in feet and read as metres: 1.5 km below the hole.
+        let mut l = Log::new(0.3);
+        l.rest(10.0, 2000.0 / 0.3048, 3000.0);
+        l.start_up(40.0, 40.0, 2000.0 / 0.3048, 3000.0);
+        l.rest(5.0, 2000.0 / 0.3048, 3000.0);
+        let found = detect(&l.log, &DetectSettings::default());
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(codes(&found[0]), ["depths-disagree"]);
+        let text = found[0].reason_text();
+        assert!(
+            text.contains(
+                "the bit depth (6561.68 m) lies 3561.68 m below the hole depth (3000.00 m)"
+            ) && text.contains("other units"),
+            "{text}"
         );
     }
 }
