@@ -208,6 +208,23 @@ pub(crate) fn plain_words(message: &str) -> String {
             .map_or(s.len(), |e| name_start + e);
         s.replace_range(i..end, "expected a table");
     }
+    // An unknown key beside SI keys that field units may stand for: name those too
+    // (`length_feet` is neither `length_m` nor `length_ft`).
+    if s.starts_with("unknown key")
+        && let Some(i) = s.find("expected one of ")
+    {
+        let listed: Vec<&str> = s[i..].split('`').skip(1).step_by(2).collect();
+        let mut field: Vec<&str> = Vec::new();
+        for k in crate::field_units::FIELD_KEYS {
+            if listed.contains(&k.si) && !field.contains(&k.key) {
+                field.push(k.key);
+            }
+        }
+        if !field.is_empty() {
+            let names: Vec<String> = field.iter().map(|k| format!("`{k}`")).collect();
+            s.push_str(&format!(", or in field units {}", names.join(", ")));
+        }
+    }
     s
 }
 
@@ -236,6 +253,12 @@ mod tests {
         assert_eq!(
             plain_words("invalid type: integer `3`, expected struct FrictionSpec"),
             "invalid type: integer `3`, expected a table"
+        );
+        // The field-unit keys that may stand for the SI keys listed are named too.
+        assert_eq!(
+            plain_words("unknown field `length_feet`, expected one of `name`, `length_m`"),
+            "unknown key `length_feet`, expected one of `name`, `length_m`, or in field units \
+             `length_ft`"
         );
     }
 }

@@ -181,7 +181,12 @@ fn convert(field: &FieldKey, value: &DeValue<'_>) -> Result<f64, String> {
         }
     };
     match v {
-        Some(v) if v.is_finite() => Ok(v * field.factor),
+        // To 15 significant digits: the product of a decimal value and an exact
+        // factor is a decimal too (6 in is 0.1524 m), which the binary product misses by
+        // its last bit (0.15239999999999998) and every message and summary.json shows.
+        Some(v) if v.is_finite() => Ok(format!("{:.14e}", v * field.factor)
+            .parse()
+            .unwrap_or(v * field.factor)),
         Some(v) => Err(format!("{v} is not a finite number (in {})", field.unit)),
         None => Err(format!("expected a number (in {})", field.unit)),
     }

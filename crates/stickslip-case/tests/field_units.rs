@@ -190,7 +190,8 @@ fn a_case_in_field_units_is_its_si_twin() {
         1e-15,
         "od",
     );
-    assert_eq!(field.spec.string[1].length_m, Some(600.0 * 0.3048));
+    // 600 ft is 182.88 m exactly, not the binary product's 182.88000000000002.
+    assert_eq!(field.spec.string[1].length_m, Some(182.88));
     // Every field-unit key is in the case above, so each one is checked.
     for k in FIELD_KEYS {
         assert!(
@@ -273,14 +274,13 @@ fn set_takes_field_unit_keys() {
         &["string[1].length_ft=700", "well.mud_density_ppg=12"],
     )
     .unwrap();
-    assert_eq!(c.spec.string[1].length_m, Some(700.0 * 0.3048));
-    assert_eq!(
-        c.spec.well.mud_density_kg_m3,
-        Some(12.0 * stickslip::units::PPG_KG_M3)
-    );
+    // To 15 significant digits: 213.36 m exactly, the density within 1e-15.
+    assert_eq!(c.spec.string[1].length_m, Some(213.36));
+    let density = c.spec.well.mud_density_kg_m3.unwrap();
+    assert!((density / (12.0 * stickslip::units::PPG_KG_M3) - 1.0).abs() < 1e-15);
     // Over an SI key of the file, too.
     let c = load(SI, &["string[1].length_ft=700"]).unwrap();
-    assert_eq!(c.spec.string[1].length_m, Some(700.0 * 0.3048));
+    assert_eq!(c.spec.string[1].length_m, Some(213.36));
     let e = load(FIELD, &["string[1].length_ft=long"]).unwrap_err();
     assert_eq!(
         e,

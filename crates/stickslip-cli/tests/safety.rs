@@ -408,7 +408,11 @@ fn an_interrupted_run_whose_output_pipe_is_closed_still_stops() {
         }
         std::thread::sleep(Duration::from_millis(10));
     };
-    assert_eq!(status.and_then(|s| s.code()), Some(130), "stopped by the signal");
+    assert_eq!(
+        status.and_then(|s| s.code()),
+        Some(130),
+        "stopped by the signal"
+    );
     assert_eq!(entries(&dir), Vec::<String>::new(), "nothing left behind");
     fs::remove_dir_all(&dir).unwrap();
 }

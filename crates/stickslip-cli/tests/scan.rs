@@ -315,6 +315,58 @@ fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
     assert!((mu / TRUTH[0].1 - 1.0).abs() < 0.04, "mu {mu}");
 }
 
+/// A LAS log's rows with a NULL value are left out, and the scan names their lines; a
+/// log without a bit depth column names the names it looked for.
+#[test]
+fn a_scan_names_the_null_rows_it_left_out_and_the_depth_names_it_looked_for() {
+    let dir = scratch("nulls");
+    let las = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../stickslip-case/tests/data/rig-time-seconds.las")
+        .display()
+        .to_string();
+    let out = dir.join("out");
+    let case = example("well-b-reference.toml");
+    let o = stickslip(&[
+        "scan",
+        &case,
+        "--data",
+        &las,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("1 row left out for a NULL value, each a gap in time: line 34"),
+        "{err}"
+    );
+    let log = dir.join("no-depth.csv");
+    std::fs::write(
+        &log,
+        "time_s,top_drive_speed_rpm,torque_nm\n0,0,10\n0.1,0,10\n0.2,0,10\n",
+    )
+    .unwrap();
+    let out = dir.join("out2");
+    let o = stickslip(&[
+        "scan",
+        &case,
+        "--data",
+        log.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--quiet",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("has no bit depth column (looked for bit_depth_m, DBTM)"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let dir = scratch("bad");

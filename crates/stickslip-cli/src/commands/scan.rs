@@ -409,6 +409,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ..LogFormat::default()
     };
     let log = log::read(&args.data, &format)?;
+    if !log.null_lines.is_empty() {
+        let shown: Vec<String> = log
+            .null_lines
+            .iter()
+            .take(10)
+            .map(|l| l.to_string())
+            .collect();
+        let (n, plural) = (log.null_lines.len(), log.null_lines.len() > 1);
+        eprintln!(
+            "warning: {}: {n} row{} left out for a NULL value, each a gap in time: line{} {}{}",
+            args.data.display(),
+            if plural { "s" } else { "" },
+            if plural { "s" } else { "" },
+            shown.join(", "),
+            if n > 10 { ", ..." } else { "" }
+        );
+    }
     if log.bit_depth_m.is_none() {
         if args.depth_column.is_some() {
             let (line, names) = header_of(&args.data).unwrap_or((1, vec![]));
@@ -423,9 +440,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .into());
         }
         eprintln!(
-            "warning: {} has no column `{depth_column}`: every start-up is fitted at the case's \
-             bit depth, {} m (name the bit depth column with --depth-column)",
+            "warning: {} has no bit depth column (looked for {}): every start-up is fitted at \
+             the case's bit depth, {} m (name the bit depth column with --depth-column)",
             args.data.display(),
+            stickslip_case::columns::Channel::BitDepth.recognised(),
             loaded.spec.well.bit_depth_m
         );
     }
