@@ -1140,8 +1140,8 @@ pub fn fit(
         }
         None => (problem, horizon, (best, quadratic)),
     };
-    // Step 5, still above the noise floor (on the whole windows, or on those cut at
-    // the late horizon): a continuation in the windows' length. The initial window
+    // Step 5, still above the noise floor (on the windows compared: whole, or cut at
+    // either horizon): a continuation in the windows' length. The initial window
     // alone on the case's cells has a smooth error where the whole windows' is a
     // patchwork of slips, so the result is polished on it, then on windows half a
     // period longer at a time, each from the last; the end is polished and refined on
@@ -1196,7 +1196,12 @@ pub fn fit(
     // A result that misfits the build-up itself lies in a wrong valley from the
     // start, which the continuation from it does not leave: the search on the
     // build-up goes first.
-    let continuing = whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm;
+    // The continuation runs on the windows compared, whole or cut at either horizon:
+    // `SEED=2`'s #14 of the recovery benchmark, whose coarse results disagree on μ and
+    // whose windows end at the horizon of step 4, ended at μ +23.6 % at 6.8 times the
+    // floor while it ran on whole windows alone; after the continuation its search on
+    // the build-up finds a start it admits, and ends at μ +1.3 %.
+    let continuing = built_up && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm;
     let before = (continuing && built_up)
         .then(|| (current.0.values.clone(), build_up_error(&current.0.values)));
     let lead = before
@@ -1206,7 +1211,7 @@ pub fn fit(
     if let Some(own_nm) = lead {
         current = build_up_from(current, own_nm)?;
     }
-    if whole && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm {
+    if built_up && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm {
         current = continue_from(current)?;
     }
     if lead.is_none() && built_up && current.0.objective_nm > BUILD_UP_FACTOR * floor_nm {
@@ -1434,7 +1439,7 @@ pub const BUILD_UP_ADMISSION: f64 = 1.25;
 /// cut at its horizon.
 pub const RETRY_FACTOR: f64 = 3.0;
 
-/// A fit whose error, with the windows whole or cut at the late horizon, still
+/// A fit whose error on the windows compared (whole, or cut at either horizon) still
 /// exceeds this many times the record's noise floor goes through the continuation in
 /// the windows' length (module docs, step 5). On the recovery benchmark's own noise
 /// the fits end at 0.9-1.6 times the floor, but for #9 (3.5 times, on windows cut at

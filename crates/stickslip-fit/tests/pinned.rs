@@ -276,6 +276,21 @@ fn a_fit_far_above_the_noise_floor_that_the_model_predicts_is_led_to_the_truth_b
 }
 
 #[test]
+fn a_fit_whose_windows_end_at_the_first_horizon_is_led_by_growing_windows_too() {
+    // Record #14 (Well A, 2430 m, 47 rpm) with a third noise seed: its coarse results
+    // disagree on μ, so both windows end at the horizon of search step 4, and the
+    // search ends at μ +23.6 %, f_rat −19.1 % at 336 N m, 6.8 times the floor, on the
+    // valley μ f_rat ≈ constant. While the continuation ran on whole windows alone the
+    // fit stopped there (the search on the build-up admitted no start). Continued on
+    // its cut windows, then searched on the build-up from there, it ends at μ +1.3 %,
+    // f_rat −1.6 % at 191 N m.
+    let (_, result, values, truth) = fitted_with_noise(14, 2);
+    assert!(result.compared_until_s.is_some(), "the windows are cut");
+    assert_friction_within(&values, truth, 0.03);
+    assert!(!result.misfit);
+}
+
+#[test]
 fn a_fit_led_by_growing_windows_may_start_on_windows_cut_at_its_horizon() {
     // Record #8 (Well A, 3550 m, 58 rpm) with another noise seed: the search ends at
     // μ −3.3 % at 539 N m, 7.9 times its best error within ±2 % of the truth; the
