@@ -115,10 +115,12 @@ unit_enum!(
 
 unit_enum!(
     /// Unit of a torque column.
-    TorqueUnit, "a torque", "N.m, kN.m, ft-lbf or kft-lbf", {
+    TorqueUnit, "a torque", "N.m, daN.m, kN.m, ft-lbf or kft-lbf", {
         /// Newton metres (`N m`, `N.m`, `Nm`).
         #[default]
         NewtonMetre = 1.0, "N.m", ["N.m", "newton metre", "newton meter"],
+        /// Decanewton metres (`daN m`, `daN.m`, `daNm`), common on European rigs: 10 N m.
+        DecaNewtonMetre = 10.0, "daN.m", ["daN.m", "decanewton metre", "decanewton meter"],
         /// Kilonewton metres (`kN m`, `kN.m`, `kNm`): 1000 N m.
         KiloNewtonMetre = KILO, "kN.m", ["kN.m", "kilonewton metre", "kilonewton meter"],
         /// Foot-pounds force (`ft-lbf`, `ft lbf`, `lbf ft`, `ft-lb`): 1.355 817 948 N m.
@@ -970,6 +972,8 @@ mod tests {
             ("N.m", TorqueUnit::NewtonMetre.into(), 1.0),
             ("N m", TorqueUnit::NewtonMetre.into(), 1.0),
             ("Nm", TorqueUnit::NewtonMetre.into(), 1.0),
+            ("daN.m", TorqueUnit::DecaNewtonMetre.into(), 10.0),
+            ("DAN.M", TorqueUnit::DecaNewtonMetre.into(), 10.0),
             ("kN.m", TorqueUnit::KiloNewtonMetre.into(), 1000.0),
             ("KNM", TorqueUnit::KiloNewtonMetre.into(), 1000.0),
             ("kN·m", TorqueUnit::KiloNewtonMetre.into(), 1000.0),
@@ -1037,7 +1041,7 @@ mod tests {
         }
         assert_eq!(
             "psi".parse::<TorqueUnit>(),
-            Err("`psi` is not a torque unit; use N.m, kN.m, ft-lbf or kft-lbf".into())
+            Err("`psi` is not a torque unit; use N.m, daN.m, kN.m, ft-lbf or kft-lbf".into())
         );
         assert_eq!(
             "in".parse::<LengthUnit>(),

@@ -317,7 +317,7 @@ fn units_in_the_header_and_the_units_row_and_the_users_unit_wins() {
     assert!(
         e.starts_with(
             "r.csv, line 1, column 11: column TQA (psi): `psi` is not a torque unit; use N.m, \
-             kN.m, ft-lbf or kft-lbf (the unit of the torque); or give it with --torque-unit UNIT"
+             daN.m, kN.m, ft-lbf or kft-lbf (the unit of the torque); or give it with --torque-unit UNIT"
         ),
         "{e}"
     );

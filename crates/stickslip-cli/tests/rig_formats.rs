@@ -96,7 +96,7 @@ fn a_rig_record_in_kn_m_with_mnemonics_fits_as_the_si_record() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("`psi` is not a torque unit; use N.m, kN.m, ft-lbf or kft-lbf"),
+        err.contains("`psi` is not a torque unit; use N.m, daN.m, kN.m, ft-lbf or kft-lbf"),
         "{err}"
     );
 }

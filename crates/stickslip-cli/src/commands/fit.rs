@@ -86,7 +86,7 @@ pub struct Args {
     /// header or units row (default: the record's unit, else rpm).
     #[arg(long, value_name = "UNIT", value_parser = clap::value_parser!(SpeedUnitArg))]
     pub speed_unit: Option<SpeedUnitArg>,
-    /// Unit of the torque column, N.m, kN.m, ft-lbf or kft-lbf; wins over a unit in the
+    /// Unit of the torque column, N.m, daN.m, kN.m, ft-lbf or kft-lbf; wins over a unit in the
     /// record's header or units row (default: the record's unit, else N.m).
     #[arg(long, value_name = "UNIT", value_parser = clap::value_parser!(TorqueUnitArg))]
     pub torque_unit: Option<TorqueUnitArg>,

@@ -85,7 +85,7 @@ pub struct Args {
     /// units row or LAS curve (default: the log's unit, else rpm).
     #[arg(long, value_name = "UNIT", value_parser = parse_speed_unit)]
     pub speed_unit: Option<SpeedUnit>,
-    /// Unit of the torque column, N.m, kN.m, ft-lbf or kft-lbf; wins over a unit in
+    /// Unit of the torque column, N.m, daN.m, kN.m, ft-lbf or kft-lbf; wins over a unit in
     /// the log (default: the log's unit, else N.m).
     #[arg(long, value_name = "UNIT", value_parser = parse_torque_unit)]
     pub torque_unit: Option<TorqueUnit>,
