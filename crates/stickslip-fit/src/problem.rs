@@ -1283,7 +1283,8 @@ pub fn rest_offset_nm(record: &Trend) -> Option<f64> {
     let smooth = moving_average(t, w, REST_SPEED_AVERAGE_S, Ends::Shrink);
     let limit = REST_FLOOR_RPM * RPM;
     let t0 = *t.first()?;
-    let whole = t.partition_point(|&x| x < t0 + 0.5 * REST_SPEED_AVERAGE_S - edge_tolerance_s(t));
+    let first_whole_s = t0 + 0.5 * REST_SPEED_AVERAGE_S - edge_tolerance_s(t);
+    let whole = t.partition_point(|&x| x < first_whole_s);
     let rise = whole + smooth[whole..].iter().position(|v| v.abs() > limit)?;
     let end_s = t[rise] - OFFSET_MARGIN_S;
     let rows = t.partition_point(|&x| x < end_s);

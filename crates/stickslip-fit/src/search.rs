@@ -1202,8 +1202,7 @@ pub fn fit(
     // floor while it ran on whole windows alone; after the continuation its search on
     // the build-up finds a start it admits, and ends at μ +1.3 %.
     let continuing = built_up && current.0.objective_nm > CONTINUATION_FACTOR * floor_nm;
-    let before = (continuing && built_up)
-        .then(|| (current.0.values.clone(), build_up_error(&current.0.values)));
+    let before = continuing.then(|| (current.0.values.clone(), build_up_error(&current.0.values)));
     let lead = before
         .as_ref()
         .map(|(_, own_nm)| *own_nm)

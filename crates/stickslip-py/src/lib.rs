@@ -765,9 +765,10 @@ fn scan(
             ));
         }
         (None, None) => Some(format!(
-            "{} has no column `{depth}`: every start-up is fitted at the case's bit depth, \
-             {} m (name the bit depth column with depth_column=)",
+            "{} has no bit depth column (looked for {}): every start-up is fitted at the case's \
+             bit depth, {} m (name the bit depth column with depth_column=)",
             path.display(),
+            stickslip_case::columns::Channel::BitDepth.recognised(),
             case.loaded.spec.well.bit_depth_m
         )),
     };

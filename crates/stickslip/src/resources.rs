@@ -120,6 +120,9 @@ impl Estimate {
         let memory = self.memory_bytes * parallel as f64;
         let time = self.time_s * runs as f64 / parallel as f64;
         let (over_memory, over_time) = (memory > limits.max_memory_bytes, time > limits.max_time_s);
+        if !over_memory && !over_time {
+            return Ok(());
+        }
         let both = over_memory && over_time;
         // What is needed, the limit and its option, of each limit exceeded.
         let mut exceeded: Vec<(String, String, &str)> = Vec::new();
@@ -161,9 +164,6 @@ impl Estimate {
                 ),
                 "--max-hours",
             ));
-        }
-        if exceeded.is_empty() {
-            return Ok(());
         }
         let what = match (over_memory, over_time) {
             (true, false) if parallel > 1 => format!("{parallel} runs at once"),

@@ -416,12 +416,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .take(10)
             .map(|l| l.to_string())
             .collect();
-        let (n, plural) = (log.null_lines.len(), log.null_lines.len() > 1);
+        let n = log.null_lines.len();
+        let s = if n > 1 { "s" } else { "" };
         eprintln!(
-            "warning: {}: {n} row{} left out for a NULL value, each a gap in time: line{} {}{}",
+            "warning: {}: {n} row{s} left out for a NULL value, each a gap in time: line{s} {}{}",
             args.data.display(),
-            if plural { "s" } else { "" },
-            if plural { "s" } else { "" },
             shown.join(", "),
             if n > 10 { ", ..." } else { "" }
         );
