@@ -124,7 +124,9 @@
 //!    the build-up about as well as the result does ([`BUILD_UP_ADMISSION`]: the
 //!    coarse model misranks some points), continued as above, from the build-up
 //!    through the break-off peak to the compared windows; the better end is polished
-//!    and refined, and a lower result goes on. The continuation from the result
+//!    and refined, and a lower result goes on. A start whose continuation comes back
+//!    within [`REJOIN_FRACTION`] of the result's μ and f_rat after a stage has found
+//!    the result's own valley again and is not continued further. The continuation from the result
 //!    cannot leave a valley whose initial window is wrong too: on recovery record #20
 //!    (3790 m, 36 rpm) every step before ends at μ −39.6 %, f_rat +72 %, ω_c at its
 //!    bound 0.1 with 2022 N m, 30 times the best error within ±2 % of the truth
@@ -1151,8 +1153,8 @@ pub fn fit(
         scorer.plan(
             ends_s.len() * (1 + polish_runs(STAGE_POLISH_EVALUATIONS)) + 1 + polishing + refinement,
         );
-        let start = continuation(&scorer, problem, &current.0.values, &ends_s, settings)?;
-        descend(problem, current, Some(start), true)
+        let start = continuation(&scorer, problem, &current.0.values, &ends_s, settings, None)?;
+        descend(problem, current, start, true)
     };
     // Step 5, a search on the build-up to the break-off, its best points continued to
     // the compared windows (module docs).
@@ -1183,9 +1185,13 @@ pub fn fit(
         );
         let continued = starts
             .iter()
-            .map(|start| continuation(&scorer, problem, &start.values, &ends_s, settings))
+            .map(|start| {
+                let rejoin = Some(current.0.values.as_slice());
+                continuation(&scorer, problem, &start.values, &ends_s, settings, rejoin)
+            })
             .collect::<Result<Vec<_>, FitError>>()?
             .into_iter()
+            .flatten()
             .min_by(|a, b| a.objective_nm.total_cmp(&b.objective_nm));
         descend(problem, current, continued, true)
     };
@@ -1285,25 +1291,40 @@ fn continuation_ends_s(problem: &Problem, first: &[f64]) -> Vec<f64> {
 
 /// A continuation in the windows' length (module docs, step 5): `from` polished on
 /// the windows ending at each of `ends_s` in turn, each polish from the last; the end
-/// evaluated on the compared windows.
+/// evaluated on the compared windows. None when a stage ends within
+/// [`REJOIN_FRACTION`] of `rejoin`'s μ and f_rat (a result the continuation would
+/// come back to).
 fn continuation<F: Fn(SearchProgress) + Sync>(
     scorer: &Scorer<'_, F>,
     problem: &Problem,
     from: &[f64],
     ends_s: &[f64],
     settings: &SearchSettings,
-) -> Result<Evaluation, FitError> {
+    rejoin: Option<&[f64]>,
+) -> Result<Option<Evaluation>, FitError> {
     let stage_settings = SearchSettings {
         polish_evaluations: STAGE_POLISH_EVALUATIONS,
         ..settings.clone()
+    };
+    let bounds = problem.parameters();
+    let rejoined = |values: &[f64], result: &[f64]| {
+        bounds.iter().enumerate().all(|(j, b)| {
+            !matches!(
+                b.parameter,
+                Parameter::StaticCoefficient | Parameter::DynamicRatio
+            ) || (values[j] - result[j]).abs() <= REJOIN_FRACTION * result[j].abs()
+        })
     };
     let mut led = from.to_vec();
     for &end_s in ends_s {
         let stage = problem.until(end_s);
         let seed = scorer.evaluate(&stage, &led, f64::INFINITY);
         led = polish(scorer, &stage, &seed, &stage_settings, true)?.values;
+        if rejoin.is_some_and(|result| rejoined(&led, result)) {
+            return Ok(None);
+        }
     }
-    Ok(scorer.evaluate(problem, &led, f64::INFINITY))
+    Ok(Some(scorer.evaluate(problem, &led, f64::INFINITY)))
 }
 
 /// The starts of the search on the build-up (module docs, step 5): a grid on the
@@ -1417,13 +1438,25 @@ pub const BUILD_UP_DYNAMIC_FACTORS: [f64; BUILD_UP_POINTS[0]] = [0.94, 0.97, 1.0
 /// `SEED=1`, at 2-4 s more each.
 pub const BUILD_UP_STARTS: usize = 1;
 
+/// A start of the search on the build-up is not continued past a stage that ends
+/// within this fraction of the result's μ and of its f_rat (module docs, step 5): it
+/// is back in the result's valley, about 1 % wide in μ, and would end there.
+/// `SEED=1`'s #13 of the recovery benchmark, whose steps 1-4 end at μ −0.0 % but at
+/// twice the floor, comes back after two of its seven stages (μ +0.2 %, f_rat
+/// +0.7 %); the fit ends where it did with 4569 simulations instead of 4924. At 1 %
+/// it changes no estimate of the benchmark's 96 records (four noises); on its #3 at
+/// 200 cells (`tests/refits.rs`) the fit ends at μ 0.20526 and 114.75 N m instead of
+/// 0.20513 and 114.68 N m, where the start stopped would have ended.
+pub const REJOIN_FRACTION: f64 = 0.01;
+
 /// A start of the search on the build-up is continued only when on the case's cells
 /// its error on the build-up is at most this many times the fit's own there (module
 /// docs, step 5). On #9 of the recovery benchmark (3770 m, 70 rpm; the tracked
 /// drive's bias keeps every fit of it at 2-7 times the floor) the build-up grid's
 /// best point, at ω_c 0.17-0.18, gives 1.6-5.7 times the fit's error on the case's
 /// cells with each of the four noises, and its continuation, 2-4 s, never ended
-/// lower. Of the starts that did lead somewhere, `SEED=1`'s #14 lies closest, at 1.08
+/// lower (since the change of the moving average's edges #9 reaches the search on
+/// the build-up with three of the four, at 2.8-3.3 times). Of the starts that did lead somewhere, `SEED=1`'s #14 lies closest, at 1.08
 /// times (43 N m against 40), and ends at μ +0.1 % from the fit's −0.8 %.
 pub const BUILD_UP_ADMISSION: f64 = 1.25;
 

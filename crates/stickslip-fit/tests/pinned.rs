@@ -109,17 +109,35 @@ fn a_misfit_on_the_build_up_is_led_to_the_truth_from_the_build_up() {
 
 #[test]
 fn a_start_that_the_coarse_model_misranks_is_not_continued() {
-    // Record #9 (Well B, 3770 m, 70 rpm) with another noise seed: the tracked
-    // drive's bias keeps the fit at 2.4 times the floor, μ −1.3 %, so the search on
-    // the build-up runs. Its grid's best point on the coarse model, at ω_c 0.17, fits
-    // the build-up on the case's cells 4 times worse than the result does (247 N m
-    // against 58), and its continuation (241 simulations on the case's cells) never
-    // ended lower: the fit skips it, 4825 simulations instead of 5066, and ends where
-    // it would have.
-    let (_, result, values, truth) = fitted_with_noise(9, 1);
-    assert_friction_within(&values, truth, 0.03);
+    // Record #9 (Well B, 3770 m, 70 rpm) with its own noise: the tracked drive's
+    // bias keeps the fit at 4.9 times the floor after the continuation, μ −0.8 %, so
+    // the search on the build-up runs. Its grid's best point on the coarse model, at
+    // μ 0.58 and ω_c 0.15, fits the build-up on the case's cells 2.8 times worse than
+    // the result does (273 N m against 97): the fit does not continue it, 5158
+    // simulations instead of 5558 (measured with the admission switched off), and
+    // ends where it would have.
+    let (result, truth) = fitted(9);
+    let values: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
+    assert_friction_within(&values, truth, 0.015);
     assert!(
-        result.simulations < 4950,
+        result.simulations < 5350,
+        "{} simulations",
+        result.simulations
+    );
+}
+
+#[test]
+fn a_start_that_comes_back_to_the_result_is_not_continued_further() {
+    // Record #13 (Well B, 2200 m, 34 rpm) with another noise seed: steps 1-4 end at
+    // μ −0.0 %, f_rat +0.4 %, but at 98 N m, twice the floor (the best error within
+    // ±2 % of the truth is 147 N m), so the continuation and the search on the
+    // build-up both run. The build-up's start comes back within 1 % of the result's
+    // μ and f_rat after two of its seven stages: the fit stops it there, 4569
+    // simulations instead of 4924, and ends where it did.
+    let (_, result, values, truth) = fitted_with_noise(13, 1);
+    assert_friction_within(&values, truth, 0.006);
+    assert!(
+        (4400..4750).contains(&result.simulations),
         "{} simulations",
         result.simulations
     );

@@ -78,10 +78,12 @@ fn the_noise_is_added_to_the_record_itself() {
 fn refits_without_noise_added_stay_at_the_estimates() {
     // Benchmark record #3 on 200 cells: with no noise added, each refit sets the
     // record up as the fit did (windows, offset) and stays at its estimates: within
-    // 0.05 %, where a record set up otherwise moves them by more. Not exactly: since
-    // the search on the build-up (search step 5) runs on this record, its result is
-    // no longer a fixed point of the refits' polish and refinement, which move it by
-    // 0.02 % in μ (0.20513 to 0.20508).
+    // 0.05 %, where a record set up otherwise moves them by more. The search on the
+    // build-up (search step 5) runs on this record; while it ran its start to the
+    // end, the fit ended at μ 0.20513, which the refits' polish and refinement moved
+    // by 0.02 % (to 0.20508). Since it stops that start where it comes back to the
+    // result, the fit ends at 0.20526 (f_rat 0.6806, ω_c 1.739, 114.75 N m instead
+    // of 114.68), which they keep exactly.
     let (_, p) = problem(3, 1.0, 200);
     let result = fitted(&p);
     let v: Vec<f64> = result.estimates.iter().map(|e| e.value).collect();
@@ -104,10 +106,11 @@ fn refits_without_noise_added_stay_at_the_estimates() {
         "{:?}",
         none.uncertainty
     );
-    // With the record's own noise added, they move.
+    // With the record's own noise added, they move: by 0.21 % in μ, 0.045 % in f_rat
+    // and 1.2 % in ω_c.
     let own = refits(&p, &result, &SearchSettings::default(), 2, &|_| {}).unwrap();
     assert!(
-        own.uncertainty.iter().zip(&v).all(|(u, e)| *u > 5e-4 * e),
+        own.uncertainty.iter().zip(&v).all(|(u, e)| *u > 2.5e-4 * e),
         "{:?}",
         own.uncertainty
     );
