@@ -126,11 +126,12 @@
 //!    through the break-off peak to the compared windows; the better end is polished
 //!    and refined, and a lower result goes on. A start whose continuation comes back
 //!    within [`REJOIN_FRACTION`] of the result's μ and f_rat after a stage has found
-//!    the result's own valley again and is not continued further. The continuation from the result
-//!    cannot leave a valley whose initial window is wrong too: on recovery record #20
-//!    (3790 m, 36 rpm) every step before ends at μ −39.6 %, f_rat +72 %, ω_c at its
-//!    bound 0.1 with 2022 N m, 30 times the best error within ±2 % of the truth
-//!    (67 N m); from the build-up the fit ends at μ −0.3 %, f_rat +0.3 % at 59 N m.
+//!    the result's own valley again and is not continued further. The continuation
+//!    from the result cannot leave a valley whose initial window is wrong too: on
+//!    recovery record #20 (3790 m, 36 rpm) every step before ends at μ −39.6 %, f_rat
+//!    +72 %, ω_c at its bound 0.1 with 2022 N m, 30 times the best error within ±2 %
+//!    of the truth (67 N m); from the build-up the fit ends at μ −0.3 %, f_rat +0.3 %
+//!    at 59 N m.
 //!    On #6 (3090 m, 32 rpm) from μ +12.1 % at 381 N m to μ −0.1 % at 52 N m (55).
 //!    It costs some 3000-4000 simulations, most of them a few seconds of record on
 //!    the coarse model, and the continuation's few hundred on the case's cells.
@@ -1446,7 +1447,7 @@ pub const BUILD_UP_STARTS: usize = 1;
 /// +0.7 %); the fit ends where it did with 4569 simulations instead of 4924. At 1 %
 /// it changes no estimate of the benchmark's 96 records (four noises); on its #3 at
 /// 200 cells (`tests/refits.rs`) the fit ends at μ 0.20526 and 114.75 N m instead of
-/// 0.20513 and 114.68 N m, where the start stopped would have ended.
+/// 0.20513 and 114.68 N m, where the stopped start would have led.
 pub const REJOIN_FRACTION: f64 = 0.01;
 
 /// A start of the search on the build-up is continued only when on the case's cells
@@ -1456,8 +1457,9 @@ pub const REJOIN_FRACTION: f64 = 0.01;
 /// best point, at ω_c 0.17-0.18, gives 1.6-5.7 times the fit's error on the case's
 /// cells with each of the four noises, and its continuation, 2-4 s, never ended
 /// lower (since the change of the moving average's edges #9 reaches the search on
-/// the build-up with three of the four, at 2.8-3.3 times). Of the starts that did lead somewhere, `SEED=1`'s #14 lies closest, at 1.08
-/// times (43 N m against 40), and ends at μ +0.1 % from the fit's −0.8 %.
+/// the build-up with three of the four, at 2.8-3.3 times). Of the starts that did
+/// lead somewhere, `SEED=1`'s #14 lies closest, at 1.08 times (43 N m against 40),
+/// and ends at μ +0.1 % from the fit's −0.8 %.
 pub const BUILD_UP_ADMISSION: f64 = 1.25;
 
 /// A fit whose error, with the windows whole, exceeds this many times the record's
