@@ -601,10 +601,44 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
             .or_else(|| table.names.iter().position(loose))
     };
     match found {
-        Some(c) => Ok(Some(c)),
+        Some(c) => {
+            // Two columns of one name: the file does not say which is meant.
+            let key = |n: &String| name_key(split_unit(n).0);
+            match (0..table.names.len())
+                .find(|&j| j != c && key(&table.names[j]) == key(&table.names[c]))
+            {
+                Some(j) => Err(table.fail(
+                    table.source.line(table.header_line),
+                    format!(
+                        "columns {} and {} are both named `{}`: which one is {} is not \
+                         clear; rename or remove one",
+                        c.min(j) + 1,
+                        c.max(j) + 1,
+                        split_unit(&table.names[c]).0,
+                        w.channel.describe()
+                    ),
+                )),
+                None => Ok(Some(c)),
+            }
+        }
         None if !w.required => Ok(None),
         None => {
             let names = table.names.join(", ");
+            // One name holding separators of another kind: only commas separate.
+            let separator = match table.layout {
+                Layout::Csv if table.names.len() == 1 => [(';', "semicolons"), ('\t', "tabs")]
+                    .into_iter()
+                    .find(|(c, _)| table.names[0].contains(*c))
+                    .map(|(_, what)| {
+                        format!(
+                            " (columns are separated by commas, and this header has {what}: \
+                             save the file as comma-separated, with a point for the decimal \
+                             mark)"
+                        )
+                    }),
+                _ => None,
+            }
+            .unwrap_or_default();
             let message = if w.by_recognition() {
                 // Where a unit goes: a LAS curve has its own unit field.
                 let units = match table.layout {
@@ -619,8 +653,8 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
                     Layout::Las { .. } => String::new(),
                 };
                 format!(
-                    "no column for {}: {} {names}; recognised: {} (any case{units}); name the \
-                     column with {} NAME",
+                    "no column for {}: {} {names}{separator}; recognised: {} (any case{units}); \
+                     name the column with {} NAME",
                     w.channel.describe(),
                     table.names_are,
                     w.channel.recognised(),
@@ -628,7 +662,7 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
                 )
             } else {
                 format!(
-                    "no column `{}` ({} {names}); name another with {} NAME",
+                    "no column `{}` ({} {names}{separator}); name another with {} NAME",
                     w.name, table.names_are, w.option
                 )
             };
@@ -926,6 +960,11 @@ fn not_a_time(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Ca
     )
 }
 
+/// The largest magnitude a data cell may have, in the file's units: beyond any
+/// torque, speed, depth or load a rig records, and small enough that the squares a
+/// fit sums stay finite.
+const MAX_MAGNITUDE: f64 = 1e15;
+
 fn number(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Result<f64, CaseError> {
     let text = cell.text.trim();
     let at = || table.at(line, cell.column);
@@ -933,7 +972,14 @@ fn number(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Result
         return Err(table.fail(at(), format!("column {name}: the cell is empty")));
     }
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) if v.is_finite() && v.abs() <= MAX_MAGNITUDE => Ok(v),
+        Ok(v) if v.is_finite() => Err(table.fail(
+            at(),
+            format!(
+                "column {name}: `{text}` is beyond any measurement (its magnitude is above \
+                 {MAX_MAGNITUDE:e})"
+            ),
+        )),
         Ok(_) => Err(table.fail(
             at(),
             format!("column {name}: `{text}` is not a finite number"),

@@ -19,6 +19,11 @@ pub(crate) struct SourceText {
 
 impl SourceText {
     pub fn new(path: &Path, text: String) -> Self {
+        // A byte-order mark (spreadsheets write one) is no part of the text.
+        let text = match text.strip_prefix('\u{feff}') {
+            Some(rest) => rest.to_string(),
+            None => text,
+        };
         let line_starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();

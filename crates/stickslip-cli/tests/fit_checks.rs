@@ -68,6 +68,36 @@ fn rejected(window: &str, wanted: &[&str]) {
 }
 
 #[test]
+fn the_search_options_are_refused_in_the_users_words_before_any_work() {
+    let (case, record) = bundled();
+    let out = scratch("options").join("out");
+    let out_s = out.to_str().unwrap();
+    for (option, value, message) in [
+        (
+            "--starts",
+            "0",
+            "--starts 0: a fit needs at least 1 local search",
+        ),
+        (
+            "--coarse-cells",
+            "9",
+            "--coarse-cells 9: the coarse model needs at least 10 cells",
+        ),
+        (
+            "--period-s",
+            "0",
+            "--period-s 0: must be a number of seconds greater than 0",
+        ),
+    ] {
+        let o = stickslip(&fit_args(&record, &case, out_s, &[option, value]));
+        assert_eq!(o.status.code(), Some(2), "{option} {value}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("error: {message}")), "{err}");
+        assert!(!out.exists());
+    }
+}
+
+#[test]
 fn a_window_that_starts_with_the_top_drive_turning_is_refused() {
     rejected(
         "40:41",

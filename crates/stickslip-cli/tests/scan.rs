@@ -315,6 +315,42 @@ fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
     assert!((mu / TRUTH[0].1 - 1.0).abs() < 0.04, "mu {mu}");
 }
 
+#[test]
+fn a_start_up_the_fit_does_not_reproduce_says_so() {
+    // The test log's torque in N m read as kN m, as a wrong units row would have it:
+    // no friction reproduces a thousand times the torque, and every fitted start-up
+    // says so on the console and in its reason cell, with the error and the floor.
+    let dir = scratch("misfit");
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let case = example("well-b-reference.toml");
+    let out = dir.join("scan");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let extra = ["--drive", "tracked-speed", "--torque-unit", "kN.m"];
+    let mut args = scan_args(log_s, out_s, &extra);
+    args.insert(1, &case);
+    let stdout = ok(&args);
+    let rows = startups(&out);
+    let fitted: Vec<_> = rows.iter().filter(|r| r["status"] == "fitted").collect();
+    assert_eq!(fitted.len(), TRUTH.len(), "{rows:?}");
+    for r in fitted {
+        let rms: f64 = r["rms_error_nm"].parse().unwrap();
+        assert!(rms > 1e5, "{r:?}");
+        assert!(
+            r["reason"].contains("the fit does not reproduce the record: its error of")
+                && r["reason"].contains("times the"),
+            "{r:?}"
+        );
+    }
+    assert_eq!(
+        stdout
+            .matches("the fit does not reproduce the record")
+            .count(),
+        TRUTH.len(),
+        "{stdout}"
+    );
+}
+
 /// A LAS log's rows with a NULL value are left out, and the scan names their lines; a
 /// log without a bit depth column names the names it looked for.
 #[test]
@@ -414,6 +450,24 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
         err.contains("error: --axial-tolerance-m 0: must be a number greater than 0"),
         "{err}"
     );
+    // A lead that leaves no record after the rise is refused, with the most allowed.
+    let mut args = scan_args(
+        log_s,
+        out_s,
+        &["--torque-column", "Torque", "--lead-s", "70"],
+    );
+    args.insert(1, &case);
+    let o = stickslip(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(
+            "error: --lead-s 70: a start-up's record lasts 60 s at most (the longest record), \
+             and at least 5 s of it must follow the rise: at most 55 s"
+        ),
+        "{err}"
+    );
+    assert!(!out.exists());
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! coefficient, the dynamic ratio and the threshold speed (and optionally the
 //! locked-in torque) from a recorded start-up (paper section 5.2).
 
-use super::{CaseArgs, counted};
+use super::{BadOption, CaseArgs, counted};
 use crate::plots::{self, ErrorMapsPlot, FitPlot};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -347,8 +347,36 @@ struct RefitsJson {
     wall_time_s: f64,
 }
 
+/// The search's options, in the user's words, before any file is read (the search
+/// checks its settings again in its own).
+fn check_options(args: &Args) -> Result<(), BadOption> {
+    let bad = |option: String, message: &str| {
+        Err(BadOption {
+            option,
+            message: message.into(),
+        })
+    };
+    if args.starts == Some(0) {
+        return bad("--starts 0".into(), "a fit needs at least 1 local search");
+    }
+    if let Some(c) = args.coarse_cells.filter(|&c| c < 10) {
+        return bad(
+            format!("--coarse-cells {c}"),
+            "the coarse model needs at least 10 cells",
+        );
+    }
+    if let Some(p) = args.period_s.filter(|p| !(p.is_finite() && *p > 0.0)) {
+        return bad(
+            format!("--period-s {p}"),
+            "must be a number of seconds greater than 0",
+        );
+    }
+    Ok(())
+}
+
 /// Run the command.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    check_options(args)?;
     // Checked below against the trials it runs.
     let loaded = args.case.load_unchecked()?;
     let default = RecordFormat::default();

@@ -786,6 +786,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                         loose.join(", ")
                     );
                     println!("{}", line.trim_end());
+                    if !f.note.is_empty() {
+                        println!("  {:>8}  {}", "", f.note);
+                    }
                 }
                 None => println!(
                     "  {:>8}  {:>9.1}  failed: {}",

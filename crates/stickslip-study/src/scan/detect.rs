@@ -124,6 +124,17 @@ impl DetectSettings {
                 stickslip_fit::problem::MIN_DURATION_S
             ));
         }
+        // The record starts lead_s before the rise and lasts max_record_s at most.
+        let most_lead_s = self.max_record_s - stickslip_fit::problem::MIN_DURATION_S;
+        if self.lead_s > most_lead_s {
+            return Err(format!(
+                "lead_s = {}: a start-up's record lasts {} s at most (the longest record), \
+                 and at least {} s of it must follow the rise: at most {most_lead_s} s",
+                self.lead_s,
+                self.max_record_s,
+                stickslip_fit::problem::MIN_DURATION_S
+            ));
+        }
         Ok(())
     }
 }

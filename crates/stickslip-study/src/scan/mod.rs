@@ -575,9 +575,24 @@ impl<'a> Scan<'a> {
                 rms_error_nm: r.best.objective_nm,
                 compared_until_s: r.compared_until_s,
                 simulations: r.simulations + refitted.as_ref().map_or(0, |f| f.simulations),
-                note: stickslip_fit::report::Warning::of_dropouts(p.speed_dropouts())
-                    .map(|w| w.to_string())
+                note: r
+                    .misfit
+                    .then(|| {
+                        format!(
+                            "the fit does not reproduce the record: its error of {:.0} N m RMS \
+                             is {:.0} times the {:.0} N m that the record's torque noise alone \
+                             leaves, so no estimate is pinned; check the case against the well \
+                             at this depth and the log's units",
+                            r.best.objective_nm,
+                            r.best.objective_nm / r.noise_floor_nm,
+                            r.noise_floor_nm
+                        )
+                    })
                     .into_iter()
+                    .chain(
+                        stickslip_fit::report::Warning::of_dropouts(p.speed_dropouts())
+                            .map(|w| w.to_string()),
+                    )
                     .chain(refit_note)
                     .collect::<Vec<_>>()
                     .join("; "),

@@ -1,0 +1,100 @@
+//! What spreadsheets and hand edits do to a record: a byte-order mark, semicolons,
+//! two columns of one name, a value beyond any measurement. Each is read as meant or
+//! refused with its line and what to do.
+
+use stickslip_case::record::{self, RecordFormat};
+
+/// `text` written to a fresh file named `name` and read as a record.
+fn read(name: &str, text: &str) -> Result<record::Record, String> {
+    let dir = std::env::temp_dir().join(format!("stickslip-exports-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    let out = record::read(&path, &RecordFormat::default()).map_err(|e| e.to_string());
+    std::fs::remove_file(&path).unwrap();
+    out
+}
+
+/// A record of 30 rows at 10 Hz, the torque cell(s) of row `k` from `torque(k)`.
+fn rows(header: &str, separator: &str, torque: impl Fn(usize) -> String) -> String {
+    let mut text = format!("{header}\n");
+    for k in 0..30 {
+        let cells = [format!("{:.1}", 0.1 * k as f64), "40.0".into(), torque(k)];
+        text.push_str(&cells.join(separator));
+        text.push('\n');
+    }
+    text
+}
+
+const HEADER: &str = "time_s,top_drive_speed_rpm,torque_nm";
+
+#[test]
+fn a_byte_order_mark_is_no_part_of_the_header() {
+    let plain = read("plain.csv", &rows(HEADER, ",", |k| format!("{}", 100 * k))).unwrap();
+    let marked = format!("\u{feff}{}", rows(HEADER, ",", |k| format!("{}", 100 * k)));
+    let with_mark = read("marked.csv", &marked).unwrap();
+    assert_eq!(with_mark.trend.time_s, plain.trend.time_s);
+    assert_eq!(with_mark.trend.motor_torque_nm, plain.trend.motor_torque_nm);
+    // With Windows line ends too, as Excel writes them.
+    let crlf = marked.replace('\n', "\r\n");
+    let with_crlf = read("crlf.csv", &crlf).unwrap();
+    assert_eq!(with_crlf.trend.motor_torque_nm, plain.trend.motor_torque_nm);
+}
+
+#[test]
+fn a_semicolon_separated_file_is_told_to_use_commas() {
+    let text = rows(&HEADER.replace(',', ";"), ";", |k| format!("{},5", k));
+    let e = read("semi.csv", &text).unwrap_err();
+    assert!(e.contains("semi.csv, line 1"), "{e}");
+    assert!(
+        e.contains("columns are separated by commas, and this header has semicolons"),
+        "{e}"
+    );
+}
+
+#[test]
+fn two_columns_of_one_name_are_refused() {
+    let text = rows("time_s,top_drive_speed_rpm,torque_nm,torque_nm", ",", |k| {
+        format!("{},{}", 100 * k, 200 * k)
+    });
+    let e = read("twice.csv", &text).unwrap_err();
+    assert!(e.contains("twice.csv, line 1"), "{e}");
+    assert!(
+        e.contains("columns 3 and 4 are both named `torque_nm`"),
+        "{e}"
+    );
+    // One name with a unit and one without is the same name.
+    let text = rows(
+        "time_s,torque_nm,top_drive_speed_rpm,torque_nm (kN.m)",
+        ",",
+        |k| format!("{},{}", 100 * k, 200 * k),
+    );
+    let e = read("twice-units.csv", &text).unwrap_err();
+    assert!(
+        e.contains("columns 2 and 4 are both named `torque_nm`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_value_beyond_any_measurement_is_refused_at_its_cell() {
+    let text = rows(HEADER, ",", |k| {
+        if k == 17 {
+            "1e300".into()
+        } else {
+            format!("{}", 100 * k)
+        }
+    });
+    let e = read("huge.csv", &text).unwrap_err();
+    // Row 17 is line 19 (after the header); the torque is the third cell.
+    assert!(e.contains("huge.csv, line 19, column 10"), "{e}");
+    assert!(e.contains("`1e300` is beyond any measurement"), "{e}");
+    // A large torque that a rig could log is read.
+    let text = rows(HEADER, ",", |k| {
+        if k == 17 { "9.9e5".into() } else { "0".into() }
+    });
+    assert_eq!(
+        read("large.csv", &text).unwrap().trend.motor_torque_nm[17],
+        9.9e5
+    );
+}
