@@ -225,6 +225,17 @@ impl ColumnUnit {
         }
     }
 
+    /// The unit as written in messages.
+    fn name(self) -> &'static str {
+        match self {
+            ColumnUnit::Time(u) => u.name(),
+            ColumnUnit::Speed(u) => u.name(),
+            ColumnUnit::Torque(u) => u.name(),
+            ColumnUnit::Length(u) => u.name(),
+            ColumnUnit::Force(u) => u.name(),
+        }
+    }
+
     /// The text as a unit of the same quantity as `self`.
     fn parse_like(self, text: &str) -> Result<ColumnUnit, String> {
         Ok(match self {
@@ -372,6 +383,9 @@ pub(crate) struct Table<'s> {
     pub names: Vec<String>,
     /// The units the file gives, per column.
     pub units: Vec<Option<UnitText>>,
+    /// A CSV's units row where it gives a unit beside the header's own, per column:
+    /// both must say the same.
+    pub row_units: Vec<Option<UnitText>>,
     /// The data lines: 1-based line number and text.
     pub rows: Vec<(usize, &'s str)>,
     /// LAS: the index curve is a time (its unit a time unit) and may stand for the
@@ -414,10 +428,12 @@ impl<'s> Table<'s> {
             units.push(unit);
         }
         let mut rows: Vec<(usize, &str)> = lines.collect();
+        let mut row_units = vec![None; units.len()];
         if let Some(&(line, raw)) = rows.first() {
             let cells: Vec<String> = csv::split(raw).into_iter().map(csv::unquote).collect();
             let is_value = |c: &String| {
                 c.parse::<f64>().is_ok()
+                    || decimal_comma(c)
                     || parse_date_time(c).is_some()
                     || parse_date(c).is_some()
                     || parse_clock(c).is_some()
@@ -428,11 +444,17 @@ impl<'s> Table<'s> {
                         .trim_start_matches(['(', '['])
                         .trim_end_matches([')', ']'])
                         .trim();
-                    if units[c].is_none() && !text.is_empty() {
-                        units[c] = Some(UnitText {
-                            text: text.to_string(),
-                            at: cell_location(source, line, raw, c),
-                        });
+                    if text.is_empty() {
+                        continue;
+                    }
+                    let unit = Some(UnitText {
+                        text: text.to_string(),
+                        at: cell_location(source, line, raw, c),
+                    });
+                    if units[c].is_none() {
+                        units[c] = unit;
+                    } else {
+                        row_units[c] = unit;
                     }
                 }
                 rows.remove(0);
@@ -445,6 +467,7 @@ impl<'s> Table<'s> {
             names_are: "the header has",
             names,
             units,
+            row_units,
             rows,
             time_index: false,
         })
@@ -677,25 +700,56 @@ fn factor(table: &Table<'_>, c: usize, w: &Wanted<'_>) -> Result<f64, CaseError>
     if let Some(u) = w.explicit {
         return Ok(u.to_si());
     }
-    match &table.units[c] {
-        Some(u) => w
-            .fallback
-            .parse_like(&u.text)
-            .map(ColumnUnit::to_si)
-            .map_err(|e| {
-                table.fail(
-                    u.at.clone(),
-                    format!(
-                        "column {}: {e} (the unit of {}){}",
-                        table.names[c],
-                        w.channel.describe(),
-                        w.unit_option
-                            .map_or(String::new(), |o| format!("; or give it with {o} UNIT"))
-                    ),
-                )
-            }),
-        None => Ok(w.fallback.to_si()),
+    let parse = |u: &UnitText| {
+        w.fallback.parse_like(&u.text).map_err(|e| {
+            table.fail(
+                u.at.clone(),
+                format!(
+                    "column {}: {e} (the unit of {}){}",
+                    table.names[c],
+                    w.channel.describe(),
+                    w.unit_option
+                        .map_or(String::new(), |o| format!("; or give it with {o} UNIT"))
+                ),
+            )
+        })
+    };
+    let Some(u) = &table.units[c] else {
+        return Ok(w.fallback.to_si());
+    };
+    let unit = parse(u)?;
+    // Two units given for one column that disagree: which is meant is not clear.
+    let hint = w
+        .unit_option
+        .map_or(String::new(), |o| format!(" (or give it with {o} UNIT)"));
+    if let Some(r) = &table.row_units[c]
+        && parse(r)?.to_si() != unit.to_si()
+    {
+        return Err(table.fail(
+            r.at.clone(),
+            format!(
+                "column {}: the header gives the unit `{}` and the units row `{}`: which is \
+                 meant is not clear; give one{hint}",
+                table.names[c], u.text, r.text
+            ),
+        ));
     }
+    // The SI name carries its unit (`top_drive_speed_rpm`): a unit beside it must be it.
+    let base = split_unit(&table.names[c]).0;
+    let si = w.channel.si_unit();
+    if name_key(base) == name_key(w.channel.si_name()) && unit.to_si() != si.to_si() {
+        return Err(table.fail(
+            u.at.clone(),
+            format!(
+                "column {}: its name `{base}` says {} and its unit `{}` another: which is \
+                 meant is not clear; give one{hint}",
+                table.names[c],
+                si.name(),
+                u.text
+            ),
+        ));
+    }
+    Ok(unit.to_si())
 }
 
 /// How the time column is read.
@@ -950,6 +1004,11 @@ fn not_a_time(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Ca
         table.at(line, cell.column),
         if text.is_empty() {
             format!("column {name}: the cell is empty")
+        } else if decimal_comma(text) {
+            format!(
+                "column {name}: `{text}` is not a time: write its decimal comma as a point (and \
+                 separate the columns with commas)"
+            )
         } else {
             format!(
                 "column {name}: `{text}` is not a time; expected a number of seconds or a \
@@ -958,6 +1017,12 @@ fn not_a_time(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Ca
             )
         },
     )
+}
+
+/// Whether `text` is a number written with a decimal comma (`-0,076`), as
+/// spreadsheets of many countries write them.
+fn decimal_comma(text: &str) -> bool {
+    text.matches(',').count() == 1 && text.replace(',', ".").parse::<f64>().is_ok()
 }
 
 /// The largest magnitude a data cell may have, in the file's units: beyond any
@@ -983,6 +1048,13 @@ fn number(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Result
         Ok(_) => Err(table.fail(
             at(),
             format!("column {name}: `{text}` is not a finite number"),
+        )),
+        Err(_) if decimal_comma(text) => Err(table.fail(
+            at(),
+            format!(
+                "column {name}: `{text}` is not a number: write its decimal comma as a point \
+                 (and separate the columns with commas)"
+            ),
         )),
         Err(_) => Err(table.fail(at(), format!("column {name}: `{text}` is not a number"))),
     }

@@ -228,6 +228,7 @@ pub(crate) fn table(source: &SourceText) -> Result<Table<'_>, CaseError> {
         },
         header_line: curve_line,
         names_are: "the ~Curve section has",
+        row_units: vec![None; names.len()],
         names,
         units,
         rows,

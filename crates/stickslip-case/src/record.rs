@@ -139,7 +139,10 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
         };
         return Err(CaseError::Record {
             at: Box::new(Location::file(path)),
-            message: format!("{rows} rows{what}; a record needs at least {MIN_ROWS}"),
+            message: format!(
+                "{rows} {}{what}; a record needs at least {MIN_ROWS}",
+                if rows == 1 { "row" } else { "rows" }
+            ),
         });
     }
     check_gaps(

@@ -284,16 +284,51 @@ fn units_in_the_header_and_the_units_row_and_the_users_unit_wins() {
     let tr = read("TIME (s),SRPM (rad/s),STOR [kft.lbf],x\n", &d).unwrap();
     assert_eq!(tr.top_drive_speed_rad_s[0], 60.0);
     assert!(close(tr.motor_torque_nm[0], 10.0 * 1000.0 * FOOT_POUND_NM));
+    let tr = read("TIME,RPMA,TQA,x\ns,RPM,ft-lbf,psi\n", &d).unwrap();
+    assert!(close(tr.top_drive_speed_rad_s[0], 60.0 * RPM));
+    assert!(close(tr.motor_torque_nm[0], 10.0 * FOOT_POUND_NM));
+    // An SI name's unit may be said again, not contradicted.
     let tr = read(
-        "time_s,top_drive_speed_rpm,torque_nm,x\ns,RPM,ft-lbf,psi\n",
+        "time_s,top_drive_speed_rpm,torque_nm,x\ns,RPM,N m,psi\n",
         &d,
     )
     .unwrap();
-    assert!(close(tr.top_drive_speed_rad_s[0], 60.0 * RPM));
-    assert!(close(tr.motor_torque_nm[0], 10.0 * FOOT_POUND_NM));
-    // The header's unit before the units row's; the user's before both.
-    let tr = read("TIME,RPMA,TQA (kN.m),x\ns,rpm,N.m,\n", &d).unwrap();
+    assert!(close(tr.motor_torque_nm[0], 10.0));
+    let e = read(
+        "time_s,top_drive_speed_rpm,torque_nm,x\ns,RPM,ft-lbf,psi\n",
+        &d,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.starts_with(
+            "r.csv, line 2, column 7: column torque_nm: its name `torque_nm` says N.m and its \
+             unit `ft-lbf` another: which is meant is not clear; give one (or give it with \
+             --torque-unit UNIT)"
+        ),
+        "{e}"
+    );
+    let e = read("TIME,top_drive_speed_rpm (rad/s),TQA,x\n", &d)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("r.csv, line 1, column 6: column top_drive_speed_rpm (rad/s): its name"),
+        "{e}"
+    );
+    // The header's unit and the units row's may agree, not disagree; the user's wins
+    // over both.
+    let tr = read("TIME,RPMA,TQA (kN.m),x\ns,rpm,kN m,\n", &d).unwrap();
     assert_eq!(tr.motor_torque_nm[0], 10_000.0);
+    let e = read("TIME,RPMA,TQA (kN.m),x\ns,rpm,N.m,\n", &d)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(
+            "r.csv, line 2, column 7: column TQA (kN.m): the header gives the unit `kN.m` and \
+             the units row `N.m`: which is meant is not clear"
+        ),
+        "{e}"
+    );
     let given = RecordFormat {
         explicit_units: ExplicitUnits {
             torque: Some(TorqueUnit::FootPound),

@@ -53,6 +53,27 @@ fn a_semicolon_separated_file_is_told_to_use_commas() {
 }
 
 #[test]
+fn numbers_with_a_decimal_comma_are_told_to_use_a_point() {
+    // Quoted, so that the commas inside do not separate: taken for a units row
+    // before, "`40,0` is not a speed unit".
+    let text = rows(HEADER, ",", |k| format!("\"{},5\"", k)).replace("40.0", "\"40,0\"");
+    let e = read("comma.csv", &text).unwrap_err();
+    assert!(e.contains("comma.csv, line 2, column 5"), "{e}");
+    assert!(
+        e.contains("`40,0` is not a number: write its decimal comma as a point"),
+        "{e}"
+    );
+    // In the time column too.
+    let text = text.replacen("\n0.0,", "\n\"0,0\",", 1);
+    let e = read("comma-time.csv", &text).unwrap_err();
+    assert!(e.contains("comma-time.csv, line 2, column 1"), "{e}");
+    assert!(
+        e.contains("`0,0` is not a time: write its decimal comma as a point"),
+        "{e}"
+    );
+}
+
+#[test]
 fn two_columns_of_one_name_are_refused() {
     let text = rows("time_s,top_drive_speed_rpm,torque_nm,torque_nm", ",", |k| {
         format!("{},{}", 100 * k, 200 * k)

@@ -73,14 +73,14 @@ pub struct Args {
     /// The log's time column, seconds or date-times (default: `time_s`, or a column
     /// named TIME, ETIM, DATETIME or TIMESTAMP, any case, with DATE beside a TIME of
     /// clock times).
-    #[arg(long, value_name = "NAME", default_value = "time_s")]
-    pub time_column: String,
+    #[arg(long, value_name = "NAME")]
+    pub time_column: Option<String>,
     /// The log's top-drive speed column (default: `top_drive_speed_rpm`, RPMA or SRPM).
-    #[arg(long, value_name = "NAME", default_value = "top_drive_speed_rpm")]
-    pub speed_column: String,
+    #[arg(long, value_name = "NAME")]
+    pub speed_column: Option<String>,
     /// The log's top-drive torque column (default: `torque_nm`, TQA or STOR).
-    #[arg(long, value_name = "NAME", default_value = "torque_nm")]
-    pub torque_column: String,
+    #[arg(long, value_name = "NAME")]
+    pub torque_column: Option<String>,
     /// Unit of the speed column, rpm or rad/s; wins over a unit in the log's header,
     /// units row or LAS curve (default: the log's unit, else rpm).
     #[arg(long, value_name = "UNIT", value_parser = parse_speed_unit)]
@@ -393,10 +393,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .depth_column
         .clone()
         .unwrap_or_else(|| LogFormat::default().bit_depth_column);
+    let default = LogFormat::default();
     let format = LogFormat {
-        time_column: args.time_column.clone(),
-        speed_column: args.speed_column.clone(),
-        torque_column: args.torque_column.clone(),
+        time_column: args.time_column.clone().unwrap_or(default.time_column),
+        speed_column: args.speed_column.clone().unwrap_or(default.speed_column),
+        torque_column: args.torque_column.clone().unwrap_or(default.torque_column),
         bit_depth_column: depth_column.clone(),
         hole_depth_column: args.hole_depth_column.clone(),
         block_position_column: args.block_column.clone(),
@@ -489,9 +490,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let duration = log.time_s.last().copied().unwrap_or(0.0) - log.time_s[0];
     if !args.output.quiet {
         println!(
-            "{}: {} rows over {:.1} h; {} start-ups from rest found, {} accepted, {} rejected",
+            "{}: {} over {:.1} h; {} start-ups from rest found, {} accepted, {} rejected",
             args.data.display(),
-            log.len(),
+            counted(log.len(), "row", "rows"),
             duration / 3600.0,
             candidates.len(),
             accepted.len(),
