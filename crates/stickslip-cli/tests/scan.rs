@@ -79,6 +79,16 @@ fn write_log(path: &Path) {
     std::fs::write(path, log_csv(&log, &["test log".into()])).unwrap();
 }
 
+/// A fresh scratch folder `name`, the test log written in it, and the scan's output
+/// folder there (not yet made).
+fn test_log(name: &str) -> (PathBuf, PathBuf, PathBuf) {
+    let dir = scratch(name);
+    let log = dir.join("rig.csv");
+    write_log(&log);
+    let out = dir.join("scan");
+    (dir, log, out)
+}
+
 /// The arguments of the scans that test the scan itself (start-ups found, rejected,
 /// resumed): four starts under the recorded-speed drive unless `extra` names one; that
 /// drive finds this 10 Hz log's friction within 1.6 % with them (with two, the
@@ -131,11 +141,8 @@ fn json(dir: &Path) -> Value {
 
 #[test]
 fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
-    let dir = scratch("fits");
-    let log = dir.join("rig.csv");
-    write_log(&log);
+    let (dir, log, out) = test_log("fits");
     let case = example("well-b-reference.toml");
-    let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let mut args = scan_args(log_s, out_s, &[]);
     args.insert(1, &case);
@@ -320,11 +327,8 @@ fn a_start_up_the_fit_does_not_reproduce_says_so() {
     // The test log's torque in N m read as kN m, as a wrong units row would have it:
     // no friction reproduces a thousand times the torque, and every fitted start-up
     // says so on the console and in its reason cell, with the error and the floor.
-    let dir = scratch("misfit");
-    let log = dir.join("rig.csv");
-    write_log(&log);
+    let (_, log, out) = test_log("misfit");
     let case = example("well-b-reference.toml");
-    let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let extra = ["--drive", "tracked-speed", "--torque-unit", "kN.m"];
     let mut args = scan_args(log_s, out_s, &extra);
@@ -472,11 +476,8 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
 
 #[test]
 fn a_scan_under_the_tracked_speed_drive_finds_the_friction_and_says_its_drive() {
-    let dir = scratch("tracked");
-    let log = dir.join("rig.csv");
-    write_log(&log);
+    let (dir, log, out) = test_log("tracked");
     let case = example("well-b-reference.toml");
-    let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     // Its own search's 12 starts, not the other tests' 4.
     let args = [
@@ -530,11 +531,8 @@ fn a_scan_with_refits_writes_their_uncertainty() {
     // The test log with two refits of each start-up: startups.csv and scan.json give
     // the refits' uncertainty of each fitted start-up (the friction trend's error
     // bars); a rejected start-up has none.
-    let dir = scratch("refits");
-    let log = dir.join("rig.csv");
-    write_log(&log);
+    let (_, log, out) = test_log("refits");
     let case = example("well-b-reference.toml");
-    let out = dir.join("scan");
     let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
     let mut args = scan_args(log_s, out_s, &["--refits", "2", "--no-plots"]);
     args.insert(1, &case);
