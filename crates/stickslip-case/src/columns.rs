@@ -1005,10 +1005,7 @@ fn not_a_time(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Ca
         if text.is_empty() {
             format!("column {name}: the cell is empty")
         } else if decimal_comma(text) {
-            format!(
-                "column {name}: `{text}` is not a time: write its decimal comma as a point (and \
-                 separate the columns with commas)"
-            )
+            format!("column {name}: `{text}` is not a time: {DECIMAL_COMMA_ADVICE}")
         } else {
             format!(
                 "column {name}: `{text}` is not a time; expected a number of seconds or a \
@@ -1018,6 +1015,10 @@ fn not_a_time(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Ca
         },
     )
 }
+
+/// What a cell written with a decimal comma is told.
+const DECIMAL_COMMA_ADVICE: &str =
+    "write its decimal comma as a point (and separate the columns with commas)";
 
 /// Whether `text` is a number written with a decimal comma (`-0,076`), as
 /// spreadsheets of many countries write them.
@@ -1051,10 +1052,7 @@ fn number(table: &Table<'_>, line: usize, cell: &Cell<'_>, name: &str) -> Result
         )),
         Err(_) if decimal_comma(text) => Err(table.fail(
             at(),
-            format!(
-                "column {name}: `{text}` is not a number: write its decimal comma as a point \
-                 (and separate the columns with commas)"
-            ),
+            format!("column {name}: `{text}` is not a number: {DECIMAL_COMMA_ADVICE}"),
         )),
         Err(_) => Err(table.fail(at(), format!("column {name}: `{text}` is not a number"))),
     }

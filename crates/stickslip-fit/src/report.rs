@@ -123,6 +123,18 @@ impl Warning {
     }
 }
 
+/// What a fit that does not reproduce its record ([`FitResult::misfit`]) says of it,
+/// without the advice, which depends on where it is said ([`Warning::Misfit`], a
+/// scan's start-up).
+pub fn misfit_finding(error_nm: f64, noise_floor_nm: f64) -> String {
+    format!(
+        "the fit does not reproduce the record: its error of {error_nm:.0} N m RMS is {:.0} \
+         times the {noise_floor_nm:.0} N m that the record's torque noise alone leaves (more \
+         than {MISFIT_FACTOR:.0} times), so no estimate is pinned",
+        error_nm / noise_floor_nm
+    )
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -178,12 +190,9 @@ impl fmt::Display for Warning {
                 noise_floor_nm,
             } => write!(
                 f,
-                "the fit does not reproduce the record: its error of {error_nm:.0} N m RMS is \
-                 {:.0} times the {noise_floor_nm:.0} N m that the record's torque noise alone \
-                 leaves (more than {MISFIT_FACTOR:.0} times), so no estimate is pinned; look at \
-                 fit.png, check the case against the well, or try --coarse-cells with the \
-                 case's cells",
-                error_nm / noise_floor_nm
+                "{}; look at fit.png, check the case against the well, or try --coarse-cells \
+                 with the case's cells",
+                misfit_finding(error_nm, noise_floor_nm)
             ),
             Warning::Unpredictable {
                 until_s,

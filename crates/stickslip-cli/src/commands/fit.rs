@@ -2,7 +2,7 @@
 //! coefficient, the dynamic ratio and the threshold speed (and optionally the
 //! locked-in torque) from a recorded start-up (paper section 5.2).
 
-use super::{BadOption, CaseArgs, counted};
+use super::{BadOption, CaseArgs, check_starts, counted};
 use crate::plots::{self, ErrorMapsPlot, FitPlot};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -356,9 +356,7 @@ fn check_options(args: &Args) -> Result<(), BadOption> {
             message: message.into(),
         })
     };
-    if args.starts == Some(0) {
-        return bad("--starts 0".into(), "a fit needs at least 1 local search");
-    }
+    check_starts(args.starts)?;
     if let Some(c) = args.coarse_cells.filter(|&c| c < 10) {
         return bad(
             format!("--coarse-cells {c}"),

@@ -144,6 +144,17 @@ pub fn counted(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
+/// `--starts`, which a fit's search needs at least one of (`fit`, `scan`).
+pub fn check_starts(starts: Option<usize>) -> Result<(), BadOption> {
+    match starts {
+        Some(0) => Err(BadOption {
+            option: "--starts 0".into(),
+            message: "a fit needs at least 1 local search".into(),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// A bad command-line option found after parsing: exit code 2.
 #[derive(Debug, thiserror::Error)]
 #[error("{option}: {message}")]

@@ -9,7 +9,7 @@
 //! interruption; DIR itself is written whole at the end (with a copy of that table,
 //! so that a rerun into a finished DIR refits nothing), and the side folder removed.
 
-use super::{BadOption, CaseArgs, OutputArgs, counted};
+use super::{BadOption, CaseArgs, OutputArgs, check_starts, counted};
 use crate::plots::{self, FitPlot, FrictionTrendPlot, TrendPoint};
 use crate::progress::Progress;
 use anyhow::Context;
@@ -389,11 +389,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &limits,
         "scan a part of the log at a time, or raise the limit with --max-memory",
     )?;
+    let default = LogFormat::default();
     let depth_column = args
         .depth_column
         .clone()
-        .unwrap_or_else(|| LogFormat::default().bit_depth_column);
-    let default = LogFormat::default();
+        .unwrap_or_else(|| default.bit_depth_column.clone());
     let format = LogFormat {
         time_column: args.time_column.clone().unwrap_or(default.time_column),
         speed_column: args.speed_column.clone().unwrap_or(default.speed_column),
@@ -407,7 +407,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             torque: args.torque_unit,
             ..ExplicitUnits::default()
         },
-        ..LogFormat::default()
+        ..default
     };
     let log = log::read(&args.data, &format)?;
     if !log.null_lines.is_empty() {
@@ -470,13 +470,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     // The work of each start-up: its search, and its refits at the case's cells.
     let per_startup = planned_fit_simulations(&settings.search, PARAMETERS.len(), settings.refits);
-    if args.starts == Some(0) {
-        return Err(BadOption {
-            option: "--starts 0".into(),
-            message: "a fit needs at least 1 local search".into(),
-        }
-        .into());
-    }
+    check_starts(args.starts)?;
     let scan = Scan::new(&loaded.path, &loaded.spec, &log, settings).map_err(|e| match e {
         ScanError::Setting(s) => anyhow::Error::from(setting_option(args, &s)),
         other => other.into(),

@@ -579,13 +579,12 @@ impl<'a> Scan<'a> {
                     .misfit
                     .then(|| {
                         format!(
-                            "the fit does not reproduce the record: its error of {:.0} N m RMS \
-                             is {:.0} times the {:.0} N m that the record's torque noise alone \
-                             leaves, so no estimate is pinned; check the case against the well \
-                             at this depth and the log's units",
-                            r.best.objective_nm,
-                            r.best.objective_nm / r.noise_floor_nm,
-                            r.noise_floor_nm
+                            "{}; check the case against the well at this depth and the log's \
+                             units",
+                            stickslip_fit::report::misfit_finding(
+                                r.best.objective_nm,
+                                r.noise_floor_nm
+                            )
                         )
                     })
                     .into_iter()
