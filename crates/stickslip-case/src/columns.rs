@@ -332,6 +332,44 @@ impl Channel {
             .collect::<Vec<_>>()
             .join(", ")
     }
+
+    /// The SI name without its unit: `time` of `time_s`, `top_drive_speed` of
+    /// `top_drive_speed_rpm`.
+    fn stem(self) -> &'static str {
+        let name = self.si_name();
+        name.rfind('_').map_or(name, |i| &name[..i])
+    }
+
+    /// A name of the SI name's stem and another unit, for messages (`time_ms`).
+    fn other_unit_example(self) -> String {
+        let unit = match self {
+            Channel::Time => "ms",
+            Channel::Speed | Channel::BitSpeed => "rad_s",
+            Channel::Torque => "knm",
+            Channel::BitDepth | Channel::HoleDepth | Channel::BlockPosition => "ft",
+            Channel::HookLoad => "klbf",
+        };
+        format!("{}_{unit}", self.stem())
+    }
+
+    /// Whether a column name is the SI name's stem, bare (`torque`) or with a unit
+    /// for its suffix (`torque_knm`, [`Channel::named_unit`]).
+    fn is_stem_with_unit(self, name: &str) -> bool {
+        unit_key(name) == unit_key(self.stem()) || self.named_unit(name).is_some()
+    }
+
+    /// The unit that a column name gives as its suffix after the SI name's stem
+    /// (`time_ms`, `torque_knm`, `bit_depth_ft`, `top_drive_speed_rad_s`, and the SI
+    /// name itself, `time_s`), as the case file's keys do (`length_ft`); None for
+    /// any other name.
+    fn named_unit(self, name: &str) -> Option<ColumnUnit> {
+        let rest = unit_key(name)
+            .strip_prefix(&unit_key(self.stem()))?
+            .to_string();
+        (!rest.is_empty())
+            .then(|| self.si_unit().parse_like(&rest).ok())
+            .flatten()
+    }
 }
 
 /// A column name split into the name and the unit in brackets after it:
@@ -439,7 +477,19 @@ impl<'s> Table<'s> {
                     || parse_clock(c).is_some()
             };
             if !cells.iter().any(is_value) && cells.iter().any(|c| !c.is_empty()) {
-                for (c, cell) in cells.iter().enumerate().take(units.len()) {
+                // As a data row must: a short row does not say which unit is whose.
+                if cells.len() != names.len() {
+                    return Err(CaseError::Record {
+                        at: Box::new(source.line(line)),
+                        message: format!(
+                            "a units row of {} cells, but the header names {} columns: give \
+                             each column its unit, or an empty cell",
+                            cells.len(),
+                            names.len()
+                        ),
+                    });
+                }
+                for (c, cell) in cells.iter().enumerate() {
                     let text = cell
                         .trim_start_matches(['(', '['])
                         .trim_end_matches([')', ']'])
@@ -611,6 +661,12 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
                     .iter()
                     .position(|n| name_key(split_unit(n).0) == key)
             })
+            .or_else(|| {
+                table
+                    .names
+                    .iter()
+                    .position(|n| w.channel.is_stem_with_unit(split_unit(n).0))
+            })
             .or_else(|| (w.channel == Channel::Time && table.time_index).then_some(0))
     } else {
         let exact = |n: &String| n == w.name || split_unit(n).0 == w.name;
@@ -676,11 +732,12 @@ fn find(table: &Table<'_>, w: &Wanted<'_>) -> Result<Option<usize>, CaseError> {
                     Layout::Las { .. } => String::new(),
                 };
                 format!(
-                    "no column for {}: {} {names}{separator}; recognised: {} (any case{units}); \
-                     name the column with {} NAME",
+                    "no column for {}: {} {names}{separator}; recognised: {}, or the stem, bare or \
+                     with another unit, `{}` (any case{units}); name the column with {} NAME",
                     w.channel.describe(),
                     table.names_are,
                     w.channel.recognised(),
+                    w.channel.other_unit_example(),
                     w.option
                 )
             } else {
@@ -714,8 +771,11 @@ fn factor(table: &Table<'_>, c: usize, w: &Wanted<'_>) -> Result<f64, CaseError>
             )
         })
     };
+    // A name with a unit for its suffix (`torque_knm`) carries it.
+    let base = split_unit(&table.names[c]).0;
+    let named = w.channel.named_unit(base);
     let Some(u) = &table.units[c] else {
-        return Ok(w.fallback.to_si());
+        return Ok(named.unwrap_or(w.fallback).to_si());
     };
     let unit = parse(u)?;
     // Two units given for one column that disagree: which is meant is not clear.
@@ -734,17 +794,17 @@ fn factor(table: &Table<'_>, c: usize, w: &Wanted<'_>) -> Result<f64, CaseError>
             ),
         ));
     }
-    // The SI name carries its unit (`top_drive_speed_rpm`): a unit beside it must be it.
-    let base = split_unit(&table.names[c]).0;
-    let si = w.channel.si_unit();
-    if name_key(base) == name_key(w.channel.si_name()) && unit.to_si() != si.to_si() {
+    // A unit beside a name that carries one (`top_drive_speed_rpm`) must be it.
+    if let Some(named) = named
+        && unit.to_si() != named.to_si()
+    {
         return Err(table.fail(
             u.at.clone(),
             format!(
                 "column {}: its name `{base}` says {} and its unit `{}` another: which is \
                  meant is not clear; give one{hint}",
                 table.names[c],
-                si.name(),
+                named.name(),
                 u.text
             ),
         ));
@@ -799,6 +859,9 @@ pub(crate) struct Columns {
     pub null_lines: Vec<usize>,
     /// Whether a row lay before or after the window (the window cut something).
     pub windowed: bool,
+    /// The times of the first and the last row of the table, inside the window or
+    /// not (None without rows).
+    pub span_s: Option<(f64, f64)>,
 }
 
 /// Read `time` and `others` from every row of `table`; rows outside `window` (of
@@ -972,6 +1035,7 @@ pub(crate) fn read(
             ));
         }
         previous = Some((t, line));
+        out.span_s = Some((out.span_s.map_or(t, |(first, _)| first), t));
         if let Some((from, to)) = window
             && !(from..=to).contains(&t)
         {
@@ -987,6 +1051,37 @@ pub(crate) fn read(
         out.lines.push(line);
     }
     Ok(out)
+}
+
+/// The longest usual step between the rows of a record or a log \[s\]: a start-up's
+/// break-off and its slips last seconds, and a rig logs them at 1 Hz at the least. A
+/// longer step is most often a time in milliseconds read as seconds.
+pub const MAX_STEP_S: f64 = 1.0;
+
+/// The median step between the rows at times `t` (read from `path`, its time column
+/// `time_name`), refused above [`MAX_STEP_S`] with what `needs` it ("a fit"); 0 for
+/// fewer than two rows.
+pub(crate) fn check_step(
+    path: &std::path::Path,
+    t: &[f64],
+    time_name: &str,
+    needs: &str,
+) -> Result<f64, CaseError> {
+    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+    if median > MAX_STEP_S {
+        return Err(CaseError::Record {
+            at: Box::new(Location::file(path)),
+            message: format!(
+                "column {time_name}: the rows are {median} s apart (the median step), and \
+                 {needs} needs at least a row a second (a break-off and a slip last \
+                 seconds); if the times are in milliseconds, give the unit: `time_ms` or \
+                 `time (ms)`"
+            ),
+        });
+    }
+    Ok(median)
 }
 
 /// A time of a log's index to the microsecond, the resolution every time is read to:

@@ -222,6 +222,7 @@ pub fn parse(path: &Path, text: String, format: &LogFormat) -> Result<RigLog, Ca
             },
         });
     }
+    columns::check_step(path, &cols.time_s, &cols.time_name, "a scan")?;
     let [speed, torque, bit, hole, block, hook] =
         <[Option<Vec<f64>>; 6]>::try_from(cols.values).expect("one column per channel wanted");
     Ok(RigLog {
@@ -259,6 +260,25 @@ mod tests {
         let r = log.record(1..3);
         assert_eq!(r.time_s, vec![0.5, 1.0]);
         assert_eq!(r.motor_torque_nm, vec![20.0, 30.0]);
+    }
+
+    #[test]
+    fn a_log_in_milliseconds_read_as_seconds_is_refused_for_what_it_likely_is() {
+        let rows: String = (0..20)
+            .map(|k| format!("{},60,10,1500\n", 100 * k))
+            .collect();
+        let text = format!("time_s,top_drive_speed_rpm,torque_nm,bit_depth_m\n{rows}");
+        let e = parse(Path::new("log.csv"), text.clone(), &LogFormat::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("column time_s: the rows are 100 s apart")
+                && e.contains("a scan needs at least a row a second"),
+            "{e}"
+        );
+        let named = text.replacen("time_s", "time_ms", 1);
+        let log = parse(Path::new("log.csv"), named, &LogFormat::default()).unwrap();
+        assert_eq!(log.time_s[1], 0.1);
     }
 
     #[test]

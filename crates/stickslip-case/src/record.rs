@@ -131,10 +131,10 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
     };
     let rows = trend.len();
     if rows < MIN_ROWS {
-        let what = match format.window_s {
-            Some((from, to)) if !table.rows.is_empty() => {
-                format!(" in the window {from} to {to} s")
-            }
+        let what = match (format.window_s, cols.span_s) {
+            (Some((from, to)), Some((first, last))) => format!(
+                " in the window {from} to {to} s (the record's rows run from {first} to {last} s)"
+            ),
             _ => String::new(),
         };
         return Err(CaseError::Record {
@@ -145,12 +145,14 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
             ),
         });
     }
+    let median = columns::check_step(path, &trend.time_s, &cols.time_name, "a fit")?;
     check_gaps(
         &source,
         &trend.time_s,
         &cols.lines,
         format.max_gap_factor,
         &cols.time_name,
+        median,
     )?;
     Ok(Record {
         path: path.to_path_buf(),
@@ -160,17 +162,15 @@ pub fn parse(path: &Path, text: String, format: &RecordFormat) -> Result<Record,
     })
 }
 
-/// A step longer than `factor` times the median step is a gap in the record.
+/// A step longer than `factor` times the `median` step is a gap in the record.
 fn check_gaps(
     source: &SourceText,
     t: &[f64],
     lines: &[usize],
     factor: f64,
     column: &str,
+    median: f64,
 ) -> Result<(), CaseError> {
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let median = steps[steps.len() / 2];
     match t.windows(2).position(|w| w[1] - w[0] > factor * median) {
         Some(i) => Err(CaseError::Record {
             at: Box::new(source.line(lines[i + 1])),
@@ -200,6 +200,33 @@ mod tests {
         (0..n)
             .map(|i| format!("{:.3},{},{}\n", i as f64 * step, 60.0, 1000.0 + i as f64))
             .collect()
+    }
+
+    #[test]
+    fn a_time_in_milliseconds_is_read_by_its_name_and_refused_as_seconds() {
+        let ms: String = rows(30, 10.0);
+        let named = read_text(
+            &format!("time_ms,top_drive_speed_rpm,torque_nm\n{ms}"),
+            &RecordFormat::default(),
+        )
+        .unwrap();
+        assert!((named.trend.time_s[1] - 0.01).abs() < 1e-15);
+        let as_seconds = read_text(
+            &format!("time_s,top_drive_speed_rpm,torque_nm\n{ms}"),
+            &RecordFormat::default(),
+        )
+        .unwrap_err();
+        assert!(
+            as_seconds.contains("column time_s: the rows are 10 s apart")
+                && as_seconds.contains("`time_ms` or `time (ms)`"),
+            "{as_seconds}"
+        );
+        // 1 Hz, the coarsest a rig logs a start-up at, is read.
+        let hz = read_text(
+            &format!("time_s,top_drive_speed_rpm,torque_nm\n{}", rows(30, 1.0)),
+            &RecordFormat::default(),
+        );
+        assert!(hz.is_ok(), "{hz:?}");
     }
 
     #[test]
@@ -258,8 +285,8 @@ mod tests {
         assert_eq!(
             e,
             "rec.csv, line 1: no column for the top-drive speed: the header has time_s, rpm, \
-             torque_nm; recognised: top_drive_speed_rpm, RPMA, SRPM (any case; a unit may \
-             follow in brackets, `RPMA (unit)`, or stand in a units row below the header); \
+             torque_nm; recognised: top_drive_speed_rpm, RPMA, SRPM, or the stem, bare or \
+             with another unit, `top_drive_speed_rad_s` (any case; a unit may follow in brackets, `RPMA (unit)`, or stand in a units row below the header); \
              name the column with --speed-column NAME\n  1 | time_s,rpm,torque_nm"
         );
         // A column named by the user is looked for under that name only.

@@ -84,8 +84,9 @@ fn a_time_indexed_las_without_the_drilling_channels_names_what_it_has() {
     assert!(
         e.starts_with(&format!(
             "{}, line 19: no column for the top-drive speed: the ~Curve section has ETIM, BFR1, \
-             BSG1; recognised: top_drive_speed_rpm, RPMA, SRPM (any case); name the column \
-             with --speed-column NAME",
+             BSG1; recognised: top_drive_speed_rpm, RPMA, SRPM, or the stem, bare or \
+             with another unit, `top_drive_speed_rad_s` (any case); name the column with --speed-column \
+             NAME",
             file.display()
         )),
         "{e}"

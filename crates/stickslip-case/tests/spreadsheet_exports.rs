@@ -119,3 +119,67 @@ fn a_value_beyond_any_measurement_is_refused_at_its_cell() {
         9.9e5
     );
 }
+
+#[test]
+fn a_name_that_ends_in_its_unit_is_read_in_that_unit() {
+    // As the case file's keys do (`length_ft`): the SI name's stem, another unit.
+    let si = read("si.csv", &rows(HEADER, ",", |k| format!("{}", 1000 * k))).unwrap();
+    let text = rows("time_ms,top_drive_speed_rad_s,torque_knm", ",", |k| {
+        format!("{k}")
+    })
+    .lines()
+    .enumerate()
+    .map(|(i, l)| match i {
+        0 => l.to_string(),
+        // 100 ms apart; 40 rad/s is 382 rpm, here 40 rpm is wanted.
+        _ => {
+            let c: Vec<&str> = l.split(',').collect();
+            let ms = (c[0].parse::<f64>().unwrap() * 1000.0).round();
+            format!("{ms},{},{}", 40.0 * std::f64::consts::PI / 30.0, c[2])
+        }
+    })
+    .collect::<Vec<_>>()
+    .join("\n");
+    let suffixed = read("suffixed.csv", &text).unwrap();
+    for (a, b) in suffixed.trend.time_s.iter().zip(&si.trend.time_s) {
+        assert!((a - b).abs() < 1e-12, "{a} s against {b} s");
+    }
+    for (a, b) in suffixed
+        .trend
+        .motor_torque_nm
+        .iter()
+        .zip(&si.trend.motor_torque_nm)
+    {
+        assert!((a - b).abs() < 1e-9, "{a} N m against {b} N m");
+    }
+    let rpm = suffixed.trend.top_drive_speed_rad_s[0] * 30.0 / std::f64::consts::PI;
+    assert!((rpm - 40.0).abs() < 1e-12, "{rpm} rpm");
+    // A unit beside it that says otherwise is refused, naming both.
+    let e = read(
+        "both.csv",
+        &text.replacen("torque_knm", "torque_knm (N.m)", 1),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("its name `torque_knm` says kN.m and its unit `N.m` another"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_units_row_of_too_few_or_too_many_cells_is_refused_as_a_data_row_is() {
+    let body = rows(HEADER, ",", |k| format!("{k}"));
+    let (header, data) = body.split_once('\n').unwrap();
+    for units in ["s,rpm", "s,rpm,kN.m,m"] {
+        let e = read("units.csv", &format!("{header}\n{units}\n{data}")).unwrap_err();
+        let n = units.split(',').count();
+        assert!(
+            e.contains(&format!(
+                "units.csv, line 2: a units row of {n} cells, but the header names 3 columns"
+            )),
+            "{e}"
+        );
+    }
+    // One cell a column, some empty, is read.
+    assert!(read("units.csv", &format!("{header}\ns,,N.m\n{data}")).is_ok());
+}

@@ -88,6 +88,23 @@ fn the_search_options_are_refused_in_the_users_words_before_any_work() {
             "0",
             "--period-s 0: must be a number of seconds greater than 0",
         ),
+        // A NaN threshold mapped the error at NaN and wrote the map; a threshold of
+        // -1 was told of search bounds the user never gave.
+        (
+            "--grid-thresholds",
+            "0.5,nan",
+            "--grid-thresholds value NaN: the threshold_speed_rad_s must be greater than 0",
+        ),
+        (
+            "--grid-thresholds",
+            "1,-1",
+            "--grid-thresholds value -1: the threshold_speed_rad_s must be greater than 0",
+        ),
+        (
+            "--grid-ratio",
+            "0.5:1.5:3",
+            "--grid-ratio value 1.5: the dynamic_ratio must lie in [0, 1]",
+        ),
     ] {
         let o = stickslip(&fit_args(&record, &case, out_s, &[option, value]));
         assert_eq!(o.status.code(), Some(2), "{option} {value}");
@@ -108,6 +125,59 @@ fn a_window_that_starts_with_the_top_drive_turning_is_refused() {
             "rpm",
             "the model starts from rest",
             "--window FROM:TO",
+        ],
+    );
+}
+
+#[test]
+fn a_speed_in_rad_s_read_as_rpm_is_warned_of_first() {
+    let (case, record) = bundled();
+    let dir = scratch("rad-s");
+    let text = std::fs::read_to_string(&record).unwrap();
+    let rad_s: String = text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            if let Some(rpm) = cells.get(1).and_then(|c| c.parse::<f64>().ok()) {
+                cells[1] = format!("{}", rpm * std::f64::consts::PI / 30.0);
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let data = dir.join("rad-s.csv");
+    std::fs::write(&data, rad_s).unwrap();
+    let out = dir.join("out");
+    let o = stickslip(&fit_args(
+        data.to_str().unwrap(),
+        &case,
+        out.to_str().unwrap(),
+        &["--starts", "2"],
+    ));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    // 40 rpm is 4.19 rad/s; the 99th percentile of the noisy speed, 4.3.
+    assert!(
+        err.starts_with("warning: the top drive turns at 4.3 rpm at most")
+            && err.contains("`--speed-unit rad/s`"),
+        "{err}"
+    );
+    // The record in rpm is not warned of.
+    let ok = stickslip(&fit_args(
+        &record,
+        &case,
+        dir.join("rpm").to_str().unwrap(),
+        &["--starts", "2"],
+    ));
+    assert!(!String::from_utf8_lossy(&ok.stderr).contains("the top drive turns at"));
+}
+
+#[test]
+fn a_window_beyond_the_record_names_the_records_own_span() {
+    rejected(
+        "100:200",
+        &[
+            "0 rows in the window 100 to 200 s",
+            "the record's rows run from 0 to 45 s",
         ],
     );
 }

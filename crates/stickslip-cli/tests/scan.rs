@@ -281,6 +281,33 @@ fn a_scan_fits_each_start_up_at_its_depth_rejects_drilling_and_resumes() {
 }
 
 #[test]
+fn a_users_own_folder_where_the_scan_keeps_its_fits_is_left_alone_and_named() {
+    let (dir, log, out) = test_log("side");
+    let side = dir.join(".scan.scan-fits");
+    std::fs::create_dir_all(&side).unwrap();
+    std::fs::write(side.join("notes.txt"), "mine").unwrap();
+    let case = example("well-b-reference.toml");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &[]);
+    args.insert(1, &case);
+    let o = stickslip(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!(
+            "a scan keeps its finished fits in {} beside --out {out_s} while it runs",
+            side.display()
+        )) && err.contains("holds files stickslip did not write (notes.txt)"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(side.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(!out.exists());
+}
+
+#[test]
 fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
     // The test log with the top-drive speed reading zero for one row 10 s into the
     // first start-up: that start-up is fitted as without it (μ within 4 %), and its
@@ -414,7 +441,7 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let log = dir.join("rig.csv");
     std::fs::write(
         &log,
-        "# a log\ntime_s,top_drive_speed_rpm,Torque,bit_depth_m\n0,0,10,1500\n0.1,0,10,1500\n",
+        "# a log\ntime_s,top_drive_speed_rpm,TRQ,bit_depth_m\n0,0,10,1500\n0.1,0,10,1500\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -427,11 +454,11 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     assert!(
         err.contains(
             "rig.csv, line 2: no column for the torque: the header has time_s, \
-                      top_drive_speed_rpm, Torque, bit_depth_m"
+                      top_drive_speed_rpm, TRQ, bit_depth_m"
         ) && err.contains("--torque-column"),
         "{err}"
     );
-    args.extend(["--torque-column", "Torque", "--depth-column", "DBTM"]);
+    args.extend(["--torque-column", "TRQ", "--depth-column", "DBTM"]);
     let o = stickslip(&args);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
@@ -444,7 +471,7 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let mut args = scan_args(
         log_s,
         out_s,
-        &["--torque-column", "Torque", "--axial-tolerance-m", "0"],
+        &["--torque-column", "TRQ", "--axial-tolerance-m", "0"],
     );
     args.insert(1, &case);
     let o = stickslip(&args);
@@ -458,7 +485,7 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
     let mut args = scan_args(
         log_s,
         out_s,
-        &["--torque-column", "Torque", "--lead-s", "70"],
+        &["--torque-column", "TRQ", "--lead-s", "70"],
     );
     args.insert(1, &case);
     let o = stickslip(&args);

@@ -41,6 +41,12 @@ impl MapAxes {
                         "{parameter}: the map axis has no values"
                     )));
                 }
+                // One by one: a NaN would pass the bounds below unseen.
+                for &x in values.iter() {
+                    parameter.admits(x).map_err(|allowed| {
+                        FitError::BadParameters(format!("{parameter} {x} on a map axis: {allowed}"))
+                    })?;
+                }
                 let (lower, upper) = values
                     .iter()
                     .fold(parameter.default_bounds(), |(a, b), &x| {
@@ -124,4 +130,26 @@ pub fn error_map(
         points: evaluations,
         failed_simulations: failed.load(Ordering::Relaxed),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_the_model_does_not_accept_is_refused_by_name_even_a_nan() {
+        let axes = |w: f64| MapAxes {
+            static_coefficient: vec![0.3, 0.4],
+            dynamic_ratio: vec![0.5, 0.6],
+            threshold_speed_rad_s: vec![0.5, w],
+        };
+        assert_eq!(axes(1.0).parameters().unwrap()[2].upper, 3.0);
+        for (w, shown) in [(f64::NAN, "NaN"), (-1.0, "-1"), (f64::INFINITY, "inf")] {
+            let err = axes(w).parameters().unwrap_err().to_string();
+            assert!(
+                err.contains(&format!("threshold_speed_rad_s {shown} on a map axis")),
+                "{err}"
+            );
+        }
+    }
 }

@@ -84,6 +84,17 @@ impl Parameter {
         }
     }
 
+    /// Whether the model accepts `value` for this parameter; if not, what it accepts
+    /// (`must lie in [0, 1]`), for a message that names where the value came from.
+    pub fn admits(self, value: f64) -> Result<(), &'static str> {
+        let (lo, hi, text) = self.limits();
+        if value.is_finite() && (lo..=hi).contains(&value) {
+            Ok(())
+        } else {
+            Err(text)
+        }
+    }
+
     /// What the model accepts, `(lower, upper, text)`; bounds must lie inside.
     fn limits(self) -> (f64, f64, &'static str) {
         match self {

@@ -642,6 +642,18 @@ impl Problem {
         &self.speed_dropouts
     }
 
+    /// The record's top-drive speed at its top \[rpm\]: the 99th percentile of its
+    /// magnitude (one row of noise or a dropout does not set it).
+    pub fn top_speed_rpm(&self) -> f64 {
+        let speed: Vec<f64> = self
+            .record
+            .top_drive_speed_rad_s
+            .iter()
+            .map(|w| w.abs())
+            .collect();
+        quantile(&speed, BREAK_OFF_QUANTILE) / RPM
+    }
+
     /// Cells of the simulations.
     pub fn cells(&self) -> usize {
         self.base.simulation.cells

@@ -99,6 +99,12 @@ pub enum Warning {
         /// The median of the rows around it \[rpm\].
         neighbours_rpm: f64,
     },
+    /// The top drive turns slower in the whole record than drill strings are turned
+    /// ([`SLOW_ROTATION_RPM`]): most often a speed in rad/s read as rpm.
+    SlowRotation {
+        /// The record's top speed \[rpm\] ([`Problem::top_speed_rpm`]).
+        top_rpm: f64,
+    },
     /// The record ends before one period after the break-off peak.
     EmptySubsequent {
         /// End of the initial window \[s\].
@@ -109,6 +115,11 @@ pub enum Warning {
         period_s: Option<f64>,
     },
 }
+
+/// A record whose top-drive speed stays below this \[rpm\] is warned of
+/// ([`Warning::SlowRotation`]): strings are rotated at tens of rpm, and a speed
+/// logged in rad/s but read as rpm shows about a tenth of it (40 rpm is 4.2 rad/s).
+pub const SLOW_ROTATION_RPM: f64 = 10.0;
 
 impl Warning {
     /// The warning about the speed dropouts a fit repaired in its record; `None`
@@ -221,6 +232,13 @@ impl fmt::Display for Warning {
                  that median",
                 if rows == 1 { "" } else { "s" }
             ),
+            Warning::SlowRotation { top_rpm } => write!(
+                f,
+                "the top drive turns at {top_rpm:.1} rpm at most (the record's 99th \
+                 percentile), where strings are rotated at tens of rpm: if the speed column \
+                 is in rad/s, give its unit (`--speed-unit rad/s`, a name \
+                 `top_drive_speed_rad_s` or `SRPM (rad/s)`)"
+            ),
             Warning::EmptySubsequent {
                 end_s,
                 peak_time_s,
@@ -301,6 +319,11 @@ impl Report {
             });
         }
         warnings.extend(Warning::of_dropouts(problem.speed_dropouts()));
+        let top_rpm = problem.top_speed_rpm();
+        if top_rpm < SLOW_ROTATION_RPM {
+            // First: it explains the others.
+            warnings.insert(0, Warning::SlowRotation { top_rpm });
+        }
         if w.subsequent.is_empty() {
             warnings.push(Warning::EmptySubsequent {
                 end_s: w.initial_s.1,

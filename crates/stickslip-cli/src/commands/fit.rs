@@ -363,6 +363,25 @@ fn check_options(args: &Args) -> Result<(), BadOption> {
             "the coarse model needs at least 10 cells",
         );
     }
+    let axes = [
+        ("--grid-mu", &args.grid_mu.0, Parameter::StaticCoefficient),
+        ("--grid-ratio", &args.grid_ratio.0, Parameter::DynamicRatio),
+        (
+            "--grid-thresholds",
+            &args.grid_thresholds,
+            Parameter::ThresholdSpeed,
+        ),
+    ];
+    for (option, values, parameter) in axes {
+        for &x in values {
+            if let Err(allowed) = parameter.admits(x) {
+                return Err(BadOption {
+                    option: format!("{option} value {x}"),
+                    message: format!("the {parameter} {allowed}"),
+                });
+            }
+        }
+    }
     if let Some(p) = args.period_s.filter(|p| !(p.is_finite() && *p > 0.0)) {
         return bad(
             format!("--period-s {p}"),

@@ -547,7 +547,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     let resume = scan.resume(&table_path, existing.as_deref(), stored.as_ref())?;
-    let folder = WorkFolder::open(&side, "scan-fits", &inputs)?;
+    let folder = WorkFolder::open(&side, "scan-fits", &inputs).with_context(|| {
+        format!(
+            "a scan keeps its finished fits in {} beside --out {} while it runs, and cannot \
+             use that folder: move what is in it, or give --out another name",
+            side.display(),
+            args.output.out.display()
+        )
+    })?;
     folder.claim("fits.csv")?;
     folder.claim("fits.fingerprint")?;
     for w in &resume.warnings {
