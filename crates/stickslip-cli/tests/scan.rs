@@ -350,6 +350,40 @@ fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
 }
 
 #[test]
+fn a_log_whose_speed_is_in_rad_s_read_as_rpm_says_so_for_each_start_up() {
+    let (dir, log, out) = test_log("rad-s");
+    let text = std::fs::read_to_string(&log).unwrap();
+    let rad_s: String = text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            if let Some(rpm) = cells.get(1).and_then(|c| c.parse::<f64>().ok()) {
+                cells[1] = format!("{}", rpm * std::f64::consts::PI / 30.0);
+            }
+            cells.join(",") + "\n"
+        })
+        .collect();
+    let log = dir.join("rad-s.csv");
+    std::fs::write(&log, rad_s).unwrap();
+    let case = example("well-b-reference.toml");
+    let (log_s, out_s) = (log.to_str().unwrap(), out.to_str().unwrap());
+    let mut args = scan_args(log_s, out_s, &[]);
+    args.insert(1, &case);
+    ok(&args);
+    let rows = startups(&out);
+    let fitted: Vec<_> = rows.iter().filter(|r| r["status"] == "fitted").collect();
+    assert_eq!(fitted.len(), 2, "{rows:?}");
+    for row in fitted {
+        // 40 rpm is 4.19 rad/s.
+        assert!(
+            row["reason"].starts_with("the top drive turns at 4.")
+                && row["reason"].contains("if the speed column is in rad/s"),
+            "{row:?}"
+        );
+    }
+}
+
+#[test]
 fn a_start_up_the_fit_does_not_reproduce_says_so() {
     // The test log's torque in N m read as kN m, as a wrong units row would have it:
     // no friction reproduces a thousand times the torque, and every fitted start-up
@@ -482,11 +516,7 @@ fn a_log_without_its_torque_or_depth_column_exits_2_naming_file_and_column() {
         "{err}"
     );
     // A lead that leaves no record after the rise is refused, with the most allowed.
-    let mut args = scan_args(
-        log_s,
-        out_s,
-        &["--torque-column", "TRQ", "--lead-s", "70"],
-    );
+    let mut args = scan_args(log_s, out_s, &["--torque-column", "TRQ", "--lead-s", "70"]);
     args.insert(1, &case);
     let o = stickslip(&args);
     assert_eq!(o.status.code(), Some(2));

@@ -122,6 +122,13 @@ pub enum Warning {
 pub const SLOW_ROTATION_RPM: f64 = 10.0;
 
 impl Warning {
+    /// The warning about a record whose top drive turns slower than strings are
+    /// turned ([`SLOW_ROTATION_RPM`]); `None` for most.
+    pub fn of_slow_rotation(problem: &Problem) -> Option<Self> {
+        let top_rpm = problem.top_speed_rpm();
+        (top_rpm < SLOW_ROTATION_RPM).then_some(Warning::SlowRotation { top_rpm })
+    }
+
     /// The warning about the speed dropouts a fit repaired in its record; `None`
     /// when there were none.
     pub fn of_dropouts(dropouts: &[Dropout]) -> Option<Self> {
@@ -319,10 +326,9 @@ impl Report {
             });
         }
         warnings.extend(Warning::of_dropouts(problem.speed_dropouts()));
-        let top_rpm = problem.top_speed_rpm();
-        if top_rpm < SLOW_ROTATION_RPM {
+        if let Some(w) = Warning::of_slow_rotation(problem) {
             // First: it explains the others.
-            warnings.insert(0, Warning::SlowRotation { top_rpm });
+            warnings.insert(0, w);
         }
         if w.subsequent.is_empty() {
             warnings.push(Warning::EmptySubsequent {

@@ -575,9 +575,10 @@ impl<'a> Scan<'a> {
                 rms_error_nm: r.best.objective_nm,
                 compared_until_s: r.compared_until_s,
                 simulations: r.simulations + refitted.as_ref().map_or(0, |f| f.simulations),
-                note: r
-                    .misfit
-                    .then(|| {
+                note: stickslip_fit::report::Warning::of_slow_rotation(&p)
+                    .map(|w| w.to_string())
+                    .into_iter()
+                    .chain(r.misfit.then(|| {
                         format!(
                             "{}; check the case against the well at this depth and the log's \
                              units",
@@ -586,8 +587,7 @@ impl<'a> Scan<'a> {
                                 r.noise_floor_nm
                             )
                         )
-                    })
-                    .into_iter()
+                    }))
                     .chain(
                         stickslip_fit::report::Warning::of_dropouts(p.speed_dropouts())
                             .map(|w| w.to_string()),
