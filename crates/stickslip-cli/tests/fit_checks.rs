@@ -134,16 +134,7 @@ fn a_speed_in_rad_s_read_as_rpm_is_warned_of_first() {
     let (case, record) = bundled();
     let dir = scratch("rad-s");
     let text = std::fs::read_to_string(&record).unwrap();
-    let rad_s: String = text
-        .lines()
-        .map(|l| {
-            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
-            if let Some(rpm) = cells.get(1).and_then(|c| c.parse::<f64>().ok()) {
-                cells[1] = format!("{}", rpm * std::f64::consts::PI / 30.0);
-            }
-            cells.join(",") + "\n"
-        })
-        .collect();
+    let rad_s = common::speed_in_rad_s(&text);
     let data = dir.join("rad-s.csv");
     std::fs::write(&data, rad_s).unwrap();
     let out = dir.join("out");

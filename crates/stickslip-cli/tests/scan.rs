@@ -353,16 +353,7 @@ fn a_start_up_with_a_lost_speed_row_is_fitted_and_says_it_was_repaired() {
 fn a_log_whose_speed_is_in_rad_s_read_as_rpm_says_so_for_each_start_up() {
     let (dir, log, out) = test_log("rad-s");
     let text = std::fs::read_to_string(&log).unwrap();
-    let rad_s: String = text
-        .lines()
-        .map(|l| {
-            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
-            if let Some(rpm) = cells.get(1).and_then(|c| c.parse::<f64>().ok()) {
-                cells[1] = format!("{}", rpm * std::f64::consts::PI / 30.0);
-            }
-            cells.join(",") + "\n"
-        })
-        .collect();
+    let rad_s = common::speed_in_rad_s(&text);
     let log = dir.join("rad-s.csv");
     std::fs::write(&log, rad_s).unwrap();
     let case = example("well-b-reference.toml");

@@ -39,3 +39,18 @@ pub fn scratch(group: &str, name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// A CSV's text with its second column, a top-drive speed in rpm, written in rad/s
+/// under the same header: a log in rad/s labelled rpm.
+#[allow(dead_code)]
+pub fn speed_in_rad_s(text: &str) -> String {
+    text.lines()
+        .map(|l| {
+            let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+            if let Some(rpm) = cells.get(1).and_then(|c| c.parse::<f64>().ok()) {
+                cells[1] = format!("{}", rpm * std::f64::consts::PI / 30.0);
+            }
+            cells.join(",") + "\n"
+        })
+        .collect()
+}
