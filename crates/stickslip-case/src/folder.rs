@@ -326,28 +326,54 @@ fn process_alive(pid: u32) -> bool {
 
 /// Remove `.NAME.partial-PID*` beside `target` left by processes that no longer run.
 fn remove_stale_partials(parent: &Path, name: &str) {
-    let prefix = format!(".{name}.partial-");
+    let partial = format!(".{name}.partial-");
+    let previous = format!("{}-", old_prefix(name));
     let Ok(entries) = fs::read_dir(parent) else {
         return;
     };
     for e in entries.flatten() {
         let file = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = file.strip_prefix(&prefix) else {
+        let (rest, is_old) = match (file.strip_prefix(&partial), file.strip_prefix(&previous)) {
+            (Some(rest), _) => (rest, false),
+            (None, Some(rest)) => (rest, true),
+            _ => continue,
+        };
+        // All digits: the process's id, and nothing of the user's that shares the start.
+        let Ok(pid) = rest.parse::<u32>() else {
             continue;
         };
-        let pid: String = rest.chars().take_while(char::is_ascii_digit).collect();
-        let Ok(pid) = pid.parse::<u32>() else {
+        if pid == std::process::id() || process_alive(pid) {
             continue;
-        };
-        if pid != std::process::id() && !process_alive(pid) {
-            let path = e.path();
-            let _ = if path.is_dir() {
-                fs::remove_dir_all(&path)
-            } else {
-                fs::remove_file(&path)
-            };
         }
+        let path = e.path();
+        let target = parent.join(name);
+        // A previous output is a folder with its manifest: anything else of that name
+        // is not ours to move or remove.
+        if is_old && Manifest::read(&path).is_none() {
+            continue;
+        }
+        if is_old && !target.exists() {
+            // A commit cut off between its two renames: the previous output goes back.
+            let _ = fs::rename(&path, &target);
+            continue;
+        }
+        let _ = if path.is_dir() {
+            fs::remove_dir_all(&path)
+        } else {
+            fs::remove_file(&path)
+        };
     }
+}
+
+/// The start of the name an output folder `name` is moved to while its replacement
+/// moves in: `.NAME.old`, then `-PID`.
+fn old_prefix(name: &str) -> String {
+    format!(".{name}.old")
+}
+
+/// `path` without its `.` components but a leading one (`./run/.` is `./run`).
+fn normalised(path: &Path) -> PathBuf {
+    path.components().collect()
 }
 
 fn parent_of(target: &Path) -> PathBuf {
@@ -380,6 +406,8 @@ impl OutputDir {
     /// user's is in the way and that it holds none of `inputs`, create the parent
     /// folders and the temporary folder. Fails early, before any work is done.
     pub fn create(target: &Path, command: &str, inputs: &[&Path]) -> Result<Self, CaseError> {
+        // `run/.` is `run`, which is what can be renamed.
+        let target = &normalised(target);
         check_place(target, inputs)?;
         check_replaceable(target, command)?;
         let parent = parent_of(target);
@@ -460,26 +488,44 @@ impl OutputDir {
         fs::write(self.temp.join(MANIFEST), manifest.text())
             .map_err(|e| fail("write the output manifest", e))?;
         check_replaceable(&self.target, &self.command)?;
-        let old = self.temp.with_extension("old");
+        // The previous output steps aside under a name of this process's own, never
+        // one that something of the user's may have (`.NAME.old` was, and went with
+        // it); a commit cut off between the renames leaves it to the next run
+        // ([`remove_stale_partials`] moves it back).
+        let mut old = None;
         if self.target.exists() {
-            register(&old);
-            fs::rename(&self.target, &old)
+            let aside = parent_of(&self.target).join(format!(
+                "{}-{}",
+                old_prefix(&name_of(&self.target)),
+                std::process::id()
+            ));
+            if aside.exists() {
+                return Err(fail(
+                    "replace the existing output folder",
+                    io::Error::new(
+                        io::ErrorKind::AlreadyExists,
+                        format!(
+                            "{} is in the way of the previous output; move it",
+                            aside.display()
+                        ),
+                    ),
+                ));
+            }
+            fs::rename(&self.target, &aside)
                 .map_err(|e| fail("replace the existing output folder", e))?;
+            old = Some(aside);
         }
         if let Err(e) = fs::rename(&self.temp, &self.target) {
-            if old.exists() {
-                let _ = fs::rename(&old, &self.target);
+            if let Some(old) = &old {
+                let _ = fs::rename(old, &self.target);
             }
-            unregister(&old);
             return Err(fail("move the finished output into place", e));
         }
         self.committed = true;
         unregister(&self.temp);
-        if old.exists() {
+        if let Some(old) = old {
             // Only what the check above found listed in the old manifest is in it.
-            let removed = fs::remove_dir_all(&old);
-            unregister(&old);
-            removed.map_err(|e| fail("remove the previous output folder", e))?;
+            fs::remove_dir_all(&old).map_err(|e| fail("remove the previous output folder", e))?;
         }
         Ok(self.target.clone())
     }
@@ -507,6 +553,7 @@ impl WorkFolder {
     /// Open (or create) `dir` for the command family `family`, with the checks of
     /// [`OutputDir::create`].
     pub fn open(dir: &Path, family: &str, inputs: &[&Path]) -> Result<Self, CaseError> {
+        let dir = &normalised(dir);
         check_place(dir, inputs)?;
         let manifest = check_replaceable(dir, family)?;
         fs::create_dir_all(dir).map_err(|source| CaseError::Output {
@@ -752,6 +799,104 @@ mod tests {
             "signal handler's cleanup removes the partial folder"
         );
         drop(out);
+        fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn a_users_folder_or_file_named_like_the_previous_outputs_is_left_alone() {
+        let _serial = serial();
+        let base = scratch("old");
+        let target = base.join("run");
+        // `.run.old` was where the previous output stepped aside, and it was removed
+        // whoever had made it: here it holds the user's case.
+        let users = base.join(".run.old");
+        fs::create_dir(&users).unwrap();
+        fs::write(users.join("case.toml"), "mine").unwrap();
+        for k in 0..2 {
+            let out = OutputDir::create(&target, "simulate", &[]).unwrap();
+            out.write("x.txt", |w| writeln!(w, "{k}")).unwrap();
+            out.commit().unwrap();
+            assert_eq!(
+                fs::read_to_string(target.join("x.txt")).unwrap(),
+                format!("{k}\n")
+            );
+            assert_eq!(fs::read_to_string(users.join("case.toml")).unwrap(), "mine");
+        }
+        // A file of that name, which made the replacement fail after the output moved in.
+        fs::remove_dir_all(&users).unwrap();
+        fs::write(&users, "mine").unwrap();
+        let out = OutputDir::create(&target, "simulate", &[]).unwrap();
+        out.write("y.txt", |w| writeln!(w, "two")).unwrap();
+        out.commit().unwrap();
+        assert!(target.join("y.txt").exists() && !target.join("x.txt").exists());
+        assert_eq!(fs::read_to_string(&users).unwrap(), "mine");
+        let names: Vec<String> = fs::read_dir(&base)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+        fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn an_output_named_with_a_trailing_dot_is_replaced_as_the_folder_itself() {
+        let _serial = serial();
+        let base = scratch("dot");
+        let target = base.join("run");
+        for k in 0..2 {
+            // The second replaced `run/.`, which cannot be renamed (EBUSY), after the run.
+            let out = OutputDir::create(&target.join("."), "simulate", &[]).unwrap();
+            assert_eq!(out.target(), target);
+            out.write("x.txt", |w| writeln!(w, "{k}")).unwrap();
+            out.commit().unwrap();
+        }
+        assert_eq!(fs::read_to_string(target.join("x.txt")).unwrap(), "1\n");
+        fs::remove_dir_all(&base).unwrap();
+    }
+
+    #[test]
+    fn a_previous_output_left_aside_by_a_dead_process_goes_back_or_goes() {
+        let _serial = serial();
+        let base = scratch("aside");
+        let target = base.join("run");
+        let out = OutputDir::create(&target, "simulate", &[]).unwrap();
+        out.write("x.txt", |w| writeln!(w, "previous")).unwrap();
+        out.commit().unwrap();
+        // A commit cut off between its renames (a pid no process has).
+        let aside = base.join(".run.old-999999999");
+        fs::rename(&target, &aside).unwrap();
+        let out = OutputDir::create(&target, "simulate", &[]).unwrap();
+        if Path::new("/proc").is_dir() {
+            assert_eq!(
+                fs::read_to_string(target.join("x.txt")).unwrap(),
+                "previous\n",
+                "moved back"
+            );
+            assert!(!aside.exists());
+        }
+        drop(out);
+        // With the output in place again, a leftover is removed; a folder of that name
+        // without a manifest is not ours, and stays.
+        fs::create_dir(&aside).unwrap();
+        fs::write(aside.join("notes.txt"), "mine").unwrap();
+        let foreign = OutputDir::create(&target, "simulate", &[]).unwrap();
+        drop(foreign);
+        assert_eq!(fs::read_to_string(aside.join("notes.txt")).unwrap(), "mine");
+        fs::remove_file(aside.join("notes.txt")).unwrap();
+        fs::write(
+            aside.join(MANIFEST),
+            Manifest {
+                command: "simulate".into(),
+                files: Default::default(),
+            }
+            .text(),
+        )
+        .unwrap();
+        let again = OutputDir::create(&target, "simulate", &[]).unwrap();
+        if Path::new("/proc").is_dir() {
+            assert!(!aside.exists(), "a leftover of ours removed");
+        }
+        drop(again);
         fs::remove_dir_all(&base).unwrap();
     }
 
