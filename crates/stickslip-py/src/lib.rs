@@ -26,7 +26,7 @@ use stickslip::frequency::Response;
 use stickslip::resources::{Estimate, Limits};
 use stickslip::view::{RunView, rpm};
 use stickslip::{Analysis, Metrics, RPM, Trend};
-use stickslip_case::record::RecordFormat;
+use stickslip_case::record::{ExplicitUnits, RecordFormat};
 use stickslip_case::{CaseError, LoadedCase, Location, Override};
 use stickslip_fit::{
     DriveMode, FitError, Problem, ProblemSettings, SearchSettings, default_parameters,
@@ -470,9 +470,9 @@ fn read_record(
     path: PathBuf,
     time_column: String,
     speed_column: String,
-    speed_unit: &str,
+    speed_unit: Option<&str>,
     torque_column: String,
-    torque_unit: &str,
+    torque_unit: Option<&str>,
     bit_speed_column: Option<String>,
     window_s: Option<(f64, f64)>,
 ) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Option<Vec<f64>>)> {
@@ -484,12 +484,22 @@ fn read_record(
             &[("key", Some(key.into()))],
         )
     };
+    // A unit given wins over the file's, as the command line's options do.
     let format = RecordFormat {
         time_column,
         speed_column,
-        speed_unit: speed_unit.parse().map_err(|e| option("speed_unit", e))?,
         torque_column,
-        torque_unit: torque_unit.parse().map_err(|e| option("torque_unit", e))?,
+        explicit_units: ExplicitUnits {
+            speed: speed_unit
+                .map(str::parse)
+                .transpose()
+                .map_err(|e| option("speed_unit", e))?,
+            torque: torque_unit
+                .map(str::parse)
+                .transpose()
+                .map_err(|e| option("torque_unit", e))?,
+            ..ExplicitUnits::default()
+        },
         bit_speed_required: bit_speed_column.is_some(),
         bit_speed_column: bit_speed_column
             .unwrap_or_else(|| RecordFormat::default().bit_speed_column),

@@ -118,3 +118,23 @@ def test_a_bad_record_names_the_column(record, tmp_path):
         # Ten seconds, stopping before the break-off: nothing to fit.
         stickslip.fit(case, path, time_column="Time", speed_column="RPM",
                       torque_column="TQ", window_s=(0.0, 3.0))
+
+
+def test_a_unit_given_wins_over_the_files_as_on_the_command_line(tmp_path):
+    # The header says N m; the rig's torque is in kN m. torque_unit= was ignored where
+    # the file named a unit, and the fit ran on torques a thousand times too small.
+    from stickslip import _stickslip
+
+    path = tmp_path / "labelled.csv"
+    path.write_text("time_s,top_drive_speed_rpm,torque_nm\n"
+                    + "".join(f"{0.1 * k:.1f},40,{k}\n" for k in range(30)))
+    columns = ("time_s", "top_drive_speed_rpm")
+    _, _, as_labelled, _ = _stickslip.read_record(str(path), *columns, None, "torque_nm", None)
+    _, speed, given, _ = _stickslip.read_record(str(path), *columns, "rad/s", "torque_nm", "kN.m")
+    assert as_labelled[5] == 5.0 and given[5] == 5000.0
+    assert speed[0] == pytest.approx(40 * 30 / np.pi)
+    # fit() passes them on.
+    case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
+    with pytest.raises(stickslip.OptionError) as e:
+        stickslip.fit(case, path, torque_unit="psi")
+    assert e.value.key == "torque_unit"

@@ -46,9 +46,9 @@ def read_record(
     path: str,
     time_column: str,
     speed_column: str,
-    speed_unit: str,
+    speed_unit: Optional[str],
     torque_column: str,
-    torque_unit: str,
+    torque_unit: Optional[str],
     bit_speed_column: Optional[str] = None,
     window_s: Optional[Tuple[float, float]] = None,
 ) -> Tuple[List[float], List[float], List[float], Optional[List[float]]]: ...

@@ -104,9 +104,9 @@ def fit(
     *,
     time_column: str = "time_s",
     speed_column: str = "top_drive_speed_rpm",
-    speed_unit: str = "rpm",
+    speed_unit: Optional[str] = None,
     torque_column: str = "torque_nm",
-    torque_unit: str = "N.m",
+    torque_unit: Optional[str] = None,
     bit_speed_column: Optional[str] = None,
     window_s: Optional[Tuple[float, float]] = None,
     drive: str = "tracked-speed",
@@ -128,7 +128,8 @@ def fit(
 
     ``record`` is a CSV path (columns and units as ``stickslip fit``'s options:
     ``speed_unit`` ``rpm`` or ``rad/s``, ``torque_unit`` ``N.m``, ``kN.m`` or
-    ``ft-lbf``; ``window_s`` cuts it to a record-time window), or a dict / DataFrame
+    ``ft-lbf``, which win over a unit the file gives; without them the file's own,
+    else rpm and N m; ``window_s`` cuts it to a record-time window), or a dict / DataFrame
     with ``time_s``, ``top_drive_speed_rpm``, ``torque_nm`` (and optionally
     ``bit_speed_rpm``). ``drive="tracked-speed"`` (the default) drives the model with
     the recorded torque held on the recorded speed by a feedback of
