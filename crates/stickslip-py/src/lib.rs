@@ -277,20 +277,28 @@ impl NativeCase {
                     },
                 )
             })?;
-        let progress = progress.map(Bound::unbind);
+        let mut watch = PythonWatch {
+            progress: progress.map(Bound::unbind),
+            samples: 0,
+            every: 1,
+            raised: None,
+        };
         let result = py.detach(|| {
-            RunView::simulate(&c.model, &c.numerics, &settings, |f| {
-                if let Some(cb) = &progress {
-                    Python::attach(|py| {
-                        // A failing callback is reported, not fatal to the run.
-                        if let Err(e) = cb.call1(py, (f,)) {
-                            e.print(py);
-                        }
-                    });
-                }
-            })
+            stickslip::output::run_observed(
+                &c.model,
+                &c.numerics,
+                &settings,
+                stickslip::output::MAX_TREND_ROWS,
+                |_| {},
+                |_| {},
+                &mut watch,
+            )
         });
-        let view = result.map_err(|source| {
+        if let Some(e) = watch.raised {
+            return Err(e);
+        }
+        let view = result.map(|output| RunView::new(&c.model, &settings, output));
+        let view = view.map_err(|source| {
             case_error(
                 py,
                 &CaseError::Model {
@@ -514,6 +522,72 @@ fn read_record(
         t.motor_torque_nm,
         rec.has_bit_speed.then(|| rpm(&t.bit_speed_rad_s)),
     ))
+}
+
+/// The run's link to Python, taken about 200 times a run (the GIL held only then):
+/// the progress callback with the fraction done, and a check for Ctrl-C. An
+/// exception of either stops the run after that sample and is raised
+/// (`raised`), as Python raises a callback's exception; a Ctrl-C seen only after the
+/// run came back as a NumPy `PanicException` at the first array of the result.
+struct PythonWatch {
+    progress: Option<Py<PyAny>>,
+    samples: u64,
+    every: u64,
+    raised: Option<PyErr>,
+}
+
+impl PythonWatch {
+    /// Call Python with the fraction `done`; whether the run goes on.
+    fn call(&mut self, done: f64) -> stickslip::observe::Flow {
+        use stickslip::observe::Flow;
+        if self.raised.is_some() {
+            return Flow::Stop;
+        }
+        let outcome = Python::attach(|py| {
+            py.check_signals()?;
+            match &self.progress {
+                Some(cb) => cb.call1(py, (done,)).map(drop),
+                None => Ok(()),
+            }
+        });
+        match outcome {
+            Ok(()) => Flow::Continue,
+            Err(e) => {
+                self.raised = Some(e);
+                Flow::Stop
+            }
+        }
+    }
+}
+
+impl stickslip::observe::Observer for PythonWatch {
+    fn start(&mut self, _: &mut stickslip::Simulator, samples: u64) {
+        self.samples = samples;
+        self.every = (samples / 200).max(1);
+    }
+    fn observe(
+        &mut self,
+        _: &stickslip::Simulator,
+        sample: u64,
+    ) -> Result<stickslip::observe::Flow, stickslip::ModelError> {
+        Ok(
+            if sample > 0 && sample < self.samples && sample.is_multiple_of(self.every) {
+                self.call(sample as f64 / self.samples as f64)
+            } else {
+                stickslip::observe::Flow::Continue
+            },
+        )
+    }
+    fn finish(
+        &mut self,
+        _: &stickslip::Simulator,
+        end: stickslip::observe::End,
+    ) -> Result<(), stickslip::ModelError> {
+        if end == stickslip::observe::End::Completed {
+            self.call(1.0);
+        }
+        Ok(())
+    }
 }
 
 /// A [`FitError`] as `stickslip.errors.FitError`, the setting it names as `key`.

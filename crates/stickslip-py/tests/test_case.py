@@ -178,3 +178,40 @@ def test_progress_is_reported_to_the_end():
     case.simulate(progress=seen.append)
     assert len(seen) >= 10
     assert seen == sorted(seen) and 0.0 <= seen[0] and seen[-1] == pytest.approx(1.0)
+
+
+def test_a_callback_that_raises_stops_the_run_and_its_exception_is_raised():
+    # It was printed on each of some 200 calls, and the run went on to the end.
+    case = stickslip.Case.from_toml(EXAMPLES / "well-a.toml", set={"simulation.duration_s": 5.0})
+    seen = []
+
+    def callback(done):
+        seen.append(done)
+        if len(seen) == 3:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        case.simulate(progress=callback)
+    assert len(seen) == 3 and seen[-1] < 0.1
+
+
+def test_ctrl_c_stops_a_long_run_with_keyboard_interrupt():
+    # A run of some 20 s on this machine, interrupted after 0.3 s. Before, the run went
+    # on to its end, and the interrupt surfaced as a PanicException of NumPy's.
+    import os
+    import signal
+    import threading
+    import time
+
+    case = stickslip.Case.from_toml(EXAMPLES / "well-a.toml", set={
+        "simulation.duration_s": 3000.0, "simulation.cells": 4000,
+        "simulation.profile_times_s": []})
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            case.simulate()
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 5.0

@@ -185,7 +185,9 @@ class Case:
         ``max_memory`` [bytes, default half of this machine's memory] and
         ``max_hours`` [default 24] bound the run: a case whose estimate exceeds them
         is refused with :class:`~stickslip.errors.ResourceError` before anything is
-        allocated. ``progress`` is called now and then with the fraction done."""
+        allocated. ``progress`` is called about 200 times a run with the fraction
+        done. An exception it raises, and Ctrl-C (``KeyboardInterrupt``, looked for as
+        often), stop the run there and are raised."""
         memory, source, time_s = _limits(max_memory, max_hours)
         out = self._native.simulate(memory, source, time_s, progress)
         return Run(self, out)
