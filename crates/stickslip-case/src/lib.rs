@@ -87,9 +87,37 @@ pub fn machine_memory_bytes() -> Option<f64> {
     Some(kb * 1024.0)
 }
 
-/// The text of the file at `path`, `what` naming it in the error ("the case file").
+/// The largest text file read \[bytes\]: 4 GiB, some 10⁸ rows of a rig log (a log's
+/// memory is checked against `--max-memory` before it is read, `log::check_size`).
+pub const MAX_TEXT_BYTES: u64 = 4 << 30;
+
+/// The text of the file at `path`, refused unread when it is no regular file (a pipe
+/// or a device such as `/dev/zero` would be read for ever) or larger than
+/// [`MAX_TEXT_BYTES`].
+pub fn read_bounded(path: &Path) -> std::io::Result<String> {
+    let refuse = |why: String| Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, why));
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return refuse(if meta.is_dir() {
+            "it is a folder; give a file".into()
+        } else {
+            "it is not a regular file (a pipe or a device); give a file".into()
+        });
+    }
+    if meta.len() > MAX_TEXT_BYTES {
+        return refuse(format!(
+            "it holds {:.1} GB, more than the {:.1} GB a text input may have",
+            meta.len() as f64 / 1e9,
+            MAX_TEXT_BYTES as f64 / 1e9
+        ));
+    }
+    std::fs::read_to_string(path)
+}
+
+/// The text of the file at `path` ([`read_bounded`]), `what` naming it in the error
+/// ("the case file").
 pub fn read_text(path: &Path, what: &'static str) -> Result<String, CaseError> {
-    std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+    read_bounded(path).map_err(|source| CaseError::Read {
         path: path.to_path_buf(),
         what,
         source,
@@ -108,7 +136,7 @@ pub fn load_str(
     text: String,
     overrides: &[Override],
 ) -> Result<LoadedCase, CaseError> {
-    load_str_with(path, text, overrides, &|file| std::fs::read_to_string(file))
+    load_str_with(path, text, overrides, &|file| read_bounded(file))
 }
 
 /// As [`load_str`], with the files the case names (a `well.survey_file`) read by

@@ -183,3 +183,40 @@ fn a_units_row_of_too_few_or_too_many_cells_is_refused_as_a_data_row_is() {
     // One cell a column, some empty, is read.
     assert!(read("units.csv", &format!("{header}\ns,,N.m\n{data}")).is_ok());
 }
+
+#[test]
+fn a_device_a_pipe_a_folder_or_a_huge_file_is_refused_unread() {
+    // /dev/zero was read until memory ran out; a pipe, for ever.
+    let dir = std::env::temp_dir().join(format!("stickslip-unread-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let huge = dir.join("huge.csv");
+    // Sparse: 5 GB long, no disk taken.
+    std::fs::File::create(&huge)
+        .unwrap()
+        .set_len(5 << 30)
+        .unwrap();
+    let cases = [
+        (
+            std::path::PathBuf::from("/dev/zero"),
+            "it is not a regular file",
+        ),
+        (dir.clone(), "it is a folder"),
+        (
+            huge.clone(),
+            "it holds 5.4 GB, more than the 4.3 GB a text input may have",
+        ),
+    ];
+    for (path, why) in cases {
+        if !path.exists() {
+            continue;
+        }
+        let e = record::read(&path, &RecordFormat::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("cannot read the record file") && e.contains(why),
+            "{e}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
