@@ -299,3 +299,29 @@ fn controller_and_bit_errors_name_their_key_and_line() {
         "{e}"
     );
 }
+
+#[test]
+fn a_row_of_one_value_too_many_is_refused_as_one_too_few_is() {
+    // The extra value was dropped: [1500, 0, 0, 1] read as [1500, 0, 0].
+    for (row, n) in [("  [1500.0, 0.0, 0.0, 1],", 4), ("  [1500.0, 0.0],", 2)] {
+        let text = edited("  [1500.0, 0.0, 0.0],", row);
+        let e = error_of(&text, &[]);
+        let line = line_of(&text, row);
+        assert!(
+            e.starts_with(&format!(
+                "case.toml, line {line}, column 3: well.survey[1]: invalid length {n}, \
+                 expected an array of 3 numbers"
+            )),
+            "{e}"
+        );
+    }
+    let text = edited(
+        "setpoint_rpm = 60.0",
+        "setpoint_schedule = [[0.0, 0.0, 1.0], [5.0, 60.0]]",
+    );
+    let e = error_of(&text, &[]);
+    assert!(
+        e.contains("top_drive.setpoint_schedule[0]: invalid length 3, expected an array of 2"),
+        "{e}"
+    );
+}

@@ -54,7 +54,11 @@ pub struct WellSpec {
     pub bit_depth_m: f64,
     /// Survey stations `[MD m, inclination deg, azimuth deg]`, first at MD 0,
     /// strictly increasing in MD.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "rows::exact"
+    )]
     pub survey: Vec<[f64; 3]>,
     /// A CSV file with the same three columns. Read by the case loader (the library
     /// does no I/O), which fills `survey` from it.
@@ -185,7 +189,11 @@ pub struct TopDriveSpec {
     pub setpoint_rpm: Option<f64>,
     /// Piecewise-linear setpoint, rows `[time s, rpm]`, held before the first and
     /// after the last row.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "rows::optional"
+    )]
     pub setpoint_schedule: Option<Vec<[f64; 2]>>,
     /// Time constant of a first-order setpoint filter \[s\]; none when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -375,7 +383,11 @@ pub struct HoistSpec {
     /// Piecewise-linear block speed, rows `[time s, m/h]` downward positive, held
     /// before the first and after the last row (as `top_drive.setpoint_schedule`):
     /// a sequence of operations, e.g. at rest, pick up, stop, slack off.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "rows::optional"
+    )]
     pub block_speed_schedule: Option<Vec<[f64; 2]>>,
     /// Constant hook load the block holds \[N\] (0 or more): at the static off-bottom
     /// hook load of `analyze` a hanging string stays at rest; less slacks off weight
@@ -384,7 +396,11 @@ pub struct HoistSpec {
     pub hook_load_n: Option<f64>,
     /// Piecewise-linear hook load, rows `[time s, N]`, held before the first and
     /// after the last row (as `block_speed_schedule`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "rows::optional"
+    )]
     pub hook_load_schedule: Option<Vec<[f64; 2]>>,
     /// Axial viscous damping rate k_a [1/s]: the axial speed decays as exp(−k_a t)
     /// with nothing else acting; default 0 (none; the wall friction still acts).
@@ -525,4 +541,63 @@ fn default_cells() -> usize {
 }
 fn default_courant() -> f64 {
     0.99
+}
+
+/// Rows of a fixed number of values (`[MD, inclination, azimuth]`, `[time, rpm]`):
+/// serde's arrays take the first N values of a longer row and say nothing, so a row
+/// of one value too many, a typo as likely as one too few, is refused as that is.
+mod rows {
+    use serde::de::{self, Deserialize, Deserializer, IgnoredAny, SeqAccess, Visitor};
+    use std::fmt;
+
+    /// One row of exactly `N` numbers.
+    struct Exact<const N: usize>([f64; N]);
+
+    struct RowVisitor<const N: usize>;
+
+    impl<'de, const N: usize> Visitor<'de> for RowVisitor<N> {
+        type Value = Exact<N>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "an array of {N} numbers")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Exact<N>, A::Error> {
+            let mut row = [0.0; N];
+            for (i, slot) in row.iter_mut().enumerate() {
+                *slot = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            }
+            let mut n = N;
+            while seq.next_element::<IgnoredAny>()?.is_some() {
+                n += 1;
+            }
+            if n > N {
+                return Err(de::Error::invalid_length(n, &self));
+            }
+            Ok(Exact(row))
+        }
+    }
+
+    impl<'de, const N: usize> Deserialize<'de> for Exact<N> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_seq(RowVisitor::<N>)
+        }
+    }
+
+    /// Rows of exactly `N` numbers each.
+    pub fn exact<'de, D: Deserializer<'de>, const N: usize>(
+        d: D,
+    ) -> Result<Vec<[f64; N]>, D::Error> {
+        Ok(Vec::<Exact<N>>::deserialize(d)?
+            .into_iter()
+            .map(|r| r.0)
+            .collect())
+    }
+
+    /// As [`exact`], for a key that may be left out.
+    pub fn optional<'de, D: Deserializer<'de>, const N: usize>(
+        d: D,
+    ) -> Result<Option<Vec<[f64; N]>>, D::Error> {
+        exact(d).map(Some)
+    }
 }
