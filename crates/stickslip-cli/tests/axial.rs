@@ -314,6 +314,26 @@ fn bad_hoist_values_exit_2_naming_the_key() {
         &["--set", "simulation.scheme=\"characteristic\""],
         &["simulation.scheme", "upwind"],
     );
+    // Picked up at 100 m/s, the 2500 m string is out of the hole after 25 s: it ran on
+    // with wall friction on, and exit 0.
+    refused(
+        "out-of-hole",
+        None,
+        &[
+            "--set",
+            "hoist.block_speed_schedule=[[0.0, 0.0], [1.0, -360000.0]]",
+            "--set",
+            "simulation.duration_s=40",
+            "--set",
+            "simulation.cells=50",
+            "--set",
+            "simulation.profile_times_s=[]",
+        ],
+        &[
+            "the hoist pulled the string 2500",
+            "more than the bit's depth of 2500 m: the bit would leave the hole",
+        ],
+    );
     let well_a = std::fs::read_to_string(example("well-a.toml")).unwrap();
     refused(
         "no-hoist",

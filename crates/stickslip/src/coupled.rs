@@ -451,6 +451,9 @@ pub struct CoupledSimulator<'m> {
     /// A BHA lumped at the bit, and how it moves.
     lumped: Option<Lumped>,
     ledger: Option<CoupledLedger>,
+    /// How far the top of the string has moved since the start, downward positive
+    /// \[m\]: the string leaves the hole where it has risen by the bit's depth.
+    top_travel_m: f64,
 }
 
 /// A lumped BHA in a run: its inertias over the time step, its weight along the
@@ -592,6 +595,7 @@ impl<'m> CoupledSimulator<'m> {
             on_bottom: None,
             lumped,
             ledger: None,
+            top_travel_m: 0.0,
         };
         // A bit drilling on bottom ([`Axial::with_bit_rock`]), which replaces the
         // model's bit: that must be off bottom.
@@ -784,6 +788,15 @@ impl<'m> CoupledSimulator<'m> {
     /// shallowest bad depth of the torsion, or the surface for the axial field.
     pub fn check_finite(&self) -> Result<(), ModelError> {
         self.torsion.check_finite()?;
+        // Wall friction acts on a string in the hole: one pulled out of it is no run.
+        let bit_depth_m = self.torsion.model().string().length_m();
+        if -self.top_travel_m > bit_depth_m {
+            return Err(ModelError::OutOfHole {
+                time_s: self.time_s(),
+                risen_m: -self.top_travel_m,
+                bit_depth_m,
+            });
+        }
         if !(crate::solver::all_finite(&self.alpha) && crate::solver::all_finite(&self.beta)) {
             let md = self.torsion.grid.cell_md_m.iter();
             let depth_m = self
@@ -894,7 +907,9 @@ impl<'m> CoupledSimulator<'m> {
         // piecewise linear). The ghost is α_a(0) = 2 v(0) − β_a(1), for a hook load
         // held β_a(1) − 2 F′/ζ_a (F′ = F_hook − F_s(0) = ζ_a (β_a − α_a)/2).
         let setpoint = self.top_setpoint();
-        self.alpha[0] = top_inflow(self.top_speed_and_force(setpoint).0, self.beta[1]);
+        let top_speed_m_s = self.top_speed_and_force(setpoint).0;
+        self.top_travel_m += top_speed_m_s * self.torsion.grid.dt_s;
+        self.alpha[0] = top_inflow(top_speed_m_s, self.beta[1]);
         for s in 0..n_sec - 1 {
             let last_above = offsets[s] + grid.sections[s].cells;
             let first_below = offsets[s + 1] + 1;

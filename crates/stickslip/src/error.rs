@@ -303,6 +303,19 @@ pub enum ModelError {
          check the controller gains, the top-drive inertia and the time step"
     )]
     NonFiniteState { time_s: f64, depth_m: f64 },
+    /// A coupled run whose top of the string rose by more than the bit's depth: the
+    /// string would be out of the hole.
+    #[error(
+        "the hoist pulled the string {risen_m:.1} m up by t = {time_s:.2} s, more than the \
+         bit's depth of {bit_depth_m} m: the bit would leave the hole; pick up less \
+         (hoist.block_speed_m_per_h, block_speed_schedule, or a lighter hook load) or \
+         shorten simulation.duration_s"
+    )]
+    OutOfHole {
+        time_s: f64,
+        risen_m: f64,
+        bit_depth_m: f64,
+    },
 }
 
 impl ModelError {
@@ -348,7 +361,7 @@ impl ModelError {
             | BitKeyOffBottom { key }
             | MissingBitKey { key, .. }
             | BitWeakensTooFast { key, .. } => Some(key),
-            TooLarge { .. } | NonFiniteState { .. } => None,
+            TooLarge { .. } | NonFiniteState { .. } | OutOfHole { .. } => None,
         }
     }
 }
