@@ -98,6 +98,19 @@ pub enum Warning {
     NoRotation,
     /// |Z_in| has no peak (damping past the first mode): no fundamental period.
     NoResonance,
+    /// A value far outside what drill strings and rigs have: most often a value in
+    /// another unit than its key's (GPa as Pa, inches as metres, g/cm³ as kg/m³).
+    /// The run is what the value says; the warning says what is usual.
+    Unusual {
+        /// The string section the key is of (`string[0]`), if any.
+        section: Option<usize>,
+        /// The key (`shear_modulus_pa`), within the section if any.
+        key: &'static str,
+        /// Its value, in the key's unit.
+        value: f64,
+        /// What drill strings have.
+        usual: &'static str,
+    },
     /// The setpoint is negative (the string turned backwards): the model is the
     /// same mirrored, so the figures are those of the speed's magnitude, with the
     /// torques' signs reversed in a simulation.
@@ -120,6 +133,22 @@ impl std::fmt::Display for Warning {
                 min_torque_nm / 1e3
             ),
             Warning::NoRotation => write!(f, "the setpoint is 0: no build-up time or period"),
+            Warning::Unusual {
+                section,
+                key,
+                value,
+                usual,
+            } => write!(
+                f,
+                "{}{key} = {} lies far outside what drill strings have ({usual}): check the \
+                 value and its unit",
+                section.map_or(String::new(), |i| format!("string[{i}].")),
+                if (1e-3..1e6).contains(&value.abs()) {
+                    format!("{value}")
+                } else {
+                    format!("{value:e}")
+                }
+            ),
             Warning::ReverseRotation { setpoint_rad_s } => write!(
                 f,
                 "the setpoint {:.1} rpm is negative (reverse rotation): the figures are for its \
@@ -180,6 +209,57 @@ pub struct Analysis {
     pub break_off_profile: BreakOffProfile,
 }
 
+/// The ranges outside which a value is warned of ([`Warning::Unusual`]), wide enough
+/// for every drill string material (composite pipe to tungsten-weighted collars) and
+/// size (coiled tubing to the largest collars), and for scaled laboratory rigs' sizes.
+const USUAL_SHEAR_MODULUS_PA: (f64, f64, &str) = (
+    5e9,
+    2.5e11,
+    "5 to 250 GPa: steel about 80, titanium 44, aluminium 27, composites from 5",
+);
+const USUAL_DENSITY_KG_M3: (f64, f64, &str) = (
+    1000.0,
+    20000.0,
+    "1000 to 20000 kg/m³: steel 7850, aluminium 2800, tungsten alloys up to 18000",
+);
+const USUAL_OD_M: (f64, f64, &str) = (
+    0.005,
+    1.0,
+    "5 mm to 1 m: drill pipe 0.06-0.17 m, collars up to 0.28 m",
+);
+const USUAL_SETPOINT_RPM: (f64, f64, &str) =
+    (0.0, 1000.0, "top drives turn up to a few hundred rpm");
+
+/// The values of `model` outside their usual ranges (also [`Analysis::warnings`]),
+/// for a command to show when a run fails.
+pub fn unusual(model: &Model) -> Vec<Warning> {
+    let mut out = vec![];
+    let mut check = |section, key, value: f64, (lo, hi, usual): (f64, f64, &'static str)| {
+        if !(lo..=hi).contains(&value) {
+            out.push(Warning::Unusual {
+                section,
+                key,
+                value,
+                usual,
+            });
+        }
+    };
+    for (i, s) in model.string.sections().iter().enumerate() {
+        let at = Some(i);
+        check(
+            at,
+            "shear_modulus_pa",
+            s.shear_modulus_pa(),
+            USUAL_SHEAR_MODULUS_PA,
+        );
+        check(at, "density_kg_m3", s.density_kg_m3(), USUAL_DENSITY_KG_M3);
+        check(at, "od_m", s.od_m(), USUAL_OD_M);
+    }
+    let rpm = model.top_drive.setpoint.largest_magnitude().abs() / crate::RPM;
+    check(None, "top_drive.setpoint_rpm", rpm, USUAL_SETPOINT_RPM);
+    out
+}
+
 impl Analysis {
     /// Analyse `model`.
     pub fn new(model: &Model) -> Self {
@@ -217,7 +297,7 @@ impl Analysis {
         // slips alike, so the analysis takes the setpoint's magnitude.
         let signed = model.top_drive.setpoint.largest_magnitude();
         let setpoint_rad_s = signed.abs();
-        let mut warnings = vec![];
+        let mut warnings = unusual(model);
         if signed < 0.0 {
             warnings.push(Warning::ReverseRotation {
                 setpoint_rad_s: signed,

@@ -167,6 +167,34 @@ fn amplitude_minimum_buildup_and_regime_follow_the_equations() {
     assert!(a0.warnings.contains(&Warning::NoRotation));
 }
 
+#[test]
+fn values_in_another_unit_than_their_keys_are_warned_of_by_key() {
+    // The paper's cases have none.
+    for spec in [samples::well_a(), samples::well_b_reference()] {
+        assert_eq!(analysis::unusual(&model(&spec)), vec![]);
+    }
+    // GPa typed as Pa, g/cm³ as kg/m³, the BHA's OD in inches: each is named.
+    let mut odd = samples::well_b_reference();
+    odd.string[0].shear_modulus_pa = 61.0;
+    odd.string[1].density_kg_m3 = 7.85;
+    let m = model(&odd);
+    let shown: Vec<String> = analysis::unusual(&m)
+        .iter()
+        .map(|w| w.to_string())
+        .collect();
+    assert_eq!(shown.len(), 2, "{shown:?}");
+    assert!(shown[0].starts_with("string[0].shear_modulus_pa = 61 lies far outside"));
+    assert!(shown[1].starts_with("string[1].density_kg_m3 = 7.85 lies far outside"));
+    assert!(
+        Analysis::new(&m)
+            .warnings
+            .iter()
+            .filter(|w| matches!(w, Warning::Unusual { .. }))
+            .count()
+            == 2
+    );
+}
+
 /// Where the estimates hold (measured on the validation sweep, docs/validation.md):
 /// Well A at 20 rpm, f_rat = 0.7, stick-dominated. The motor torque peaks at the
 /// break-off torque (measured 0.7 % below), swings down to eq. 30's minimum

@@ -80,7 +80,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (prepared, run)
     });
-    let (result, wall, metrics) = run?;
+    // A run that fails says first what in the case is unusual (it is most often why).
+    let (result, wall, metrics) = run.inspect_err(|_| {
+        for w in stickslip::analysis::unusual(&case.model) {
+            eprintln!("warning: {w}");
+        }
+    })?;
     let Prepared {
         resolved,
         analysis,

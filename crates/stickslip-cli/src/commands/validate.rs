@@ -38,6 +38,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             report(case, &resolved, &loaded.path.display().to_string())
         );
     }
+    for w in stickslip::analysis::unusual(&case.model) {
+        eprintln!("warning: {w}");
+    }
     Ok(())
 }
 
