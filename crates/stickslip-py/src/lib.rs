@@ -448,6 +448,43 @@ fn metrics_json(
             ));
         }
     }
+    // As a record file is read: every value a finite number, the times increasing.
+    let bad = |name: &str, message: String| {
+        raise(
+            py,
+            "OptionError",
+            format!("{name}: {message}"),
+            &[("key", Some(name.into()))],
+        )
+    };
+    for (name, values) in [
+        ("time_s", &time_s),
+        ("top_drive_speed_rpm", &top_drive_speed_rpm),
+        ("motor_torque_nm", &motor_torque_nm),
+        ("surface_torque_nm", &surface_torque_nm),
+        ("bit_speed_rpm", &bit_speed_rpm),
+    ] {
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(bad(
+                name,
+                format!(
+                    "row {i} is {}: every value must be a finite number",
+                    values[i]
+                ),
+            ));
+        }
+    }
+    if let Some(i) = time_s.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(bad(
+            "time_s",
+            format!(
+                "row {} at {} s is not after row {i} at {} s: times must increase",
+                i + 1,
+                time_s[i + 1],
+                time_s[i]
+            ),
+        ));
+    }
     let trend = Trend {
         time_s,
         top_drive_speed_rad_s: top_drive_speed_rpm.iter().map(|v| v * RPM).collect(),

@@ -125,6 +125,39 @@ def test_options_out_of_range():
     with pytest.raises(stickslip.OptionError) as e:
         stickslip.metrics({"time_s": [0.0, 1.0]})
     assert e.value.key == "top_drive_speed_rpm"
+    # A trend of NaN gave metrics ("no stick-slip"); one whose time goes back was told
+    # its window held 0 rows.
+    n = 100
+    good = {c: [0.0] * n for c in ("top_drive_speed_rpm", "motor_torque_nm",
+                                   "surface_torque_nm", "bit_speed_rpm")}
+    good["time_s"] = [0.01 * k for k in range(n)]
+    for column, values, said in [
+        ("motor_torque_nm", [float("nan")] * n, "row 0 is NaN: every value must be a finite"),
+        ("time_s", [0.0] * n, "row 1 at 0 s is not after row 0 at 0 s: times must increase"),
+        ("time_s", [1e308 * k for k in range(n)], "row 2 is inf"),
+    ]:
+        with pytest.raises(stickslip.OptionError) as e:
+            stickslip.metrics({**good, column: values})
+        assert e.value.key == column and said in str(e.value), str(e.value)
+
+
+def test_numbers_of_the_wrong_kind_are_option_errors_naming_the_key():
+    # They were an OverflowError (-1 into an unsigned), a TypeError or a ValueError.
+    case = stickslip.Case.from_toml(WELL_A)
+    for call, key in [
+        (lambda: case.bode(2.0, -1), "points"),
+        (lambda: case.bode(2.0, 10.5), "points"),
+        (lambda: case.simulate(max_hours=None), "max_hours"),
+        (lambda: case.simulate(max_memory="4G"), "max_memory"),
+        (lambda: case.simulate(max_hours=True), "max_hours"),
+        (lambda: stickslip.sweep(case, vary={"friction.dynamic_ratio": [0.6]}, jobs=-1),
+         "jobs"),
+    ]:
+        with pytest.raises(stickslip.OptionError) as e:
+            call()
+        assert e.value.key == key, (key, str(e.value))
+    # The points asked for, and the resonances and anti-resonances found between.
+    assert len(case.bode(2.0, 20)["frequency_hz"]) >= 20
 
 
 def test_every_exception_is_exported():

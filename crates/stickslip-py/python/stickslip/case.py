@@ -84,22 +84,43 @@ def _pandas(method: str, instead: str) -> Any:
     return pandas
 
 
+def _option(key: str, value: Any, allowed: str) -> OptionError:
+    err = OptionError(f"{key} = {value!r}: {allowed}")
+    err.key = key
+    return err
+
+
+def _positive(key: str, value: Any, allowed: str) -> float:
+    """``value`` as a finite number above 0, else :class:`OptionError` naming ``key``
+    (a string or None was a TypeError or a ValueError of Python's)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise _option(key, value, allowed) from None
+    if isinstance(value, bool) or not (number > 0 and math.isfinite(number)):
+        raise _option(key, value, allowed)
+    return number
+
+
+def _count(key: str, value: Any, least: int = 1) -> int:
+    """``value`` as a whole number of at least ``least``, else :class:`OptionError`
+    naming ``key`` (a negative one was an OverflowError of the binding's)."""
+    allowed = f"a whole number of at least {least}"
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise _option(key, value, allowed)
+    if value < least:
+        raise _option(key, value, allowed)
+    return int(value)
+
+
 def _limits(max_memory: Optional[float], max_hours: float) -> tuple:
     """(memory bytes, where that limit comes from, seconds) of ``max_memory`` and
     ``max_hours``, the defaults the command line has (``stickslip::resources::Limits``)."""
+    memory = None
     if max_memory is not None:
-        memory = float(max_memory)
-        if not (memory > 0 and math.isfinite(memory)):
-            err = OptionError(f"max_memory = {max_memory!r}: a number of bytes above 0")
-            err.key = "max_memory"
-            raise err
-    else:
-        memory = None
-    if not (max_hours > 0 and math.isfinite(max_hours)):
-        err = OptionError(f"max_hours = {max_hours!r}: a number of hours above 0")
-        err.key = "max_hours"
-        raise err
-    return _stickslip.limits(memory, float(max_hours))
+        memory = _positive("max_memory", max_memory, "a number of bytes above 0")
+    hours = _positive("max_hours", max_hours, "a number of hours above 0")
+    return _stickslip.limits(memory, hours)
 
 
 class Case:
@@ -205,6 +226,7 @@ class Case:
         ``bit_to_top_phase_deg``, ``closed_loop_db``, ``closed_loop_phase_deg``,
         ``reflection``; lists ``resonances`` and ``anti_resonances`` (dicts of
         ``frequency_hz``, ``period_s``, ``magnitude_db``); ``travel_time_s``."""
+        points = None if points is None else _count("points", points)
         out = dict(self._native.bode(float(max_frequency_hz), points))
         out["resonances"] = json.loads(out.pop("resonances_json"))
         out["anti_resonances"] = json.loads(out.pop("anti_resonances_json"))

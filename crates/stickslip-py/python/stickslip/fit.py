@@ -15,7 +15,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple, Union
 import numpy as np
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits
+from .case import DEFAULT_MAX_HOURS, Case, _count, _limits
 from .errors import OptionError
 
 #: The columns of an in-memory record (a dict of arrays or a DataFrame).
@@ -157,7 +157,8 @@ def fit(
     raw = _stickslip.fit(
         case._native, t, speed, torque, bit, drive, fit_locked_torque,
         None if bounds is None else {k: (float(a), float(b)) for k, (a, b) in bounds.items()},
-        None if starts is None else int(starts), float(smoothing_s), jobs,
+        None if starts is None else int(starts), float(smoothing_s),
+        None if jobs is None else _count("jobs", jobs),
         float(tracking_bandwidth_rad_s), int(refits), memory, source, time_s,
     )
     return FitResult(case, json.loads(raw))

@@ -16,7 +16,7 @@ import warnings
 from typing import Any, Dict, List, Optional, Union
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits, _pandas
+from .case import DEFAULT_MAX_HOURS, Case, _count, _limits, _pandas
 
 #: The columns of ``startups.csv`` that are text; every other one is a number (or
 #: ``None`` where the file has an empty cell).
@@ -118,7 +118,8 @@ def scan(
     raw = json.loads(
         _stickslip.scan(
             case._native, os.fspath(log), depth_column, drive,
-            None if starts is None else int(starts), jobs, int(refits),
+            None if starts is None else int(starts),
+            None if jobs is None else _count("jobs", jobs), int(refits),
             memory, source, time_s,
         )
     )

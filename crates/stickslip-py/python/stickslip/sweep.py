@@ -15,7 +15,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _stickslip
-from .case import DEFAULT_MAX_HOURS, Case, _limits, _pandas, toml_value
+from .case import DEFAULT_MAX_HOURS, Case, _count, _limits, _pandas, toml_value
 from .errors import OptionError
 
 #: ``vary=``: case keys and their values: a list (numbers, words), a numpy array, or
@@ -129,10 +129,8 @@ def sweep(
         todo = [int(i) for i in runs]
     else:
         todo = list(range(len(p)))
-    if jobs is not None and jobs < 1:
-        err = OptionError(f"jobs = {jobs}: at least 1")
-        err.key = "jobs"
-        raise err
+    if jobs is not None:
+        jobs = _count("jobs", jobs)
     parallel = jobs or os.cpu_count() or 1
     memory, source, time_s = _limits(max_memory, max_hours)
     p.check(todo, parallel, memory, source, time_s)
