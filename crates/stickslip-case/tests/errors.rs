@@ -325,3 +325,23 @@ fn a_row_of_one_value_too_many_is_refused_as_one_too_few_is() {
         "{e}"
     );
 }
+
+#[test]
+fn a_whole_number_may_be_written_as_a_float_and_a_fraction_is_refused() {
+    // `cells = 1000.0` (or a Python np.linspace value) was "expected a whole number".
+    for written in ["cells = 1000.0", "cells = 1e3"] {
+        let text = edited("cells = ", written);
+        let loaded = load_str(Path::new("case.toml"), text, &[]).unwrap();
+        assert_eq!(loaded.spec.simulation.cells, 1000, "{written}");
+    }
+    let text = edited("cells = ", "cells = 1000.5");
+    let e = error_of(&text, &[]);
+    let line = line_of(&text, "cells = 1000.5");
+    assert!(
+        e.starts_with(&format!("case.toml, line {line}"))
+            && e.contains(
+                "simulation.cells: invalid value: floating point `1000.5`, expected a whole number"
+            ),
+        "{e}"
+    );
+}

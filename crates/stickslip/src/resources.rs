@@ -252,7 +252,9 @@ pub fn bytes_text(bytes: f64) -> String {
         b if b >= 1e12 => format!("{:.1} TB", b / 1e12),
         b if b >= 1e9 => format!("{:.1} GB", b / 1e9),
         b if b >= 1e6 => format!("{:.0} MB", b / 1e6),
-        b => format!("{:.0} kB", b / 1e3),
+        b if b >= 1e3 => format!("{:.0} kB", b / 1e3),
+        // A limit of a few bytes (`--max-memory 10`) was shown as 0 kB.
+        b => format!("{b:.0} bytes"),
     }
 }
 
@@ -264,7 +266,9 @@ pub fn duration_text(seconds: f64) -> String {
         s if s >= 2.0 * 86400.0 => format!("{:.0} days", s / 86400.0),
         s if s >= 3600.0 => format!("{:.1} h", s / 3600.0),
         s if s >= 120.0 => format!("{:.1} min", s / 60.0),
-        s => format!("{s:.1} s"),
+        s if s >= 0.1 => format!("{s:.1} s"),
+        // A limit of 1e-9 h was shown as 0.0 s.
+        s => format!("{s:.1e} s"),
     }
 }
 
@@ -385,6 +389,10 @@ mod tests {
     fn texts_read_well() {
         assert_eq!(bytes_text(2.5e10), "25.0 GB");
         assert_eq!(bytes_text(8.4e6), "8 MB");
+        assert_eq!(bytes_text(670e3), "670 kB");
+        assert_eq!(bytes_text(10.0), "10 bytes");
+        assert_eq!(duration_text(0.2), "0.2 s");
+        assert_eq!(duration_text(3.6e-6), "3.6e-6 s");
         assert_eq!(duration_text(90.0), "90.0 s");
         assert_eq!(duration_text(7200.0), "2.0 h");
         assert_eq!(duration_text(86400.0 * 30.0), "30 days");

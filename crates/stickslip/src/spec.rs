@@ -464,7 +464,11 @@ pub struct BitRockSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction_coefficient: Option<f64>,
     /// Number of blades N; default 4.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "whole::optional"
+    )]
     pub blades: Option<u32>,
     /// Torque arm of the wear-flat contact: `"detournay"` (½ μ γ a, the default) or
     /// `"jsv19"` (μ γ a, the public code's).
@@ -520,7 +524,7 @@ pub struct SimulationSpec {
     #[serde(default = "default_output_period")]
     pub output_period_s: f64,
     /// Number of cells along the string; default 500 (paper section 3.1).
-    #[serde(default = "default_cells")]
+    #[serde(default = "default_cells", deserialize_with = "whole::exact")]
     pub cells: usize,
     /// `"upwind"` (default, the paper's) or `"characteristic"`.
     #[serde(default)]
@@ -598,6 +602,59 @@ mod rows {
     pub fn optional<'de, D: Deserializer<'de>, const N: usize>(
         d: D,
     ) -> Result<Option<Vec<[f64; N]>>, D::Error> {
+        exact(d).map(Some)
+    }
+}
+
+/// A whole number, written as one (`1000`) or as a float without a fraction
+/// (`1000.0`, `1e3`, what a Python `np.linspace` or a sweep range gives), as every
+/// other number of a case may be; a fraction or a negative is refused as before.
+mod whole {
+    use serde::de::{self, Deserializer, Visitor};
+    use std::fmt;
+    use std::marker::PhantomData;
+
+    struct WholeVisitor<T>(PhantomData<T>);
+
+    impl<T: TryFrom<u64>> WholeVisitor<T> {
+        fn of<E: de::Error>(self, v: u64) -> Result<T, E> {
+            T::try_from(v).map_err(|_| E::invalid_value(de::Unexpected::Unsigned(v), &self))
+        }
+    }
+
+    impl<T: TryFrom<u64>> Visitor<'_> for WholeVisitor<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "a whole number")
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<T, E> {
+            self.of(v)
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<T, E> {
+            match u64::try_from(v) {
+                Ok(v) => self.of(v),
+                Err(_) => Err(E::invalid_value(de::Unexpected::Signed(v), &self)),
+            }
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<T, E> {
+            // Below 2^53 every whole float is exact.
+            if v.fract() == 0.0 && (0.0..9.0e15).contains(&v) {
+                self.of(v as u64)
+            } else {
+                Err(E::invalid_value(de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+
+    /// A whole number.
+    pub fn exact<'de, D: Deserializer<'de>, T: TryFrom<u64>>(d: D) -> Result<T, D::Error> {
+        d.deserialize_any(WholeVisitor(PhantomData))
+    }
+
+    /// As [`exact`], for a key that may be left out.
+    pub fn optional<'de, D: Deserializer<'de>, T: TryFrom<u64>>(
+        d: D,
+    ) -> Result<Option<T>, D::Error> {
         exact(d).map(Some)
     }
 }
