@@ -1102,13 +1102,15 @@ fn check_record(record: &Trend) -> Result<(), FitError> {
         }
     }
     for i in 0..n {
-        let finite = record.time_s[i].is_finite()
-            && record.top_drive_speed_rad_s[i].is_finite()
-            && record.motor_torque_nm[i].is_finite();
-        if !finite {
+        let cells = [
+            ("time_s", record.time_s[i]),
+            ("top_drive_speed_rpm", record.top_drive_speed_rad_s[i]),
+            ("torque_nm", record.motor_torque_nm[i]),
+        ];
+        if let Some((column, v)) = cells.iter().find(|(_, v)| !v.is_finite()) {
             return Err(FitError::BadRecord {
                 row: i,
-                what: "a value is not a finite number".into(),
+                what: format!("its {column} is {v}, not a finite number"),
             });
         }
         if i > 0 && record.time_s[i] <= record.time_s[i - 1] {

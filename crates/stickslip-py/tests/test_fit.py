@@ -120,6 +120,17 @@ def test_a_bad_record_names_the_column(record, tmp_path):
                       torque_column="TQ", window_s=(0.0, 3.0))
 
 
+def test_a_nan_in_an_in_memory_record_is_named_by_its_column_and_row():
+    case = stickslip.Case.from_toml(EXAMPLES / "well-b-reference.toml", set=BASE)
+    n = 200
+    rec = {"time_s": [0.01 * k for k in range(n)], "top_drive_speed_rpm": [0.0] * n,
+           "torque_nm": [0.0] * n}
+    rec["torque_nm"][100] = float("nan")
+    with pytest.raises(stickslip.FitError) as e:
+        stickslip.fit(case, rec)
+    assert "row 100" in str(e.value) and "its torque_nm is NaN" in str(e.value), str(e.value)
+
+
 def test_a_unit_given_wins_over_the_files_as_on_the_command_line(tmp_path):
     # The header says N m; the rig's torque is in kN m. torque_unit= was ignored where
     # the file named a unit, and the fit ran on torques a thousand times too small.

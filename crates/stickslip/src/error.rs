@@ -92,7 +92,7 @@ pub enum ModelError {
         bit_depth_m: f64,
     },
     /// A survey with fewer than two stations.
-    #[error("{key}: at least 2 stations are needed, got {count}")]
+    #[error("{key}: {}", survey_too_short(*count))]
     SurveyTooShort { key: Path, count: usize },
     /// Survey measured depth not strictly increasing (`key` is the station).
     #[error(
@@ -316,6 +316,17 @@ pub enum ModelError {
         risen_m: f64,
         bit_depth_m: f64,
     },
+}
+
+/// What a survey of `count` stations (fewer than 2) lacks.
+fn survey_too_short(count: usize) -> String {
+    if count == 0 {
+        "no survey: give `survey` (rows [MD m, inclination deg, azimuth deg], the first \
+         at MD 0) or `survey_file`"
+            .into()
+    } else {
+        format!("at least 2 stations are needed, got {count}")
+    }
 }
 
 impl ModelError {

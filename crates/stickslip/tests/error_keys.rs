@@ -141,6 +141,12 @@ fn every_validation_error_names_its_key() {
             "well.survey: at least 2 stations are needed, got 1",
         ),
         (
+            "no survey at all",
+            Box::new(|s| s.well.survey.clear()),
+            "well.survey",
+            "well.survey: no survey: give `survey` (rows [MD m, inclination deg, azimuth deg]",
+        ),
+        (
             "bit below the survey",
             Box::new(|s| s.well.bit_depth_m = 9000.0),
             "well.bit_depth_m",
