@@ -1070,14 +1070,17 @@ pub(crate) fn check_step(
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     steps.sort_by(f64::total_cmp);
     let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
-    if median > MAX_STEP_S {
+    // A 1 Hz log's steps are 1 s give or take the rounding of its times (minutes to
+    // six decimals are 1 s ± 3e-5 s).
+    if median > MAX_STEP_S * 1.01 {
         return Err(CaseError::Record {
             at: Box::new(Location::file(path)),
             message: format!(
-                "column {time_name}: the rows are {median} s apart (the median step), and \
+                "column {time_name}: the rows are {} s apart (the median step), and \
                  {needs} needs at least a row a second (a break-off and a slip last \
                  seconds); if the times are in milliseconds, give the unit: `time_ms` or \
-                 `time (ms)`"
+                 `time (ms)`",
+                (median * 1e3).round() / 1e3
             ),
         });
     }

@@ -221,12 +221,18 @@ mod tests {
                 && as_seconds.contains("`time_ms` or `time (ms)`"),
             "{as_seconds}"
         );
-        // 1 Hz, the coarsest a rig logs a start-up at, is read.
-        let hz = read_text(
-            &format!("time_s,top_drive_speed_rpm,torque_nm\n{}", rows(30, 1.0)),
-            &RecordFormat::default(),
-        );
-        assert!(hz.is_ok(), "{hz:?}");
+        // 1 Hz, the coarsest a rig logs a start-up at, is read, also in minutes to six
+        // decimals, whose steps are 1.00002 s and 0.99996 s.
+        for (name, unit) in [("time_s", 1.0), ("time_min", 60.0)] {
+            let text: String = (0..30)
+                .map(|i| format!("{:.6},60,1000\n", i as f64 / unit))
+                .collect();
+            let hz = read_text(
+                &format!("{name},top_drive_speed_rpm,torque_nm\n{text}"),
+                &RecordFormat::default(),
+            );
+            assert!(hz.is_ok(), "{name}: {hz:?}");
+        }
     }
 
     #[test]
