@@ -277,11 +277,27 @@ impl NativeCase {
                     },
                 )
             })?;
-        let mut watch = PythonWatch {
-            progress: progress.map(Bound::unbind),
-            samples: 0,
-            every: 1,
-            raised: None,
+        // Python is called at the progress reports (about 200 a run, the GIL held only
+        // then): the callback with the fraction done, and a check for Ctrl-C. An
+        // exception of either stops the run there and is raised, as Python raises a
+        // callback's; a Ctrl-C seen only after the run came back as a NumPy
+        // `PanicException` at the first array of the result.
+        let progress = progress.map(Bound::unbind);
+        let raised: std::sync::OnceLock<PyErr> = std::sync::OnceLock::new();
+        let report = |done: f64| {
+            if raised.get().is_some() {
+                return;
+            }
+            let outcome = Python::attach(|py| {
+                py.check_signals()?;
+                match &progress {
+                    Some(cb) => cb.call1(py, (done,)).map(drop),
+                    None => Ok(()),
+                }
+            });
+            if let Err(e) = outcome {
+                let _ = raised.set(e);
+            }
         };
         let result = py.detach(|| {
             stickslip::output::run_observed(
@@ -291,10 +307,13 @@ impl NativeCase {
                 stickslip::output::MAX_TREND_ROWS,
                 |_| {},
                 |_| {},
-                &mut watch,
+                &mut (
+                    stickslip::observe::Progress::new(report),
+                    stickslip::observe::StopWhen(|_, _| raised.get().is_some()),
+                ),
             )
         });
-        if let Some(e) = watch.raised {
+        if let Some(e) = raised.into_inner() {
             return Err(e);
         }
         let view = result.map(|output| RunView::new(&c.model, &settings, output));
@@ -559,72 +578,6 @@ fn read_record(
         t.motor_torque_nm,
         rec.has_bit_speed.then(|| rpm(&t.bit_speed_rad_s)),
     ))
-}
-
-/// The run's link to Python, taken about 200 times a run (the GIL held only then):
-/// the progress callback with the fraction done, and a check for Ctrl-C. An
-/// exception of either stops the run after that sample and is raised
-/// (`raised`), as Python raises a callback's exception; a Ctrl-C seen only after the
-/// run came back as a NumPy `PanicException` at the first array of the result.
-struct PythonWatch {
-    progress: Option<Py<PyAny>>,
-    samples: u64,
-    every: u64,
-    raised: Option<PyErr>,
-}
-
-impl PythonWatch {
-    /// Call Python with the fraction `done`; whether the run goes on.
-    fn call(&mut self, done: f64) -> stickslip::observe::Flow {
-        use stickslip::observe::Flow;
-        if self.raised.is_some() {
-            return Flow::Stop;
-        }
-        let outcome = Python::attach(|py| {
-            py.check_signals()?;
-            match &self.progress {
-                Some(cb) => cb.call1(py, (done,)).map(drop),
-                None => Ok(()),
-            }
-        });
-        match outcome {
-            Ok(()) => Flow::Continue,
-            Err(e) => {
-                self.raised = Some(e);
-                Flow::Stop
-            }
-        }
-    }
-}
-
-impl stickslip::observe::Observer for PythonWatch {
-    fn start(&mut self, _: &mut stickslip::Simulator, samples: u64) {
-        self.samples = samples;
-        self.every = (samples / 200).max(1);
-    }
-    fn observe(
-        &mut self,
-        _: &stickslip::Simulator,
-        sample: u64,
-    ) -> Result<stickslip::observe::Flow, stickslip::ModelError> {
-        Ok(
-            if sample > 0 && sample < self.samples && sample.is_multiple_of(self.every) {
-                self.call(sample as f64 / self.samples as f64)
-            } else {
-                stickslip::observe::Flow::Continue
-            },
-        )
-    }
-    fn finish(
-        &mut self,
-        _: &stickslip::Simulator,
-        end: stickslip::observe::End,
-    ) -> Result<(), stickslip::ModelError> {
-        if end == stickslip::observe::End::Completed {
-            self.call(1.0);
-        }
-        Ok(())
-    }
 }
 
 /// A [`FitError`] as `stickslip.errors.FitError`, the setting it names as `key`.
