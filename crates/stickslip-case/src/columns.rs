@@ -1067,9 +1067,14 @@ pub(crate) fn check_step(
     time_name: &str,
     needs: &str,
 ) -> Result<f64, CaseError> {
+    // The median by selection, not a sort: a scan's log has millions of rows.
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+    let k = steps.len() / 2;
+    let median = if steps.is_empty() {
+        0.0
+    } else {
+        *steps.select_nth_unstable_by(k, f64::total_cmp).1
+    };
     // A 1 Hz log's steps are 1 s give or take the rounding of its times (minutes to
     // six decimals are 1 s ± 3e-5 s).
     if median > MAX_STEP_S * 1.01 {
