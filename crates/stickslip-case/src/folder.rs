@@ -327,7 +327,7 @@ fn process_alive(pid: u32) -> bool {
 /// Remove `.NAME.partial-PID*` beside `target` left by processes that no longer run.
 fn remove_stale_partials(parent: &Path, name: &str) {
     let partial = format!(".{name}.partial-");
-    let previous = format!("{}-", old_prefix(name));
+    let previous = aside_prefix(name);
     let Ok(entries) = fs::read_dir(parent) else {
         return;
     };
@@ -366,9 +366,9 @@ fn remove_stale_partials(parent: &Path, name: &str) {
 }
 
 /// The start of the name an output folder `name` is moved to while its replacement
-/// moves in: `.NAME.old`, then `-PID`.
-fn old_prefix(name: &str) -> String {
-    format!(".{name}.old")
+/// moves in: `.NAME.old-`, then the process's id.
+fn aside_prefix(name: &str) -> String {
+    format!(".{name}.old-")
 }
 
 /// `path` without its `.` components but a leading one (`./run/.` is `./run`).
@@ -495,8 +495,8 @@ impl OutputDir {
         let mut old = None;
         if self.target.exists() {
             let aside = parent_of(&self.target).join(format!(
-                "{}-{}",
-                old_prefix(&name_of(&self.target)),
+                "{}{}",
+                aside_prefix(&name_of(&self.target)),
                 std::process::id()
             ));
             if aside.exists() {

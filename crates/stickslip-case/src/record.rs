@@ -292,8 +292,9 @@ mod tests {
             e,
             "rec.csv, line 1: no column for the top-drive speed: the header has time_s, rpm, \
              torque_nm; recognised: top_drive_speed_rpm, RPMA, SRPM, or the stem, bare or \
-             with another unit, `top_drive_speed_rad_s` (any case; a unit may follow in brackets, `RPMA (unit)`, or stand in a units row below the header); \
-             name the column with --speed-column NAME\n  1 | time_s,rpm,torque_nm"
+             with another unit, `top_drive_speed_rad_s` (any case; a unit may follow in \
+             brackets, `RPMA (unit)`, or stand in a units row below the header); name the \
+             column with --speed-column NAME\n  1 | time_s,rpm,torque_nm"
         );
         // A column named by the user is looked for under that name only.
         let format = RecordFormat {
